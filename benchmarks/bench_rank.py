@@ -15,10 +15,10 @@ import time
 import numpy as np
 import yaml
 
-from mobility.constraints import build_system
+from mobility.mechanism.constraints import build_system
 from mobility.format import loads_model
 from mobility.linalg import numeric_rank
-from mobility.mobility import analyze
+from mobility.mechanism.analysis import analyze
 
 
 def chain_of_four_bars(n: int) -> str:

@@ -17,7 +17,7 @@ _LAZY = {
     "InputError": ("mobility.errors", "InputError"),
     "load_model": ("mobility.format", "load_model"),
     "loads_model": ("mobility.format", "loads_model"),
-    "analyze": ("mobility.mobility", "analyze"),
+    "analyze": ("mobility.mechanism.analysis", "analyze"),
     "catalog_path": ("mobility.check", "catalog_path"),
     "catalog_files": ("mobility.check", "catalog_files"),
 }

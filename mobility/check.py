@@ -125,7 +125,7 @@ def check_model(model: Model, exact: bool = False) -> CheckResult:
 
     Raises InputError for an ``expect`` key no analysis reports.
     """
-    from mobility.mobility import analyze
+    from mobility.mechanism.analysis import analyze
 
     expect = model.expect or {}
     found: dict = {}

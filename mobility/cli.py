@@ -89,8 +89,8 @@ def _floats(text: str, what: str) -> np.ndarray:
 def cmd_analyze(args) -> int:
     from mobility.format import load_model
     from mobility.linalg import RTOL
-    from mobility.mobility import analyze
-    from mobility.report import mobility_text
+    from mobility.mechanism.analysis import analyze
+    from mobility.mechanism.report import mobility_text
 
     rtol = RTOL if args.rtol is None else args.rtol
     if not (0 < rtol < 1):

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from mobility import contacts as contact_models
+from mobility import contact_models
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, canonical_type
 from mobility.literals import NumberError, parse_number

@@ -4,7 +4,7 @@ import pytest
 
 from mobility.check import catalog_files, check_model
 from mobility.format import load_model
-from mobility.mobility import analyze
+from mobility.mechanism.analysis import analyze
 
 FILES = catalog_files()
 

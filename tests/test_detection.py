@@ -24,7 +24,7 @@ from mobility.errors import InputError
 from mobility.format import frame_from_normal, load_model, loads_model, read_document
 from mobility.geometry.poses import rotation_from_quat
 from mobility.grasp import analyze_grasp, grasp_matrices
-from mobility.mobility import analyze
+from mobility.mechanism.analysis import analyze
 from mobility.model import Contact
 
 CAT = catalog_dir()

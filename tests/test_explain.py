@@ -3,7 +3,7 @@ import pytest
 
 from mobility.check import catalog_path
 from mobility.format import load_model
-from mobility.mobility import analyze
+from mobility.mechanism.analysis import analyze
 
 
 def words(name):

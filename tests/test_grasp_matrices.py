@@ -11,12 +11,12 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from mechgen import joint_dict, random_rotation, rigid_move
 from mobility.check import catalog_path
-from mobility.contacts import contact_wrenches
+from mobility.contact_models import contact_wrenches
 from mobility.errors import InputError
 from mobility.format import load_model, loads_model
 from mobility.grasp import analyze_grasp, grasp_classes, grasp_matrices, grasp_matrix_batch
 from mobility.linalg import numeric_rank
-from mobility.mobility import analyze
+from mobility.mechanism.analysis import analyze
 from mobility.screws import perpendiculars
 
 seeds = st.integers(0, 2**32 - 1)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from mobility.mobility import analyze
+from mobility.mechanism.analysis import analyze
 from mechgen import freedom_matrix, model_of, random_rotation, rigid_move, single_loop
 
 seeds = st.integers(0, 2**32 - 1)
@@ -116,7 +116,7 @@ def test_floating_body_and_isolated_body():
 
 
 def test_motions_satisfy_constraints():
-    from mobility.constraints import build_system
+    from mobility.mechanism.constraints import build_system
 
     m = model_of(FOUR_BAR)
     r = analyze(m)

@@ -13,8 +13,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from mobility.check import catalog_path
 from mobility.format import load_model
-from mobility.mobility import analyze
-from mobility.second_order import cone_dimension
+from mobility.mechanism.analysis import analyze
+from mobility.mechanism.second_order import cone_dimension
 from mechgen import freedom_matrix, model_of
 
 SET = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -17,7 +17,7 @@ contact by contact, for the body named ``model.object`` with its twist
   and fixed joints give no column but keep the chain rigid.
   ``J̃ᵢ = R̄ᵢᵀ Zᵢ``, stacked to ``J̃`` (6n_c × n_q);
 - **contact models** [PT eq. 28.8]: ``H`` = blockdiag(Hᵢ)
-  (:func:`mobility.contacts.selection_matrix`), ``G = G̃ Hᵀ``, ``J = H J̃``;
+  (:func:`mobility.contact_models.selection_matrix`), ``G = G̃ Hᵀ``, ``J = H J̃``;
   the contacts are kept when ``Gᵀ v = J q̇``.
 
 Planar files use the 3-component twists ``[vx, vy, ωz]`` and contact frames
@@ -55,8 +55,8 @@ from dataclasses import dataclass, field
 import networkx as nx
 import numpy as np
 
-from mobility import contacts as contact_models
-from mobility.constraints import joint_geometry, scaling
+from mobility import contact_models
+from mobility.mechanism.constraints import joint_geometry, scaling
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, joint_freedoms, unit_float
 from mobility.model import Model
@@ -107,7 +107,7 @@ class GraspMatrices:
         (its rate is a length per time).
     paths : contact name -> tuple of ``(joint name, sign)`` from ground to the
         contact's hand body (sign −1 where crossed from child to parent).
-    length : the characteristic length L (``mobility.constraints.scaling``)
+    length : the characteristic length L (``mobility.mechanism.constraints.scaling``)
         used to make the matrices dimensionless.
     """
 

@@ -5,7 +5,7 @@ Jacobian, the dependent constraints and why, and the free motions.
   joint's, lock's and contact's equations) [Grübler 1917; Kutzbach 1929;
   the lecture notes pp. 1–2];
 - **rank** of the constraint Jacobian at the file's configuration, block by
-  block (:mod:`mobility.constraints`), with the singular-value gap;
+  block (:mod:`mobility.mechanism.constraints`), with the singular-value gap;
 - **mobility** = freedoms − rank, the *instantaneous* degrees of freedom (an
   upper bound on the finite mobility: the parallelogram four-bar in its flat
   pose has 2 instantaneously, 1 finitely);
@@ -34,14 +34,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mobility import contacts as contact_models
-from mobility.constraints import ConstraintRow, ConstraintSystem, build_system
-from mobility.explain import causes_of
+from mobility import contact_models
+from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
+from mobility.mechanism.causes import causes_of
 from mobility.joints import JOINT_TYPES
 from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, independent_rows,
                              null_space, numeric_rank)
 from mobility.model import Model
-from mobility.second_order import block_second_order
+from mobility.mechanism.second_order import block_second_order
 from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
 
 __all__ = ["analyze", "MobilityResult", "Dependency", "Motion", "tally"]

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mobility.mobility import MobilityResult
+from mobility.mechanism.analysis import MobilityResult
 
 __all__ = ["mobility_text", "verdict"]
 

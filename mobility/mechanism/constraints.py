@@ -2,7 +2,7 @@
 its blocks.
 
 Each joint and contact contributes named constraint wrenches w (joints from
-:mod:`mobility.joints`, contacts from :mod:`mobility.contacts`); a row is the
+:mod:`mobility.joints`, contacts from :mod:`mobility.contact_models`); a row is the
 equation ``wᵀ (t_second − t_first) = 0`` on the twists of its two bodies
 (joint: child minus parent; contact: object minus hand), all twists at one
 reference point. The Jacobian has one block of 6 (planar 3) columns per moving
@@ -27,7 +27,7 @@ import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 
-from mobility import contacts as contact_models
+from mobility import contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, unit_float
 from mobility.model import Model
 
