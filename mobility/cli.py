@@ -169,7 +169,7 @@ def cmd_velocity(args) -> int:
 
 
 def cmd_contacts(args) -> int:
-    from mobility.detection import contacts_report, contacts_text, write_explicit
+    from mobility.contacts_report import contacts_report, contacts_text, write_explicit
     from mobility.format import load_model
 
     model = load_model(args.file)

@@ -41,8 +41,8 @@ from mobility import contact_models
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, canonical_type
 from mobility.literals import NumberError, parse_number
-from mobility.model import Body, Contact, Joint, Model
-from mobility.screws import complete_frame, complete_frame_q, cross
+from mobility.model import Body, Contact, Joint, Model, PendingContact
+from mobility.screws import cross, frame_from_normal
 
 __all__ = ["load_model", "loads_model", "read_document"]
 
@@ -391,7 +391,7 @@ class _Validator:
                               + " without a shape")
                 if "normal" in c or "frame" in c:
                     self.fail(place, "no normal or frame when the point is detected", "a normal or frame without a point")
-                out.append(_Pending(name, start + i, model, hand, obj, friction, torsion, place))
+                out.append(PendingContact(name, start + i, model, hand, obj, friction, torsion, place))
                 continue
             point, point_q = self.vector(c["point"], f"{place}.point")
             if "frame" in c:
@@ -408,35 +408,11 @@ class _Validator:
                 R, cols = frame_from_normal(n, nq, planar)
             out.append(Contact(name, start + i, model, hand, obj, point, R, point_q, cols,
                                friction, torsion, place))
-        if any(isinstance(c, _Pending) for c in out):
+        if any(isinstance(c, PendingContact) for c in out):
             out = self.detect(out, bodies_by_name)
         return out
 
     def detect(self, items, bodies_by_name):
         """Contacts without a point: find them from the shapes (python-fcl)."""
-        from mobility.detection import resolve_contacts
+        from mobility.geometry.resolve import resolve_contacts
         return resolve_contacts(items, bodies_by_name, file=self.file, planar=self.dim == 2)
-
-
-class _Pending:
-    """A contact whose point and frame are to be detected from the shapes."""
-
-    def __init__(self, name, index, model, hand, obj, friction, torsion, place):
-        self.name, self.index, self.model = name, index, model
-        self.hand, self.object = hand, obj
-        self.friction, self.torsion, self.place = friction, torsion, place
-
-
-def frame_from_normal(n, nq, planar: bool):
-    """The documented frame completion (docs/conventions.md), float and exact."""
-    n = np.asarray(n, dtype=float)
-    n = n / np.linalg.norm(n)
-    if planar:
-        t = np.array([-n[1], n[0], 0.0])
-        R = np.column_stack([n, t, [0.0, 0.0, 1.0]])
-        cols = (tuple(nq), (-nq[1], nq[0], Fraction(0)), (Fraction(0), Fraction(0), Fraction(1)))
-        return R, cols
-    R = complete_frame(n)
-    cols = complete_frame_q(tuple(nq))
-    return R, cols
-

@@ -32,7 +32,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-__all__ = ["Body", "Joint", "Contact", "Model", "QVec"]
+__all__ = ["Body", "Joint", "Contact", "Detection", "PendingContact", "Model", "QVec"]
 
 QVec = tuple  # a tuple of three Fractions
 
@@ -78,6 +78,47 @@ class Joint:
     place: str = ""
 
 
+@dataclass(frozen=True)
+class Detection:
+    """What contact detection learnt about a detected contact
+    (:mod:`mobility.geometry.resolve`).
+
+    ``source`` is the file contact's name; ``region`` the detector's region,
+    ``corner`` (1-based) of its ``corners``; ``kind`` ``"point"``, ``"line"`` or
+    ``"patch"``; ``depth`` the penetration (negative: a gap); ``normal`` the
+    normal as detected and written (2 or 3 floats); ``tolerance`` the absolute
+    contact tolerance and ``scale`` the scene size it is relative to.
+    """
+
+    source: str
+    region: int
+    corner: int
+    corners: int
+    kind: str
+    depth: float
+    normal: tuple
+    tolerance: float
+    scale: float
+
+
+@dataclass(frozen=True)
+class PendingContact:
+    """A contact of the file written without a point: the loader
+    (:mod:`mobility.format`) records it so, and
+    :func:`mobility.geometry.resolve.resolve_contacts` detects its point(s) and
+    frame from the two bodies' shapes. ``index`` is its position in the file's
+    contacts, ``place`` its place there (``contacts[2]``)."""
+
+    name: str
+    index: int
+    model: str
+    hand: str
+    object: str
+    friction: float | None
+    torsion: float | None
+    place: str
+
+
 @dataclass(frozen=True, eq=False)
 class Contact:
     """A contact between a hand body and the object body (file order).
@@ -85,6 +126,8 @@ class Contact:
     ``frame`` is the 3 x 3 rotation R_i = [n t o] (columns) with n the unit
     normal directed into the object (the second body). ``frame_q`` holds the
     three columns as exact rationals, mutually orthogonal but not unit.
+    ``detected`` is True for a contact found from the shapes, and
+    ``detection`` then holds what the detector found (:class:`Detection`).
     """
 
     name: str
@@ -100,6 +143,7 @@ class Contact:
     torsion: float | None
     place: str = ""
     detected: bool = False
+    detection: Detection | None = None
 
     @property
     def normal(self) -> np.ndarray:

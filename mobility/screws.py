@@ -15,10 +15,13 @@ References
 """
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 
 __all__ = [
     "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
+    "complete_frame_2d", "frame_from_normal",
     "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "describe_direction",
     "describe_twist", "describe_wrench", "Screw", "NamedPoints", "format_number", "format_vector",
 ]
@@ -76,10 +79,20 @@ def _completion_axis(n) -> int:
     return (k + 2) % 3
 
 
+# -- the frame-completion rule (docs/conventions.md): float, exact, planar -----
+#
+# One rule, three forms: k = index of the largest |n_k| (first on ties),
+# e = world axis (k + 2) mod 3, t = e × n, o = n × t; planar t = (−n_y, n_x).
+
 def complete_frame_q(n):
     """Exact completion of a normal to mutually orthogonal (n, t, o), not unit:
     ``t = e × n``, ``o = n × t`` with e the world axis chosen as in
-    :func:`complete_frame`. Works on Fractions."""
+    :func:`complete_frame`. Works on Fractions.
+
+    >>> from fractions import Fraction as F
+    >>> complete_frame_q((F(0), F(0), F(2)))[1:]
+    ((Fraction(2, 1), Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(4, 1), Fraction(0, 1)))
+    """
     e = [0, 0, 0]
     e[_completion_axis(n)] = 1
     t = cross(e, n)
@@ -87,21 +100,62 @@ def complete_frame_q(n):
     return tuple(n), t, o
 
 
+def _unit_normal(n, dim: int) -> np.ndarray:
+    n = np.asarray(n, dtype=float).reshape(dim)
+    nn = float(np.linalg.norm(n))
+    if not nn > 0 or not np.isfinite(nn):
+        raise ValueError(f"cannot complete a frame around {n.tolist()!r}")
+    return n / nn
+
+
 def complete_frame(n) -> np.ndarray:
-    """The contact frame R = [n t o] (columns) completed from a unit normal, the
-    documented way: k = argmax |n_k|, e = world axis (k + 2) mod 3,
-    t = e × n / |e × n|, o = n × t.
+    """The contact frame R = [n t o] (columns) completed from a normal (made
+    unit), the documented way: k = argmax |n_k|, e = world axis (k + 2) mod 3,
+    t = e × n / |e × n|, o = n × t. A zero or non-finite ``n`` is refused
+    (ValueError).
 
     >>> complete_frame([0, 0, 1]).round(12).tolist()
     [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
     """
-    n = np.asarray(n, dtype=float)
-    n = n / np.linalg.norm(n)
+    n = _unit_normal(n, 3)
     _, t, o = complete_frame_q(list(n))
     t = np.array(t, dtype=float)
     t /= np.linalg.norm(t)
     o = np.cross(n, t)
     return np.column_stack([n, t, o])
+
+
+def complete_frame_2d(n) -> np.ndarray:
+    """Planar contact frame ``[n t]`` (2 x 2) with ``t = (−n_y, n_x)``: the normal
+    (made unit) turned a quarter turn counter-clockwise. Zero or non-finite
+    ``n``: ValueError.
+
+    >>> complete_frame_2d([0, 2]).tolist()
+    [[0.0, -1.0], [1.0, 0.0]]
+    """
+    n = _unit_normal(n, 2)
+    return np.column_stack([n, [-n[1], n[0]]])
+
+
+def frame_from_normal(n, nq, planar: bool) -> tuple[np.ndarray, tuple]:
+    """The contact frame of a normal, float and exact: ``(R, (n_q, t_q, o_q))``.
+
+    ``R`` (3 x 3, columns n t o) is :func:`complete_frame` of the float normal
+    ``n``; the exact columns (mutually orthogonal, not unit) come from the exact
+    normal ``nq`` by :func:`complete_frame_q`. Planar (``planar=True``, z = 0
+    embedding): t = (−n_y, n_x, 0) as :func:`complete_frame_2d`, o = z.
+
+    >>> from fractions import Fraction as F
+    >>> R, cols = frame_from_normal([1, 0, 0], (F(1), F(0), F(0)), True)
+    >>> (R + 0.0).tolist(), cols[1]
+    ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], (Fraction(0, 1), Fraction(1, 1), Fraction(0, 1)))
+    """
+    n = _unit_normal(n, 3)  # then complete_frame normalises again: kept, results are unchanged
+    if planar:
+        R = np.column_stack([n, [-n[1], n[0], 0.0], [0.0, 0.0, 1.0]])
+        cols = (tuple(nq), (-nq[1], nq[0], Fraction(0)), (Fraction(0), Fraction(0), Fraction(1)))
+        return R, cols
+    return complete_frame(n), complete_frame_q(tuple(nq))
 
 
 def perpendiculars(a):

@@ -19,9 +19,10 @@ import yaml
 from mobility.check import catalog_dir
 from mobility.cli import main
 from mechgen import rigid_move
-from mobility.detection import contacts_report, explicit_document, write_explicit
+from mobility.contacts_report import contacts_report, explicit_document, write_explicit
 from mobility.errors import InputError
-from mobility.format import frame_from_normal, load_model, loads_model, read_document
+from mobility.format import load_model, loads_model, read_document
+from mobility.screws import frame_from_normal
 from mobility.geometry.poses import rotation_from_quat
 from mobility.grasp import analyze_grasp, grasp_matrices
 from mobility.mechanism.analysis import analyze

@@ -26,8 +26,8 @@ _LAZY = {
     "DetectedContact": ".detect",
     "PlanarContact": ".detect",
     "ContactScene": ".detect",
-    "complete_frame": ".detect",
-    "complete_frame_2d": ".detect",
+    "complete_frame": "mobility.screws",  # the frame rule lives with the screw maths
+    "complete_frame_2d": "mobility.screws",
     "detect_contacts": ".detect",
     "detect_all": ".detect",
     "scene_scale": ".detect",

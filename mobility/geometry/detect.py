@@ -38,7 +38,7 @@ from typing import Hashable, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from mobility.screws import complete_frame as _screws_complete_frame
+from mobility.screws import complete_frame, complete_frame_2d
 
 from .fcl_adapter import FclScene
 from .poses import Pose
@@ -50,8 +50,6 @@ __all__ = [
     "DetectedContact",
     "PlanarContact",
     "ContactScene",
-    "complete_frame",
-    "complete_frame_2d",
     "detect_contacts",
     "detect_all",
     "scene_scale",
@@ -68,35 +66,6 @@ _MARGIN = 1e-4
 _SHIFT = 1e-3
 #: Regions whose normals differ less than this (radians) may merge.
 _MERGE_ANGLE = 1e-4
-
-
-# --------------------------------------------------------------------------- frames
-
-def complete_frame(n) -> np.ndarray:
-    """The contact frame ``[n t o]`` (columns) of docs/conventions.md.
-
-    This is :func:`mobility.screws.complete_frame`, the one implementation of the
-    rule (``k`` = index of the largest ``|n_k|``, first on ties; ``e`` = world axis
-    ``(k + 2) mod 3``; ``t = e×n/|e×n|``, ``o = n×t``), with a zero or non-finite
-    ``n`` refused (ValueError) instead of giving NaNs.
-    """
-    n = np.asarray(n, dtype=float).reshape(3)
-    nn = float(np.linalg.norm(n))
-    if not nn > 0 or not math.isfinite(nn):
-        raise ValueError(f"cannot complete a frame around {n.tolist()!r}")
-    return _screws_complete_frame(n)
-
-
-def complete_frame_2d(n) -> np.ndarray:
-    """Planar contact frame ``[n t]`` with ``t = (−n_y, n_x)``: the planar rule of
-    docs/conventions.md (the normal turned a quarter turn counter-clockwise), as
-    ``mobility.format.frame_from_normal`` applies it to planar files."""
-    n = np.asarray(n, dtype=float).reshape(2)
-    nn = float(np.linalg.norm(n))
-    if not nn > 0 or not math.isfinite(nn):
-        raise ValueError(f"cannot complete a frame around {n.tolist()!r}")
-    n = n / nn
-    return np.column_stack([n, [-n[1], n[0]]])
 
 
 # --------------------------------------------------------------------------- results
