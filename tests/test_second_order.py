@@ -134,3 +134,35 @@ def test_degenerate_spatial_loops_agree_with_joint_space(seed):
     k, dim = joint_space_second_order(m)
     r = analyze(m)
     assert (r.mobility, r.second_order["mobility"]) == (k, dim)
+
+
+def test_definite_forms_on_a_two_dimensional_motion_space_give_zero():
+    # P = (0, 0) held by two straight two-bar legs P–M1–G1 (along x) and P–M2–G2
+    # (along y), each of length 2, and one bar P–G3 to G3 = (−1, −1); pins are R joints.
+    # By hand: v_P = 0 (legs give v_P·x = v_P·y = 0; the bar's v_P·(1, 1) = 0 is the
+    # dependent row, one self-stress); the first-order motions are M1 moving along y
+    # at m1 and M2 along x at m2 (2-D). The self-stress is tension t1 = t2 = 1 in both
+    # bars of each leg, t3 = √2 in P–G3 (equilibrium at P: t1 x + t2 y + t3 (−1,−1)/√2 = 0).
+    # The second-order condition [CW96] Σ_bars (t/L) |v_i − v_j|² = 0 reads
+    # 2 m1² + 2 m2² = 0: definite, so only m = 0 extends and second-order mobility is 0
+    # (indeed rigid: the straight legs cannot shorten). Instantaneous mobility 2.
+    pts = {"G1": [2, 0], "M1": [1, 0], "G2": [0, 2], "M2": [0, 1], "G3": [-1, -1], "P": [0, 0]}
+    joints = [("A1", "ground", "a1", "G1"), ("B1", "a1", "b1", "M1"), ("A2", "ground", "a2", "G2"),
+              ("B2", "a2", "b2", "M2"), ("C", "ground", "c", "G3"), ("P1", "b1", "b2", "P"),
+              ("P2", "b1", "c", "P")]
+    m = model_of({"space": "planar", "bodies": ["ground", "a1", "b1", "a2", "b2", "c"],
+                  "joints": [{"name": n, "type": "R", "bodies": [a, b], "point": pts[p]}
+                             for n, a, b, p in joints]})
+    r = analyze(m)
+    assert (r.count, r.dependent, r.mobility) == (1, 1, 2)
+    assert r.second_order["mobility"] == 0
+
+
+def test_cone_dimension_of_definite_forms_is_zero():
+    # c1² + c2² (and any positive multiple, in any orthonormal basis) vanishes only at 0.
+    rng = np.random.default_rng(3)
+    for k in (2, 3):
+        Q, _ = np.linalg.qr(rng.normal(size=(k, k)))
+        for M in (np.eye(k), 0.12 * np.eye(k), Q @ np.diag(rng.uniform(1, 2, k)) @ Q.T):
+            assert cone_dimension(np.array([M])) == 0
+            assert cone_dimension(np.array([-M, M @ M])) == 0

@@ -120,6 +120,12 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
     points of it: the largest k − rank(gradients) at points reached by
     Gauss–Newton from random starts on the unit sphere; 0 if none is reached.
 
+    A definite form (all eigenvalues of one sign) vanishes only at c = 0, so a
+    definite form among the (independent combinations of the) M_i gives 0 at once.
+    A start whose tangent gradients vanish is a critical point of the residual on
+    the sphere, not a cone point: it is dropped (a Newton step there would be a
+    division by rounding noise).
+
     >>> cone_dimension(np.array([[[1.0, 0], [0, -1]]]))   # c1² − c2² = 0: two lines
     1
     >>> cone_dimension(np.array([[[1.0, 0], [0, 1]]]))    # c1² + c2² = 0: the origin
@@ -139,6 +145,10 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
     keep = sv > 1e-9 * sv[0]
     M = (vt[keep] * sv[keep, None]).reshape(-1, k, k)
     M = 0.5 * (M + np.transpose(M, (0, 2, 1)))
+    for form in M:
+        ev = np.linalg.eigvalsh(form)
+        if ev[0] > tol or ev[-1] < -tol:  # definite (the forms are scaled to max entry ~1)
+            return 0
     rng = np.random.default_rng(seed)
     best = 0
     for _ in range(samples):
@@ -152,14 +162,16 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
             # (a radial step would be undone by the normalisation)
             Jg = 2 * np.einsum("sij,j->si", M, c)
             Jg = Jg - np.outer(Jg @ c, c)
+            if np.abs(Jg).max() <= tol:  # a critical point of |r| on the sphere, r != 0
+                break
             step, *_ = np.linalg.lstsq(Jg, -r, rcond=1e-10)
             c = c + step
             nc = np.linalg.norm(c)
-            if nc < 1e-12:
+            if not 1e-12 <= nc < np.inf:
                 break
             c /= nc
         r = np.einsum("i,sij,j->s", c, M, c)
-        if np.linalg.norm(r) > 1e-9:
+        if not np.linalg.norm(r) <= 1e-9:  # also drops a non-finite point
             continue
         Jg = 2 * np.einsum("sij,j->si", M, c)
         rank = numeric_rank(Jg, 1e-6).rank if Jg.size else 0
