@@ -7,6 +7,26 @@ the largest dropped value, and a flag when the decision is not clear-cut
 (dropped values above ``1e-12 σ_max``, i.e. not at round-off, or kept values
 below ``1e-6 σ_max``).
 
+Geometry: one relative tolerance, :data:`GEOMETRY` (``1e-6``, the same number
+as :data:`SMALL_KEPT`), decides every geometric coincidence the explanations
+and detectors rely on, always relative to a length scale ``L`` (the model's
+characteristic length) or to 1 for unit directions:
+
+- :func:`parallel` -- two directions are parallel when ``|â × b̂| ≤ GEOMETRY``;
+- :func:`coincident` -- two points coincide when ``|p − q| ≤ GEOMETRY · L``;
+- :func:`on_line` -- a point lies on a line when its distance to it is
+  ``≤ GEOMETRY · L``;
+- :func:`same_value` -- two lengths (or sines) agree when they differ by at most
+  ``GEOMETRY`` times the larger (or ``GEOMETRY · L``).
+
+Why one number, and why this one: a geometric defect of relative size δ (a
+pair of axes ``δ`` away from parallel) produces a singular value of order δ in
+the dimensionless Jacobian. A defect below ``GEOMETRY`` therefore leaves a kept
+singular value below ``SMALL_KEPT · σ_max``, which the rank decision already
+flags as not clear-cut; so a pattern is named exactly when the rank decision
+says the equations are dependent or in doubt, never on geometry the rank has
+clearly ruled out.
+
 Exact: rank, pivots and null spaces over the rationals with sympy's
 ``DomainMatrix`` (never ``Matrix.rank()``, which is orders of magnitude slower).
 
@@ -22,12 +42,64 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["RTOL", "RankInfo", "numeric_rank", "null_space", "independent_rows",
+__all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "parallel", "coincident", "on_line",
+           "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
            "exact_rank", "exact_independent_rows", "orthonormal_complement", "canonical_basis"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
 SMALL_KEPT = 1e-6
+GEOMETRY = SMALL_KEPT
+
+
+def parallel(a, b, tol: float = GEOMETRY) -> bool:
+    """Directions a and b (any length, nonzero) are parallel or antiparallel.
+
+    >>> parallel([0, 0, 1], [0, 0, -2]), parallel([0, 0, 1], [0, 1e-3, 1])
+    (True, False)
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    na, nb = np.linalg.norm(a), np.linalg.norm(b)
+    if na == 0 or nb == 0:
+        return False
+    return bool(np.linalg.norm(np.cross(a / na, b / nb)) <= tol)
+
+
+def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:
+    """Points p and q coincide at length scale L.
+
+    >>> coincident([1, 0, 0], [1, 1e-9, 0]), coincident([1, 0, 0], [1, 1e-3, 0])
+    (True, False)
+    """
+    return bool(np.linalg.norm(np.asarray(p, dtype=float) - np.asarray(q, dtype=float)) <= tol * L)
+
+
+def on_line(x, point, direction, L: float = 1.0, tol: float = GEOMETRY) -> bool:
+    """Point x lies on the line through ``point`` along ``direction``.
+
+    >>> on_line([2, 0, 0], [0, 0, 0], [1, 0, 0]), on_line([2, 1, 0], [0, 0, 0], [1, 0, 0])
+    (True, False)
+    """
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    r = np.asarray(x, dtype=float) - np.asarray(point, dtype=float)
+    return bool(np.linalg.norm(np.cross(r, d)) <= tol * L)
+
+
+def same_value(x: float, y: float, L: float = 1.0, tol: float = GEOMETRY) -> bool:
+    """Two lengths agree: ``|x − y| ≤ tol · max(|x|, |y|, L)``.
+
+    >>> same_value(1.0, 1.0 + 1e-9), same_value(1.0, 1.001)
+    (True, False)
+    """
+    return bool(abs(x - y) <= tol * max(abs(x), abs(y), L))
+
+
+def is_negligible(x, scale: float, tol: float = ROUNDOFF) -> bool:
+    """``|x|`` is at round-off relative to ``scale`` (for printing: a 1e-17 in
+    a unit-size result is a zero)."""
+    return bool(abs(x) <= tol * max(abs(scale), 1e-300))
 
 
 @dataclass(frozen=True)

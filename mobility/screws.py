@@ -1,5 +1,5 @@
 """Screws: skew matrices, twist and wrench transforms, contact frames, and
-the screw (axis, pitch) of a twist or wrench in words.
+the screw (axis, pitch) of a twist or wrench (in words: :mod:`mobility.words`).
 
 Conventions (``docs/conventions.md``): a twist is ``[v; ω]`` with v the
 velocity of the point at the reference point; a wrench is ``[f; m]`` with m the
@@ -19,9 +19,20 @@ import numpy as np
 
 __all__ = [
     "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
-    "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "describe_direction",
-    "describe_twist", "describe_wrench", "Screw", "NamedPoints", "format_number", "format_vector",
+    "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "Screw",
 ]
+
+# The sentence builders moved to :mod:`mobility.words`; these names still resolve
+# from here (lazily, no copy) so older imports keep working.
+_MOVED = ("describe_direction", "describe_twist", "describe_wrench", "NamedPoints",
+          "format_number", "format_vector")
+
+
+def __getattr__(name):
+    if name in _MOVED:
+        from mobility import words
+        return getattr(words, name)
+    raise AttributeError(f"module 'mobility.screws' has no attribute {name!r}")
 
 
 # -- generic vector arithmetic (floats or Fractions) --------------------------
@@ -129,10 +140,11 @@ class Screw:
         self.pitch, self.magnitude = pitch, magnitude
 
     def to_dict(self) -> dict:
+        from mobility.words import json_vector
         return {
             "kind": self.kind,
-            "point": None if self.point is None else [float(x) for x in self.point],
-            "direction": None if self.direction is None else [float(x) for x in self.direction],
+            "point": None if self.point is None else json_vector(self.point),
+            "direction": None if self.direction is None else json_vector(self.direction),
             "pitch": None if not np.isfinite(self.pitch) else float(self.pitch),
             "magnitude": float(self.magnitude),
         }
@@ -181,99 +193,3 @@ def wrench_screw(wrench, at=None, tol=1e-9) -> Screw:
     """
     w = np.asarray(wrench, dtype=float)
     return _screw(w[3:], w[:3], at, tol, ("force", "moment"))
-
-
-def describe_direction(d, digits=3) -> str:
-    """``"x"``, ``"-z"`` for world axes, else the rounded vector.
-
-    >>> describe_direction([0, 0, -1]), describe_direction([0.6, 0.8, 0])
-    ('-z', '(0.6, 0.8, 0)')
-    """
-    d = np.asarray(d, dtype=float)
-    d = d / np.linalg.norm(d)
-    for k, name in enumerate("xyz"):
-        if abs(abs(d[k]) - 1.0) < 1e-9:
-            return name if d[k] > 0 else "-" + name
-    return format_vector(d, digits)
-
-
-def format_number(x, digits=3) -> str:
-    x = float(x)
-    if abs(x) < 0.5 * 10 ** (-digits):
-        return "0"
-    s = f"{x:.{digits}f}".rstrip("0").rstrip(".")
-    return s
-
-
-def format_vector(v, digits=3) -> str:
-    return "(" + ", ".join(format_number(x, digits) for x in v) + ")"
-
-
-def describe_twist(twist, at=None, point_names=None) -> str:
-    """A twist in words: rotation/translation/screw motion and its axis.
-
-    ``point_names`` maps names to points; an axis through two of them is said
-    to pass through them by name.
-
-    >>> describe_twist([0, -1, 0, 0, 0, 1])
-    'rotation about the axis through (1, 0, 0) along z'
-    """
-    s = twist_screw(twist, at)
-    if s.kind == "zero":
-        return "no motion"
-    if s.kind == "translation":
-        return f"translation along {describe_direction(s.direction)}"
-    line = _describe_line(s.point, s.direction, point_names)
-    if s.kind == "rotation":
-        return f"rotation about {line}"
-    return f"screw motion of pitch {format_number(s.pitch)} about {line}"
-
-
-def describe_wrench(wrench, at=None, point_names=None) -> str:
-    """A wrench in words: a force on a line, a pure moment, or a wrench of
-    some pitch.
-
-    >>> describe_wrench([0, 0, 0, 1, 0, 0])
-    'a pure moment about x'
-    """
-    s = wrench_screw(wrench, at)
-    if s.kind == "zero":
-        return "no wrench"
-    if s.kind == "moment":
-        return f"a pure moment about {describe_direction(s.direction)}"
-    line = _describe_line(s.point, s.direction, point_names)
-    if s.kind == "force":
-        return f"a force along {line}"
-    return f"a wrench of pitch {format_number(s.pitch)} on {line}"
-
-
-class NamedPoints:
-    """Named points for describing lines ("the line through c1 and c2"),
-    held as one array so a lookup is one vectorised test."""
-
-    def __init__(self, mapping):
-        self.names = list(mapping)
-        self.P = np.array([np.asarray(p, dtype=float) for p in mapping.values()]).reshape(-1, 3)
-        self.scale = max(1.0, float(np.abs(self.P).max()) if len(self.P) else 1.0)
-
-    def on_line(self, point, direction, tol=1e-7) -> list:
-        if not len(self.P):
-            return []
-        r = self.P - np.asarray(point, dtype=float)
-        d = np.asarray(direction, dtype=float)
-        c = np.stack([r[:, 1] * d[2] - r[:, 2] * d[1], r[:, 2] * d[0] - r[:, 0] * d[2],
-                      r[:, 0] * d[1] - r[:, 1] * d[0]], axis=1)
-        hit = np.einsum("ij,ij->i", c, c) <= (tol * self.scale) ** 2
-        return [self.names[i] for i in np.nonzero(hit)[0]]
-
-
-def _describe_line(point, direction, point_names=None) -> str:
-    on = []
-    if point_names:
-        named = point_names if isinstance(point_names, NamedPoints) else NamedPoints(point_names)
-        on = named.on_line(point, direction)
-    if len(on) >= 2:
-        return "the line through " + ", ".join(on[:-1]) + " and " + on[-1]
-    if len(on) == 1:
-        return f"the axis through {on[0]} along {describe_direction(direction)}"
-    return f"the axis through {format_vector(point)} along {describe_direction(direction)}"

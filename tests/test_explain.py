@@ -8,7 +8,7 @@ from mobility.mechanism.analysis import analyze
 
 def words(name):
     r = analyze(load_model(catalog_path(name)))
-    causes = " ".join(c for d in r.dependencies for c in d.causes)
+    causes = " ".join(c.text for d in r.dependencies for c in d.causes)
     carried = " ".join(w for d in r.dependencies for _, _, w in d.carried)
     return r, causes, carried
 

@@ -26,7 +26,7 @@ def test_spatial_four_bar_parallel_axes():
     assert (r.count, r.rank, r.dependent, r.mobility, r.idle) == (-2, 17, 3, 1, 0)
     names = [(d.source, d.component) for d in r.dependent_constraints]
     assert names == [("D", "force along z"), ("D", "moment about x"), ("D", "moment about y")]
-    words = " ".join(c for dep in r.dependencies for c in dep.causes)
+    words = " ".join(c.text for dep in r.dependencies for c in dep.causes)
     assert "parallel" in words
     carried = [w for dep in r.dependencies for _, _, w in dep.carried]
     assert "a pure moment about x" in carried and "a pure moment about y" in carried

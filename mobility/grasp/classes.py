@@ -34,7 +34,7 @@ import scipy.linalg
 
 from mobility.grasp.matrices import GraspMatrices
 from mobility.linalg import RTOL, RankInfo, null_space, numeric_rank
-from mobility.screws import format_number, describe_twist, describe_wrench
+from mobility.words import format_number, describe_twist, describe_wrench
 
 __all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING",
            "embed_planar", "readable_basis", "world_basis", "terms"]

@@ -165,7 +165,7 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
     free_words = None
     if gm is not None and s.frictional.free_twists:
         from mobility.grasp.security import world_twist
-        from mobility.screws import describe_twist
+        from mobility.words import describe_twist
 
         pts = {c: p for c, p in zip(gm.contacts, gm.points)}
         free_words = [describe_twist(world_twist(gm, v), point_names=pts)

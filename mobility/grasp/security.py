@@ -30,7 +30,8 @@ import numpy as np
 from mobility.grasp import closure as cl
 from mobility.grasp import quality as ql
 from mobility.grasp.matrices import GraspMatrices
-from mobility.screws import NamedPoints, describe_twist, twist_screw
+from mobility.screws import twist_screw
+from mobility.words import NamedPoints, describe_twist
 
 __all__ = ["GraspSecurity", "grasp_security", "world_twist"]
 

@@ -47,7 +47,7 @@ from mobility.grasp.classes import embed_planar, terms, world_basis
 from mobility.grasp.matrices import GraspMatrices, grasp_matrices
 from mobility.linalg import RTOL, null_space, numeric_rank
 from mobility.model import Model
-from mobility.screws import describe_twist
+from mobility.words import describe_twist
 
 __all__ = ["VelocityResult", "forward_velocity", "inverse_velocity", "solve_grasp_velocity"]
 

@@ -36,13 +36,14 @@ import numpy as np
 
 from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
-from mobility.mechanism.causes import causes_of
+from mobility.mechanism.causes import causes_of, count_cause
 from mobility.joints import JOINT_TYPES
 from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, independent_rows,
                              null_space, numeric_rank)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
-from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
+from mobility.screws import wrench_screw
+from mobility.words import NamedPoints, describe_twist, describe_wrench, json_vector
 
 __all__ = ["analyze", "MobilityResult", "Dependency", "Motion", "tally"]
 
@@ -54,7 +55,9 @@ class Dependency:
     ``repeats``: ``(row, coefficient)`` pairs with ``row_d = Σ coefficient · row``
     (as rows of the block Jacobian); ``carried``: ``(sources, wrench, words)`` the
     wrench (world units, at the world origin) each group of sources carries in
-    the self-stress; ``causes``: sentences on the geometric reason.
+    the self-stress; ``causes``: :class:`~mobility.mechanism.causes.Cause`
+    records (kind, members, sentence): ``count`` when counting forces it, then
+    the geometric reasons for the dependencies beyond the count.
     """
 
     row: ConstraintRow
@@ -68,10 +71,10 @@ class Dependency:
             "component": self.row.component,
             "repeats": [{"source": r.source, "component": r.component, "coefficient": float(c)}
                         for r, c in self.repeats],
-            "carried": [{"by": list(srcs), "wrench": [float(x) for x in w],
+            "carried": [{"by": list(srcs), "wrench": json_vector(w),
                          "screw": wrench_screw(w).to_dict(), "description": words}
                         for srcs, w, words in self.carried],
-            "causes": list(self.causes),
+            "causes": [c.to_dict() for c in self.causes],
         }
 
 
@@ -87,7 +90,7 @@ class Motion:
 
     def to_dict(self) -> dict:
         return {"kind": self.kind,
-                "bodies": {b: {"twist": [float(x) for x in t], "description": self.words[b]}
+                "bodies": {b: {"twist": json_vector(t), "description": self.words[b]}
                            for b, t in self.twists.items()}}
 
 
@@ -278,9 +281,12 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
                                      info.smallest_kept, info.largest_dropped, info.gap, info.clear))
         kept = set(keep)
         dep_local = [i for i in range(len(block.rows)) if i not in kept]
+        counted = count_cause(len(block.rows), d * len(block.bodies), len(dep_local),
+                              dict.fromkeys(system.rows[k].source for k in block.rows))
+        beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
         for i in dep_local:
             dependent_rows.append(block.rows[i])
-            dependencies.append(_self_stress(system, block, A, keep, i, point_names))
+            dependencies.append(_self_stress(system, block, A, keep, i, point_names, counted, beyond))
         block_motions.append((block, canonical_basis(null_space(A, r))))
         second.append(block_second_order(system, block, A, r))
 
@@ -333,9 +339,12 @@ def _match_rank(A, keep, r) -> list:
     return keep
 
 
-def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> Dependency:
+def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names, counted=None,
+                 beyond=1) -> Dependency:
     """The self-stress of dependent row i of a block: λ_i = 1 and the kept rows
-    solve Σ λ_k a_k = 0 in least squares."""
+    solve Σ λ_k a_k = 0 in least squares. Its causes: ``counted`` (the block's
+    count cause, or None) and, when the block has dependencies ``beyond`` the
+    count, the geometric causes checked against the carried wrenches."""
     rows = [system.rows[r] for r in block.rows]
     if keep:
         AI = A[keep]
@@ -371,8 +380,15 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> De
             groups.append(([src], ww / np.linalg.norm(ww)))
     carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names))
                         for srcs, w in groups)
-    sources = [s for g in groups for s in g[0]]
-    causes = causes_of(system.model, sources, rows[i], [w for _, w in groups], point_names)
+    causes = [] if counted is None else [counted]
+    if beyond > 0 or counted is None:
+        row_wrenches: dict = {}
+        for k in block.rows:
+            row = system.rows[k]
+            if row.kind == "contact":
+                row_wrenches.setdefault(row.source, []).append(system.unscale_wrench(system.W[k]))
+        causes += causes_of(system.model, [(tuple(srcs), w) for srcs, w in groups], point_names,
+                            row_wrenches=row_wrenches)
     return Dependency(rows[i], repeats, carried_out, tuple(causes))
 
 

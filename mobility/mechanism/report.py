@@ -104,7 +104,7 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
                 out.append("       why: as above")
             else:
                 for c in dep.causes:
-                    out.append(f"       why: {c}")
+                    out.append(f"       why: {c.text}")
     if r.motions:
         out.append("")
         out.append("  Motions (a basis of the instantaneous motions)")

@@ -1,0 +1,198 @@
+"""Issue 9: explanations an expert would sign. Every mechanism here is built
+from geometry written in the test (closed forms), never from the tool's output."""
+import json
+import math
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from mobility.mechanism.analysis import analyze
+from mobility.mechanism.causes import CAUSE_KINDS
+from mobility.mechanism.report import mobility_text
+from mobility.words import describe_twist, describe_wrench
+from tests.mechgen import model_of
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def kinds(r):
+    return [[c.kind for c in d.causes] for d in r.dependencies]
+
+
+def loop(joints, space="spatial"):
+    n = len(joints)
+    bodies = ["ground"] + [f"l{i}" for i in range(1, n)]
+    js = []
+    for i, (t, p, a) in enumerate(joints):
+        d = {"name": f"J{i + 1}", "type": t, "bodies": [bodies[i], bodies[(i + 1) % n]], "point": p}
+        if a is not None:
+            d["axis"] = a
+        js.append(d)
+    return {"name": "loop", "space": space, "bodies": bodies, "joints": js}
+
+
+def contacts_doc(contacts, space="spatial", model="frictionless"):
+    cs = [{"name": f"c{k + 1}", "model": model, "bodies": ["ground", "box"], "point": p, "normal": n}
+          | ({"friction": 0.5} if model != "frictionless" else {})
+          for k, (p, n) in enumerate(contacts)]
+    return {"name": "box", "space": space, "bodies": ["ground", "box"], "contacts": cs}
+
+
+# -- 1. axes at a shared point ---------------------------------------------------
+
+SPHERICAL = loop([("R", [0, 0, 0], [0, 0, 1]), ("R", [0, 0, 0], [1, 0, 1]),
+                  ("R", [0, 0, 0], [0, 1, 1]), ("R", [0, 0, 0], [2, -1, 3])])
+
+
+def test_spherical_4r_names_point_and_direction():
+    # Four axes through one point: a spherical four-bar, 3·3 − 4·2 = 1 dof.
+    r = analyze(model_of(SPHERICAL))
+    assert (r.dependent, r.mobility) == (3, 1)
+    text = mobility_text(r)
+    assert "the line through J1, J2, J3 and J4" not in text
+    moving = [w for m in r.motions for w in m.words.values()]
+    assert len(moving) == 3 and len(set(moving)) == 3  # three different axes, three different words
+    assert all("(one point) along" in w for w in moving)
+    forces = [w for d in r.dependencies for _, _, w in d.carried]
+    assert len(set(forces)) == 3  # forces along three different directions through the point
+
+
+# -- 2. generic over-constraint is counting ------------------------------------------
+
+def test_generic_spatial_4r_is_count_only():
+    rng = np.random.default_rng(7)
+    doc = loop([("R", [float(x) for x in rng.normal(size=3)], [float(x) for x in rng.normal(size=3)])
+                for _ in range(4)])
+    r = analyze(model_of(doc))
+    assert (r.constraints, r.freedoms, r.dependent, r.mobility) == (20, 18, 2, 0)
+    assert kinds(r) == [["count"], ["count"]]
+    assert "20 equations act on 18 freedoms" in r.dependencies[0].causes[0].text
+
+
+def test_seven_generic_contacts_and_four_planar_are_count_only():
+    rng = np.random.default_rng(3)
+    cs = [([float(x) for x in rng.normal(size=3)], [float(x) for x in rng.normal(size=3)]) for _ in range(7)]
+    r = analyze(model_of(contacts_doc(cs)))
+    assert (r.dependent, r.mobility) == (1, 0) and kinds(r) == [["count"]]
+    planar = [([0, -1], [0, 1]), ([1, 0.3], [-1, 0]), ([-0.2, 1], [0.1, -1]), ([-1, -0.5], [1, 0.2])]
+    r = analyze(model_of(contacts_doc(planar, space="planar")))
+    assert (r.dependent, r.mobility) == (1, 0) and kinds(r) == [["count"]]
+
+
+# -- 3. textbook causes -----------------------------------------------------------------
+
+def test_four_bar_change_point_collinear_pivots():
+    doc = loop([("R", [0, 0], None), ("R", [-2, 0], None), ("R", [2, 0], None), ("R", [5, 0], None)],
+               space="planar")
+    r = analyze(model_of(doc))
+    assert r.dependent == 1
+    (c,) = r.dependencies[0].causes
+    assert c.kind == "collinear" and set(c.members) == {"J1", "J2", "J3", "J4"}
+
+
+def test_sarrus_limbs_parallel():
+    # Sarrus: limb A hinges along x, limb B along y; the dependency is the moment about z.
+    doc = {"name": "sarrus", "bodies": ["ground", "a1", "a2", "top", "b2", "b1"], "joints": [
+        {"name": "A1", "type": "R", "bodies": ["ground", "a1"], "point": [0, -1, 0], "axis": [1, 0, 0]},
+        {"name": "A2", "type": "R", "bodies": ["a1", "a2"], "point": [0, -1.7, 0.4], "axis": [1, 0, 0]},
+        {"name": "A3", "type": "R", "bodies": ["a2", "top"], "point": [0, -1, 1], "axis": [1, 0, 0]},
+        {"name": "B3", "type": "R", "bodies": ["top", "b2"], "point": [1, 0, 1], "axis": [0, 1, 0]},
+        {"name": "B2", "type": "R", "bodies": ["b2", "b1"], "point": [1.3, 0, 0.6], "axis": [0, 1, 0]},
+        {"name": "B1", "type": "R", "bodies": ["b1", "ground"], "point": [1, 0, 0], "axis": [0, 1, 0]}]}
+    r = analyze(model_of(doc))
+    assert (r.count, r.mobility) == (0, 1)
+    (c,) = r.dependencies[0].causes
+    assert c.kind == "parallel" and set(c.members) == {"A1", "A2", "A3", "B1", "B2", "B3"}
+    assert "a pure moment about z" in r.dependencies[0].carried[0][2]
+
+
+def test_wrist_axes_4_and_6_coaxial():
+    doc = loop([("R", [0, 0, 0], [0, 0, 1]), ("R", [0, 0, 1], [0, 1, 0]), ("R", [1, 0, 1], [0, 1, 0]),
+                ("R", [2, 0, 1], [1, 0, 0]), ("R", [2.5, 0, 1], [0, 0, 1]), ("R", [3, 0, 1], [1, 0, 0])])
+    r = analyze(model_of(doc))
+    assert (r.count, r.mobility) == (0, 1)
+    c = [c for c in r.dependencies[0].causes if c.kind == "coaxial"]
+    assert c and set(c[0].members) == {"J4", "J6"}
+
+
+def test_normals_meeting_one_line():
+    # Two normals parallel to z, four radial ones through the z axis at different heights:
+    # nothing resists the spin about z.
+    cs = [([0.5, 0.5, 1], [0, 0, -1]), ([-0.3, 0.2, -1], [0, 0, 1]), ([1, 0, 0.3], [-1, 0, 0]),
+          ([-1, 0, -0.4], [1, 0, 0]), ([0, 1, 0.5], [0, -1, 0]), ([0, -1, -0.2], [0, 1, 0])]
+    r = analyze(model_of(contacts_doc(cs)))
+    assert (r.count, r.mobility) == (0, 1)
+    (c,) = [c for d in r.dependencies for c in d.causes]
+    assert c.kind == "meet_line" and "along z" in c.text
+
+
+# -- 4. no spurious causes ---------------------------------------------------------------
+
+def test_point_contacts_with_parallel_offset_normals():
+    # Hard fingers at (0,0,1) and (0.5,0,-1) with parallel normals: the repeated force runs along
+    # the line through the points, not along the normals.
+    r = analyze(model_of(contacts_doc([([0, 0, 1], [0, 0, -1]), ([0.5, 0, -1], [0, 0, 1])],
+                                      model="hard_finger")))
+    assert (r.dependent, r.mobility) == (1, 1)
+    (c,) = r.dependencies[0].causes
+    assert c.kind == "collinear" and "parallel" not in c.text
+    assert "the line through c1 and c2" in r.dependencies[0].carried[0][2]
+
+
+def test_locked_loop_is_counting_not_planar():
+    doc = loop([("R", [0, 0, 0], [0, 0, 1]), ("R", [1, 0, 0], [0, 0, 1]), ("R", [1, 1, 0], [0, 0, 1]),
+                ("R", [0, 1, 0], [0, 0, 1])])
+    for j in doc["joints"]:
+        j["locked"] = True
+    r = analyze(model_of(doc))
+    assert (r.constraints, r.freedoms, r.dependent, r.mobility) == (24, 18, 6, 0)
+    assert all(k == ["count"] for k in kinds(r))
+    assert "plane" not in mobility_text(r)
+
+
+# -- 5. one wrench once; pitch 0 is a force / rotation ----------------------------------
+
+def test_wrench_listed_once_and_pitch_zero_words():
+    text = mobility_text(analyze(model_of(SPHERICAL)))
+    assert text.count("carried alike by J1, J2, J3, J4") == 3  # one line a dependency
+    assert describe_wrench([0, 0, 1, 1e-13, -1, 0]).startswith("a force along")
+    assert describe_twist([0, -1, 1e-13, 0, 0, 1]).startswith("rotation about")
+    assert "pitch 0 " not in describe_twist([0, -1, 3e-4, 0, 0, 1])
+
+
+# -- 6. machine-readable causes ------------------------------------------------------------
+
+def test_json_causes_contract(tmp_path):
+    import yaml
+    f = tmp_path / "s.yaml"
+    f.write_text(yaml.safe_dump(SPHERICAL))
+    out = subprocess.run([sys.executable, "-m", "mobility", "analyze", "--json", str(f)],
+                         capture_output=True, text=True, check=True).stdout
+    deps = json.loads(out)["dependencies"]
+    assert len(deps) == 3
+    for d in deps:
+        assert [c["kind"] for c in d["causes"]] == ["count", "concurrent"]
+        for c in d["causes"]:
+            assert set(c) == {"kind", "members", "text"} and c["kind"] in CAUSE_KINDS
+            assert all(isinstance(m, str) for m in c["members"]) and c["text"]
+        assert set(d["causes"][1]["members"]) == {"J1", "J2", "J3", "J4"}
+
+
+def test_cause_vocabulary_documented():
+    doc = (ROOT / "docs" / "cli.md").read_text()
+    for k in CAUSE_KINDS:
+        assert f"`{k}`" in doc, k
+
+
+def test_json_round_off_written_as_zero():
+    # The door's hinges along z: every carried wrench and motion is exact in x, y, z; no 1e-17.
+    doc = {"name": "door", "bodies": ["ground", "door"], "joints": [
+        {"name": "top", "type": "R", "bodies": ["ground", "door"], "point": [0.3, 0.1, 2], "axis": [0, 0, 1]},
+        {"name": "bottom", "type": "R", "bodies": ["ground", "door"], "point": [0.3, 0.1, 0], "axis": [0, 0, 1]}]}
+    d = analyze(model_of(doc)).to_dict()
+    nums = [x for dep in d["dependencies"] for c in dep["carried"] for x in c["wrench"]]
+    nums += [x for m in d["motions"] for b in m["bodies"].values() for x in b["twist"]]
+    assert nums and all(x == 0.0 or abs(x) > 1e-6 for x in nums)
