@@ -27,6 +27,18 @@ flags as not clear-cut; so a pattern is named exactly when the rank decision
 says the equations are dependent or in doubt, never on geometry the rank has
 clearly ruled out.
 
+Doubt: a kept singular value is *doubtful* when it is small enough that the
+decimals written in the file could have produced it by rounding a geometry
+where it is zero. Rounding every entry of an m × n matrix by at most δ moves
+each singular value by at most ``‖ΔA‖_F ≤ √(mn)·δ`` (Weyl's inequality
+[GVL §8.6.1]); the rows are unit-size wrenches in coordinates divided by the
+characteristic length L, so written decimals with a finest step ``h`` give
+``δ ≈ h/(2L)`` (:func:`written_step`: only decimals of three or more places
+count as rounded; ``0.5`` or ``0.75`` are taken as exact). The one rule (:func:`doubt_threshold`): a kept σ is doubtful
+when ``σ ≤ max(SMALL_KEPT, √(mn)·δ) · σ_max``; a dropped σ is doubtful when
+above ``ROUNDOFF · σ_max``. A rank with a doubtful value is *not clear-cut*;
+every later stage (second order, patterns, wording) uses the rank decided here.
+
 Exact: rank, pivots and null spaces over the rationals with sympy's
 ``DomainMatrix`` (never ``Matrix.rank()``, which is orders of magnitude slower).
 
@@ -42,7 +54,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "parallel", "coincident", "on_line",
+__all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
            "exact_rank", "exact_independent_rows", "orthonormal_complement", "canonical_basis"]
 
@@ -50,6 +62,46 @@ RTOL = 1e-9
 ROUNDOFF = 1e-12
 SMALL_KEPT = 1e-6
 GEOMETRY = SMALL_KEPT
+
+
+def written_step(values) -> float:
+    """Half the finest decimal step among numbers written as decimals with
+    three or more decimal places (Fractions whose denominator is 2^a 5^b with
+    max(a, b) ≥ 3, e.g. ``0.8660`` = 433/500: step 10⁻³); 0 when there are
+    none. Integers, non-decimal rationals (``"1/3"``) and short decimals
+    (``0.5``, ``0.75``, ``0.64``: at most two places) are taken as exact.
+
+    >>> from fractions import Fraction as F
+    >>> written_step([F(1, 2), F(433, 500), F(3)]), written_step([F(1, 3), F(3, 4)])
+    (0.0005, 0.0)
+    """
+    from fractions import Fraction
+    k = 0
+    for v in values:
+        d = Fraction(v).denominator
+        if d == 1:
+            continue
+        a = b = 0
+        while d % 2 == 0:
+            d //= 2
+            a += 1
+        while d % 5 == 0:
+            d //= 5
+            b += 1
+        if d == 1 and max(a, b) >= 3:
+            k = max(k, a, b)
+    return 0.5 * 10.0 ** (-k) if k else 0.0
+
+
+def doubt_threshold(shape, step: float = 0.0, L: float = 1.0) -> float:
+    """The relative threshold below which a kept singular value of a block of
+    ``shape`` (m, n) is doubtful: ``max(SMALL_KEPT, √(mn)·step/L)``.
+
+    >>> doubt_threshold((20, 18)), round(doubt_threshold((20, 18), 5e-5), 6)
+    (1e-06, 0.000949)
+    """
+    m, n = shape
+    return max(SMALL_KEPT, float(np.sqrt(m * n)) * step / max(L, 1e-300))
 
 
 def parallel(a, b, tol: float = GEOMETRY) -> bool:
@@ -108,7 +160,8 @@ class RankInfo:
 
     ``singular_values`` descending; ``tol`` the absolute threshold used;
     ``gap`` = σ_r / σ_{r+1} (``inf`` when nothing was dropped or σ_{r+1} = 0);
-    ``clear`` False when the decision is in doubt.
+    ``clear`` False when the decision is in doubt; ``doubtful_kept`` /
+    ``doubtful_dropped`` how many kept / dropped values are in doubt.
     """
 
     rank: int
@@ -116,6 +169,8 @@ class RankInfo:
     tol: float
     gap: float
     clear: bool
+    doubtful_kept: int = 0
+    doubtful_dropped: int = 0
 
     @property
     def smallest_kept(self) -> float:
@@ -127,11 +182,13 @@ class RankInfo:
         return float(s[self.rank]) if self.rank < len(s) else 0.0
 
 
-def numeric_rank(A, rtol: float = RTOL, rank: int | None = None, svd=None) -> RankInfo:
+def numeric_rank(A, rtol: float = RTOL, rank: int | None = None, svd=None,
+                 small_kept: float = SMALL_KEPT) -> RankInfo:
     """Numerical rank of A from its singular values.
 
     ``rank`` forces the rank (e.g. to an exactly computed one) while still
-    reporting the gap at that rank.
+    reporting the gap at that rank; ``small_kept`` is the relative threshold
+    below which a kept value is doubtful (:func:`doubt_threshold`).
 
     >>> numeric_rank(np.array([[1.0, 0], [0, 1e-14]])).rank
     1
@@ -146,13 +203,9 @@ def numeric_rank(A, rtol: float = RTOL, rank: int | None = None, svd=None) -> Ra
     kept = float(s[r - 1]) if r else 0.0
     dropped = float(s[r]) if r < len(s) else 0.0
     gap = float("inf") if dropped == 0.0 else (kept / dropped if r else 0.0)
-    clear = True
-    if smax > 0:
-        if dropped > ROUNDOFF * smax:
-            clear = False
-        if r and kept < SMALL_KEPT * smax:
-            clear = False
-    return RankInfo(r, s, tol, gap, clear)
+    dk = int(np.sum(s[:r] <= small_kept * smax)) if smax > 0 else 0
+    dd = int(np.sum(s[r:] > ROUNDOFF * smax)) if smax > 0 else 0
+    return RankInfo(r, s, tol, gap, dk == 0 and dd == 0, dk, dd)
 
 
 def null_space(A, rank: int) -> np.ndarray:

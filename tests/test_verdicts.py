@@ -196,3 +196,66 @@ def test_json_round_off_written_as_zero():
     nums = [x for dep in d["dependencies"] for c in dep["carried"] for x in c["wrench"]]
     nums += [x for m in d["motions"] for b in m["bodies"].values() for x in b["twist"]]
     assert nums and all(x == 0.0 or abs(x) > 1e-6 for x in nums)
+
+
+# -- 7-9. decimals, one tolerance rule, hedged verdicts -----------------------------------
+
+def _bennett_decimals(digits):
+    """A Bennett linkage from its closed form (a = 1, b = 3/4, sin α = 4/5, sin β = 3/5:
+    a/sin α = b/sin β = 5/4), moved by an irrational rotation and written with ``digits``
+    decimals, so the written numbers only approximate the Bennett geometry."""
+    from tests.mechgen import rigid_move
+    doc = {"name": "bennett", "bodies": ["ground", "link1", "link2", "link3"], "joints": [
+        {"name": "J1", "type": "R", "bodies": ["ground", "link1"], "point": [0, 0, 0], "axis": [0, 0, 1]},
+        {"name": "J2", "type": "R", "bodies": ["link1", "link2"], "point": [-0.6, 0.8, 0],
+         "axis": [0.64, 0.48, 0.6]},
+        {"name": "J3", "type": "R", "bodies": ["link2", "link3"], "point": ["-3/116", "16/29", "-12/29"],
+         "axis": [16, -3, 24]},
+        {"name": "J4", "type": "R", "bodies": ["link3", "ground"], "point": [-0.75, 0, 0],
+         "axis": [0, 0.6, 0.8]}]}
+    c, s = math.cos(0.7), math.sin(0.7)
+    R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]) @ np.array(
+        [[1, 0, 0], [0, math.cos(0.4), -math.sin(0.4)], [0, math.sin(0.4), math.cos(0.4)]])
+    moved = rigid_move(doc, R, np.array([0.1, 0.2, 0.3]))
+
+    def rnd(x):
+        if isinstance(x, float):
+            return round(x, digits)
+        if isinstance(x, list):
+            return [rnd(v) for v in x]
+        if isinstance(x, dict):
+            return {k: rnd(v) for k, v in x.items()}
+        return x
+    return rnd(moved)
+
+
+def test_exact_bennett_is_mobile():
+    # Closed-form check of the construction itself: unrotated, rational, exact rank 17.
+    from mobility.check import catalog_path
+    from mobility.format import load_model
+    r = analyze(load_model(catalog_path("bennett")), exact=True)
+    assert r.exact["agrees"] and r.mobility == 1 and r.readings is None
+
+
+def test_four_digit_bennett_is_not_clear_cut_and_hedges():
+    r = analyze(model_of(_bennett_decimals(4)))
+    assert r.rank == 18 and not r.clear  # docs/concepts.md: not clear-cut
+    h = r.readings
+    assert (h["as_written"], h["special"], h["near"]) == (0, 1, "Bennett")
+    from mobility.mechanism.report import verdict
+    v = verdict(r)
+    assert "NOT clear-cut" in v and "rigid if these decimals are exact" in v
+    assert "moves with 1 degree of freedom" in v and "Bennett" in v
+
+
+def test_twelve_digit_bennett_exact_disagreement_keeps_float_verdict():
+    r = analyze(model_of(_bennett_decimals(12)), exact=True)
+    assert r.exact == {"rank": 18, "float_rank": 17, "agrees": False, "rounded_inputs": []}
+    h = r.readings
+    assert h["float_mobility"] == 1 and h["float_clear"] and h["sigma"] < 1e-10
+    from mobility.mechanism.report import verdict
+    v = verdict(r)
+    assert v.startswith("moves with 1 degree of freedom (floating point, clear-cut)")
+    assert "exactly a different mechanism" in v and "Write the geometry exactly" in v
+    # the Bennett words describe the float geometry, not the exact digits
+    assert all(c.kind != "bennett" for d in r.dependencies for c in d.causes)

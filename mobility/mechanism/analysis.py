@@ -36,10 +36,10 @@ import numpy as np
 
 from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
-from mobility.mechanism.causes import causes_of, count_cause
+from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, independent_rows,
-                             null_space, numeric_rank)
+from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_independent_rows, exact_rank,
+                             independent_rows, null_space, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
 from mobility.screws import wrench_screw
@@ -104,12 +104,21 @@ class BlockRank:
     largest_dropped: float
     gap: float
     clear: bool
+    float_rank: int = -1
+    float_gap: float = float("inf")
+    float_clear: bool = True
+    doubtful_kept: int = 0
+    doubtful_dropped: int = 0
+    doubt: float = 0.0
+    near: str | None = None
 
     def to_dict(self) -> dict:
         return {"bodies": list(self.bodies), "root": self.root, "equations": self.rows,
                 "rank": self.rank, "smallest_kept": self.smallest_kept,
                 "largest_dropped": self.largest_dropped,
-                "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear}
+                "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear,
+                "doubt_threshold": self.doubt, "doubtful_kept": self.doubtful_kept,
+                "doubtful_dropped": self.doubtful_dropped, "near_pattern": self.near}
 
 
 @dataclass(frozen=True)
@@ -149,6 +158,27 @@ class MobilityResult:
     def clear(self) -> bool:
         return all(b.clear for b in self.blocks)
 
+    @property
+    def readings(self) -> dict | None:
+        """The two readings of a rank in doubt: ``as_written`` (the mobility of
+        the decided rank) and ``special`` (the mobility if the doubtful kept
+        singular values are zeros of the geometry the decimals approximate),
+        with ``near`` the pattern that geometry would be; ``float_mobility``
+        under ``--exact`` when floating point disagrees. None when clear-cut."""
+        if self.exact is not None and not self.exact["agrees"]:
+            return {"as_written": self.mobility, "float_mobility": self.freedoms - self.exact["float_rank"],
+                    "float_clear": all(b.float_clear for b in self.blocks),
+                    "sigma": min(b.smallest_kept for b in self.blocks if b.rank != b.float_rank),
+                    "near": next((b.near for b in self.blocks if b.near), None)}
+        if self.clear:
+            return None
+        k = sum(b.doubtful_kept for b in self.blocks)
+        dd = sum(b.doubtful_dropped for b in self.blocks)
+        return {"as_written": self.mobility, "special": self.mobility + k if k else None,
+                "tighter": self.mobility - dd if dd else None,
+                "sigma": min((b.smallest_kept for b in self.blocks if b.doubtful_kept), default=None),
+                "near": next((b.near for b in self.blocks if b.near), None)}
+
     def to_dict(self) -> dict:
         d = {
             "name": self.name, "space": self.space, "bodies": self.bodies,
@@ -163,7 +193,8 @@ class MobilityResult:
             "instantaneous": True,
             "tally": [{"item": label, "value": v} for label, v in self.tally],
             "rank_evidence": {"rtol": self.rtol, "clear": self.clear,
-                              "blocks": [b.to_dict() for b in self.blocks]},
+                              "blocks": [b.to_dict() for b in self.blocks],
+                              "readings": self.readings},
             "dependencies": [dep.to_dict() for dep in self.dependencies],
             "motions": [m.to_dict() for m in self.motions],
             "floating": [list(c) for c in self.floating],
@@ -204,6 +235,21 @@ def tally(model: Model) -> tuple:
         size = contact_models.n_components(m, model.planar)
         rows.append((f"{k} {m.replace('_', ' ')} contact{'s' if k > 1 else ''} × {size}", -k * size))
     return tuple(rows)
+
+
+def _written_values(model: Model) -> list:
+    """Every geometric number of the file as written (exact rationals)."""
+    out = []
+    for j in model.joints:
+        for v in (j.point_q, j.axis_q):
+            if v is not None:
+                out.extend(v)
+        for ax in (j.axes_q or ()):
+            out.extend(ax)
+    for c in model.contacts:
+        out.extend(c.point_q)
+        out.extend(c.frame_q[0])
+    return out
 
 
 def _point_names(model: Model) -> NamedPoints:
@@ -260,15 +306,18 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     point_names = _point_names(model)
+    step = written_step(_written_values(model))
     for block in blocks:
         A = system.block_matrix(block)
-        info = numeric_rank(A, rtol)
+        doubt = doubt_threshold(A.shape, step, system.L)
+        info = numeric_rank(A, rtol, small_kept=doubt)
         r = info.rank
         float_total += r
+        float_info = info
         if exact:
             Aq = system.block_matrix(block, exact=True)
             r = exact_rank(Aq)
-            info = numeric_rank(A, rtol, rank=r, svd=info.singular_values)
+            info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
             keep = exact_independent_rows(Aq)
         else:
             keep = independent_rows(A, info.tol)
@@ -277,8 +326,14 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
                 notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
                              f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
         rank += r
+        near = None
+        if not info.clear or r != float_info.rank:
+            near = near_pattern(model, [system.rows[k].source for k in block.rows], point_names.scale,
+                                doubt)
         block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
-                                     info.smallest_kept, info.largest_dropped, info.gap, info.clear))
+                                     info.smallest_kept, info.largest_dropped, info.gap, info.clear,
+                                     float_info.rank, float_info.gap, float_info.clear,
+                                     info.doubtful_kept, info.doubtful_dropped, doubt, near))
         kept = set(keep)
         dep_local = [i for i in range(len(block.rows)) if i not in kept]
         counted = count_cause(len(block.rows), d * len(block.bodies), len(dep_local),

@@ -50,7 +50,7 @@ from mobility.linalg import GEOMETRY, coincident, null_space, numeric_rank, on_l
 from mobility.screws import twist_screw, wrench_screw
 from mobility.words import describe_direction, describe_line, describe_wrench, format_vector, join_names
 
-__all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause"]
+__all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
                "meet_line", "bennett", "locked", "special")
@@ -435,7 +435,19 @@ def bennett_parameters(js, L):
     return loop, a, s
 
 
-def _bennett(js, L) -> Cause | None:
+def near_pattern(model, sources, L, tol) -> str | None:
+    """The name of the special geometry a block is within ``tol`` of (relative,
+    as :func:`mobility.linalg.same_value`), for hedged verdicts: today the
+    Bennett linkage."""
+    names = set(sources)
+    js = [j for j in model.joints if j.name in names]
+    if not model.planar and len(js) == 4 and len(names) == 4 \
+            and all(j.type == "revolute" and not j.locked for j in js) and _bennett(js, L, tol):
+        return "Bennett"
+    return None
+
+
+def _bennett(js, L, tol=GEOMETRY) -> Cause | None:
     """Four revolutes forming a Bennett linkage [Bennett 1903; Baker, Mech.
     Mach. Theory 14 (1979)]: a₁ = a₃, a₂ = a₄, α₁ = α₃, α₂ = α₄ and
     a₁/sin α₁ = a₂/sin α₂."""
@@ -443,9 +455,9 @@ def _bennett(js, L) -> Cause | None:
     if got is None:
         return None
     loop, a, s = got
-    close = lambda x, y: same_value(x, y, L)
-    if close(a[0], a[2]) and close(a[1], a[3]) and same_value(s[0], s[2]) and same_value(s[1], s[3]) \
-            and a[0] > GEOMETRY * L and close(a[0] / s[0], a[1] / s[1]):
+    close = lambda x, y: same_value(x, y, L, tol)
+    if close(a[0], a[2]) and close(a[1], a[3]) and same_value(s[0], s[2], tol=tol) \
+            and same_value(s[1], s[3], tol=tol) and a[0] > tol * L and close(a[0] / s[0], a[1] / s[1]):
         names = join_names(j.name for j in loop)
         return Cause("bennett", tuple(j.name for j in loop),
                      f"{names} form a Bennett linkage: opposite links are equal (a = {a[0]:.4g}, "

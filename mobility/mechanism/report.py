@@ -12,8 +12,32 @@ def _sig(x: float) -> str:
     return f"{x:.3g}"
 
 
+def _dof(m: int) -> str:
+    return "rigid" if m <= 0 else f"moves with {m} degree{'s' if m != 1 else ''} of freedom"
+
+
 def verdict(r: MobilityResult) -> str:
-    """One sentence on count against rank (and the second-order test)."""
+    """One sentence on count against rank (and the second-order test); when
+    the rank is in doubt, both readings (issue 9: a verdict hedges)."""
+    h = r.readings
+    if h is not None:
+        near = f"the {h['near']} linkage" if h.get("near") else "the special geometry"
+        if "float_mobility" in h:
+            if h["float_clear"]:
+                return (f"{_dof(h['float_mobility'])} (floating point, clear-cut); the decimals as "
+                        f"written are exactly a different mechanism ({_dof(h['as_written'])}, exact "
+                        f"rank {r.rank}): they break {near} by σ = {h['sigma']:.2g}. Write the "
+                        "geometry exactly (rationals, e.g. unit axes with rational entries such as (3/5, 4/5, 0)) to "
+                        "decide the mechanism you meant")
+            return (f"{_dof(h['as_written'])} if these decimals are exact (exact rank {r.rank}); the "
+                    f"floating-point rank says {_dof(h['float_mobility'])}, not clear-cut")
+        if h.get("special") is not None:
+            return (f"NOT clear-cut: {_dof(h['as_written'])} if these decimals are exact; "
+                    f"{_dof(h['special'])} if the geometry is {near} they approximate (smallest kept "
+                    f"σ {h['sigma']:.2g} is within what rounding the written digits can produce)")
+        if h.get("tighter") is not None:
+            return (f"NOT clear-cut: {_dof(h['as_written'])} at this tolerance; {_dof(h['tighter'])} "
+                    "if the dropped singular values above round-off are real")
     so = (r.second_order or {}).get("mobility")
     if so is not None and so < r.mobility:
         if so == 0:
