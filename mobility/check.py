@@ -81,6 +81,7 @@ class CheckResult:
 
     def to_dict(self) -> dict:
         return {"file": self.file, "name": self.name, "ok": self.ok, "checked": list(self.checked),
+                "status": "failed" if self.mismatches else "ok" if self.checked else "no expectations",
                 "mismatches": [{"key": k, "expected": e, "found": f} for k, e, f in self.mismatches]}
 
 

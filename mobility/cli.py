@@ -25,8 +25,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version="mobility " + _version())
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    a = sub.add_parser("analyze", help="count against rank, dependent constraints, motions")
-    a.add_argument("files", nargs="+", metavar="FILE")
+    a = sub.add_parser("analyze", aliases=["analyse"],
+                       help="count against rank, dependent constraints, motions")
+    a.add_argument("files", nargs="+", metavar="FILE", help="a file, or a catalog name (bennett)")
     a.add_argument("--json", action="store_true", help="one JSON object (an array for several files)")
     a.add_argument("--exact", action="store_true", help="rank in exact rational arithmetic (sympy)")
     a.add_argument("--rtol", type=float, default=None,
@@ -95,13 +96,47 @@ def cmd_analyze(args) -> int:
     rtol = RTOL if args.rtol is None else args.rtol
     if not (0 < rtol < 1):
         raise InputError("<command line>", "--rtol", "a tolerance between 0 and 1", repr(args.rtol))
-    models = [load_model(f) for f in args.files]  # refuse before computing anything
-    results = [analyze(m, exact=args.exact, rtol=rtol) for m in models]
+    # Every file is read before anything is computed: a malformed file refuses the whole
+    # run (nothing half-computed); a file that does not exist is reported and the others
+    # are still analysed (exit 2 at the end).
+    from pathlib import Path
+    loaded = []
+    for f in args.files:
+        path = _model_path(f)
+        if not Path(path).is_file():
+            loaded.append((f, InputError(str(f), "", "an existing mechanism file or a catalog name",
+                                         "no such file")))
+        else:
+            loaded.append((f, load_model(path)))
+    out, failed = [], False
+    for f, m in loaded:
+        if isinstance(m, InputError):
+            failed = True
+            print(f"mobility: error: {m}", file=sys.stderr)
+            out.append({"file": str(f), "error": str(m)} if args.json else None)
+            continue
+        r = analyze(m, exact=args.exact, rtol=rtol)
+        out.append(r.to_dict() if args.json else mobility_text(r, m.file))
     if args.json:
-        _emit_json([r.to_dict() for r in results], len(results) > 1)
+        _emit_json(out, len(out) > 1)
     else:
-        print("\n\n".join(mobility_text(r, m.file) for r, m in zip(results, models)))
-    return EXIT_OK
+        print("\n\n".join(t for t in out if t is not None))
+    return EXIT_REFUSED if failed else EXIT_OK
+
+
+def _model_path(f: str):
+    """A file as given, or a catalog file by name (``mobility analyze bennett``) when no
+    such file exists and the name has no folder or suffix."""
+    from pathlib import Path
+
+    from mobility.check import catalog_path
+    p = Path(f)
+    if not p.exists() and p.name == f and not p.suffix:
+        try:
+            return catalog_path(f)
+        except KeyError:
+            pass
+    return f
 
 
 def cmd_check(args) -> int:
@@ -121,13 +156,17 @@ def cmd_check(args) -> int:
         for f, r in zip(files, results):
             shown = ", ".join(f"{k} {_short(r.found[k])}" for k in r.checked)
             name = getattr(f, "name", str(f))
-            if r.ok:
+            if not r.checked:
+                print(f"--    {name:<{width}}  no expectations (no expect block: nothing checked)")
+            elif r.ok:
                 print(f"ok    {name:<{width}}  {shown}")
             else:
                 bad = "; ".join(f"{k}: expected {_short(e)}, found {_short(v)}" for k, e, v in r.mismatches)
                 print(f"FAIL  {name:<{width}}  {bad}")
         n_bad = sum(not r.ok for r in results)
-        print(f"{len(results)} files: {len(results) - n_bad} ok, {n_bad} failed")
+        n_none = sum(not r.checked for r in results)
+        print(f"{len(results)} files: {len(results) - n_bad - n_none} ok, {n_bad} failed"
+              + (f", {n_none} with no expectations (not checked)" if n_none else ""))
     return EXIT_MISMATCH if any(not r.ok for r in results) else EXIT_OK
 
 
@@ -197,7 +236,7 @@ def cmd_catalog(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
+COMMANDS = {"analyze": cmd_analyze, "analyse": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
             "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
 
 

@@ -259,3 +259,46 @@ def test_twelve_digit_bennett_exact_disagreement_keeps_float_verdict():
     assert "exactly a different mechanism" in v and "Write the geometry exactly" in v
     # the Bennett words describe the float geometry, not the exact digits
     assert all(c.kind != "bennett" for d in r.dependencies for c in d.causes)
+
+
+# -- 10, 14, 15. wording and command line -------------------------------------------------
+
+def _run(*argv, cwd=None):
+    return subprocess.run([sys.executable, "-m", "mobility", *argv], capture_output=True, text=True,
+                          cwd=cwd)
+
+
+def test_contacts_bilateral_note_points_to_grasp():
+    # A cube held by six frictionless contacts (one on each face, offset as a pinwheel):
+    # bilateral it is rigid, but a face can always lift off.
+    cs = [([-1, 0.5, 0.5], [1, 0, 0]), ([1, -0.5, -0.5], [-1, 0, 0]), ([0.5, -1, 0.5], [0, 1, 0]),
+          ([-0.5, 1, -0.5], [0, -1, 0]), ([0.5, 0.5, -1], [0, 0, 1]), ([-0.5, -0.5, 1], [0, 0, -1])]
+    text = mobility_text(analyze(model_of(contacts_doc(cs))))
+    assert "bilateral" in text and "mobility grasp" in text
+    assert "bilateral" not in mobility_text(analyze(model_of(SPHERICAL)))
+
+
+def test_analyse_alias_catalog_name_and_missing_file(tmp_path):
+    import yaml
+    good = tmp_path / "s.yaml"
+    good.write_text(yaml.safe_dump(SPHERICAL))
+    r = _run("analyse", "--json", "bennett", str(tmp_path / "missing.yaml"), str(good))
+    assert r.returncode == 2
+    out = json.loads(r.stdout)
+    assert out[0]["name"] == "Bennett linkage" and out[0]["mobility"] == 1
+    assert "missing.yaml" in out[1]["error"] and "missing.yaml" in r.stderr
+    assert out[2]["mobility"] == 1 and out[2]["dependent"] == 3
+    t = _run("analyze", str(tmp_path / "missing.yaml"), str(good))
+    assert t.returncode == 2 and "Verdict" in t.stdout and "missing.yaml" in t.stderr
+
+
+def test_check_without_expectations_counted_apart(tmp_path):
+    import yaml
+    doc = dict(SPHERICAL)
+    (tmp_path / "none.yaml").write_text(yaml.safe_dump(doc))
+    (tmp_path / "some.yaml").write_text(yaml.safe_dump(doc | {"expect": {"mobility": 1}}))
+    r = _run("check", str(tmp_path))
+    assert r.returncode == 0
+    assert "no expectations" in r.stdout and "1 ok, 0 failed, 1 with no expectations" in r.stdout
+    j = json.loads(_run("check", "--json", str(tmp_path)).stdout)
+    assert [x["status"] for x in j] == ["no expectations", "ok"]

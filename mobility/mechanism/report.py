@@ -102,6 +102,10 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
     elif not so.get("assessed", True):
         out.append(f"  Second-order mobility             not assessed ({'; '.join(so['reasons'])})")
     out.append(f"  Verdict: {verdict(r)}.")
+    if r.contacts:
+        out.append("  Contacts are kept here as bilateral (each can pull as well as push), as a count "
+                   "treats them; for contacts that can only push, and for form and force closure, "
+                   "run `mobility grasp` on this file.")
     if r.floating:
         out.append("  Floating (not connected to ground): "
                    + "; ".join(", ".join(c) for c in r.floating))
