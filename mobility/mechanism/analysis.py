@@ -36,13 +36,14 @@ import numpy as np
 
 from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
-from mobility.mechanism.causes import causes_of
+from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, independent_rows,
-                             null_space, numeric_rank)
+from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_independent_rows, exact_rank,
+                             independent_rows, null_space, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
-from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
+from mobility.screws import wrench_screw
+from mobility.words import NamedPoints, describe_twist, describe_wrench, json_vector
 
 __all__ = ["analyze", "MobilityResult", "Dependency", "Motion", "tally"]
 
@@ -54,7 +55,9 @@ class Dependency:
     ``repeats``: ``(row, coefficient)`` pairs with ``row_d = Σ coefficient · row``
     (as rows of the block Jacobian); ``carried``: ``(sources, wrench, words)`` the
     wrench (world units, at the world origin) each group of sources carries in
-    the self-stress; ``causes``: sentences on the geometric reason.
+    the self-stress; ``causes``: :class:`~mobility.mechanism.causes.Cause`
+    records (kind, members, sentence): ``count`` when counting forces it, then
+    the geometric reasons for the dependencies beyond the count.
     """
 
     row: ConstraintRow
@@ -68,10 +71,10 @@ class Dependency:
             "component": self.row.component,
             "repeats": [{"source": r.source, "component": r.component, "coefficient": float(c)}
                         for r, c in self.repeats],
-            "carried": [{"by": list(srcs), "wrench": [float(x) for x in w],
+            "carried": [{"by": list(srcs), "wrench": json_vector(w),
                          "screw": wrench_screw(w).to_dict(), "description": words}
                         for srcs, w, words in self.carried],
-            "causes": list(self.causes),
+            "causes": [c.to_dict() for c in self.causes],
         }
 
 
@@ -87,7 +90,7 @@ class Motion:
 
     def to_dict(self) -> dict:
         return {"kind": self.kind,
-                "bodies": {b: {"twist": [float(x) for x in t], "description": self.words[b]}
+                "bodies": {b: {"twist": json_vector(t), "description": self.words[b]}
                            for b, t in self.twists.items()}}
 
 
@@ -101,12 +104,21 @@ class BlockRank:
     largest_dropped: float
     gap: float
     clear: bool
+    float_rank: int = -1
+    float_gap: float = float("inf")
+    float_clear: bool = True
+    doubtful_kept: int = 0
+    doubtful_dropped: int = 0
+    doubt: float = 0.0
+    near: str | None = None
 
     def to_dict(self) -> dict:
         return {"bodies": list(self.bodies), "root": self.root, "equations": self.rows,
                 "rank": self.rank, "smallest_kept": self.smallest_kept,
                 "largest_dropped": self.largest_dropped,
-                "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear}
+                "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear,
+                "doubt_threshold": self.doubt, "doubtful_kept": self.doubtful_kept,
+                "doubtful_dropped": self.doubtful_dropped, "near_pattern": self.near}
 
 
 @dataclass(frozen=True)
@@ -146,6 +158,27 @@ class MobilityResult:
     def clear(self) -> bool:
         return all(b.clear for b in self.blocks)
 
+    @property
+    def readings(self) -> dict | None:
+        """The two readings of a rank in doubt: ``as_written`` (the mobility of
+        the decided rank) and ``special`` (the mobility if the doubtful kept
+        singular values are zeros of the geometry the decimals approximate),
+        with ``near`` the pattern that geometry would be; ``float_mobility``
+        under ``--exact`` when floating point disagrees. None when clear-cut."""
+        if self.exact is not None and not self.exact["agrees"]:
+            return {"as_written": self.mobility, "float_mobility": self.freedoms - self.exact["float_rank"],
+                    "float_clear": all(b.float_clear for b in self.blocks),
+                    "sigma": min(b.smallest_kept for b in self.blocks if b.rank != b.float_rank),
+                    "near": next((b.near for b in self.blocks if b.near), None)}
+        if self.clear:
+            return None
+        k = sum(b.doubtful_kept for b in self.blocks)
+        dd = sum(b.doubtful_dropped for b in self.blocks)
+        return {"as_written": self.mobility, "special": self.mobility + k if k else None,
+                "tighter": self.mobility - dd if dd else None,
+                "sigma": min((b.smallest_kept for b in self.blocks if b.doubtful_kept), default=None),
+                "near": next((b.near for b in self.blocks if b.near), None)}
+
     def to_dict(self) -> dict:
         d = {
             "name": self.name, "space": self.space, "bodies": self.bodies,
@@ -160,7 +193,8 @@ class MobilityResult:
             "instantaneous": True,
             "tally": [{"item": label, "value": v} for label, v in self.tally],
             "rank_evidence": {"rtol": self.rtol, "clear": self.clear,
-                              "blocks": [b.to_dict() for b in self.blocks]},
+                              "blocks": [b.to_dict() for b in self.blocks],
+                              "readings": self.readings},
             "dependencies": [dep.to_dict() for dep in self.dependencies],
             "motions": [m.to_dict() for m in self.motions],
             "floating": [list(c) for c in self.floating],
@@ -201,6 +235,21 @@ def tally(model: Model) -> tuple:
         size = contact_models.n_components(m, model.planar)
         rows.append((f"{k} {m.replace('_', ' ')} contact{'s' if k > 1 else ''} × {size}", -k * size))
     return tuple(rows)
+
+
+def _written_values(model: Model) -> list:
+    """Every geometric number of the file as written (exact rationals)."""
+    out = []
+    for j in model.joints:
+        for v in (j.point_q, j.axis_q):
+            if v is not None:
+                out.extend(v)
+        for ax in (j.axes_q or ()):
+            out.extend(ax)
+    for c in model.contacts:
+        out.extend(c.point_q)
+        out.extend(c.frame_q[0])
+    return out
 
 
 def _point_names(model: Model) -> NamedPoints:
@@ -257,15 +306,18 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     point_names = _point_names(model)
+    step = written_step(_written_values(model))
     for block in blocks:
         A = system.block_matrix(block)
-        info = numeric_rank(A, rtol)
+        doubt = doubt_threshold(A.shape, step, system.L)
+        info = numeric_rank(A, rtol, small_kept=doubt)
         r = info.rank
         float_total += r
+        float_info = info
         if exact:
             Aq = system.block_matrix(block, exact=True)
             r = exact_rank(Aq)
-            info = numeric_rank(A, rtol, rank=r, svd=info.singular_values)
+            info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
             keep = exact_independent_rows(Aq)
         else:
             keep = independent_rows(A, info.tol)
@@ -274,13 +326,22 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
                 notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
                              f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
         rank += r
+        near = None
+        if not info.clear or r != float_info.rank:
+            near = near_pattern(model, [system.rows[k].source for k in block.rows], point_names.scale,
+                                doubt)
         block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
-                                     info.smallest_kept, info.largest_dropped, info.gap, info.clear))
+                                     info.smallest_kept, info.largest_dropped, info.gap, info.clear,
+                                     float_info.rank, float_info.gap, float_info.clear,
+                                     info.doubtful_kept, info.doubtful_dropped, doubt, near))
         kept = set(keep)
         dep_local = [i for i in range(len(block.rows)) if i not in kept]
+        counted = count_cause(len(block.rows), d * len(block.bodies), len(dep_local),
+                              dict.fromkeys(system.rows[k].source for k in block.rows))
+        beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
         for i in dep_local:
             dependent_rows.append(block.rows[i])
-            dependencies.append(_self_stress(system, block, A, keep, i, point_names))
+            dependencies.append(_self_stress(system, block, A, keep, i, point_names, counted, beyond))
         block_motions.append((block, canonical_basis(null_space(A, r))))
         second.append(block_second_order(system, block, A, r))
 
@@ -333,9 +394,12 @@ def _match_rank(A, keep, r) -> list:
     return keep
 
 
-def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> Dependency:
+def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names, counted=None,
+                 beyond=1) -> Dependency:
     """The self-stress of dependent row i of a block: λ_i = 1 and the kept rows
-    solve Σ λ_k a_k = 0 in least squares."""
+    solve Σ λ_k a_k = 0 in least squares. Its causes: ``counted`` (the block's
+    count cause, or None) and, when the block has dependencies ``beyond`` the
+    count, the geometric causes checked against the carried wrenches."""
     rows = [system.rows[r] for r in block.rows]
     if keep:
         AI = A[keep]
@@ -371,8 +435,15 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> De
             groups.append(([src], ww / np.linalg.norm(ww)))
     carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names))
                         for srcs, w in groups)
-    sources = [s for g in groups for s in g[0]]
-    causes = causes_of(system.model, sources, rows[i], [w for _, w in groups], point_names)
+    causes = [] if counted is None else [counted]
+    if beyond > 0 or counted is None:
+        row_wrenches: dict = {}
+        for k in block.rows:
+            row = system.rows[k]
+            if row.kind == "contact":
+                row_wrenches.setdefault(row.source, []).append(system.unscale_wrench(system.W[k]))
+        causes += causes_of(system.model, [(tuple(srcs), w) for srcs, w in groups], point_names,
+                            row_wrenches=row_wrenches)
     return Dependency(rows[i], repeats, carried_out, tuple(causes))
 
 

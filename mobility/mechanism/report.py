@@ -12,8 +12,32 @@ def _sig(x: float) -> str:
     return f"{x:.3g}"
 
 
+def _dof(m: int) -> str:
+    return "rigid" if m <= 0 else f"moves with {m} degree{'s' if m != 1 else ''} of freedom"
+
+
 def verdict(r: MobilityResult) -> str:
-    """One sentence on count against rank (and the second-order test)."""
+    """One sentence on count against rank (and the second-order test); when
+    the rank is in doubt, both readings (issue 9: a verdict hedges)."""
+    h = r.readings
+    if h is not None:
+        near = f"the {h['near']} linkage" if h.get("near") else "the special geometry"
+        if "float_mobility" in h:
+            if h["float_clear"]:
+                return (f"{_dof(h['float_mobility'])} (floating point, clear-cut); the decimals as "
+                        f"written are exactly a different mechanism ({_dof(h['as_written'])}, exact "
+                        f"rank {r.rank}): they break {near} by σ = {h['sigma']:.2g}. Write the "
+                        "geometry exactly (rationals, e.g. unit axes with rational entries such as (3/5, 4/5, 0)) to "
+                        "decide the mechanism you meant")
+            return (f"{_dof(h['as_written'])} if these decimals are exact (exact rank {r.rank}); the "
+                    f"floating-point rank says {_dof(h['float_mobility'])}, not clear-cut")
+        if h.get("special") is not None:
+            return (f"NOT clear-cut: {_dof(h['as_written'])} if these decimals are exact; "
+                    f"{_dof(h['special'])} if the geometry is {near} they approximate (smallest kept "
+                    f"σ {h['sigma']:.2g} is within what rounding the written digits can produce)")
+        if h.get("tighter") is not None:
+            return (f"NOT clear-cut: {_dof(h['as_written'])} at this tolerance; {_dof(h['tighter'])} "
+                    "if the dropped singular values above round-off are real")
     so = (r.second_order or {}).get("mobility")
     if so is not None and so < r.mobility:
         if so == 0:
@@ -78,6 +102,10 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
     elif not so.get("assessed", True):
         out.append(f"  Second-order mobility             not assessed ({'; '.join(so['reasons'])})")
     out.append(f"  Verdict: {verdict(r)}.")
+    if r.contacts:
+        out.append("  Contacts are kept here as bilateral (each can pull as well as push), as a count "
+                   "treats them; for contacts that can only push, and for form and force closure, "
+                   "run `mobility grasp` on this file.")
     if r.floating:
         out.append("  Floating (not connected to ground): "
                    + "; ".join(", ".join(c) for c in r.floating))
@@ -104,7 +132,7 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
                 out.append("       why: as above")
             else:
                 for c in dep.causes:
-                    out.append(f"       why: {c}")
+                    out.append(f"       why: {c.text}")
     if r.motions:
         out.append("")
         out.append("  Motions (a basis of the instantaneous motions)")
