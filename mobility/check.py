@@ -58,8 +58,15 @@ def collect_files(paths) -> list[Path]:
     """Files named, and the mechanism files inside folders named, in order."""
     out = []
     for p in map(Path, paths):
-        if p.is_dir():
-            out += sorted(q for q in p.iterdir() if q.suffix in SUFFIXES)
+        try:
+            is_dir = p.is_dir()
+        except (OSError, ValueError):  # a name too long, an embedded NUL: refused when read
+            is_dir = False
+        if is_dir:
+            try:
+                out += sorted(q for q in p.iterdir() if q.suffix in SUFFIXES)
+            except OSError as exc:
+                raise InputError(str(p), "", "a readable folder", f"{type(exc).__name__}: {exc.strerror or exc}") from None
         else:
             out.append(p)
     return out

@@ -1,5 +1,6 @@
 """The command line: parse, call, render. Exit 0 done, 1 a check found a
-mismatch, 2 refused input or usage (``shared/spec/CLI.md``)."""
+mismatch, 2 refused input or usage (``shared/spec/CLI.md``), 3 an internal
+error (a bug: one line asking for a report; the traceback with ``--debug``)."""
 from __future__ import annotations
 
 import argparse
@@ -10,7 +11,16 @@ import numpy as np
 
 from mobility.errors import InputError
 
-EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED = 0, 1, 2
+EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED, EXIT_INTERNAL = 0, 1, 2, 3
+TIME_LIMIT = 60.0  # seconds a command may run (--time-limit), docs/cli.md
+
+
+class _TimeLimit(BaseException):
+    """Raised by the alarm; a BaseException so no ``except Exception`` swallows it."""
+
+
+def _on_alarm(signum, frame):
+    raise _TimeLimit()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -20,10 +30,26 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_REFUSED)
 
 
+def _global_options() -> argparse.ArgumentParser:
+    """Options accepted before or after the command (docs/cli.md)."""
+    g = _Parser(add_help=False)
+    g.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show the traceback of an internal error (and numpy's warnings)")
+    g.add_argument("--max-bytes", type=int, metavar="N", default=argparse.SUPPRESS,
+                   help="largest mechanism file read, in bytes (default 8 MiB)")
+    g.add_argument("--time-limit", type=float, metavar="SECONDS", default=argparse.SUPPRESS,
+                   help=f"stop a command running longer (default {TIME_LIMIT:g} s; 0: no limit)")
+    return g
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="mobility", description="How a mechanism or a grasp can move, and why.")
+    common = _global_options()
+    p = _Parser(prog="mobility", description="How a mechanism or a grasp can move, and why.",
+                parents=[common])
     p.add_argument("--version", action="version", version="mobility " + _version())
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    _add_parser = sub.add_parser
+    sub.add_parser = lambda *a, **k: _add_parser(*a, parents=[common], **k)
 
     a = sub.add_parser("analyze", help="count against rank, dependent constraints, motions")
     a.add_argument("files", nargs="+", metavar="FILE")
@@ -65,7 +91,7 @@ def _version() -> str:
 
 def _emit_json(items, many: bool):
     obj = items if many else items[0]
-    print(json.dumps(obj, indent=2, default=_json_default))
+    print(json.dumps(obj, indent=2, default=_json_default, allow_nan=False))  # strict JSON
 
 
 def _json_default(x):
@@ -77,12 +103,17 @@ def _json_default(x):
 
 
 def _floats(text: str, what: str) -> np.ndarray:
+    if not isinstance(text, str):  # argparse hands `--twist --` over as a list
+        raise InputError("<command line>", what, "comma-separated numbers", repr(" ".join(map(str, text))))
     try:
         vals = [float(t) for t in text.replace(" ", "").split(",") if t != ""]
     except ValueError:
         raise InputError("<command line>", what, "comma-separated numbers", repr(text)) from None
-    if not vals or not all(np.isfinite(vals)):
-        raise InputError("<command line>", what, "comma-separated finite numbers", repr(text))
+    from mobility.literals import MAGNITUDE_LIMIT
+    if not vals or not all(np.isfinite(vals)) or max(abs(v) for v in vals) > MAGNITUDE_LIMIT:
+        raise InputError("<command line>", what,
+                         f"comma-separated finite numbers of magnitude at most {MAGNITUDE_LIMIT:g}",
+                         repr(text))
     return np.array(vals)
 
 
@@ -217,19 +248,103 @@ def _join_vector_options(argv: list) -> list:
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``mobility`` command."""
+    """Entry point of the ``mobility`` command.
+
+    The last line of defence: an exception that is not a refusal of input is a
+    bug, reported as one line (``internal error in <stage> on FILE: …; please
+    report it``) with exit 3; ``--debug`` shows the traceback instead.
+    """
+    from mobility import format as fmt
+
     parser = _parser()
     args = parser.parse_args(_join_vector_options(sys.argv[1:] if argv is None else list(argv)))
     if not args.command:
         parser.print_help(sys.stderr)
         return EXIT_REFUSED
+    debug = getattr(args, "debug", False)
+    max_bytes = getattr(args, "max_bytes", None)
+    if max_bytes is not None and max_bytes < 1:
+        parser.error(f"--max-bytes: expected a positive number of bytes, found {max_bytes}")
+    time_limit = getattr(args, "time_limit", TIME_LIMIT)
+    if not time_limit >= 0:
+        parser.error(f"--time-limit: expected a number of seconds >= 0, found {time_limit}")
+    saved = fmt.MAX_BYTES
+    if max_bytes is not None:
+        fmt.MAX_BYTES = max_bytes
+    alarm = _start_alarm(time_limit)
     try:
-        return COMMANDS[args.command](args)
+        if debug:  # numpy's floating-point warnings shown: they point at a cause to fix
+            return COMMANDS[args.command](args)
+        with np.errstate(all="ignore"):
+            return COMMANDS[args.command](args)
     except InputError as exc:
         print(f"mobility: error: {exc}", file=sys.stderr)
         return EXIT_REFUSED
     except BrokenPipeError:
         return EXIT_OK
+    except _TimeLimit:
+        print(f"mobility: error: {_where(None, args)[1]}: stopped after {time_limit:g} s, the time "
+              "limit (raise it with --time-limit SECONDS, 0 for none)", file=sys.stderr)
+        return EXIT_REFUSED
+    except MemoryError:
+        print(f"mobility: error: {_where(None, args)[1]}: the model is too large for the memory "
+              "available (MemoryError); see the model budget in docs/format.md", file=sys.stderr)
+        return EXIT_REFUSED
+    except Exception as exc:  # noqa: BLE001 - the net: a bug, never a traceback
+        if debug:
+            raise
+        stage, file = _where(exc, args)
+        message = " ".join(str(exc).split())
+        message = message if len(message) <= 300 else message[:297] + "..."
+        print(f"mobility: internal error in {stage} on {file}: {type(exc).__name__}: {message}; "
+              "please report it (run with --debug for the traceback)", file=sys.stderr)
+        return EXIT_INTERNAL
+    finally:
+        _stop_alarm(alarm)
+        fmt.MAX_BYTES = saved
+
+
+def _start_alarm(seconds: float):
+    """Arm SIGALRM for the time limit (POSIX, main thread only); returns the
+    previous handler to restore, or None when no alarm was armed."""
+    import signal
+    import threading
+
+    if not seconds or not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread():
+        return None
+    previous = signal.signal(signal.SIGALRM, _on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    return (previous,)
+
+
+def _stop_alarm(alarm) -> None:
+    if alarm is None:
+        return
+    import signal
+
+    signal.setitimer(signal.ITIMER_REAL, 0)
+    signal.signal(signal.SIGALRM, alarm[0])
+
+
+def _where(exc: BaseException, args) -> tuple[str, str]:
+    """The stage (the innermost ``mobility`` function the exception passed
+    through) and the file (a ``model`` being worked on there, else the
+    command's file arguments)."""
+    stage, file = args.command, None
+    tb = exc.__traceback__ if exc is not None else None
+    while tb is not None:
+        frame = tb.tb_frame
+        module = frame.f_globals.get("__name__", "")
+        if module.startswith("mobility.") and module != "mobility.cli":
+            stage = f"{module.removeprefix('mobility.')}.{frame.f_code.co_name}"
+        m = frame.f_locals.get("model")
+        if isinstance(getattr(m, "file", None), str):
+            file = m.file
+        tb = tb.tb_next
+    if file is None:
+        given = getattr(args, "file", None) or getattr(args, "files", None) or getattr(args, "paths", None)
+        file = given if isinstance(given, str) else ", ".join(map(str, given or [])) or "(no file)"
+    return stage, file
 
 
 if __name__ == "__main__":

@@ -31,6 +31,8 @@ mobility.errors.InputError: <string>: joints[0].bodies: expected two different b
 """
 from __future__ import annotations
 
+import os
+import stat
 from fractions import Fraction
 from pathlib import Path
 
@@ -40,9 +42,9 @@ import yaml
 from mobility import contact_models
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, canonical_type
-from mobility.literals import NumberError, parse_number
+from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 from mobility.model import Body, Contact, Joint, Model
-from mobility.screws import complete_frame, complete_frame_q, cross
+from mobility.screws import complete_frame, complete_frame_q, cross, direction_scaled
 
 __all__ = ["load_model", "loads_model", "read_document"]
 
@@ -54,14 +56,96 @@ CONTACT_KEYS = {"name", "model", "bodies", "point", "normal", "frame", "friction
 ORTHO_TOL = 1e-6
 
 
+#: The document budget (docs/format.md): file size, nesting depth, nodes after
+#: alias expansion, digits of an integer literal.
+MAX_BYTES = 8 * 2**20
+MAX_DEPTH = 100
+MAX_NODES = 1_000_000
+MAX_INT_DIGITS = 400
+#: The model budget (docs/format.md): bodies, and joints and contacts together.
+#: Beyond it the analyses' dense linear algebra and their reports (a motion or
+#: a dependency per freedom) grow past seconds and gigabytes.
+MAX_BODIES = 2_000
+MAX_ITEMS = 4_000
+
+
 class _UniqueKeyLoader(yaml.SafeLoader):
-    """SafeLoader that refuses duplicate mapping keys (a silent overwrite hides errors)."""
+    """SafeLoader that refuses duplicate and unhashable mapping keys (a silent
+    overwrite hides errors) and keeps every document within the budget: nesting
+    at most ``MAX_DEPTH`` deep (checked while composing, before Python's
+    recursion limit), at most ``MAX_NODES`` nodes once aliases are expanded
+    (checked after composing, before anything is built, so an alias bomb costs
+    nothing), no recursive aliases, integer literals of at most
+    ``MAX_INT_DIGITS`` digits."""
+
+    _depth = 0
+
+    def compose_node(self, parent, index):
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nesting deeper than {MAX_DEPTH} levels", self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def compose_document(self):
+        node = super().compose_document()
+        _check_expansion(node)
+        return node
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep=deep)
+        except yaml.YAMLError:
+            raise
+        except (ValueError, TypeError, OverflowError) as exc:  # e.g. a date 2001-13-45
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{node.value!r} cannot be read ({exc})", node.start_mark) from None
+
+
+def _check_expansion(root) -> None:
+    """Count the nodes of the document with every alias expanded, without
+    expanding: the count of a node shared by aliases is memoised by identity."""
+    counts: dict[int, int] = {}
+    active: set[int] = set()
+
+    def count(node) -> int:
+        key = id(node)
+        if key in counts:
+            return counts[key]
+        if key in active:
+            raise yaml.composer.ComposerError(None, None, "a recursive alias (a node inside itself)",
+                                              node.start_mark)
+        active.add(key)
+        n = 1
+        if isinstance(node, yaml.SequenceNode):
+            n += sum(count(c) for c in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            n += sum(count(k) + count(v) for k, v in node.value)
+        active.discard(key)
+        if n > MAX_NODES:
+            raise yaml.composer.ComposerError(
+                None, None, f"more than {MAX_NODES:,} values once aliases are expanded "
+                "(an alias bomb?)", node.start_mark)
+        counts[key] = n
+        return n
+
+    if root is not None:
+        count(root)
 
 
 def _construct_mapping(loader, node, deep=False):
     seen = {}
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)
+        try:
+            hash(key)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"a {type(key).__name__} as a mapping key (keys must be names)",
+                key_node.start_mark) from None
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r}", key_node.start_mark)
@@ -69,27 +153,57 @@ def _construct_mapping(loader, node, deep=False):
     return yaml.SafeLoader.construct_mapping(loader, node, deep)
 
 
+def _construct_int(loader, node):
+    digits = sum(ch.isdigit() for ch in str(node.value))
+    if digits > MAX_INT_DIGITS:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"an integer of {digits:,} digits (at most {MAX_INT_DIGITS})", node.start_mark)
+    return yaml.SafeLoader.construct_yaml_int(loader, node)
+
+
 _UniqueKeyLoader.add_constructor(
     yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_UniqueKeyLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 
 
 def read_document(text: str, file: str = "<string>"):
-    """Parse YAML/JSON text safely; syntax errors become one InputError."""
+    """Parse YAML/JSON text safely; syntax errors and breaches of the document
+    budget become one InputError with the line and column.
+
+    >>> read_document("a: &x [1, 2]\\nb: *x")
+    {'a': [1, 2], 'b': [1, 2]}
+    >>> read_document("? [a, b]\\n: 1")
+    Traceback (most recent call last):
+    ...
+    mobility.errors.InputError: <string>: line 1, column 3: expected valid YAML (or JSON) with no duplicate keys, within the limits of docs/format.md, found a list as a mapping key (keys must be names)
+    """
     try:
         return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.reader.ReaderError as exc:  # a character YAML refuses (NUL, control codes)
+        line = text.count("\n", 0, exc.position) + 1
+        column = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        raise InputError(file, f"line {line}, column {column}", "printable text",
+                         f"the character #x{exc.character:04x}" if isinstance(exc.character, int)
+                         else repr(exc.character)) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise InputError(file, where, "valid YAML (or JSON) with no duplicate keys", problem) from None
+        raise InputError(file, where, "valid YAML (or JSON) with no duplicate keys, within the limits "
+                         "of docs/format.md", problem) from None
+    except RecursionError:  # not expected within MAX_DEPTH; kept as a clear refusal
+        raise InputError(file, "", f"a document nested at most {MAX_DEPTH} levels deep",
+                         "deeper nesting") from None
 
 
-def load_model(path) -> Model:
+def load_model(path, max_bytes: int | None = None) -> Model:
     """Read and validate a mechanism file.
 
     Parameters
     ----------
     path : str or pathlib.Path
+    max_bytes : int, optional
+        The file-size cap (default :data:`MAX_BYTES`, the CLI's ``--max-bytes``).
 
     Returns
     -------
@@ -101,12 +215,44 @@ def load_model(path) -> Model:
         Unreadable file or any breach of FORMAT.md.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(str(path), "", "a readable UTF-8 text file",
-                         type(exc).__name__ + ": " + (exc.strerror or str(exc)) if isinstance(exc, OSError) else str(exc)) from None
+    text = read_text(p, str(path), max_bytes=max_bytes)
     return loads_model(text, file=str(path), base_dir=p.parent)
+
+
+def read_text(p: Path, file: str, max_bytes: int | None = None) -> str:
+    """The text of a regular file of at most ``max_bytes`` (default
+    :data:`MAX_BYTES`) bytes, UTF-8; FIFOs, devices and folders are refused
+    before they are opened, so reading never blocks.
+    """
+    limit = MAX_BYTES if max_bytes is None else max_bytes
+    try:
+        st = os.stat(p)
+    except (OSError, ValueError) as exc:  # ValueError: an embedded NUL in the path
+        raise InputError(file, "", "a readable UTF-8 text file", _os_reason(exc)) from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file (a device, FIFO or socket)"
+        raise InputError(file, "", "a regular file", kind)
+    if st.st_size > limit:
+        raise InputError(file, "", f"a file of at most {limit:,} bytes (raise with --max-bytes)",
+                         f"{st.st_size:,} bytes")
+    try:
+        with open(p, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as exc:
+        raise InputError(file, "", "a readable UTF-8 text file", _os_reason(exc)) from None
+    if len(data) > limit:
+        raise InputError(file, "", f"a file of at most {limit:,} bytes (raise with --max-bytes)",
+                         "a file that grew while read")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(file, "", "a readable UTF-8 text file", str(exc)) from None
+
+
+def _os_reason(exc: Exception) -> str:
+    if isinstance(exc, OSError):
+        return type(exc).__name__ + ": " + (exc.strerror or str(exc))
+    return f"{type(exc).__name__}: {exc}"
 
 
 def loads_model(text: str, file: str = "<string>", base_dir=None) -> Model:
@@ -134,26 +280,38 @@ class _Validator:
 
     # -- primitives -------------------------------------------------------
 
-    def number(self, x, place):
+    def number(self, x, place, bounded=True):
+        """One number; ``bounded`` numbers (lengths, coefficients) must also lie
+        within :data:`mobility.literals.MAGNITUDE_LIMIT` in magnitude."""
         try:
             n = parse_number(x)
+            if bounded:
+                check_magnitude(n.value)
         except NumberError as exc:
-            self.fail(place, "a finite number", str(exc))
+            what = f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}" if bounded else "a finite number"
+            self.fail(place, what, str(exc))
         if not n.exact:
             self.inexact.append(place)
         return n
 
     def vector(self, x, place, dim=None, nonzero=False, what=None):
+        """A point (each coordinate bounded) or, with ``nonzero``, a direction:
+        any finite components, not all zero, returned rescaled by a power of two
+        (:func:`mobility.screws.direction_scaled`) so that normalising it cannot
+        overflow or underflow (``1e160 * a`` and ``1e-320 * a`` read as ``a``),
+        and its exact components."""
         dim = dim or self.dim
         what = what or f"a list of {dim} finite numbers"
         if not isinstance(x, (list, tuple)) or len(x) != dim:
             self.fail(place, what, _found(x))
-        nums = [self.number(v, f"{place}[{i}]") for i, v in enumerate(x)]
+        nums = [self.number(v, f"{place}[{i}]", bounded=not nonzero) for i, v in enumerate(x)]
         f = np.array([n.value for n in nums], dtype=float)
         q = tuple(n.q for n in nums)
-        if nonzero and (not np.all(np.isfinite(f)) or np.linalg.norm(f) <= 1e-12 * max(1.0, np.abs(f).max())
-                        or all(v == 0 for v in q)):
-            self.fail(place, f"a nonzero {dim}-vector", _found(x))
+        if nonzero:
+            u = direction_scaled(f)
+            if u is None or all(v == 0 for v in q):
+                self.fail(place, f"a nonzero {dim}-vector", _found(x))
+            f = u
         if dim == 2:  # planar: embed at z = 0
             f = np.append(f, 0.0)
             q = q + (Fraction(0),)
@@ -175,6 +333,22 @@ class _Validator:
             if k not in x:
                 self.fail(f"{place}.{k}" if place else k, "this key (required)", "nothing")
         return x
+
+    def finite_values(self, x, place):
+        """Every number inside ``x`` (an expect block) finite and within the bound."""
+        stack = [(x, place)]
+        while stack:
+            v, where = stack.pop()
+            if isinstance(v, dict):
+                stack.extend((w, f"{where}.{k}") for k, w in v.items())
+            elif isinstance(v, list):
+                stack.extend((w, f"{where}[{i}]") for i, w in enumerate(v))
+            elif isinstance(v, (int, float)) and not isinstance(v, bool):
+                try:
+                    check_magnitude(float(v))
+                except (NumberError, OverflowError):
+                    self.fail(where, f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}",
+                              _found(v))
 
     def flag(self, x, place):
         if not isinstance(x, bool):
@@ -217,6 +391,14 @@ class _Validator:
         for key in ("name", "description", "source"):
             if key in doc and not isinstance(doc[key], str):
                 self.fail(key, "a string", _found(doc[key]))
+        for key, limit in (("bodies", MAX_BODIES), ("joints", MAX_ITEMS), ("contacts", MAX_ITEMS)):
+            if isinstance(doc.get(key), list) and len(doc[key]) > limit:
+                self.fail(key, f"at most {limit:,} {key} (the model budget of docs/format.md)",
+                          f"{len(doc[key]):,}")
+        n_items = sum(len(doc[k]) for k in ("joints", "contacts") if isinstance(doc.get(k), list))
+        if n_items > MAX_ITEMS:
+            self.fail("", f"at most {MAX_ITEMS:,} joints and contacts together "
+                      "(the model budget of docs/format.md)", f"{n_items:,}")
         bodies = self.bodies(doc["bodies"], ground)
         names = {b.name for b in bodies}
         joints = self.joints(doc.get("joints") or [], names)
@@ -239,6 +421,8 @@ class _Validator:
         expect = doc.get("expect")
         if expect is not None and not isinstance(expect, dict):
             self.fail("expect", "a mapping of expected results", _found(expect))
+        if expect is not None:
+            self.finite_values(expect, "expect")
         return Model(
             file=self.file, name=doc.get("name") or Path(self.file).stem, space=space,
             ground=ground, bodies=tuple(bodies), joints=tuple(joints), contacts=tuple(contacts),

@@ -41,7 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from mobility.screws import cross, describe_direction, perpendiculars
+from mobility.screws import cross, describe_direction, perpendiculars, direction_scaled
 
 __all__ = ["JointType", "JOINT_TYPES", "ALIASES", "canonical_type", "unit_float", "project_planar"]
 
@@ -55,8 +55,11 @@ def _id(v):
 
 def unit_float(v):
     """Normalise a float vector (the float-mode ``unit``)."""
-    n = sum(float(x) * float(x) for x in v) ** 0.5
-    return tuple(float(x) / n for x in v)
+    w = direction_scaled([float(x) for x in v])  # scale-free: the squares cannot overflow
+    if w is None:
+        raise ValueError(f"not a direction: {list(v)!r}")
+    n = sum(float(x) * float(x) for x in w) ** 0.5
+    return tuple(float(x) / n for x in w)
 
 
 def _force(d, P):

@@ -29,7 +29,19 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-__all__ = ["Number", "parse_number", "NumberError"]
+__all__ = ["Number", "parse_number", "NumberError", "MAGNITUDE_LIMIT", "check_magnitude"]
+
+#: The largest magnitude of a length or coefficient in a file (docs/format.md).
+#: 1e100 keeps 200 orders of magnitude below the double overflow (≈1.8e308) for
+#: the squares and products of lengths the analysis forms (moments p × d, Gram
+#: sums of a Jacobian's columns, quality measures). Directions are exempt: only
+#: their direction counts (:func:`mobility.format` normalises them scale-free).
+MAGNITUDE_LIMIT = 1e100
+
+#: Numerators and denominators of exact values are kept below this many bits;
+#: a power that would exceed it is computed in floating point instead (so an
+#: expression like ``((2/3)**64)**64`` cannot exhaust memory).
+_MAX_BITS = 4096
 
 
 class NumberError(ValueError):
@@ -60,7 +72,31 @@ _CONSTS = {"pi": math.pi}
 
 def _float_to_q(x: float) -> Fraction:
     # repr gives the shortest decimal that round-trips: what the user typed.
-    return Fraction(repr(float(x)))
+    x = float(x)
+    if not math.isfinite(x):
+        raise NumberError(f"the non-finite value {x!r}")
+    return Fraction(repr(x))
+
+
+def _bits(q: Fraction) -> int:
+    return max(q.numerator.bit_length(), q.denominator.bit_length())
+
+
+def check_magnitude(value: float, limit: float = MAGNITUDE_LIMIT) -> float:
+    """Refuse (NumberError) a value that is not finite or above ``limit`` in magnitude.
+
+    >>> check_magnitude(-2.5)
+    -2.5
+    >>> check_magnitude(1e120)
+    Traceback (most recent call last):
+    ...
+    mobility.literals.NumberError: 1e+120, above the limit 1e+100 in magnitude
+    """
+    if not math.isfinite(value):
+        raise NumberError(f"the non-finite value {value!r}")
+    if abs(value) > limit:
+        raise NumberError(f"{value:.6g}, above the limit {limit:g} in magnitude")
+    return value
 
 
 def _eval(node):
@@ -90,11 +126,15 @@ def _eval(node):
             if b == 0:
                 raise NumberError("a division by zero")
             return a / b
-        if isinstance(b, Fraction) and b.denominator == 1 and abs(b) <= 64:
+        if (isinstance(a, Fraction) and isinstance(b, Fraction) and b.denominator == 1
+                and abs(b) <= 64 and _bits(a) * abs(b) <= _MAX_BITS):
             if a == 0 and b < 0:
                 raise NumberError("a division by zero")
             return a ** int(b)
-        return float(a) ** float(b)
+        v = float(a) ** float(b)
+        if isinstance(v, complex):
+            raise NumberError("a complex value (a negative number to a fractional power)")
+        return v
     if isinstance(node, ast.Name) and node.id in _CONSTS:
         return _CONSTS[node.id]
     if (
@@ -133,7 +173,10 @@ def parse_number(x) -> Number:
     if isinstance(x, bool) or x is None:
         raise NumberError(repr(x))
     if isinstance(x, int):
-        return Number(float(x), Fraction(x), True)
+        try:
+            return Number(float(x), Fraction(x), True)
+        except OverflowError:
+            raise NumberError(f"an integer of {x.bit_length()} bits, too large for a float") from None
     if isinstance(x, float):
         if not math.isfinite(x):
             raise NumberError(repr(x))
@@ -148,16 +191,18 @@ def parse_number(x) -> Number:
             raise NumberError(repr(x)) from None
         try:
             v = _eval(tree)
+            if isinstance(v, Fraction):
+                f = float(v)  # OverflowError when too large for a float
+                if not math.isfinite(f):
+                    raise NumberError("a non-finite value")
+                return Number(f, v, True)
+            if isinstance(v, complex) or not math.isfinite(v):
+                raise NumberError(f"the value {v!r}")
+            return Number(v, _float_to_q(v), False)
         except (OverflowError, ZeroDivisionError):
             raise NumberError(f"{x!r} (overflow)") from None
+        except (RecursionError, MemoryError):
+            raise NumberError(f"{x!r} (too deeply nested)") from None
         except NumberError as exc:
             raise NumberError(f"{x!r} ({exc})") from None
-        if isinstance(v, Fraction):
-            f = float(v)
-            if not math.isfinite(f):
-                raise NumberError(repr(x))
-            return Number(f, v, True)
-        if not math.isfinite(v):
-            raise NumberError(repr(x))
-        return Number(v, _float_to_q(v), False)
     raise NumberError(f"{type(x).__name__} {x!r}")

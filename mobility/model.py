@@ -25,6 +25,7 @@ Examples
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -139,10 +140,11 @@ class Model:
         return tuple(b.name for b in self.bodies if b.name != self.ground)
 
     def body(self, name: str) -> Body:
-        for b in self.bodies:
-            if b.name == name:
-                return b
-        raise KeyError(name)
+        return self._bodies_by_name[name]  # KeyError for an unknown name
+
+    @functools.cached_property
+    def _bodies_by_name(self) -> dict:
+        return {b.name: b for b in self.bodies}
 
     def graph(self) -> nx.MultiGraph:
         """The body–joint–contact graph: nodes are body names (attribute

@@ -15,12 +15,15 @@ References
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = [
     "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
     "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "describe_direction",
     "describe_twist", "describe_wrench", "Screw", "NamedPoints", "format_number", "format_vector",
+    "unit_direction", "direction_scaled",
 ]
 
 
@@ -29,6 +32,43 @@ __all__ = [
 def cross(a, b):
     """a × b for 3-sequences of any number type; returns a tuple."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def direction_scaled(v) -> np.ndarray | None:
+    """``v`` times a power of two (exact, no rounding) that brings its largest
+    component near 1 when it is outside [1e-100, 1e100], else ``v`` itself; None
+    when ``v`` is zero (``-0.0`` included) or not finite. The norm of the result
+    neither overflows (``1e160 * a``) nor underflows (``1e-320 * a``), and a
+    moderate vector keeps its exact bits.
+
+    >>> direction_scaled([1e-320, 0.0, 0.0]).tolist()
+    [0.5, 0.0, 0.0]
+    >>> direction_scaled([-0.0, 0.0, 0.0]) is None
+    True
+    """
+    v = np.asarray(v, dtype=float)
+    if not v.size or not np.all(np.isfinite(v)):
+        return None
+    m = float(np.max(np.abs(v)))
+    if m == 0.0:
+        return None
+    if 1e-100 <= m <= 1e100:
+        return v
+    return np.ldexp(v, -math.frexp(m)[1])
+
+
+def unit_direction(v) -> np.ndarray | None:
+    """The unit vector along ``v``, scale-free (:func:`direction_scaled` first):
+    ``1e160 * a`` (whose squares overflow) and ``1e-320 * a`` (a subnormal,
+    whose squares vanish) both give ``a / |a|``. None when ``v`` is zero or not finite.
+
+    >>> unit_direction([0.0, 3e160, 4e160]).tolist()
+    [0.0, 0.6, 0.8]
+    >>> unit_direction([1e-320, 0.0, 0.0]).tolist()
+    [1.0, 0.0, 0.0]
+    """
+    w = direction_scaled(v)
+    return None if w is None else w / np.linalg.norm(w)
 
 
 def dot(a, b):

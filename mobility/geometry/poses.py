@@ -30,6 +30,8 @@ from typing import Any
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.literals import MAGNITUDE_LIMIT
+from mobility.screws import unit_direction
 
 __all__ = [
     "Pose",
@@ -119,11 +121,10 @@ def rotation_from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
 
 def rotation_from_quat(w: float, x: float, y: float, z: float) -> np.ndarray:
     """Rotation of the (normalised) Hamilton quaternion ``w + xi + yj + zk``."""
-    q = np.array([w, x, y, z], dtype=float)
-    n = float(np.linalg.norm(q))
-    if not n > 0.0:
+    q = unit_direction([w, x, y, z])  # scale-free: no overflow of the squares
+    if q is None:
         raise ValueError("zero quaternion")
-    w, x, y, z = q / n
+    w, x, y, z = q
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -150,15 +151,19 @@ def _is_number(x: Any) -> bool:
 
 
 def _finite_number(x: Any, number=None, place: str = "") -> float | None:
-    """A finite float from a plain number, or from a string through ``number``
-    (the loader's converter for ``"1/3"``, ``"deg(30)"``), else None."""
+    """A finite float of magnitude at most :data:`mobility.literals.MAGNITUDE_LIMIT`
+    from a plain number, or from a string through ``number`` (the loader's
+    converter for ``"1/3"``, ``"deg(30)"``), else None."""
     if _is_number(x):
-        v = float(x)
+        try:
+            v = float(x)
+        except OverflowError:  # an int too large for a float
+            return None
     elif number is not None and isinstance(x, str):
         v = float(number(x, place))
     else:
         return None
-    return v if math.isfinite(v) else None
+    return v if math.isfinite(v) and abs(v) <= MAGNITUDE_LIMIT else None
 
 
 def _number_list(value: Any, lengths: tuple[int, ...], number=None, place: str = "") -> list[float] | None:
@@ -257,8 +262,7 @@ def parse_pose(value: Any, *, file: str, place: str, planar: bool = False, numbe
         what = "a nonzero quaternion [w, x, y, z] of four finite numbers"
         if q is None:
             raise InputError(file, f"{place}.quat", what, repr(value["quat"]))
-        qn = math.sqrt(sum(c * c for c in q))
-        if not qn > 1e-12 or not math.isfinite(qn):
+        if unit_direction(q) is None:
             raise InputError(file, f"{place}.quat", what, repr(value["quat"]))
         R = rotation_from_quat(*q)
     return Pose(R, p)

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.literals import MAGNITUDE_LIMIT
 
 from .poses import Pose, _finite_number
 
@@ -147,10 +148,41 @@ def _positive(x: Any, number=None, place: str = "") -> float | None:
     return f if f is not None and f > 0 else None
 
 
+#: The mesh budget (docs/format.md): a mesh file's size and its triangle count,
+#: checked before trimesh reads it (a binary STL's header announces its count:
+#: a forged one must not make the reader allocate it).
+MESH_MAX_BYTES = 64 * 2**20
+MESH_MAX_TRIANGLES = 200_000
+
+
+def _check_mesh_file(path: pathlib.Path) -> None:
+    """Refuse (ValueError) what is not a regular mesh file within the budget."""
+    import os
+    import stat
+
+    st = os.stat(path)
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError("not a regular file")
+    if st.st_size > MESH_MAX_BYTES:
+        raise ValueError(f"{st.st_size:,} bytes, above the mesh limit of {MESH_MAX_BYTES:,}")
+    if path.suffix.lower() == ".stl":
+        with open(path, "rb") as fh:
+            head = fh.read(84)
+        if len(head) == 84 and not head.lstrip().lower().startswith(b"solid"):
+            count = int.from_bytes(head[80:84], "little")
+            if 84 + 50 * count != st.st_size:
+                raise ValueError(f"a binary STL announcing {count:,} triangles in {st.st_size:,} bytes "
+                                 f"(it would need {84 + 50 * count:,})")
+            if count > MESH_MAX_TRIANGLES:
+                raise ValueError(f"{count:,} triangles, above the mesh limit of {MESH_MAX_TRIANGLES:,}")
+
+
 def load_mesh(path: pathlib.Path, *, scale: float = 1.0) -> Shape:
-    """Load an STL or OBJ file with trimesh (several bodies in one file are merged)."""
+    """Load an STL or OBJ file with trimesh (several bodies in one file are
+    merged), within the mesh budget (:data:`MESH_MAX_BYTES`, :data:`MESH_MAX_TRIANGLES`)."""
     import trimesh
 
+    _check_mesh_file(path)
     loaded = trimesh.load(str(path), force="mesh")
     if not isinstance(loaded, trimesh.Trimesh):
         raise ValueError("no triangles in the file")
@@ -158,6 +190,10 @@ def load_mesh(path: pathlib.Path, *, scale: float = 1.0) -> Shape:
     F = np.asarray(loaded.faces, dtype=np.int64)
     if len(F) == 0:
         raise ValueError("no triangles in the file")
+    if len(F) > MESH_MAX_TRIANGLES:
+        raise ValueError(f"{len(F):,} triangles, above the mesh limit of {MESH_MAX_TRIANGLES:,}")
+    if not np.all(np.isfinite(V)) or np.abs(V).max() > MAGNITUDE_LIMIT:
+        raise ValueError(f"vertex coordinates not finite or above {MAGNITUDE_LIMIT:g} in magnitude")
     return Shape.mesh(V, F, path=path)
 
 
@@ -185,14 +221,24 @@ def _parse_mesh(value: Any, *, file: str, place: str, base_dir: pathlib.Path, nu
         path = pathlib.Path(base_dir) / path
     if path.suffix.lower() not in MESH_SUFFIXES:
         raise InputError(file, where, "a mesh file ending in .stl or .obj", repr(str(value)))
-    if not path.is_file():
-        raise InputError(file, where, "an existing, readable STL or OBJ file", f"{str(value)!r} (no such file: {path})")
+    try:
+        is_file = path.is_file()
+    except (OSError, ValueError) as exc:  # a name too long, an embedded NUL
+        raise InputError(file, where, "an existing, readable STL or OBJ file",
+                         f"{_short_repr(str(value))} ({type(exc).__name__}: {exc})") from None
+    if not is_file:
+        raise InputError(file, where, "an existing, readable STL or OBJ file", f"{_short_repr(str(value))} (no such file: {path})")
     try:
         return load_mesh(path, scale=scale)
     except Exception as exc:  # trimesh raises many kinds; all mean "unreadable"
         raise InputError(
             file, where, "a readable, non-empty STL or OBJ mesh", f"{str(value)!r} ({type(exc).__name__}: {exc})"
         ) from None
+
+
+def _short_repr(x: Any) -> str:
+    s = repr(x)
+    return s if len(s) <= 80 else s[:77] + "..."
 
 
 def parse_shape(value: Any, *, file: str, place: str, base_dir: pathlib.Path, number=None) -> Shape:

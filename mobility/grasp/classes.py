@@ -167,11 +167,12 @@ def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
 
 def _words_graspable(gm: GraspMatrices, B) -> tuple:
     out = []
+    component_of = gm.component_of  # computed once (a property over H)
     for k in range(B.shape[1]):
         lam = B[:, k]
         parts = []
         for i in range(gm.n_c):
-            sl = gm.component_of == i
+            sl = component_of == i
             if not np.any(np.abs(lam[sl]) > 1e-9 * np.abs(lam).max()):
                 continue
             wrench = gm.G[:, sl] @ lam[sl]   # this contact's wrench on the object, at its origin
@@ -192,9 +193,10 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
                    f"{'them' if len(on) > 1 else 'it'} at all "
                    f"({', '.join(np.array(gm.component_labels)[fixed])}), and contact forces there "
                    "load no joint")
+    component_of = gm.component_of  # computed once (a property over H)
     for k in range(n_fixed, B.shape[1]):
         mu = B[:, k]
-        on = [c for c in gm.contacts if np.any(np.abs(mu[gm.component_of == gm.contacts.index(c)]) > 1e-9)]
+        on = [c for i, c in enumerate(gm.contacts) if np.any(np.abs(mu[component_of == i]) > 1e-9)]
         out.append(f"the hand cannot move {', '.join(on)} along {terms(mu, gm.component_labels)}: "
                    "contact forces along it load no joint, the hand's structure bears them")
     return tuple(out)

@@ -1,0 +1,2 @@
+bodies: [ground, a]
+joints: [{type: R, bodies: [ground, a], point: [0,0,0], axis: [-0.0,0,0]}]
