@@ -23,7 +23,8 @@ from fractions import Fraction
 import numpy as np
 
 __all__ = ["RTOL", "RankInfo", "numeric_rank", "null_space", "independent_rows",
-           "exact_rank", "exact_independent_rows", "orthonormal_complement", "canonical_basis"]
+           "exact_rank", "exact_independent_rows", "orthonormal_complement", "canonical_basis",
+           "RowFactorization", "factor_rows"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
@@ -140,27 +141,137 @@ def orthonormal_complement(basis: np.ndarray, within: np.ndarray) -> np.ndarray:
 
 def independent_rows(A, tol: float) -> list[int]:
     """Rows of A that are independent of the rows before them, in order
-    (greedy, modified Gram–Schmidt with re-orthogonalisation): the earliest
-    rows are kept, so later rows in file order are the dependent ones.
-
-    A row counts as new when its residual after projection exceeds ``tol``.
+    (greedy Gram–Schmidt with re-orthogonalisation, see :func:`factor_rows`):
+    the earliest rows are kept, so later rows in file order are the dependent
+    ones. A row counts as new when its residual after projection exceeds ``tol``.
 
     >>> independent_rows(np.array([[1.0, 0], [2, 0], [0, 1]]), 1e-9)
     [0, 2]
     """
+    return _greedy_rows(np.asarray(A, dtype=float), tol)[0]
+
+
+def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48):
+    """(kept rows, Q): the greedy choice of :func:`independent_rows` and an
+    orthonormal basis Q (n x r) of the kept rows' span, column j built from
+    kept row j (so ``A[keep] @ Q`` is lower triangular).
+
+    Blocked classical Gram–Schmidt, twice ("CGS2", numerically equivalent to
+    modified Gram–Schmidt with re-orthogonalisation [GVL §5.2.9; Giraud et
+    al., Numer. Math. 101 (2005)]): each chunk of rows is projected on the
+    basis so far with two matrix products, then rows are taken one by one
+    against the chunk's own new vectors. Same decisions as the row-by-row
+    loop, at the cost of matrix products instead of m·r Python steps.
+    """
+    m, n = A.shape
+    Q = np.zeros((n, min(m, n)))
+    r = 0
+    keep: list[int] = []
+    for s0 in range(0, m, chunk):
+        C = A[s0:s0 + chunk].copy()
+        if r:
+            Qr = Q[:, :r]
+            C -= (C @ Qr) @ Qr.T
+            C -= (C @ Qr) @ Qr.T
+        start = r
+        for t in range(C.shape[0]):
+            v = C[t]
+            if r > start:
+                Qc = Q[:, start:r]
+                v = v - Qc @ (v @ Qc)
+                v = v - Qc @ (v @ Qc)
+            nv = float(np.linalg.norm(v))
+            if nv > tol and r < n:
+                Q[:, r] = v / nv
+                r += 1
+                keep.append(s0 + t)
+    return keep, Q[:, :r]
+
+
+def _complement(Q: np.ndarray, n: int) -> np.ndarray:
+    """An orthonormal basis (n x (n − r)) of the orthogonal complement of the
+    orthonormal columns Q (n x r)."""
+    r = Q.shape[1]
+    k = n - r
+    if k <= 0:
+        return np.zeros((n, 0))
+    if r == 0:
+        return np.eye(n)
+    if n <= 400 or 4 * k > n:
+        full, _ = np.linalg.qr(Q, mode="complete")
+        return full[:, r:].copy()
+    # Big with a small complement: project k + 8 fixed pseudo-random vectors
+    # off Q (twice) and keep their k leading left singular vectors.
+    X = np.random.default_rng(0).standard_normal((n, k + 8))
+    X -= Q @ (Q.T @ X)
+    X -= Q @ (Q.T @ X)
+    u, _, _ = np.linalg.svd(X, full_matrices=False)
+    return u[:, :k].copy()
+
+
+@dataclass(frozen=True)
+class RowFactorization:
+    """Everything the mechanism analysis needs from one matrix A (m x n), from
+    one greedy orthogonalisation of its rows.
+
+    ``keep``: the independent rows (earliest first); ``dependent``: the others;
+    ``coefficients`` (len(dependent) x len(keep)): ``A[dependent] =
+    coefficients @ A[keep]``; ``stresses`` (m x len(dependent)): a basis of
+    the left null space, column j with 1 at ``dependent[j]``, ``−coefficients[j]``
+    at ``keep`` and 0 elsewhere; ``null``: an orthonormal basis (n x (n − r))
+    of the right null space.
+    """
+
+    keep: list
+    dependent: list
+    coefficients: np.ndarray
+    stresses: np.ndarray
+    null: np.ndarray
+
+
+def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
+    """Independent rows, dependent rows' coefficients, the states of
+    self-stress and the null space of A from one factorisation.
+
+    With the kept rows' orthonormal basis Q (their Gram–Schmidt), A[keep] = T Qᵀ
+    with T lower triangular, and every dependent row a = c·A[keep] satisfies
+    a Q = c T: all coefficients come from one triangular solve with many
+    right-hand sides (Tᵀ Cᵀ = (A[dependent] Q)ᵀ) instead of a least-squares
+    solve each [GVL §5.3]. ``keep`` may be given (an exact or corrected
+    choice); Q is then rebuilt from those rows.
+
+    >>> f = factor_rows(np.array([[1.0, 0], [2, 0], [0, 1]]), 1e-9)
+    >>> f.keep, f.dependent, f.coefficients.round(12).tolist()
+    ([0, 2], [1], [[2.0, 0.0]])
+    >>> (f.stresses[:, 0].round(12) + 0.0).tolist(), f.null.shape
+    ([-2.0, 1.0, 0.0], (2, 0))
+    """
     A = np.asarray(A, dtype=float)
-    basis: list[np.ndarray] = []
-    keep = []
-    for i, row in enumerate(A):
-        r = row.copy()
-        for _ in range(2):
-            for q in basis:
-                r -= (q @ r) * q
-        nr = np.linalg.norm(r)
-        if nr > tol:
-            basis.append(r / nr)
-            keep.append(i)
-    return keep
+    m, n = A.shape
+    if keep is None:
+        keep, Q = _greedy_rows(A, tol)
+    else:
+        keep = list(keep)
+        Q, _ = np.linalg.qr(A[keep].T) if keep else (np.zeros((n, 0)), None)
+    kept = set(keep)
+    dependent = [i for i in range(m) if i not in kept]
+    r = len(keep)
+    if dependent and r:
+        T = A[keep] @ Q
+        B = A[dependent] @ Q
+        if r > 200:  # scipy.linalg costs 0.3 s to import: only where the triangular solve pays
+            from scipy.linalg import solve_triangular
+            C = solve_triangular(T, B.T, trans="T", lower=True).T
+        else:
+            C = np.linalg.solve(T.T, B.T).T
+    else:
+        C = np.zeros((len(dependent), r))
+    S = np.zeros((m, len(dependent)))
+    if dependent:
+        S[dependent, np.arange(len(dependent))] = 1.0
+        if r:
+            S[keep, :] = -C.T
+    return RowFactorization(keep, dependent, C, S, _complement(Q, n))
 
 
 def _domain_matrix(rows):

@@ -26,6 +26,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from fractions import Fraction
 from typing import Any
 
@@ -139,10 +140,22 @@ class Model:
         return tuple(b.name for b in self.bodies if b.name != self.ground)
 
     def body(self, name: str) -> Body:
-        for b in self.bodies:
-            if b.name == name:
-                return b
-        raise KeyError(name)
+        return self.bodies_by_name[name]
+
+    @cached_property
+    def bodies_by_name(self) -> dict:
+        """Name → :class:`Body` (built once: a lookup is O(1))."""
+        return {b.name: b for b in self.bodies}
+
+    @cached_property
+    def joints_by_name(self) -> dict:
+        """Name → :class:`Joint`."""
+        return {j.name: j for j in self.joints}
+
+    @cached_property
+    def contacts_by_name(self) -> dict:
+        """Name → :class:`Contact`."""
+        return {c.name: c for c in self.contacts}
 
     def graph(self) -> nx.MultiGraph:
         """The body–joint–contact graph: nodes are body names (attribute

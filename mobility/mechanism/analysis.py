@@ -30,6 +30,7 @@ References
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,7 +39,7 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, independent_rows,
+from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, factor_rows,
                              null_space, numeric_rank)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
@@ -85,10 +86,28 @@ class Motion:
     twists: dict
     words: dict
 
-    def to_dict(self) -> dict:
-        return {"kind": self.kind,
-                "bodies": {b: {"twist": [float(x) for x in t], "description": self.words[b]}
-                           for b, t in self.twists.items()}}
+    def own(self) -> list:
+        """The bodies that move by themselves (not carried rigidly by another)."""
+        own = getattr(self.twists, "_own", None)
+        return list(self.twists) if own is None else list(own)
+
+    def to_dict(self, detail: bool = False) -> dict:
+        """JSON: every moving body with ``detail``; by default the bodies that
+        move by themselves, and under ``carried`` how many bodies each of them
+        carries rigidly (``[{"with": body, "bodies": n}]``)."""
+        if detail:
+            names = list(self.twists)
+            carried = []
+        else:
+            names = self.own()
+            tw = self.twists
+            carried = [{"with": c, "bodies": tw._tree.below(c)} for c in getattr(tw, "_carriers", ())]
+        out = {"kind": self.kind,
+               "bodies": {b: {"twist": [float(x) for x in self.twists[b]], "description": self.words[b]}
+                          for b in names}}
+        if carried:
+            out["carried"] = carried
+        return out
 
 
 @dataclass(frozen=True)
@@ -266,23 +285,24 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
             Aq = system.block_matrix(block, exact=True)
             r = exact_rank(Aq)
             info = numeric_rank(A, rtol, rank=r, svd=info.singular_values)
-            keep = exact_independent_rows(Aq)
+            fac = factor_rows(A, info.tol, keep=exact_independent_rows(Aq))
         else:
-            keep = independent_rows(A, info.tol)
-            if len(keep) != r:  # greedy and SVD disagree: the rank decision is marginal
-                keep = _match_rank(A, keep, r)
+            # One factorisation of the block gives the kept rows, every dependent
+            # row's coefficients, the self-stresses and the null space.
+            fac = factor_rows(A, info.tol)
+            if len(fac.keep) != r:  # greedy and SVD disagree: the rank decision is marginal
+                fac = factor_rows(A, info.tol, keep=_match_rank(A, fac.keep, r))
                 notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
                              f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
+        keep = fac.keep
         rank += r
         block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
                                      info.smallest_kept, info.largest_dropped, info.gap, info.clear))
-        kept = set(keep)
-        dep_local = [i for i in range(len(block.rows)) if i not in kept]
-        for i in dep_local:
+        for j, i in enumerate(fac.dependent):
             dependent_rows.append(block.rows[i])
-            dependencies.append(_self_stress(system, block, A, keep, i, point_names))
-        block_motions.append((block, canonical_basis(null_space(A, r))))
-        second.append(block_second_order(system, block, A, r))
+            dependencies.append(_self_stress(system, block, keep, i, fac.coefficients[j], point_names))
+        block_motions.append((block, canonical_basis(fac.null)))
+        second.append(block_second_order(system, block, A, r, null=fac.null, stresses=fac.stresses))
 
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
@@ -333,27 +353,32 @@ def _match_rank(A, keep, r) -> list:
     return keep
 
 
-def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> Dependency:
-    """The self-stress of dependent row i of a block: λ_i = 1 and the kept rows
-    solve Σ λ_k a_k = 0 in least squares."""
-    rows = [system.rows[r] for r in block.rows]
-    if keep:
-        AI = A[keep]
-        x, *_ = np.linalg.lstsq(AI.T, A[i], rcond=None)
-    else:
-        x = np.zeros(0)
+class _BlockRows:
+    """The rows of one block by local index, without copying them."""
+
+    def __init__(self, rows, index):
+        self._rows, self._index = rows, index
+
+    def __getitem__(self, k):
+        return self._rows[self._index[k]]
+
+
+def _self_stress(system: ConstraintSystem, block, keep, i, x, point_names) -> Dependency:
+    """The self-stress of dependent row i of a block: λ_i = 1 and λ_keep = −x,
+    with ``x`` the row's coefficients on the kept rows (``a_i = Σ x_k a_k``,
+    from the block's one factorisation, :func:`mobility.linalg.factor_rows`)."""
+    rows = _BlockRows(system.rows, block.rows)
+    x = np.asarray(x, dtype=float)
     lam = np.zeros(len(block.rows))
     lam[i] = 1.0
     lam[keep] = -x
     big = max(1.0, float(np.abs(x).max()) if len(x) else 1.0)
-    repeats = tuple((rows[k], float(c)) for k, c in zip(keep, x) if abs(c) > 1e-9 * big)
+    repeats = tuple((rows[keep[k]], float(x[k])) for k in np.flatnonzero(np.abs(x) > 1e-9 * big))
     # The wrench each source carries: the λ-weighted sum of its equations' wrenches.
     carried: dict = {}
-    for k, lk in enumerate(lam):
-        if abs(lk) <= 1e-12 * big:
-            continue
+    for k in np.flatnonzero(np.abs(lam) > 1e-12 * big):
         src = rows[k].source
-        w = system.W[block.rows[k]] * lk
+        w = system.W[block.rows[k]] * lam[k]
         carried[src] = carried.get(src, 0) + w
     groups = []  # (sources, wrench)
     for src, w in carried.items():
@@ -376,67 +401,160 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> De
     return Dependency(rows[i], repeats, carried_out, tuple(causes))
 
 
-def _ancestor_in(body, anchor, block_members):
-    """The member of a block (``block_members``) that carries ``body`` (body
-    itself, or the cut vertex of the block it hangs from), or None."""
-    seen = 0
-    while body is not None and seen < 10_000:
-        if body in block_members:
-            return body
-        a = anchor.get(body)
-        if a is None:
-            return None
-        body = a[1]
-        seen += 1
-    return None
+class _BlockTree:
+    """The blocks as a tree: the blocks hanging from each body (``children``),
+    and for a block, the bodies carried rigidly by each of its members (the
+    bodies of the blocks hanging from the member, recursively). Built once, in
+    time linear in the number of bodies; a block's carried bodies are listed
+    on demand only (a chain of N loops carries O(N²) body–motion pairs)."""
+
+    def __init__(self, blocks):
+        self.blocks = blocks
+        self.children: dict = {}
+        for k, b in enumerate(blocks):
+            self.children.setdefault(b.root, []).append(k)
+        self._below: dict = {}
+
+    def below(self, body) -> int:
+        """How many bodies hang (through other blocks) from ``body``."""
+        if body in self._below:
+            return self._below[body]
+        # iterative post-order over the blocks hanging from body
+        order, stack = [], [body]
+        while stack:
+            v = stack.pop()
+            order.append(v)
+            for k in self.children.get(v, ()):
+                stack.extend(self.blocks[k].bodies)
+        for v in reversed(order):
+            if v not in self._below:
+                self._below[v] = sum(len(self.blocks[k].bodies) + sum(self._below[u] for u in self.blocks[k].bodies)
+                                     for k in self.children.get(v, ()))
+        return self._below[body]
+
+    def carried(self, carrier):
+        """The bodies hanging from ``carrier``, depth first in block order."""
+        stack = [carrier]
+        while stack:
+            v = stack.pop()
+            for k in reversed(self.children.get(v, ())):
+                members = self.blocks[k].bodies
+                yield from members
+                stack.extend(reversed(members))
+
+
+class _MotionTwists(Mapping):
+    """Body → twist of one motion: the bodies that move themselves, and (lazily)
+    the bodies they carry rigidly, whose twist is the carrier's moved to their
+    origin."""
+
+    def __init__(self, own: dict, world: dict, carriers: list, tree, origin_of):
+        self._own, self._world, self._carriers, self._tree = own, world, carriers, tree
+        self._origin = origin_of
+        self._carrier_of = None
+
+    def _index(self) -> dict:
+        if self._carrier_of is None:
+            self._carrier_of = {b: c for c in self._carriers for b in self._tree.carried(c)}
+        return self._carrier_of
+
+    def carrier(self, body):
+        """The body of the motion that carries ``body`` (itself if it moves itself)."""
+        return body if body in self._own else self._index().get(body)
+
+    def __getitem__(self, body):
+        if body in self._own:
+            return self._own[body]
+        c = self._index()[body]
+        V, W = self._world[c]
+        return np.concatenate([V + np.cross(W, self._origin[body]), W])
+
+    def __iter__(self):
+        yield from self._own
+        for c in self._carriers:
+            yield from self._tree.carried(c)
+
+    def __len__(self):
+        return len(self._own) + sum(self._tree.below(c) for c in self._carriers)
+
+
+class _MotionWords(Mapping):
+    def __init__(self, own: dict, twists: _MotionTwists):
+        self._own, self._twists = own, twists
+
+    def __getitem__(self, body):
+        if body in self._own:
+            return self._own[body]
+        return f"moves rigidly with {self._twists._index()[body]}"
+
+    def __iter__(self):
+        return iter(self._twists)
+
+    def __len__(self):
+        return len(self._twists)
 
 
 def _motions(system: ConstraintSystem, model, blocks, anchor, floating, block_motions,
              point_names, rtol):
-    """Basis of the free motions (global twists), idle ones first, and the idle count."""
-    d = system.d
-    cols = system.columns
-    nb = len(cols)
-    col = system.col_of
-    raw = []  # (kind, global vector)
-    for block, N in block_motions:
-        members = set(block.bodies)
-        carrier = {b: _ancestor_in(b, anchor, members) for b in cols}
-        for m in range(N.shape[1]):
-            vec = np.zeros(nb * d)
-            local = {b: N[d * i:d * i + d, m] for i, b in enumerate(block.bodies)}
-            for b in cols:
-                c = carrier[b]
-                if c is not None:
-                    vec[d * col[b]:d * col[b] + d] = local[c]
-            raw.append(("effective", vec, carrier))
-    for comp in floating:
-        moving = [b for b in comp if b in col]
-        for e in range(d):
-            vec = np.zeros(nb * d)
-            for b in moving:
-                vec[d * col[b] + e] = 1.0
-            raw.append(("floating", vec, None))
+    """Basis of the free motions (global twists), idle ones first, and the idle count.
 
+    Each block's null vectors move the block's bodies (relative to its root);
+    the bodies hanging from them through other blocks move rigidly with them.
+    A motion is assembled from the block's bodies only, and its carried bodies
+    are listed lazily (:class:`_MotionTwists`), so the cost is linear in the
+    number of bodies. Idle motions need the effective ones as global vectors
+    (to project them off), so a model with idle freedoms takes the dense route.
+    """
+    d = system.d
+    tree = _BlockTree(blocks)
+    origin_of = {b.name: np.asarray(b.origin, dtype=float) for b in model.bodies}
     idle_vecs = _idle_motions(system, blocks, rtol)
     idle = len(idle_vecs)
-    motions = []
-    for vec in idle_vecs:
-        motions.append(_as_motion(system, model, "idle", vec, point_names))
-    eff = [(v, c) for kind, v, c in raw if kind == "effective"]
-    flo = [v for kind, v, _ in raw if kind == "floating"]
-    if idle and eff:
+    motions = [_as_motion(system, "idle", list(system.columns), np.array(v).reshape(-1, d),
+                          origin_of, point_names) for v in idle_vecs]
+    effective = []
+    for block, N in block_motions:
+        for m in range(N.shape[1]):
+            effective.append((block, N[:, m].reshape(len(block.bodies), d)))
+    if idle and effective:
+        eff_vecs = [_dense(system, tree, block, T) for block, T in effective]
         Q, _ = np.linalg.qr(np.array(idle_vecs).T)
-        proj = [v - Q @ (Q.T @ v) for v, _ in eff]
-        M = np.array(proj).T
-        u, s, _ = np.linalg.svd(M, full_matrices=False)
-        keep = len(eff) - idle
-        eff = [(u[:, i], None) for i in range(max(keep, 0))]
-    for v, carrier in eff:
-        motions.append(_as_motion(system, model, "effective", v, point_names, carrier))
-    for v in flo:
-        motions.append(_as_motion(system, model, "floating", v, point_names))
+        proj = [v - Q @ (Q.T @ v) for v in eff_vecs]
+        u, s, _ = np.linalg.svd(np.array(proj).T, full_matrices=False)
+        keep = len(eff_vecs) - idle
+        for i in range(max(keep, 0)):
+            motions.append(_as_motion(system, "effective", list(system.columns),
+                                      _signed(u[:, i]).reshape(-1, d), origin_of, point_names))
+    else:
+        for block, T in effective:
+            motions.append(_as_motion(system, "effective", list(block.bodies), T, origin_of,
+                                      point_names, tree))
+    for comp in floating:
+        moving = [b for b in comp if b in system.col_of]
+        for e in range(d):
+            T = np.zeros((len(moving), d))
+            T[:, e] = 1.0
+            motions.append(_as_motion(system, "floating", moving, T, origin_of, point_names))
     return motions, idle
+
+
+def _dense(system, tree, block, T) -> np.ndarray:
+    """A block's motion as a global vector: its bodies' rows of T, and each
+    carried body the row of its carrier."""
+    d = system.d
+    col = system.col_of
+    vec = np.zeros(len(system.columns) * d)
+    for b, t in zip(block.bodies, T):
+        vec[d * col[b]:d * col[b] + d] = t
+        for u in tree.carried(b):
+            vec[d * col[u]:d * col[u] + d] = t
+    return vec
+
+
+def _signed(v: np.ndarray) -> np.ndarray:
+    """A singular vector with its sign fixed: the first entry above round-off positive."""
+    big = np.flatnonzero(np.abs(v) > 1e-9 * max(float(np.abs(v).max(initial=0.0)), 1e-300))
+    return -v if len(big) and v[big[0]] < 0 else v
 
 
 def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
@@ -472,12 +590,12 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     return out
 
 
-def _as_motion(system: ConstraintSystem, model, kind, vec, point_names, carrier=None) -> Motion:
-    """A global motion vector (scaled) as world twists per moving body, at each
-    body's origin, with words. Bodies carried rigidly by another body of the
-    motion (``carrier[b] != b``) are said to move with it."""
-    d = system.d
-    T = vec.reshape(len(system.columns), d)
+def _as_motion(system: ConstraintSystem, kind, bodies, T, origin_of, point_names, tree=None) -> Motion:
+    """A motion given on some moving bodies (``T``: one scaled twist row per body
+    of ``bodies``) as world twists at each body's origin, with words. With the
+    block ``tree``, the bodies hanging from these are carried rigidly (listed
+    lazily, said to move with their carrier)."""
+    T = np.asarray(T, dtype=float).reshape(len(bodies), system.d)
     if system.planar:
         V = np.column_stack([T[:, 0], T[:, 1], np.zeros(len(T))]) * system.L
         W = np.column_stack([np.zeros(len(T)), np.zeros(len(T)), T[:, 2]])
@@ -489,16 +607,15 @@ def _as_motion(system: ConstraintSystem, model, kind, vec, point_names, carrier=
     if scale <= 0:
         scale = 1.0
     V, W, size = V / scale, W / scale, size / scale
-    origins = np.array([model.body(b).origin for b in system.columns]).reshape(-1, 3)
+    origins = np.array([origin_of[b] for b in bodies]).reshape(-1, 3)
     Vo = V + np.cross(W, origins)
-    twists, words = {}, {}
-    for k, b in enumerate(system.columns):
+    own, words, world = {}, {}, {}
+    for k, b in enumerate(bodies):
         if size[k] < 1e-9:
             continue
-        twists[b] = np.concatenate([Vo[k], W[k]])
-        c = None if carrier is None else carrier.get(b)
-        if c is not None and c != b:
-            words[b] = f"moves rigidly with {c}"
-        else:
-            words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names)
-    return Motion(kind, twists, words)
+        own[b] = np.concatenate([Vo[k], W[k]])
+        world[b] = (V[k], W[k])
+        words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names)
+    carriers = [b for b in own if tree is not None and tree.children.get(b)]
+    twists = _MotionTwists(own, world, carriers, tree, origin_of)
+    return Motion(kind, twists, _MotionWords(words, twists))

@@ -68,8 +68,8 @@ def causes_of(model, sources, row, carried, point_names) -> list[str]:
     point_names : NamedPoints
         Named points, for describing lines.
     """
-    joints = {j.name: j for j in model.joints}
-    contacts = {c.name: c for c in model.contacts}
+    joints = model.joints_by_name
+    contacts = model.contacts_by_name
     js = [joints[s] for s in sources if s in joints]
     cs = [contacts[s] for s in sources if s in contacts]
     scale = point_names.scale

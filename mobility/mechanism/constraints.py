@@ -20,6 +20,7 @@ body) the Jacobian is block diagonal, so ranks and null spaces add over blocks
 """
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -240,10 +241,10 @@ class ConstraintSystem:
             else:
                 root = min(comp, key=order.get)
                 floating.append(sorted(comp, key=order.get))
-            queue = [root]
+            queue = deque([root])
             seen_vertices.add(root)
             while queue:
-                v = queue.pop(0)
+                v = queue.popleft()
                 for k in vertex_blocks.get(v, []):
                     if blocks[k] is not None:
                         continue

@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mobility.linalg import numeric_rank, null_space
+from mobility.screws import cross
 
 __all__ = ["SecondOrder", "block_second_order", "quadratic_forms", "cone_dimension"]
 
@@ -75,7 +76,12 @@ def _wrench_rate(w, V):
     """ẇ of a wrench [f; m] carried by a body of twist V = [v; ω] (world origin)."""
     f, m = w[:3], w[3:]
     v, om = V[:3], V[3:]
-    return np.concatenate([np.cross(om, f), np.cross(v, f) + np.cross(om, m)])
+    return np.concatenate([_cross(om, f), _cross(v, f) + _cross(om, m)])
+
+
+def _cross(a, b) -> np.ndarray:
+    """a × b of two 3-vectors (np.cross costs ~20 µs a call in this inner loop)."""
+    return np.array(cross(a, b))
 
 
 def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
@@ -84,7 +90,7 @@ def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
     d = system.d
     planar = system.planar
     col = {b: i for i, b in enumerate(block.bodies)}
-    joints = {j.name: j for j in system.model.joints}
+    joints = system.model.joints_by_name
     k = K.shape[1]
     rows = [system.rows[r] for r in block.rows]
 
@@ -169,8 +175,11 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
     return best
 
 
-def block_second_order(system, block, A, rank) -> SecondOrder:
-    """The second-order test of one block (``A`` its Jacobian, ``rank`` its rank)."""
+def block_second_order(system, block, A, rank, null=None, stresses=None) -> SecondOrder:
+    """The second-order test of one block (``A`` its Jacobian, ``rank`` its rank;
+    ``null`` an orthonormal basis of its null space and ``stresses`` a basis of
+    its left null space when already known, e.g. from
+    :func:`mobility.linalg.factor_rows`)."""
     n_first = A.shape[1] - rank
     dependent = A.shape[0] - rank
     if dependent == 0:
@@ -181,8 +190,11 @@ def block_second_order(system, block, A, rank) -> SecondOrder:
     if any(system.rows[r].kind == "contact" for r in block.rows):
         return SecondOrder(n_first, None, False,
                            "a loop with contacts: their second order needs the surfaces' curvature")
-    K = null_space(A, rank)
-    stresses = null_space(A.T, rank)  # the states of self-stress: left null space of A
+    K = null_space(A, rank) if null is None else null
+    if stresses is None:
+        stresses = null_space(A.T, rank)  # the states of self-stress: left null space of A
+    else:
+        stresses = np.linalg.qr(stresses)[0]  # an orthonormal basis of the same space
     M = quadratic_forms(system, block, A, K, stresses)
     dim = cone_dimension(M)
     if dim == n_first:

@@ -1,0 +1,140 @@
+"""Scalable mechanisms for the benchmarks (and for tests that need big inputs).
+
+Each generator returns the file as a dict (``*_dict``), as YAML text, or as a
+validated :class:`mobility.model.Model` (``*_model``), so the load time can be
+measured apart from the analysis.
+
+- :func:`comb` — planar: N + 1 parallel cranks of equal length pinned to ground
+  at (i, 0) and all pinned to one coupler. Count 2 − N, mobility 1, dependent
+  N − 1: one biconnected block of 4(N + 1) rows × 3(N + 2) columns.
+- :func:`chain` — spatial: N parallelogram four-bars (parallel z axes), each on
+  its own base body, the bases joined in series by revolutes with axes along x
+  (across the four-bars'). Mobility 2N, dependent 3N, 2N blocks (N four-bars,
+  N single revolutes): 25 N rows × 24 N columns.
+- :func:`ladder` — planar: N cells stacked, each a rung carried on ``uprights``
+  parallel uprights of equal length (2 uprights: a parallelogram, 3: a double
+  parallelogram with one dependent equation). One biconnected block of
+  2·uprights·2·N rows; mobility N, dependent (uprights − 2)·N.
+
+Examples
+--------
+>>> from mobility.mechanism.analysis import analyze
+>>> r = analyze(comb_model(5)); (r.count, r.mobility, r.dependent)
+(-3, 1, 4)
+>>> r = analyze(chain_model(2)); (r.mobility, r.dependent, len(r.blocks))
+(4, 6, 4)
+>>> r = analyze(ladder_model(3)); (r.mobility, r.dependent)
+(3, 3)
+"""
+from __future__ import annotations
+
+import yaml
+
+__all__ = ["comb", "comb_model", "chain", "chain_model", "ladder", "ladder_model", "to_model"]
+
+
+def _R(name, a, b, point, axis=None):
+    j = {"name": name, "type": "R", "bodies": [a, b], "point": list(point)}
+    if axis is not None:
+        j["axis"] = list(axis)
+    return j
+
+
+def comb_dict(n: int) -> dict:
+    """N + 1 cranks from (i, 0) to (i + 0.5, 1), all pinned to one coupler."""
+    bodies = ["ground", "coupler"] + [f"crank{i}" for i in range(n + 1)]
+    joints = []
+    for i in range(n + 1):
+        joints.append(_R(f"G{i}", "ground", f"crank{i}", (i, 0)))
+        joints.append(_R(f"C{i}", f"crank{i}", "coupler", (i + 0.5, 1)))
+    return {"name": f"comb of {n + 1} cranks", "space": "planar", "bodies": bodies, "joints": joints}
+
+
+def chain_dict(n: int) -> dict:
+    """N parallelograms in series, each on a base turning about x on the one before."""
+    bodies, joints = ["ground"], []
+    prev = "ground"
+    for k in range(n):
+        base, crank, coupler, rocker = f"base{k}", f"crank{k}", f"coupler{k}", f"rocker{k}"
+        bodies += [base, crank, coupler, rocker]
+        x0, z = 3.0 * k, 0.25 * k
+        joints.append(_R(f"X{k}", prev, base, (x0, 0, z), (1, 0, 0)))
+        pts = [(x0, 0), (x0 + 0.5, 1), (x0 + 2.5, 1), (x0 + 2, 0)]
+        pairs = [(base, crank), (crank, coupler), (coupler, rocker), (rocker, base)]
+        for i, ((x, y), (a, b)) in enumerate(zip(pts, pairs)):
+            joints.append(_R(f"J{k}_{i}", a, b, (x, y, z), (0, 0, 1)))
+        prev = base
+    return {"name": f"chain of {n} parallelograms", "bodies": bodies, "joints": joints}
+
+
+def ladder_dict(n: int, uprights: int = 3) -> dict:
+    """N rungs, rung k (k = 1..N) carried on the rung below by ``uprights`` equal uprights."""
+    if uprights < 2:
+        raise ValueError("a ladder cell needs at least two uprights")
+    bodies, joints = ["ground"], []
+    below = "ground"
+    for k in range(1, n + 1):
+        rung = f"rung{k}"
+        bodies.append(rung)
+        for u in range(uprights):
+            up = f"up{k}_{u}"
+            bodies.append(up)
+            joints.append(_R(f"L{k}_{u}", below, up, (2 * u + 0.3 * (k - 1), k - 1)))
+            joints.append(_R(f"U{k}_{u}", up, rung, (2 * u + 0.3 * k, k)))
+        below = rung
+    return {"name": f"ladder of {n} cells", "space": "planar", "bodies": bodies, "joints": joints}
+
+
+def to_yaml(d: dict) -> str:
+    return yaml.safe_dump(d, sort_keys=False)
+
+
+def to_model(d: dict):
+    """The validated model of a generated file (through the ordinary reader)."""
+    from mobility.format import loads_model
+    return loads_model(to_yaml(d), file=d["name"])
+
+
+def comb(n: int) -> str:
+    return to_yaml(comb_dict(n))
+
+
+def chain(n: int) -> str:
+    return to_yaml(chain_dict(n))
+
+
+def ladder(n: int, uprights: int = 3) -> str:
+    return to_yaml(ladder_dict(n, uprights))
+
+
+def comb_model(n: int):
+    return to_model(comb_dict(n))
+
+
+def chain_model(n: int):
+    return to_model(chain_dict(n))
+
+
+def ladder_model(n: int, uprights: int = 3):
+    return to_model(ladder_dict(n, uprights))
+
+
+def tree_dict(n: int, shape: str = "serial") -> dict:
+    """Trees: ``serial`` (n revolutes in series), ``star`` (n bodies pinned to
+    ground), ``floating`` (n free bodies, no joints)."""
+    bodies = ["ground"] + [f"b{i}" for i in range(n)]
+    joints = []
+    if shape == "serial":
+        prev = "ground"
+        for i in range(n):
+            joints.append(_R(f"R{i}", prev, f"b{i}", (i, 0.1 * (i % 7), 0), (0, (i % 2), 1 - (i % 2))))
+            prev = f"b{i}"
+    elif shape == "star":
+        joints = [_R(f"R{i}", "ground", f"b{i}", (i, 0, 0), (0, 0, 1)) for i in range(n)]
+    elif shape != "floating":
+        raise ValueError(shape)
+    return {"name": f"{shape} tree of {n}", "bodies": bodies, "joints": joints}
+
+
+def tree_model(n: int, shape: str = "serial"):
+    return to_model(tree_dict(n, shape))
