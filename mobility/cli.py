@@ -31,6 +31,9 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--exact", action="store_true", help="rank in exact rational arithmetic (sympy)")
     a.add_argument("--rtol", type=float, default=None,
                    help="relative singular-value tolerance of the floating rank (default 1e-9)")
+    a.add_argument("--detail", action="store_true",
+                   help="every dependent equation and every carried body in full (default: repeated "
+                        "patterns once, with where)")
 
     c = sub.add_parser("check", help="run the files' expect blocks")
     c.add_argument("paths", nargs="*", metavar="PATH")
@@ -98,9 +101,9 @@ def cmd_analyze(args) -> int:
     models = [load_model(f) for f in args.files]  # refuse before computing anything
     results = [analyze(m, exact=args.exact, rtol=rtol) for m in models]
     if args.json:
-        _emit_json([r.to_dict() for r in results], len(results) > 1)
+        _emit_json([r.to_dict(detail=args.detail) for r in results], len(results) > 1)
     else:
-        print("\n\n".join(mobility_text(r, m.file) for r, m in zip(results, models)))
+        print("\n\n".join(mobility_text(r, m.file, detail=args.detail) for r, m in zip(results, models)))
     return EXIT_OK
 
 

@@ -29,6 +29,7 @@ References
 """
 from __future__ import annotations
 
+import re
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -45,7 +46,7 @@ from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
 from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
 
-__all__ = ["analyze", "MobilityResult", "Dependency", "Motion", "tally"]
+__all__ = ["analyze", "MobilityResult", "Dependency", "Motion", "tally", "dependency_patterns"]
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,11 @@ class Motion:
         own = getattr(self.twists, "_own", None)
         return list(self.twists) if own is None else list(own)
 
+    def carried_counts(self) -> list:
+        """``[(body, n)]``: each body of :meth:`own` that carries n others rigidly."""
+        tw = self.twists
+        return [(c, tw._tree.below(c)) for c in getattr(tw, "_carriers", ())]
+
     def to_dict(self, detail: bool = False) -> dict:
         """JSON: every moving body with ``detail``; by default the bodies that
         move by themselves, and under ``carried`` how many bodies each of them
@@ -100,8 +106,7 @@ class Motion:
             carried = []
         else:
             names = self.own()
-            tw = self.twists
-            carried = [{"with": c, "bodies": tw._tree.below(c)} for c in getattr(tw, "_carriers", ())]
+            carried = [{"with": c, "bodies": n} for c, n in self.carried_counts()]
         out = {"kind": self.kind,
                "bodies": {b: {"twist": [float(x) for x in self.twists[b]], "description": self.words[b]}
                           for b in names}}
@@ -156,6 +161,7 @@ class MobilityResult:
     exact: dict | None = None
     notes: tuple = field(default=())
     second_order: dict | None = None
+    _model_names: frozenset = field(default=frozenset(), repr=False, compare=False)
 
     @property
     def effective_mobility(self) -> int:
@@ -165,7 +171,29 @@ class MobilityResult:
     def clear(self) -> bool:
         return all(b.clear for b in self.blocks)
 
-    def to_dict(self) -> dict:
+    def patterns(self) -> list:
+        """The dependencies grouped by pattern (:func:`dependency_patterns`)."""
+        return dependency_patterns(self.dependencies, self._names())
+
+    def _names(self) -> frozenset:
+        return frozenset(self._model_names)
+
+    def to_dict(self, detail: bool = False) -> dict:
+        """The JSON of ``mobility analyze``. By default each repeated dependency
+        pattern is given once, with ``count`` and ``where`` (the dependent
+        equation of every occurrence), and each motion lists the bodies that
+        move by themselves (see :meth:`Motion.to_dict`); ``detail=True`` gives
+        one entry per dependent equation and every body of every motion.
+        ``dependent_constraints`` is always complete."""
+        if detail:
+            deps = [dep.to_dict() for dep in self.dependencies]
+        else:
+            deps = []
+            for first, members in self.patterns():
+                e = first.to_dict()
+                e["count"] = len(members)
+                e["where"] = [m.row.to_dict() for m in members]
+                deps.append(e)
         d = {
             "name": self.name, "space": self.space, "bodies": self.bodies,
             "moving_bodies": self.moving_bodies, "joints": self.joints, "contacts": self.contacts,
@@ -180,14 +208,76 @@ class MobilityResult:
             "tally": [{"item": label, "value": v} for label, v in self.tally],
             "rank_evidence": {"rtol": self.rtol, "clear": self.clear,
                               "blocks": [b.to_dict() for b in self.blocks]},
-            "dependencies": [dep.to_dict() for dep in self.dependencies],
-            "motions": [m.to_dict() for m in self.motions],
+            "dependencies": deps,
+            "motions": [m.to_dict(detail) for m in self.motions],
             "floating": [list(c) for c in self.floating],
             "notes": list(self.notes),
         }
         if self.exact is not None:
             d["exact"] = self.exact
         return d
+
+
+_TOKEN = re.compile(r"([\w.\-]+)")
+_NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$", re.IGNORECASE)
+
+
+def _pattern_key(dep: Dependency, names) -> tuple:
+    """What a dependency looks like with its names and numbers taken out: the
+    dependent component, the components of the equations it repeats, and the
+    words of what is carried and why (as :mod:`mobility.mechanism.causes` and
+    :mod:`mobility.screws` wrote them); in the equations, each joint or
+    contact name replaced by its order of first appearance, in the words every
+    name by ``<>`` and every number by ``#``. The
+    same cause in another loop of the same shape gives the same key."""
+    seen: dict = {}
+
+    def name(n: str) -> str:
+        return seen.setdefault(n, f"<{len(seen)}>")
+
+    def text(t: str) -> str:
+        parts = _TOKEN.split(t)
+        for k in range(1, len(parts), 2):
+            tok = parts[k]
+            if tok in names:  # in words, any name (their order follows the points')
+                parts[k] = "<>"
+            elif _NUMBER.match(tok):
+                parts[k] = "#"
+        return "".join(parts)
+
+    return (dep.row.kind, name(dep.row.source), dep.row.component,
+            tuple((name(r.source), r.component) for r, _ in dep.repeats),
+            tuple((tuple(name(x) for x in srcs), text(words)) for srcs, _, words in dep.carried),
+            tuple(text(c) for c in dep.causes))
+
+
+def dependency_patterns(dependencies, names) -> list:
+    """Group dependencies that repeat one pattern (:func:`_pattern_key`):
+    ``[(first, members)]`` in order of first appearance, ``members`` all of the
+    group's dependencies (``first`` included) in order. ``names``: the model's
+    joint, contact and body names.
+
+    Two doors, each on two hinges with one axis: the same five dependencies twice.
+
+    >>> from mobility.format import loads_model
+    >>> doors = loads_model('''
+    ... bodies: [ground, d1, d2]
+    ... joints:
+    ...   - {name: top1, type: R, bodies: [ground, d1], point: [0, 0, 2], axis: [0, 0, 1]}
+    ...   - {name: bottom1, type: R, bodies: [ground, d1], point: [0, 0, 0], axis: [0, 0, 1]}
+    ...   - {name: top2, type: R, bodies: [ground, d2], point: [3, 0, 2], axis: [0, 0, 1]}
+    ...   - {name: bottom2, type: R, bodies: [ground, d2], point: [3, 0, 0], axis: [0, 0, 1]}
+    ... ''')
+    >>> r = analyze(doors)
+    >>> [(first.row.label(), [m.row.source for m in members]) for first, members in r.patterns()][:2]
+    [('bottom1 force along x', ['bottom1', 'bottom2']), ('bottom1 force along y', ['bottom1', 'bottom2'])]
+    >>> len(r.patterns()), r.dependent
+    (5, 10)
+    """
+    groups: dict = {}
+    for dep in dependencies:
+        groups.setdefault(_pattern_key(dep, names), []).append(dep)
+    return [(members[0], members) for members in groups.values()]
 
 
 def tally(model: Model) -> tuple:
@@ -326,6 +416,8 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
         dependencies=tuple(dependencies), motions=tuple(motions), tally=tally(model),
         blocks=tuple(block_ranks), floating=tuple(tuple(c) for c in floating), rtol=rtol,
         exact=exact_info, notes=tuple(notes), second_order=second_order,
+        _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]
+                               + [c.name for c in model.contacts]),
     )
 
 

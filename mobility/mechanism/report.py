@@ -41,9 +41,11 @@ def verdict(r: MobilityResult) -> str:
                else "1 constraint equation repeats the others"))
 
 
-def mobility_text(r: MobilityResult, file: str | None = None) -> str:
+def mobility_text(r: MobilityResult, file: str | None = None, detail: bool = False) -> str:
     """The report of ``mobility analyze``: the tally, the rank, the verdict,
-    the dependent constraints with their reasons, and the motions."""
+    the dependent constraints with their reasons, and the motions. A pattern of
+    dependency repeated in several places is given once with the places, and a
+    motion names the bodies it carries rigidly by count, unless ``detail``."""
     out = []
     title = r.name + (f"  ({file})" if file and file != r.name else "")
     out.append(title)
@@ -91,8 +93,14 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
         out.append("")
         out.append("  Dependent constraints (later equations in file order are named; "
                    "each repeats the ones listed)")
-        for k, dep in enumerate(r.dependencies, 1):
+        groups = [(dep, [dep]) for dep in r.dependencies] if detail else r.patterns()
+        for k, (dep, members) in enumerate(groups, 1):
             out.append(f"    {k}. {dep.row.source}: {dep.row.component}")
+            if len(members) > 1:
+                where = ", ".join(m.row.source for m in members[:8])
+                more = f", … {members[-1].row.source}" if len(members) > 8 else ""
+                out.append(f"       the same in each of {len(members)} places ({where}{more}; "
+                           "all listed with --detail); for the first:")
             rep = ", ".join(f"{row.source} {row.component}" for row, _ in dep.repeats[:6])
             more = f" … ({len(dep.repeats)} in all)" if len(dep.repeats) > 6 else ""
             if rep:
@@ -100,7 +108,7 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
             for srcs, _, words in dep.carried:
                 by = f"alike by {', '.join(srcs)}" if len(srcs) > 1 else f"by {srcs[0]}"
                 out.append(f"       carried {by}: {words}")
-            if k > 1 and dep.causes == r.dependencies[k - 2].causes:
+            if k > 1 and dep.causes == groups[k - 2][0].causes:
                 out.append("       why: as above")
             else:
                 for c in dep.causes:
@@ -111,8 +119,12 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
         for k, m in enumerate(r.motions, 1):
             label = {"idle": "idle", "effective": "motion", "floating": "floating"}[m.kind]
             out.append(f"    {k}. {label}:")
-            for b, words in m.words.items():
-                out.append(f"       {b}: {words}")
+            for b in (m.twists if detail else m.own()):
+                out.append(f"       {b}: {m.words[b]}")
+            if not detail:
+                for c, n in m.carried_counts():
+                    out.append(f"       and {n} bod{'y' if n == 1 else 'ies'} hanging from {c} "
+                               "move rigidly with it")
     for n in r.notes:
         out.append(f"  note: {n}")
     return "\n".join(out)
