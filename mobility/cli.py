@@ -58,6 +58,9 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--exact", action="store_true", help="rank in exact rational arithmetic (sympy)")
     a.add_argument("--rtol", type=float, default=None,
                    help="relative singular-value tolerance of the floating rank (default 1e-9)")
+    a.add_argument("--detail", action="store_true",
+                   help="every dependent equation and every carried body in full (default: repeated "
+                        "patterns once, with where)")
 
     c = sub.add_parser("check", help="run the files' expect blocks")
     c.add_argument("paths", nargs="*", metavar="PATH")
@@ -130,11 +133,11 @@ def cmd_analyze(args) -> int:
     # Every file is read before anything is computed: a malformed file refuses the whole
     # run (nothing half-computed); a file that does not exist is reported and the others
     # are still analysed (exit 2 at the end).
-    from pathlib import Path
+    import os
     loaded = []
     for f in args.files:
         path = _model_path(f)
-        if not Path(path).is_file():
+        if not os.path.lexists(path):  # never raises (a 300-character name is "missing")
             loaded.append((f, InputError(str(f), "", "an existing mechanism file or a catalog name",
                                          "no such file")))
         else:
@@ -147,7 +150,7 @@ def cmd_analyze(args) -> int:
             out.append({"file": str(f), "error": str(m)} if args.json else None)
             continue
         r = analyze(m, exact=args.exact, rtol=rtol)
-        out.append(r.to_dict() if args.json else mobility_text(r, m.file))
+        out.append(r.to_dict(detail=args.detail) if args.json else mobility_text(r, m.file, detail=args.detail))
     if args.json:
         _emit_json(out, len(out) > 1)
     else:
@@ -161,8 +164,9 @@ def _model_path(f: str):
     from pathlib import Path
 
     from mobility.check import catalog_path
+    import os
     p = Path(f)
-    if not p.exists() and p.name == f and not p.suffix:
+    if not os.path.lexists(f) and p.name == f and not p.suffix:
         try:
             return catalog_path(f)
         except KeyError:

@@ -25,8 +25,8 @@ Examples
 """
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
+from functools import cached_property
 from fractions import Fraction
 from typing import Any
 
@@ -184,11 +184,22 @@ class Model:
         return tuple(b.name for b in self.bodies if b.name != self.ground)
 
     def body(self, name: str) -> Body:
-        return self._bodies_by_name[name]  # KeyError for an unknown name
+        return self.bodies_by_name[name]
 
-    @functools.cached_property
-    def _bodies_by_name(self) -> dict:
+    @cached_property
+    def bodies_by_name(self) -> dict:
+        """Name → :class:`Body` (built once: a lookup is O(1))."""
         return {b.name: b for b in self.bodies}
+
+    @cached_property
+    def joints_by_name(self) -> dict:
+        """Name → :class:`Joint`."""
+        return {j.name: j for j in self.joints}
+
+    @cached_property
+    def contacts_by_name(self) -> dict:
+        """Name → :class:`Contact`."""
+        return {c.name: c for c in self.contacts}
 
     def graph(self) -> nx.MultiGraph:
         """The body–joint–contact graph: nodes are body names (attribute

@@ -159,8 +159,8 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
     Returns a list of :class:`Cause`, never empty: ``special`` when no pattern
     fits.
     """
-    joints = {j.name: j for j in model.joints}
-    contacts = {c.name: c for c in model.contacts}
+    joints = model.joints_by_name
+    contacts = model.contacts_by_name
     wrench_of = {s: w for srcs, w in carried for s in srcs}
     sources = list(wrench_of)
     js = [joints[s] for s in sources if s in joints]
