@@ -54,7 +54,7 @@ def direction_scaled(v) -> np.ndarray | None:
     neither overflows (``1e160 * a``) nor underflows (``1e-320 * a``), and a
     moderate vector keeps its exact bits.
 
-    >>> direction_scaled([1e-320, 0.0, 0.0]).tolist()
+    >>> direction_scaled([2.0 ** -1070, 0.0, 0.0]).tolist()
     [0.5, 0.0, 0.0]
     >>> direction_scaled([-0.0, 0.0, 0.0]) is None
     True
