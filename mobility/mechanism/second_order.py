@@ -48,7 +48,7 @@ import numpy as np
 
 from mobility.linalg import numeric_rank, null_space
 
-__all__ = ["SecondOrder", "block_second_order", "quadratic_forms", "cone_dimension"]
+__all__ = ["SecondOrder", "block_second_order", "quadratic_forms", "cone_dimension", "cone_points"]
 
 
 @dataclass(frozen=True)
@@ -115,23 +115,26 @@ def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
     return 0.5 * (M + np.transpose(M, (0, 2, 1)))
 
 
-def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
-    """dim of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k), from sampled
-    points of it: the largest k − rank(gradients) at points reached by
-    Gauss–Newton from random starts on the unit sphere; 0 if none is reached.
-
-    >>> cone_dimension(np.array([[[1.0, 0], [0, -1]]]))   # c1² − c2² = 0: two lines
-    1
-    >>> cone_dimension(np.array([[[1.0, 0], [0, 1]]]))    # c1² + c2² = 0: the origin
-    0
+def cone_points(M, tol=1e-8, samples=64, seed=0, stop_early=True) -> list:
+    """Sampled points of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k):
+    ``(c, local dimension)`` pairs, c on the unit sphere, reached by Gauss–Newton
+    on the sphere from random starts; the local dimension is k − rank of the
+    forms' gradients there. ``stop_early`` stops once a (k−1)-dimensional point
+    is found (enough for the dimension). With no forms (or all zero) every
+    direction is in the cone: random unit vectors of local dimension k.
     """
     M = np.asarray(M, dtype=float)
     s, k, _ = M.shape
-    if s == 0 or k == 0:
-        return k
+    rng = np.random.default_rng(seed)
+    if k == 0:
+        return []
+    if s == 0 or np.abs(M).max() <= tol:
+        out = []
+        for _ in range(min(samples, 2 * k + 2)):
+            c = rng.normal(size=k)
+            out.append((c / np.linalg.norm(c), k))
+        return out
     scale = max(float(np.abs(M).max()), 1e-300)
-    if np.abs(M).max() <= tol:
-        return k
     M = M / scale
     # Keep an independent set of forms: dependent ones (say, the same form from
     # two self-stresses) add nothing but ill-conditioned Newton steps.
@@ -139,8 +142,7 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
     keep = sv > 1e-9 * sv[0]
     M = (vt[keep] * sv[keep, None]).reshape(-1, k, k)
     M = 0.5 * (M + np.transpose(M, (0, 2, 1)))
-    rng = np.random.default_rng(seed)
-    best = 0
+    out = []
     for _ in range(samples):
         c = rng.normal(size=k)
         c /= np.linalg.norm(c)
@@ -150,8 +152,10 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
                 break
             # Newton on the sphere: the gradients projected on its tangent plane
             # (a radial step would be undone by the normalisation)
-            Jg = 2 * np.einsum("sij,j->si", M, c)
-            Jg = Jg - np.outer(Jg @ c, c)
+            G = 2 * np.einsum("sij,j->si", M, c)
+            Jg = G - np.outer(G @ c, c)
+            if np.abs(Jg).max() <= 1e-9 * max(float(np.abs(G).max()), 1e-300):
+                break  # the gradients are radial: no move on the sphere lowers the forms
             step, *_ = np.linalg.lstsq(Jg, -r, rcond=1e-10)
             c = c + step
             nc = np.linalg.norm(c)
@@ -163,10 +167,28 @@ def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
             continue
         Jg = 2 * np.einsum("sij,j->si", M, c)
         rank = numeric_rank(Jg, 1e-6).rank if Jg.size else 0
-        best = max(best, k - rank)
-        if best == k - 1:
+        out.append((c, k - rank))
+        if stop_early and k - rank == k - 1:
             break
-    return best
+    return out
+
+
+def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
+    """dim of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k), from sampled
+    points of it (:func:`cone_points`): the largest local dimension found; 0 if
+    no point is reached.
+
+    >>> cone_dimension(np.array([[[1.0, 0], [0, -1]]]))   # c1² − c2² = 0: two lines
+    1
+    >>> cone_dimension(np.array([[[1.0, 0], [0, 1]]]))    # c1² + c2² = 0: the origin
+    0
+    """
+    M = np.asarray(M, dtype=float)
+    s, k, _ = M.shape
+    if s == 0 or k == 0 or np.abs(M).max() <= tol:
+        return k
+    pts = cone_points(M, tol, samples, seed)
+    return max((d for _, d in pts), default=0)
 
 
 def block_second_order(system, block, A, rank) -> SecondOrder:
