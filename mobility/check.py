@@ -3,7 +3,9 @@ and find the bundled catalog.
 
 An ``expect`` block holds any keys of the JSON of ``mobility analyze`` or
 ``mobility grasp`` (``count``, ``mobility``, ``dependent``, ``idle``, ``G``,
-``classes``, ``form_closure``…). Integers and booleans must match exactly,
+``classes``, ``form_closure``…), and ``finite_mobility`` / ``branches``
+(from ``mobility analyze --finite``: the decided finite mobility, null when
+undecided, and how many branches of motion pass through the configuration). Integers and booleans must match exactly,
 floats within 1e-6 relative (1e-9 absolute), matrices elementwise within 1e-9,
 mappings key by key.
 """
@@ -26,6 +28,7 @@ ANALYZE_KEYS = {"name", "space", "bodies", "moving_bodies", "joints", "contacts"
                 "dependent_constraints", "effective_mobility", "second_order_mobility"}
 GRASP_KEYS = {"G", "J", "G_tilde", "J_tilde", "H", "classes", "class_details", "form_closure",
               "frictional_form_closure", "force_closure", "closure", "quality"}
+FINITE_KEYS = {"finite_mobility", "branches", "finite"}  # analyze --finite
 SUFFIXES = (".yaml", ".yml", ".json")
 
 
@@ -130,8 +133,12 @@ def check_model(model: Model, exact: bool = False) -> CheckResult:
     expect = model.expect or {}
     found: dict = {}
     keys = list(expect)
-    if any(k in ANALYZE_KEYS for k in keys) or not keys:
-        found.update(analyze(model, exact=exact).to_dict())
+    finite = any(k in FINITE_KEYS for k in keys)
+    if any(k in ANALYZE_KEYS for k in keys) or not keys or finite:
+        found.update(analyze(model, exact=exact, finite=finite).to_dict())
+    if finite:  # finite_mobility: the decided finite mobility (None when undecided)
+        found["finite_mobility"] = found["finite"]["mobility"]
+        found["branches"] = found["finite"]["branch_count"]
     if any(k in GRASP_KEYS for k in keys):
         from mobility.grasp import analyze_grasp
 
@@ -141,7 +148,7 @@ def check_model(model: Model, exact: bool = False) -> CheckResult:
         if k not in found:
             raise InputError(model.file, f"expect.{k}",
                              "a key of the analyze or grasp results: "
-                             + ", ".join(sorted(ANALYZE_KEYS | GRASP_KEYS)), repr(k))
+                             + ", ".join(sorted(ANALYZE_KEYS | GRASP_KEYS | FINITE_KEYS)), repr(k))
         exp = expect[k]
         if isinstance(exp, list) and not _numeric_list(exp):
             mismatches += [] if exp == found[k] else [(k, exp, found[k])]

@@ -31,6 +31,8 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--exact", action="store_true", help="rank in exact rational arithmetic (sympy)")
     a.add_argument("--rtol", type=float, default=None,
                    help="relative singular-value tolerance of the floating rank (default 1e-9)")
+    a.add_argument("--finite", action="store_true",
+                   help="bracket the finite mobility: branches, shaky, kinematotropic")
 
     c = sub.add_parser("check", help="run the files' expect blocks")
     c.add_argument("paths", nargs="*", metavar="PATH")
@@ -53,6 +55,20 @@ def _parser() -> argparse.ArgumentParser:
     k.add_argument("file", metavar="FILE")
     k.add_argument("--json", action="store_true")
     k.add_argument("--write", metavar="OUT", help="write the file with explicit contacts to OUT")
+
+    mv = sub.add_parser("move", help="trace the motion by continuation: path and events")
+    mv.add_argument("file", metavar="FILE")
+    how = mv.add_mutually_exclusive_group()
+    how.add_argument("--along", type=int, default=1, metavar="K",
+                     help="follow the K-th free motion (default 1)")
+    how.add_argument("--drive", metavar="JOINT", help="drive by this joint's value")
+    mv.add_argument("--steps", type=int, default=100, metavar="N", help="steps (default 100)")
+    mv.add_argument("--step", type=float, default=0.05, metavar="H",
+                    help="initial step, dimensionless arclength (default 0.05)")
+    mv.add_argument("--range", metavar="LO,HI", help="stop when the driving joint leaves [LO, HI]")
+    out = mv.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="path and events as JSON")
+    out.add_argument("--csv", action="store_true", help="one row a step")
 
     sub.add_parser("catalog", help="list the bundled catalog")
     return p
@@ -96,7 +112,7 @@ def cmd_analyze(args) -> int:
     if not (0 < rtol < 1):
         raise InputError("<command line>", "--rtol", "a tolerance between 0 and 1", repr(args.rtol))
     models = [load_model(f) for f in args.files]  # refuse before computing anything
-    results = [analyze(m, exact=args.exact, rtol=rtol) for m in models]
+    results = [analyze(m, exact=args.exact, rtol=rtol, finite=args.finite) for m in models]
     if args.json:
         _emit_json([r.to_dict() for r in results], len(results) > 1)
     else:
@@ -187,6 +203,29 @@ def cmd_contacts(args) -> int:
     return EXIT_OK
 
 
+def cmd_move(args) -> int:
+    from mobility.format import load_model
+    from mobility.mechanism.continuation import move, path_csv, path_text
+
+    model = load_model(args.file)
+    rng = None
+    if args.range is not None:
+        rng = tuple(_floats(args.range, "--range"))
+        if len(rng) != 2 or rng[0] >= rng[1] or args.drive is None:
+            raise InputError("<command line>", "--range", "LO,HI with LO < HI, and --drive", args.range)
+    if args.along < 1:
+        raise InputError("<command line>", "--along", "a motion number ≥ 1", str(args.along))
+    result = move(model, drive=args.drive, along=args.along, steps=args.steps, step=args.step,
+                  joint_range=rng)
+    if args.json:
+        _emit_json([result.to_dict()], False)
+    elif args.csv:
+        sys.stdout.write(path_csv(result))
+    else:
+        print(path_text(result))
+    return EXIT_OK
+
+
 def cmd_catalog(args) -> int:
     from mobility.check import catalog_files
     from mobility.format import load_model
@@ -198,7 +237,8 @@ def cmd_catalog(args) -> int:
 
 
 COMMANDS = {"analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
-            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
+            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog,
+            "move": cmd_move}
 
 
 def _join_vector_options(argv: list) -> list:
@@ -207,7 +247,7 @@ def _join_vector_options(argv: list) -> list:
     out, i = [], 0
     while i < len(argv):
         tok = argv[i]
-        if tok in ("--qdot", "--twist") and i + 1 < len(argv) and argv[i + 1].startswith("-"):
+        if tok in ("--qdot", "--twist", "--range") and i + 1 < len(argv) and argv[i + 1].startswith("-"):
             out.append(f"{tok}={argv[i + 1]}")
             i += 2
             continue

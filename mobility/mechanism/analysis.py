@@ -137,6 +137,7 @@ class MobilityResult:
     exact: dict | None = None
     notes: tuple = field(default=())
     second_order: dict | None = None
+    finite: dict | None = None  # analyze(finite=True): mobility.mechanism.finite
 
     @property
     def effective_mobility(self) -> int:
@@ -168,6 +169,8 @@ class MobilityResult:
         }
         if self.exact is not None:
             d["exact"] = self.exact
+        if self.finite is not None:
+            d["finite"] = self.finite
         return d
 
 
@@ -213,7 +216,7 @@ def _point_names(model: Model) -> NamedPoints:
     return NamedPoints(names)
 
 
-def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityResult:
+def analyze(model: Model, exact: bool = False, rtol: float = RTOL, finite: bool = False) -> MobilityResult:
     """Count, rank, dependent constraints, motions and idle freedoms of a model.
 
     Parameters
@@ -226,6 +229,9 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     rtol : float
         Relative tolerance of the floating-point rank (``σ > rtol·σ_max``), on
         the dimensionless Jacobian.
+    finite : bool
+        Also bracket the finite mobility (:func:`mobility.mechanism.finite.finite_mobility`):
+        the result's ``finite`` (JSON key ``finite``).
 
     Examples
     --------
@@ -306,7 +312,14 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
         dependencies=tuple(dependencies), motions=tuple(motions), tally=tally(model),
         blocks=tuple(block_ranks), floating=tuple(tuple(c) for c in floating), rtol=rtol,
         exact=exact_info, notes=tuple(notes), second_order=second_order,
+        finite=_finite(model, rtol) if finite else None,
     )
+
+
+def _finite(model, rtol) -> dict:
+    from mobility.mechanism.finite import finite_mobility
+
+    return finite_mobility(model, rtol=rtol).to_dict()
 
 
 def _second_order_summary(blocks, mobility) -> dict:

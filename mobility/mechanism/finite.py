@@ -438,6 +438,14 @@ class FiniteResult:
         return any(b.kinematotropic for _, _, b in self.blocks)
 
     @property
+    def branch_count(self) -> int:
+        """How many branches of motion pass through here: the product over the
+        blocks that move of their branch counts (blocks are independent), 0 when
+        nothing moves."""
+        counts = [len(b.branches) for _, _, b in self.blocks if b.branches]
+        return int(np.prod(counts)) if counts else 0
+
+    @property
     def branches(self) -> list:
         """The branches crossing here: those of the singular blocks (a regular
         system has one branch, its whole motion)."""
@@ -482,7 +490,8 @@ class FiniteResult:
                              "tangent": tangent, "points": br.points, "shaky": br.shaky,
                              "half": br.half})
         return {"mobility": self.mobility, "lower": self.lower, "upper": self.upper,
-                "decided": self.decided, "branches": branches, "shaky": self.shaky,
+                "decided": self.decided, "branches": branches, "branch_count": self.branch_count,
+                "shaky": self.shaky,
                 "kinematotropic": self.kinematotropic, "instantaneous": self.instantaneous,
                 "blocks": [{"root": root, "bodies": list(bodies), "instantaneous": b.instantaneous,
                             "second_order": b.second_order, "lower": b.lower, "upper": b.upper,

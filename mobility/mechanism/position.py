@@ -90,11 +90,12 @@ class Poses:
 
 
 def _hat(w):
-    """Skew matrices of a stack of 3-vectors (..., 3) -> (..., 3, 3)."""
-    z = np.zeros(w.shape[:-1])
-    return np.stack([np.stack([z, -w[..., 2], w[..., 1]], -1),
-                     np.stack([w[..., 2], z, -w[..., 0]], -1),
-                     np.stack([-w[..., 1], w[..., 0], z], -1)], -2)
+    """Skew matrices of a stack of 3-vectors (n, 3) -> (n, 3, 3)."""
+    W = np.zeros(w.shape[:-1] + (3, 3))
+    W[..., 0, 1], W[..., 0, 2] = -w[..., 2], w[..., 1]
+    W[..., 1, 0], W[..., 1, 2] = w[..., 2], -w[..., 0]
+    W[..., 2, 0], W[..., 2, 1] = -w[..., 1], w[..., 0]
+    return W
 
 
 def _vee_asym(S):
@@ -408,6 +409,25 @@ class PositionSystem:
         if self.planar:
             row = row[:, :, _PLANAR_COMPONENTS]
         return q, row.reshape(-1)
+
+    def joint_values(self, x: Poses, joints) -> dict:
+        """{name: q} of several revolute/helical/cylindrical (angle) and prismatic
+        (slide, world units) joints at once (see :meth:`joint_value`)."""
+        sy = self.system
+        ground = self.nb
+        R, t = self._all(x)
+        out = {}
+        rot = [j for j in joints if j.type != "prismatic"]
+        if rot:
+            p = [sy.col_of.get(j.parent, ground) for j in rot]
+            c = [sy.col_of.get(j.child, ground) for j in rot]
+            a = np.array([j.axis for j in rot], float)
+            th, _ = _turn_angle(R[p], R[c], a, False)
+            out.update({j.name: float(v) for j, v in zip(rot, th)})
+        for j in joints:
+            if j.type == "prismatic":
+                out[j.name] = self.joint_value(x, j)[0]
+        return {j.name: out[j.name] for j in joints}
 
     def world_poses(self, x: Poses) -> dict:
         """Each moving body's pose in world units as a 4 x 4 matrix mapping its

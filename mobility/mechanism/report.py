@@ -77,6 +77,9 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
                    "extends to second order)")
     elif not so.get("assessed", True):
         out.append(f"  Second-order mobility             not assessed ({'; '.join(so['reasons'])})")
+    if r.finite is not None:  # analyze --finite (mobility.mechanism.finite)
+        k = r.finite["mobility"]
+        out.append(f"  Finite mobility {'?' if k is None else k}   ({r.finite['summary']})")
     out.append(f"  Verdict: {verdict(r)}.")
     if r.floating:
         out.append("  Floating (not connected to ground): "
