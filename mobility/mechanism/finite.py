@@ -285,20 +285,18 @@ def bracket(system, x0, *, second_order: int | None = None, rtol: float = RTOL,
                 d = t + g
                 d *= eps / np.linalg.norm(d)
                 tried += 1
-                p, res, _ = project(system, system.retract(x0, d), tol=RES_TOL, max_iter=80,
-                                    max_step=eps / 2)
+                # the nearest configuration on the sphere of radius eps: a point at
+                # distance exactly eps (a plain projection may fall back onto x0,
+                # as Newton does for homogeneous equations)
+                res, p = _sphere_min(system, x0, eps, d, point=True)
                 if res > RES_TOL:
                     stalled += 1
                     continue
                 sec = system.local(x0, p)
                 dist = float(np.linalg.norm(sec))
-                if dist < eps / 4:
-                    collapsed += 1
-                    continue
-                if dist > 4 * eps:
-                    continue  # another part of the configuration set, far away
                 found.append((si, p, dist, sec / dist))
-    branches = _branches(system, found, inst, rng, len(shells))
+    cone = [K @ c for c, _ in pts]
+    branches = _branches(system, found, inst, rng, len(shells), cone)
     lower = max((b.dimension for b in branches), default=0)
     basis = "branches found by shell sampling" if branches else "no branch found"
     if not branches:
@@ -317,7 +315,7 @@ def bracket(system, x0, *, second_order: int | None = None, rtol: float = RTOL,
     return Bracket(inst, second_order, lower, upper, tuple(branches), basis, stresses, tried)
 
 
-def _sphere_min(system, x0, eps, u0, iters=60):
+def _sphere_min(system, x0, eps, u0, iters=60, point=False):
     """The least ‖Φ‖∞ found on the sphere of radius eps (tangent coordinates)
     around x0, by damped Gauss–Newton on the sphere from direction u0."""
     u = np.asarray(u0, float) / np.linalg.norm(u0)
@@ -343,7 +341,8 @@ def _sphere_min(system, x0, eps, u0, iters=60):
             mu *= 10
             if mu > 1e6:
                 break
-    return float(np.abs(phi).max()) if len(phi) else 0.0
+    r = float(np.abs(phi).max()) if len(phi) else 0.0
+    return (r, system.retract(x0, eps * u)) if point else r
 
 
 def _spread(cs, k):
@@ -359,8 +358,10 @@ def _spread(cs, k):
     return out
 
 
-def _branches(system, found, inst, rng, n_shells):
-    """Group the points found into branches (module docstring)."""
+def _branches(system, found, inst, rng, n_shells, cone=()):
+    """Group the points found into branches (module docstring). A
+    1-dimensional branch's tangent is the nearest direction of the second-order
+    cone (the secants approach it as ε shrinks) when one lies within 0.5 rad."""
     if not found:
         return []
     info = []
@@ -396,6 +397,11 @@ def _branches(system, found, inst, rng, n_shells):
         tangent = vt[:d]
         if d == 1:
             tangent = g["T"][:1] if len(mem) < 2 else tangent
+            if cone:
+                u = max(cone, key=lambda c: abs(float(c @ tangent[0])) / np.linalg.norm(c))
+                cosang = abs(float(u @ tangent[0])) / np.linalg.norm(u)
+                if cosang > np.cos(0.5):
+                    tangent = (np.sign(float(u @ tangent[0])) * u / np.linalg.norm(u))[None]
             signs = np.sign(S @ tangent[0])
             half = bool(np.all(signs > 0) or np.all(signs < 0))
             if half and (S @ tangent[0]).mean() < 0:
