@@ -174,6 +174,7 @@ class MobilityResult:
     notes: tuple = field(default=())
     second_order: dict | None = None
     _model_names: frozenset = field(default=frozenset(), repr=False, compare=False)
+    finite: dict | None = None  # analyze(finite=True): mobility.mechanism.finite
 
     @property
     def effective_mobility(self) -> int:
@@ -250,6 +251,8 @@ class MobilityResult:
         }
         if self.exact is not None:
             d["exact"] = self.exact
+        if self.finite is not None:
+            d["finite"] = self.finite
         return d
 
 
@@ -372,7 +375,7 @@ def _point_names(model: Model) -> NamedPoints:
     return NamedPoints(names)
 
 
-def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityResult:
+def analyze(model: Model, exact: bool = False, rtol: float = RTOL, finite: bool = False) -> MobilityResult:
     """Count, rank, dependent constraints, motions and idle freedoms of a model.
 
     Parameters
@@ -385,6 +388,9 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     rtol : float
         Relative tolerance of the floating-point rank (``σ > rtol·σ_max``), on
         the dimensionless Jacobian.
+    finite : bool
+        Also bracket the finite mobility (:func:`mobility.mechanism.finite.finite_mobility`):
+        the result's ``finite`` (JSON key ``finite``).
 
     Examples
     --------
@@ -482,7 +488,14 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
         exact=exact_info, notes=tuple(notes), second_order=second_order,
         _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]
                                + [c.name for c in model.contacts]),
+        finite=_finite(model, rtol) if finite else None,
     )
+
+
+def _finite(model, rtol) -> dict:
+    from mobility.mechanism.finite import finite_mobility
+
+    return finite_mobility(model, rtol=rtol).to_dict()
 
 
 def _second_order_summary(blocks, mobility) -> dict:
