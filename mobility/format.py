@@ -47,7 +47,7 @@ from mobility.screws import complete_frame, complete_frame_q, cross
 __all__ = ["load_model", "loads_model", "read_document"]
 
 TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object", "expect",
-            "description", "source"}
+            "description", "source", "couplings"}
 BODY_KEYS = {"name", "origin", "shape", "pose"}
 JOINT_COMMON = {"name", "type", "bodies", "locked"}
 CONTACT_KEYS = {"name", "model", "bodies", "point", "normal", "frame", "friction", "torsion"}
@@ -84,12 +84,14 @@ def read_document(text: str, file: str = "<string>"):
         raise InputError(file, where, "valid YAML (or JSON) with no duplicate keys", problem) from None
 
 
-def load_model(path) -> Model:
+def load_model(path, q=None, keyframe=None) -> Model:
     """Read and validate a mechanism file.
 
     Parameters
     ----------
     path : str or pathlib.Path
+        ``.urdf``, ``.xml``/``.mjcf`` (MJCF) go to :mod:`mobility.importers`.
+    q, keyframe : joint values ``{name: value}`` and an MJCF keyframe (model files).
 
     Returns
     -------
@@ -101,6 +103,9 @@ def load_model(path) -> Model:
         Unreadable file or any breach of FORMAT.md.
     """
     p = Path(path)
+    if q or keyframe or p.suffix.lower() in (".urdf", ".xml", ".mjcf"):
+        from mobility.importers import load_any
+        return load_any(p, q=q, keyframe=keyframe)
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -112,6 +117,9 @@ def load_model(path) -> Model:
 def loads_model(text: str, file: str = "<string>", base_dir=None) -> Model:
     """Validate a mechanism given as YAML/JSON text (see :func:`load_model`)."""
     doc = read_document(text, file)
+    if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):  # joint coordinates
+        from mobility.importers import expand_document
+        doc = expand_document(doc, file, Path(base_dir) if base_dir else Path.cwd())
     return _Validator(file, Path(base_dir) if base_dir else Path.cwd()).model(doc)
 
 
@@ -220,6 +228,8 @@ class _Validator:
         bodies = self.bodies(doc["bodies"], ground)
         names = {b.name for b in bodies}
         joints = self.joints(doc.get("joints") or [], names)
+        from mobility.couplings import parse_couplings
+        couplings = parse_couplings(doc.get("couplings"), joints, self.file, self.number)
         contacts_raw = doc.get("contacts") or []
         bodies_by_name = {b.name: b for b in bodies}
         contacts = self.contacts(contacts_raw, names, bodies_by_name, start=len(joints))
@@ -244,6 +254,7 @@ class _Validator:
             ground=ground, bodies=tuple(bodies), joints=tuple(joints), contacts=tuple(contacts),
             object=obj, expect=expect, description=doc.get("description", ""),
             source=doc.get("source", ""), inexact=tuple(self.inexact),
+            extra={"couplings": couplings} if couplings else {},
         )
 
     def bodies(self, raw, ground):

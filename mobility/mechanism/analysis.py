@@ -196,6 +196,10 @@ def tally(model: Model) -> tuple:
             rows.append((f"{k} {t} joint{plural}, locked, × ({c} + {free})", -k * (c + free)))
         else:
             rows.append((f"{k} {t} joint{plural} × {c}", -k * c))
+    couplings = model.extra.get("couplings", ())
+    if couplings:
+        rows.append((f"{len(couplings)} joint coupling{'s' if len(couplings) > 1 else ''} × 1",
+                     -len(couplings)))
     cgroups = Counter(c.model for c in model.contacts)
     for m, k in cgroups.items():
         size = contact_models.n_components(m, model.planar)
@@ -453,13 +457,14 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     out = []
     touching_rows: dict = {}
     for row in system.rows:
-        touching_rows.setdefault(row.first, []).append(row.index)
-        touching_rows.setdefault(row.second, []).append(row.index)
+        for b in (system.row_bodies(row.index) if system.terms else (row.first, row.second)):
+            touching_rows.setdefault(b, []).append(row.index)
     for body in system.columns:
         if body not in in_loop or g.degree(body) < 2:
             continue
         touching = touching_rows[body]
-        Wb = system.W[touching]
+        Wb = system.W[touching] if not system.terms else np.array(
+            [system.body_wrench(r, body) for r in touching])
         info = numeric_rank(Wb, rtol)
         if info.rank >= d:
             continue

@@ -28,7 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from mobility import contact_models
-from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, unit_float
+from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, project_planar, unit_float
 from mobility.model import Model
 
 __all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling"]
@@ -41,7 +41,7 @@ class ConstraintRow:
 
     index: int
     source: str
-    kind: str  # "joint" or "contact"
+    kind: str  # "joint", "coupling" or "contact"
     component: str
     first: str
     second: str
@@ -132,12 +132,65 @@ class ConstraintSystem:
             for name, w in joint_rows(jt, P, a, axes, h, j.locked, self.planar, unit_float):
                 self.rows.append(ConstraintRow(len(self.rows), j.name, "joint", name, j.parent, j.child))
                 wrenches.append(w)
+        # couplings: one row on up to four bodies (mobility.couplings); W holds the
+        # follower's term, self.terms all of them
+        self.terms: dict = {}
+        joints = {j.name: j for j in model.joints}
+        for cp in model.extra.get("couplings", ()):
+            jf, jl = joints[cp.follower], joints[cp.leader]
+            r = len(self.rows)
+            self.rows.append(ConstraintRow(r, cp.name, "coupling", cp.describe(), jf.parent, jf.child))
+            self.terms[r] = [(jf.parent, jf.child, self._rate(jf)),
+                             (jl.parent, jl.child, -cp.ratio * self._rate(jl))]
+            wrenches.append(self.terms[r][0][2])
         for c in model.contacts:
             for name, w in contact_rows(c, self.planar, self.c0, self.L):
                 self.rows.append(ConstraintRow(len(self.rows), c.name, "contact", name, c.hand, c.object))
                 wrenches.append(w)
         self.W = np.array(wrenches, dtype=float).reshape(len(wrenches), self.d)
         self._exact = None
+
+    def _rate(self, j, exact=False):
+        """The joint-rate functional λ/(λ·ξ) of a 1-freedom joint (mobility.couplings)."""
+        jt = JOINT_TYPES[j.type]
+        unit = tuple if exact else unit_float
+        P, a, axes, h = joint_geometry(j, exact=True) if exact else joint_geometry(j, self.c0, self.L)
+        lock = jt.locks(P, a, axes, h, unit)[0][1]
+        xi = jt.freedoms(P, a, axes, h, unit)[0][1]
+        if self.planar:
+            lock, xi = project_planar(lock), project_planar(xi)
+        if exact:
+            lock = [Fraction(x) for x in lock]
+            s = sum(x * Fraction(y) for x, y in zip(lock, xi))
+            return [x / s for x in lock]
+        lock = np.asarray(lock, dtype=float)
+        return lock / float(lock @ np.asarray(xi, dtype=float))
+
+    def row_terms(self, r: int, exact: bool = False) -> list:
+        """The (first, second, wrench) terms of row r: the row is the sum of
+        ``wrench·(t_second − t_first)``; one term except for couplings."""
+        row = self.rows[r]
+        if r not in self.terms:
+            W = self.exact_wrenches() if exact else self.W
+            return [(row.first, row.second, W[r])]
+        if not exact:
+            return self.terms[r]
+        joints = {j.name: j for j in self.model.joints}
+        cp = next(c for c in self.model.extra["couplings"] if c.name == row.source)
+        jf, jl = joints[cp.follower], joints[cp.leader]
+        return [(jf.parent, jf.child, self._rate(jf, True)),
+                (jl.parent, jl.child, [-cp.ratio_q * x for x in self._rate(jl, True)])]
+
+    def body_wrench(self, r: int, body: str) -> np.ndarray:
+        """Row r's coefficients on one body's twist (its columns of the Jacobian)."""
+        out = np.zeros(self.d)
+        for first, second, w in self.row_terms(r):
+            out += (body == second) * np.asarray(w, dtype=float) - (body == first) * np.asarray(w, dtype=float)
+        return out
+
+    def row_bodies(self, r: int) -> set:
+        """Every body row r touches."""
+        return {b for f, s, _ in self.row_terms(r) for b in (f, s)}
 
     # -- exact rows ---------------------------------------------------------
     def exact_wrenches(self) -> list:
@@ -149,6 +202,9 @@ class ConstraintSystem:
                 jt = JOINT_TYPES[j.type]
                 P, a, axes, h = joint_geometry(j, exact=True)
                 out += [w for _, w in joint_rows(jt, P, a, axes, h, j.locked, self.planar, ident)]
+            for cp in self.model.extra.get("couplings", ()):
+                jf = next(j for j in self.model.joints if j.name == cp.follower)
+                out.append(self._rate(jf, True))
             for c in self.model.contacts:
                 out += [w for _, w in contact_rows(c, self.planar, exact=True)]
             self._exact = [tuple(Fraction(x) for x in w) for w in out]
@@ -160,14 +216,15 @@ class ConstraintSystem:
         its second body's columns and −wᵢ in its first body's (none for ground)."""
         d = self.d
         ri, ci, vals = [], [], []
-        for row, w in zip(self.rows, self.W):
-            for body, sign in ((row.second, 1.0), (row.first, -1.0)):
-                k = self.col_of.get(body)
-                if k is None:
-                    continue
-                ri += [row.index] * d
-                ci += range(d * k, d * k + d)
-                vals += list(sign * w)
+        for row in self.rows:
+            for first, second, w in self.row_terms(row.index):
+                for body, sign in ((second, 1.0), (first, -1.0)):
+                    k = self.col_of.get(body)
+                    if k is None:
+                        continue
+                    ri += [row.index] * d
+                    ci += range(d * k, d * k + d)
+                    vals += list(sign * np.asarray(w, dtype=float))
         shape = (len(self.rows), d * len(self.columns))
         return sp.csr_matrix((vals, (ri, ci)), shape=shape)
 
@@ -184,13 +241,13 @@ class ConstraintSystem:
             W = self.W
             out = np.zeros((len(block.rows), d * len(block.bodies)))
         for i, r in enumerate(block.rows):
-            row = self.rows[r]
-            for body, sign in ((row.second, 1), (row.first, -1)):
-                k = col.get(body)
-                if k is None:
-                    continue
-                for e in range(d):
-                    out[i][d * k + e] = sign * W[r][e]
+            for first, second, w in self.row_terms(r, exact):
+                for body, sign in ((second, 1), (first, -1)):
+                    k = col.get(body)
+                    if k is None:
+                        continue
+                    for e in range(d):
+                        out[i][d * k + e] += sign * w[e]
         return out
 
     # -- structure ----------------------------------------------------------
@@ -199,6 +256,11 @@ class ConstraintSystem:
         g.add_nodes_from(b.name for b in self.model.bodies)
         for row in self.rows:
             g.add_edge(row.first, row.second)
+        for r, terms in self.terms.items():  # a coupling ties its joints' bodies in one cycle
+            (pf, cf, _), (pl, cl, _) = terms
+            for u, v in ((cf, cl), (pl, pf)):
+                if u != v:
+                    g.add_edge(u, v)
         return g
 
     def blocks(self) -> tuple[list[Block], dict, list]:
@@ -215,6 +277,7 @@ class ConstraintSystem:
         edge_rows: dict = {}
         for row in self.rows:
             edge_rows.setdefault(frozenset((row.first, row.second)), []).append(row.index)
+        # (a coupling row's bodies lie in one block: body_graph closes them in a cycle)
         comps = [set(c) for c in nx.biconnected_components(g)]
         # Only components with edges: isolated vertices have no block.
         comps = [c for c in comps if len(c) >= 2]

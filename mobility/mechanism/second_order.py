@@ -98,19 +98,20 @@ def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
         for q in range(k):
             xp, xq = K[:, p], K[:, q]
             for n, row in enumerate(rows):
-                w = _embed(system.W[block.rows[n]], planar)
-                V1 = twist(xp, row.first)
-                dt = twist(xq, row.second) - twist(xq, row.first)
-                j = joints.get(row.source)
-                if (j is not None and j.type == "universal" and row.component.startswith("moment")):
-                    a1, a2 = j.axes
-                    om1, om2 = V1[3:], twist(xp, row.second)[3:]
-                    n_raw = np.cross(a1, a2)
-                    dn = np.cross(np.cross(om1, a1), a2) + np.cross(a1, np.cross(om2, a2))
-                    wd = np.concatenate([np.zeros(3), dn / np.linalg.norm(n_raw)])
-                else:
-                    wd = _wrench_rate(w, V1)
-                B[n, p, q] = wd @ dt
+                for first, second, w in system.row_terms(block.rows[n]):  # couplings: 2 terms
+                    w = _embed(np.asarray(w, dtype=float), planar)
+                    V1 = twist(xp, first)
+                    dt = twist(xq, second) - twist(xq, first)
+                    j = joints.get(row.source)
+                    if (j is not None and j.type == "universal" and row.component.startswith("moment")):
+                        a1, a2 = j.axes
+                        om1, om2 = V1[3:], twist(xp, second)[3:]
+                        n_raw = np.cross(a1, a2)
+                        dn = np.cross(np.cross(om1, a1), a2) + np.cross(a1, np.cross(om2, a2))
+                        wd = np.concatenate([np.zeros(3), dn / np.linalg.norm(n_raw)])
+                    else:
+                        wd = _wrench_rate(w, V1)
+                    B[n, p, q] += wd @ dt
     M = np.einsum("rs,rpq->spq", stresses, B)
     return 0.5 * (M + np.transpose(M, (0, 2, 1)))
 

@@ -1,0 +1,161 @@
+"""Models from the robotics ecosystem: DH chains, URDF, MJCF, joint coordinates.
+
+Each reader builds a joint-coordinate :class:`~mobility.importers.tree.Tree`
+(or, for MJCF, the world document from MuJoCo's own compiler) and ends in the
+world-coordinate document of FORMAT.md, which :mod:`mobility.format` then
+validates like any file. The reader is chosen by suffix in one place,
+:func:`load_any`; ``mobility convert`` writes :func:`world_document_of`.
+
+- ``.urdf`` → :mod:`.urdf` (yourdfpy, parsing only);
+- ``.xml`` / ``.mjcf`` → :mod:`.mjcf` (``mujoco.MjSpec``, ``mj_kinematics``);
+- ``.yaml`` / ``.json`` → FORMAT.md, extended by ``chains:`` (:mod:`.dh`) and
+  ``robot:`` (a URDF or MJCF included, with objects and contacts added:
+  :func:`expand_document`).
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from mobility.errors import InputError
+
+__all__ = ["load_any", "world_document_of", "expand_document", "parse_q_options", "warn"]
+
+MODEL_SUFFIXES = {".urdf": "urdf", ".xml": "mjcf", ".mjcf": "mjcf"}
+ROBOT_KEYS = {"file", "q", "keyframe", "ground"}
+
+
+def warn(message: str) -> None:
+    """A warning on stderr (never a failure): missing meshes and the like."""
+    print(f"mobility: warning: {message}", file=sys.stderr)
+
+
+def parse_q_options(items) -> dict:
+    """``["a=0.1", "b=pi/2"]`` (``--q``) → ``{"a": "0.1", "b": "pi/2"}``.
+
+    >>> parse_q_options(["finger=0.5", "wrist = pi/4"])
+    {'finger': '0.5', 'wrist': 'pi/4'}
+    """
+    out = {}
+    for it in items or ():
+        name, sep, value = str(it).partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise InputError("<command line>", "--q", "NAME=VALUE", repr(it))
+        out[name.strip()] = value.strip()
+    return out
+
+
+def _model_document(path: Path, q=None, keyframe=None, ground=None) -> dict:
+    kind = MODEL_SUFFIXES.get(path.suffix.lower())
+    if kind == "urdf":
+        if keyframe:
+            raise InputError("<command line>", "--keyframe", "a keyframe only for MJCF files", str(path))
+        from mobility.importers.tree import world_document
+        from mobility.importers.urdf import urdf_tree
+        return world_document(urdf_tree(path, q or {}, ground=ground))
+    from mobility.importers.mjcf import mjcf_document
+    return mjcf_document(path, q or {}, keyframe)
+
+
+def world_document_of(path, q=None, keyframe=None) -> dict:
+    """The world-coordinate document of any input file at its configuration."""
+    path = Path(path)
+    if path.suffix.lower() in MODEL_SUFFIXES:
+        return _model_document(path, q, keyframe)
+    from mobility.format import read_document
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(str(path), "", "a readable UTF-8 text file", str(exc)) from None
+    doc = read_document(text, str(path))
+    if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):
+        return expand_document(doc, str(path), path.parent, q=q, keyframe=keyframe)
+    if q or keyframe:
+        raise InputError("<command line>", "--q" if q else "--keyframe",
+                         "joint values only for model files (URDF, MJCF, DH chains, robot:)",
+                         f"{path.name} in world coordinates")
+    return doc
+
+
+def load_any(path, q=None, keyframe=None):
+    """Read any input file (by suffix) into a validated Model."""
+    from mobility.format import _Validator
+    path = Path(path)
+    doc = world_document_of(path, q, keyframe)
+    return _Validator(str(path), path.parent).model(doc)
+
+
+def _set_q(tree, values: dict, file: str):
+    """Apply ``{name: value}`` to a tree's joints (1-freedom joints)."""
+    from mobility.literals import NumberError, parse_number
+    joints = {j.name: j for j in tree.joints}
+    for name, v in values.items():
+        j = joints.get(name)
+        if j is None or j.type not in ("revolute", "prismatic"):
+            raise InputError(file, f"q.{name}", "the name of a revolute or prismatic joint of the model "
+                             f"({', '.join(n for n, jj in joints.items() if jj.type in ('revolute', 'prismatic'))[:200]})",
+                             repr(name))
+        try:
+            j.q = (parse_number(v).value,)
+        except NumberError as exc:
+            raise InputError(file, f"q.{name}", "a finite number", str(exc)) from None
+
+
+def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> dict:
+    """A YAML in joint coordinates (``chains:`` or ``robot:``) → world document.
+
+    ``robot: {file: hand.urdf, q: {name: value}, keyframe: K}`` includes a
+    model file (path relative to the YAML); the YAML's own ``bodies``
+    (objects, with shapes and poses), ``contacts``, ``object``, ``joints`` and
+    ``expect`` are added to the model's.
+    """
+    base_dir = Path(base_dir)
+    if "chains" in doc:
+        if "robot" in doc:
+            raise InputError(file, "robot", "either 'chains' or 'robot', not both", "both")
+        from mobility.importers.dh import dh_tree
+        from mobility.importers.tree import world_document
+        tree = dh_tree(doc, file)
+        if q:
+            _set_q(tree, q, file)
+        out = world_document(tree)
+        for k in ("expect", "space"):
+            if k in doc:
+                out[k] = doc[k]
+        return out
+    robot = doc["robot"]
+    if not isinstance(robot, dict) or "file" not in robot:
+        raise InputError(file, "robot", "a mapping {file: model.urdf|.xml, q: {...}, keyframe: ...}",
+                         repr(robot)[:80])
+    for k in robot:
+        if k not in ROBOT_KEYS:
+            raise InputError(file, f"robot.{k}", "one of the keys " + ", ".join(sorted(ROBOT_KEYS)), repr(k))
+    sub = base_dir / str(robot["file"])
+    if sub.suffix.lower() not in MODEL_SUFFIXES:
+        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file", repr(robot["file"]))
+    values = dict(robot.get("q") or {})
+    if not isinstance(robot.get("q") or {}, dict):
+        raise InputError(file, "robot.q", "a mapping {joint name: value}", repr(robot.get("q"))[:80])
+    values.update(q or {})
+    out = _model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"))
+    names = {b if isinstance(b, str) else b.get("name") for b in out["bodies"]}
+    for k, v in doc.items():
+        if k == "robot":
+            continue
+        if k == "bodies":
+            if not isinstance(v, list):
+                raise InputError(file, "bodies", "a list of bodies to add to the robot's", repr(v)[:80])
+            for i, b in enumerate(v):
+                if isinstance(b, dict) and isinstance(b.get("shape"), dict) and "mesh" in b["shape"]:
+                    b = dict(b, shape={"mesh": str(base_dir / str(b["shape"]["mesh"]))})
+                n = b if isinstance(b, str) else (b.get("name") if isinstance(b, dict) else None)
+                if n in names:
+                    raise InputError(file, f"bodies[{i}]", "a body not already in the robot", repr(n))
+                out["bodies"].append(b)
+        elif k in ("joints", "contacts", "couplings"):
+            if not isinstance(v, list):
+                raise InputError(file, k, "a list", repr(v)[:80])
+            out[k] = list(out.get(k, [])) + v
+        else:
+            out[k] = v
+    return out
