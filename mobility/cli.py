@@ -55,7 +55,43 @@ def _parser() -> argparse.ArgumentParser:
     k.add_argument("--write", metavar="OUT", help="write the file with explicit contacts to OUT")
 
     sub.add_parser("catalog", help="list the bundled catalog")
+
+    # model files (URDF, MJCF, DH chains, robot:): joint values and conversion
+    cv = sub.add_parser("convert", help="write the world-coordinate YAML of a model file")
+    cv.add_argument("file", metavar="FILE")
+    cv.add_argument("--to", choices=["yaml", "json"], default="yaml")
+    cv.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of stdout")
+    for sp in (a, c, g, cv):
+        sp.add_argument("--q", action="append", default=[], metavar="NAME=VALUE",
+                        help="a joint value of a model file (repeatable)")
+        sp.add_argument("--keyframe", metavar="NAME", help="an MJCF keyframe")
     return p
+
+
+def _load(path, args):
+    """Read any input file with the command's --q/--keyframe."""
+    from mobility.format import load_model
+    from mobility.importers import parse_q_options
+    q = parse_q_options(getattr(args, "q", None))
+    keyframe = getattr(args, "keyframe", None)
+    return load_model(path, q=q, keyframe=keyframe) if (q or keyframe) else load_model(path)
+
+
+def cmd_convert(args) -> int:
+    from mobility.importers import parse_q_options, world_document_of
+    doc = world_document_of(args.file, parse_q_options(args.q), args.keyframe)
+    _load(args.file, args)  # validate what is written: refuse before writing
+    if args.to == "json":
+        text = json.dumps(doc, indent=2)
+    else:
+        import yaml
+        text = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
+    if args.output:
+        with open(args.output, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
 
 
 def _version() -> str:
@@ -95,7 +131,7 @@ def cmd_analyze(args) -> int:
     rtol = RTOL if args.rtol is None else args.rtol
     if not (0 < rtol < 1):
         raise InputError("<command line>", "--rtol", "a tolerance between 0 and 1", repr(args.rtol))
-    models = [load_model(f) for f in args.files]  # refuse before computing anything
+    models = [_load(f, args) for f in args.files]  # refuse before computing anything
     results = [analyze(m, exact=args.exact, rtol=rtol) for m in models]
     if args.json:
         _emit_json([r.to_dict() for r in results], len(results) > 1)
@@ -112,7 +148,7 @@ def cmd_check(args) -> int:
     files += collect_files(args.paths)
     if not files:
         raise InputError("<command line>", "PATH", "a mechanism file or folder, or --catalog", "nothing")
-    models = [load_model(f) for f in files]
+    models = [_load(f, args) for f in files]
     results = [check_model(m, exact=args.exact) for m in models]
     if args.json:
         _emit_json([r.to_dict() for r in results], True)
@@ -141,7 +177,7 @@ def cmd_grasp(args) -> int:
     from mobility.grasp import analyze_grasp
     from mobility.grasp.report import grasp_text
 
-    model = load_model(args.file)
+    model = _load(args.file, args)
     result = analyze_grasp(model)
     if args.json:
         _emit_json([result.to_dict()], False)
@@ -198,7 +234,8 @@ def cmd_catalog(args) -> int:
 
 
 COMMANDS = {"analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
-            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
+            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog,
+            "convert": cmd_convert}
 
 
 def _join_vector_options(argv: list) -> list:

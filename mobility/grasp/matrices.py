@@ -318,6 +318,28 @@ def joint_columns(model: Model, ref) -> tuple[list, dict]:
     return cols, of_joint
 
 
+def _coupled(model: Model, cols: list, of_joint: dict):
+    """(C, kept columns): a coupling ``rate(f) = k rate(l)`` (:mod:`mobility.couplings`)
+    removes f's column; ``q̇ = C q̇_kept`` with f's row k times l's (chains resolved)."""
+    couplings = {cp.follower: cp for cp in model.extra.get("couplings", ())}
+    n = len(cols)
+    follow = {of_joint[f][0]: cp for f, cp in couplings.items() if of_joint.get(f)}
+    kept = [k for k in range(n) if k not in follow]
+    C = np.zeros((n, len(kept)))
+
+    def row(k):
+        if k in follow:
+            cp = follow[k]
+            return cp.ratio * row(of_joint[cp.leader][0])
+        e = np.zeros(len(kept))
+        e[kept.index(k)] = 1.0
+        return e
+
+    for k in range(n):
+        C[k] = row(k)
+    return C, [cols[k] for k in kept]
+
+
 def _path(tree: nx.Graph, ground: str, body: str) -> tuple:
     """(joint, sign) from ground to body: +1 crossing parent→child, −1 child→parent."""
     if body == ground:
@@ -380,6 +402,8 @@ def grasp_matrices(model: Model) -> GraspMatrices:
 
     G_tilde = np.vstack(Gt_T).T + 0.0
     J_tilde = np.vstack(Jt).reshape(d * len(model.contacts), n_q) + 0.0
+    C, cols = _coupled(model, cols, of_joint)  # mimic couplings: q̇ = C q̇_independent
+    J_tilde = J_tilde @ C + 0.0
     m = sum(h.shape[0] for h in Hs)
     H = np.zeros((m, d * len(model.contacts)))
     r = 0

@@ -146,8 +146,6 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
             if not isinstance(v, list):
                 raise InputError(file, "bodies", "a list of bodies to add to the robot's", repr(v)[:80])
             for i, b in enumerate(v):
-                if isinstance(b, dict) and isinstance(b.get("shape"), dict) and "mesh" in b["shape"]:
-                    b = dict(b, shape={"mesh": str(base_dir / str(b["shape"]["mesh"]))})
                 n = b if isinstance(b, str) else (b.get("name") if isinstance(b, dict) else None)
                 if n in names:
                     raise InputError(file, f"bodies[{i}]", "a body not already in the robot", repr(n))

@@ -98,7 +98,9 @@ def _strip_assets(spec) -> int:
         for a in list(coll):
             spec.delete(a)
             n += 1
-    if n:
+    if n:  # bodies left without geoms still compile (masses do not enter kinematics)
+        spec.compiler.boundmass = max(spec.compiler.boundmass, 1e-6)
+        spec.compiler.boundinertia = max(spec.compiler.boundinertia, 1e-9)
         for m in list(spec.materials):
             for i in range(len(m.textures)):
                 m.textures[i] = ""

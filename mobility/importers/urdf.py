@@ -94,13 +94,13 @@ def _mesh_path(filename: str, base: Path):
         for anc in [base, *base.parents]:
             for cand in (anc / pkg / rest, anc / rest):
                 if cand.is_file():
-                    return cand
+                    return cand.resolve()
         return None
     if filename.startswith("file://"):
         filename = filename[len("file://"):]
     p = Path(filename)
     p = p if p.is_absolute() else base / p
-    return p if p.is_file() else None
+    return p.resolve() if p.is_file() else None
 
 
 def _shape(link, base: Path, file: str):
@@ -133,6 +133,7 @@ def _shape(link, base: Path, file: str):
 def urdf_tree(path, q: dict | None = None, ground: str | None = None) -> Tree:
     """The joint-coordinate tree of a URDF at joint values ``q`` (default 0)."""
     path = Path(path)
+    base = path.resolve().parent
     file = str(path)
     robot = _parse(path)
     q = dict(q or {})
@@ -183,7 +184,6 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None) -> Tree:
             return k * value(m.joint) + c
         return values.get(n, 0.0)
 
-    base = path.parent
     for j in robot.joints:
         t = URDF_TYPES[j.type]
         origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)

@@ -1,0 +1,207 @@
+"""Model files: DH chains, URDF, MJCF, robots with objects (mobility.importers).
+
+Each import is checked against the same mechanism written by hand in world
+coordinates (tests/data/models/*_world.yaml, or the catalog), and MJCF models
+against MuJoCo's own constraint Jacobian (efc_J rank, mobility = nv − rank).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mobility.cli import main
+from mobility.errors import InputError
+from mobility.format import load_model, loads_model
+from mobility.importers import world_document_of
+from mobility.mechanism.analysis import analyze
+
+DATA = Path(__file__).parent / "data" / "models"
+CATALOG = Path(__file__).parent.parent / "mechanisms"
+
+
+def answers(path, **kw):
+    r = analyze(load_model(path, **kw))
+    return r.count, r.rank, r.dependent, r.mobility
+
+
+@pytest.mark.parametrize("dh, world", [
+    ("wam_held_dh.yaml", "wam_held.yaml"),
+    ("puma560_held_craig.yaml", "puma560_held.yaml"),
+    ("puma560_held_craig_wrist_singular.yaml", "puma560_held_wrist_singular.yaml"),
+])
+def test_dh_tables_agree_with_catalog(dh, world):
+    assert answers(DATA / dh) == answers(CATALOG / world)
+
+
+def test_wam_dh_geometry_equals_catalog_axes():
+    """The standard-DH forward kinematics reproduces the catalog's axes and points."""
+    a, b = load_model(DATA / "wam_held_dh.yaml"), load_model(CATALOG / "wam_held.yaml")
+    for ja, jb in zip(a.joints[:7], b.joints[:7]):
+        assert np.allclose(ja.axis, jb.axis, atol=1e-12)
+        assert np.allclose(ja.point, jb.point, atol=1e-12)
+
+
+@pytest.mark.parametrize("model, world", [
+    ("four_bar_urdf.yaml", "four_bar_world.yaml"),
+    ("four_bar_connect.xml", "four_bar_connect_world.yaml"),
+    ("gripper_mimic.urdf", "gripper_mimic_world.yaml"),
+    ("gripper_linkage.xml", "gripper_linkage_world.yaml"),
+    ("planar_slider.urdf", "planar_slider_world.yaml"),
+])
+def test_model_files_agree_with_world_yaml(model, world):
+    assert answers(DATA / model) == answers(DATA / world)
+
+
+@pytest.mark.parametrize("name", ["four_bar_connect.xml", "gripper_linkage.xml"])
+def test_mjcf_mobility_equals_mujoco_efc_rank(name):
+    from mobility.importers.mjcf import mujoco_mobility
+    nv, rank = mujoco_mobility(DATA / name)
+    assert answers(DATA / name)[3] == nv - rank
+
+
+def test_two_connects_show_the_redundant_closure():
+    r = analyze(load_model(DATA / "four_bar_connect.xml"))
+    # 18 freedoms, 15 + 6 equations, rank 17: the two connects give 6 equations where a
+    # revolute needs 5, and the planar loop adds its out-of-plane repeats
+    assert (r.freedoms, r.constraints, r.rank, r.mobility) == (18, 21, 17, 1)
+    sources = {row.source for row in r.dependent_constraints}
+    assert sources & {"C_front", "C_back"}
+    assert any({"C_front", "C_back"} <= set(s for g in d.carried for s in g[0]) for d in r.dependencies)
+
+
+def test_seven_r_urdf_held_keeps_its_self_motion():
+    r = analyze(load_model(DATA / "wam7_held.yaml"))
+    c = analyze(load_model(CATALOG / "wam_held.yaml"))
+    assert (r.count, r.dependent, r.mobility) == (c.count, c.dependent, c.mobility) == (1, 0, 1)
+
+
+def test_real_world_urdf_loads_with_absent_meshes(capsys):
+    m = load_model(DATA / "wam7.urdf")
+    assert len(m.joints) == 8 and m.ground == "base"
+    assert "not found" in capsys.readouterr().err
+
+
+def test_mimic_coupling_counted_and_explained_when_dependent():
+    # a parallelogram: the loop already makes the rocker turn with the crank, so a
+    # coupling saying so is a dependent equation, and the analysis names it
+    m = loads_model("""
+ground: g
+bodies: [g, crank, coupler, rocker]
+joints:
+  - {name: A, type: R, bodies: [g, crank], point: [0, 0, 0], axis: [0, 0, 1]}
+  - {name: B, type: R, bodies: [crank, coupler], point: [0, 1, 0], axis: [0, 0, 1]}
+  - {name: C, type: R, bodies: [coupler, rocker], point: [2, 1, 0], axis: [0, 0, 1]}
+  - {name: D, type: R, bodies: [g, rocker], point: [2, 0, 0], axis: [0, 0, 1]}
+couplings: [{name: tie, joints: [D, A], ratio: 1}]
+""")
+    r = analyze(m)
+    assert ("1 joint coupling × 1", -1) in r.tally
+    assert r.mobility == 1  # the parallelogram's own freedom survives (ratio 1 is consistent)
+    assert (r.count, r.rank, r.dependent) == (-3, 17, 4)  # 3 planar-loop repeats + the coupling
+    tie = [d for d in r.dependencies if d.row.source == "tie"]
+    assert tie and {"A", "D"} <= {s for g in tie[0].carried for s in g[0]}
+    # a coupling the loop forbids (ratio 2) removes the motion
+    m2 = loads_model("""
+ground: g
+bodies: [g, crank, coupler, rocker]
+joints:
+  - {name: A, type: R, bodies: [g, crank], point: [0, 0, 0], axis: [0, 0, 1]}
+  - {name: B, type: R, bodies: [crank, coupler], point: [0, 1, 0], axis: [0, 0, 1]}
+  - {name: C, type: R, bodies: [coupler, rocker], point: [2, 1, 0], axis: [0, 0, 1]}
+  - {name: D, type: R, bodies: [g, rocker], point: [2, 0, 0], axis: [0, 0, 1]}
+couplings: [{name: tie, joints: [D, A], ratio: 2}]
+""")
+    assert analyze(m2).mobility == 0
+
+
+def test_mimic_exact_rank_agrees():
+    r = analyze(load_model(DATA / "gripper_mimic_world.yaml"), exact=True)
+    assert r.mobility == 1 and r.exact["agrees"]
+
+
+def test_grasp_jacobian_combines_mimic_columns():
+    """J of the coupled hand = J_left − J_right of the same hand without the coupling."""
+    from mobility.grasp import grasp_matrices
+    coupled = grasp_matrices(load_model(DATA / "gripper_grasp_sphere.yaml"))
+    doc = world_document_of(DATA / "gripper_grasp_sphere.yaml")
+    del doc["couplings"]
+    import yaml
+    free = grasp_matrices(loads_model(yaml.safe_dump(doc), file="free", base_dir=DATA))
+    assert coupled.J.shape[1] == 1 and free.J.shape[1] == 2
+    assert np.allclose(coupled.J[:, 0], free.J[:, 0] - free.J[:, 1])
+    # contacts detected on the pads' inner faces
+    assert np.allclose(coupled.points, [[-0.04, 0, 0.1], [0.04, 0, 0.1]], atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["gripper_grasp_box.yaml", "gripper_grasp_sphere.yaml",
+                                  "gripper_grasp_mesh.yaml"])
+def test_grasp_cli_runs(name, capsys):
+    assert main(["grasp", str(DATA / name), "--json"]) == 0
+    assert '"G"' in capsys.readouterr().out
+
+
+def test_convert_round_trip(tmp_path, capsys):
+    for name in ("gripper_mimic.urdf", "four_bar_connect.xml", "wam_held_dh.yaml"):
+        out = tmp_path / (Path(name).stem + ".yaml")
+        assert main(["convert", str(DATA / name), "-o", str(out)]) == 0
+        assert answers(out) == answers(DATA / name)
+
+
+def test_q_and_keyframe(capsys):
+    # a --q that keeps the mimic gripper assembled moves its fingers
+    m = load_model(DATA / "gripper_mimic.urdf", q={"left": "0.2"})
+    assert m.joints[1].point.tolist() == [0.045, 0, 0]
+    # a keyframe that opens the connect loop is refused, naming the equality
+    with pytest.raises(InputError, match="equality 'C_front'"):
+        load_model(DATA / "four_bar_connect.xml", keyframe="open")
+
+
+def test_loop_residual_refused():
+    doc = """
+chains:
+  - {name: a, rows: [{type: R, a: 1, alpha: 0, d: 0, q: 0}]}
+  - {name: b, base: {position: [3, 0, 0]}, rows: [{type: R, a: 1, alpha: 0, d: 0, q: pi}]}
+closures: [{name: meet, type: R, bodies: [a, b]}]
+"""
+    with pytest.raises(InputError, match="closures\\[0\\].*residual of 1 in position"):
+        loads_model(doc)
+
+
+def _bad(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+URDF_HEAD = '<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+
+
+@pytest.mark.parametrize("name, text, where", [
+    ("bad.urdf", "<robot name='r'><link name='a'>", "well-formed XML"),
+    ("bad.urdf", URDF_HEAD + '<joint name="j" type="hinge"><parent link="a"/><child link="b"/></joint></robot>',
+     "joint 'j' type"),
+    ("bad.urdf", URDF_HEAD + '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/>'
+     '<mimic joint="j2"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
+     '<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><mimic joint="j1"/>'
+     '<limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>', "mimic joints without a cycle"),
+    ("bad.urdf", URDF_HEAD + '<joint name="finger_2" type="revolute"><parent link="a"/><child link="b"/>'
+     '<mimic joint="nope"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
+     '<joint name="k" type="fixed"><parent link="b"/><child link="c"/></joint></robot>', "joint 'finger_2' mimic"),
+    ("bad.yaml", "chains: [{rows: [{type: R, a: 0, d: 0}]}]", "chains[0].rows[0].alpha"),
+    ("bad.xml", "<mujoco><worldbody><body><joint type='hinge'/></body></worldbody", "MJCF"),
+])
+def test_bad_input_one_line_exit_2(tmp_path, capsys, name, text, where):
+    p = _bad(tmp_path, name, text)
+    assert main(["analyze", str(p)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(p) in err and where in err
+
+
+def test_unknown_q_name_exit_2(capsys):
+    assert main(["analyze", str(DATA / "gripper_mimic.urdf"), "--q", "elbow=1"]) == 2
+    err = capsys.readouterr().err
+    assert "q.elbow" in err and "left" in err
+    assert main(["analyze", str(DATA / "gripper_mimic.urdf"), "--q", "right=1"]) == 2
+    assert "mimics 'left'" in capsys.readouterr().err
