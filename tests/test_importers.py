@@ -49,12 +49,13 @@ def test_wam_dh_geometry_equals_catalog_axes():
     ("gripper_mimic.urdf", "gripper_mimic_world.yaml"),
     ("gripper_linkage.xml", "gripper_linkage_world.yaml"),
     ("planar_slider.urdf", "planar_slider_world.yaml"),
+    ("five_bar_dh.yaml", "five_bar_world.yaml"),
 ])
 def test_model_files_agree_with_world_yaml(model, world):
     assert answers(DATA / model) == answers(DATA / world)
 
 
-@pytest.mark.parametrize("name", ["four_bar_connect.xml", "gripper_linkage.xml"])
+@pytest.mark.parametrize("name", ["four_bar_connect.xml", "gripper_linkage.xml", "mixed_joints.xml"])
 def test_mjcf_mobility_equals_mujoco_efc_rank(name):
     from mobility.importers.mjcf import mujoco_mobility
     nv, rank = mujoco_mobility(DATA / name)
@@ -69,12 +70,43 @@ def test_two_connects_show_the_redundant_closure():
     sources = {row.source for row in r.dependent_constraints}
     assert sources & {"C_front", "C_back"}
     assert any({"C_front", "C_back"} <= set(s for g in d.carried for s in g[0]) for d in r.dependencies)
+    assert any("two spherical joints" in c for d in r.dependencies for c in d.causes)
+
+
+def test_door_on_two_connects_six_equations_for_five():
+    from mobility.importers.mjcf import mujoco_mobility
+    r = analyze(load_model(DATA / "door_two_connects.xml"))
+    assert (r.freedoms, r.constraints, r.rank, r.dependent, r.mobility) == (6, 6, 5, 1, 1)
+    nv, rank = mujoco_mobility(DATA / "door_two_connects.xml")
+    assert nv - rank == r.mobility
+    (dep,) = r.dependencies
+    assert "two spherical joints between world and door" in " ".join(dep.causes) or \
+        "two spherical joints between door and world" in " ".join(dep.causes)
+    # the repeated equation is the force along the hinge line, carried by both
+    assert {s for g in dep.carried for s in g[0]} == {"top", "bottom"}
 
 
 def test_seven_r_urdf_held_keeps_its_self_motion():
     r = analyze(load_model(DATA / "wam7_held.yaml"))
     c = analyze(load_model(CATALOG / "wam_held.yaml"))
     assert (r.count, r.dependent, r.mobility) == (c.count, c.dependent, c.mobility) == (1, 0, 1)
+
+
+def test_floating_base_only_when_asked():
+    fixed, floating = analyze(load_model(DATA / "wam7.urdf")), analyze(load_model(DATA / "floating_arm.yaml"))
+    assert (fixed.mobility, floating.mobility) == (7, 13)
+
+
+def test_mjcf_joint_kinds():
+    m = load_model(DATA / "mixed_joints.xml")
+    kinds = {j.name: (j.type, j.locked) for j in m.joints}
+    assert kinds["u1"] == kinds["u2"] == ("revolute", False)
+    assert kinds["slide"][0] == "prismatic" and kinds["ball"][0] == "spherical"
+    assert kinds["glue"][0] == "fixed" and kinds["tipj"] == ("revolute", True)
+    assert "fly" not in kinds and "loose" in m.moving_bodies  # a free joint: a free body
+    # the second hinge of body u goes through a virtual body
+    assert [j.bodies if hasattr(j, "bodies") else (j.parent, j.child) for j in m.joints[:2]] == \
+        [("world", "u/u1"), ("u/u1", "u")]
 
 
 def test_real_world_urdf_loads_with_absent_meshes(capsys):

@@ -22,7 +22,7 @@ from mobility.errors import InputError
 __all__ = ["load_any", "world_document_of", "expand_document", "parse_q_options", "warn"]
 
 MODEL_SUFFIXES = {".urdf": "urdf", ".xml": "mjcf", ".mjcf": "mjcf"}
-ROBOT_KEYS = {"file", "q", "keyframe", "ground"}
+ROBOT_KEYS = {"file", "q", "keyframe", "ground", "floating_base"}
 
 
 def warn(message: str) -> None:
@@ -45,14 +45,18 @@ def parse_q_options(items) -> dict:
     return out
 
 
-def _model_document(path: Path, q=None, keyframe=None, ground=None) -> dict:
+def _model_document(path: Path, q=None, keyframe=None, ground=None, floating_base=False) -> dict:
     kind = MODEL_SUFFIXES.get(path.suffix.lower())
     if kind == "urdf":
         if keyframe:
             raise InputError("<command line>", "--keyframe", "a keyframe only for MJCF files", str(path))
         from mobility.importers.tree import world_document
         from mobility.importers.urdf import urdf_tree
-        return world_document(urdf_tree(path, q or {}, ground=ground))
+        return world_document(urdf_tree(path, q or {}, ground=ground, floating_base=floating_base))
+    if ground is not None or floating_base:
+        raise InputError("<robot>", "robot.ground" if ground is not None else "robot.floating_base",
+                         "ground/floating_base only for URDF (an MJCF's world body is its ground; "
+                         "its free joints are free)", str(path))
     from mobility.importers.mjcf import mjcf_document
     return mjcf_document(path, q or {}, keyframe)
 
@@ -137,7 +141,11 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
     if not isinstance(robot.get("q") or {}, dict):
         raise InputError(file, "robot.q", "a mapping {joint name: value}", repr(robot.get("q"))[:80])
     values.update(q or {})
-    out = _model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"))
+    fb = robot.get("floating_base", False)
+    if not isinstance(fb, bool):
+        raise InputError(file, "robot.floating_base", "true or false", repr(fb))
+    out = _model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
+                          floating_base=fb)
     names = {b if isinstance(b, str) else b.get("name") for b in out["bodies"]}
     for k, v in doc.items():
         if k == "robot":

@@ -130,8 +130,13 @@ def _shape(link, base: Path, file: str):
     return None
 
 
-def urdf_tree(path, q: dict | None = None, ground: str | None = None) -> Tree:
-    """The joint-coordinate tree of a URDF at joint values ``q`` (default 0)."""
+def urdf_tree(path, q: dict | None = None, ground: str | None = None,
+              floating_base: bool = False) -> Tree:
+    """The joint-coordinate tree of a URDF at joint values ``q`` (default 0).
+
+    The root link is the ground (named ``ground`` if given), unless
+    ``floating_base``: then the ground is a new body ``world`` and the root
+    link a free body (6 freedoms more)."""
     path = Path(path)
     base = path.resolve().parent
     file = str(path)
@@ -141,7 +146,13 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None) -> Tree:
     roots = [ln.name for ln in robot.links if ln.name not in children]
     if len(roots) != 1:
         raise InputError(file, "links", "one root link (a tree)", f"roots {roots}")
-    tree = Tree(file=file, ground=ground or roots[0], name=robot.name or path.stem)
+    if floating_base:
+        tree = Tree(file=file, ground=ground or "world", name=robot.name or path.stem)
+        if tree.ground in {ln.name for ln in robot.links}:
+            raise InputError(file, "robot.ground", "a ground name that is not a link of the URDF", repr(tree.ground))
+        tree.add_joint(TreeJoint("floating_base", "floating", tree.ground, roots[0], np.eye(4)))
+    else:
+        tree = Tree(file=file, ground=ground or roots[0], name=robot.name or path.stem)
     by_name = {j.name: j for j in robot.joints}
     for name in q:
         if name not in by_name or URDF_TYPES[by_name[name].type] not in ("revolute", "prismatic"):

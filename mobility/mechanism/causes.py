@@ -90,6 +90,23 @@ def causes_of(model, sources, row, carried, point_names) -> list[str]:
                 out.append(f"{j.name} repeats {other.name}: the same {j.type} joint between the same bodies")
         seen.setdefault(key, []).append(j)
 
+    # 1b. two spherical joints between the same two bodies (MuJoCo's two connects for a hinge)
+    balls: dict = {}
+    for j in js:
+        if j.type == "spherical":
+            balls.setdefault(frozenset((j.parent, j.child)), []).append(j)
+    for group in balls.values():
+        if len(group) >= 2 and np.linalg.norm(group[0].point - group[1].point) > 1e-9 * scale:
+            a, b = group[0], group[1]
+            out.append(f"{a.name} and {b.name} are two spherical joints between {a.parent} and {a.child}: "
+                       "together they leave only the rotation about the line through them, a revolute's "
+                       "5 equations, so of their 6 one repeats (both hold the force along that line)")
+    # 1c. a joint coupling the rest of the model already implies
+    for cp in model.extra.get("couplings", ()):
+        if cp.name in sources:
+            out.append(f"the coupling {cp.name} ({cp.describe()}) is implied by the other constraints "
+                       "at this configuration: they already tie those two joint rates")
+
     # 2. axes of revolute-like joints
     ax = [j for j in js if j.type in _AXIAL and j.axis is not None and j.point is not None]
     if len(ax) >= 2 and not model.planar:
