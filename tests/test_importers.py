@@ -237,3 +237,43 @@ def test_unknown_q_name_exit_2(capsys):
     assert "q.elbow" in err and "left" in err
     assert main(["analyze", str(DATA / "gripper_mimic.urdf"), "--q", "right=1"]) == 2
     assert "mimics 'left'" in capsys.readouterr().err
+
+
+def test_three_finger_hand_couplings_and_closure():
+    from mobility.grasp import analyze_grasp, grasp_matrices
+    path = DATA / "three_finger_sphere.yaml"
+    gm = grasp_matrices(load_model(path))
+    doc = world_document_of(path)
+    assert len(doc["couplings"]) == 3
+    import yaml
+    del doc["couplings"]
+    free = grasp_matrices(loads_model(yaml.safe_dump(doc), file="free", base_dir=DATA))
+    # each finger's column is its proximal plus its distal column (multiplier 1)
+    assert gm.J.shape[1] == 3 and free.J.shape[1] == 6
+    for k in range(3):
+        assert np.allclose(gm.J[:, k], free.J[:, 2 * k] + free.J[:, 2 * k + 1])
+    # fingertips touch the sphere on its equator at 0, 120, 240 degrees
+    phi = 2 * np.pi * np.arange(3) / 3
+    expected = np.column_stack([0.03 * np.cos(phi), 0.03 * np.sin(phi), np.full(3, 0.12)])
+    assert np.allclose(gm.points, expected, atol=1e-6)
+    # a frictionless 3-contact grasp can never be form closed (6 + 1 contacts needed)
+    assert analyze_grasp(load_model(path)).to_dict()["force_closure"] is True
+    fl = [dict(c) for c in doc["contacts"]]
+    for c in fl:
+        c.pop("friction", None)
+        c["model"] = "frictionless"
+    r = analyze_grasp(loads_model(yaml.safe_dump(dict(doc, contacts=fl)), file="fl", base_dir=DATA))
+    assert r.to_dict()["force_closure"] is False
+
+
+def test_palm_shape_kept_on_ground():
+    doc = world_document_of(DATA / "gripper_mimic.urdf")
+    assert doc["bodies"][0]["name"] == "palm" and "box" in doc["bodies"][0]["shape"]
+
+
+def test_dh_q_option_and_json_convert(tmp_path, capsys):
+    assert main(["analyze", str(DATA / "five_bar_dh.yaml"), "--q", "a_J1=pi/3", "--json"]) == 2
+    assert "closures[0]" in capsys.readouterr().err  # moving one joint alone opens the loop
+    out = tmp_path / "w.json"
+    assert main(["convert", str(DATA / "five_bar_dh.yaml"), "--to", "json", "-o", str(out)]) == 0
+    assert answers(out) == answers(DATA / "five_bar_world.yaml")

@@ -344,7 +344,12 @@ def world_document(tree: Tree) -> dict:
     for lj in tree.loops:
         Tj = poses[lj.body_a] @ lj.frame_a
         joints.append(_world_joint(lj.name, lj.type, lj.body_a, lj.body_b, Tj, lj.axis))
-    doc: dict = {"name": tree.name or tree.file, "bodies": [tree.ground] + bodies, "joints": joints}
+    ground = tree.ground
+    if ground in tree.shapes:  # e.g. a palm: contacts with it are found too
+        shape, local = tree.shapes[ground]
+        ground = {"name": ground, "shape": shape,
+                  "pose": {"position": _clean(local[:3, 3]), "rotation": [_clean(r) for r in local[:3, :3]]}}
+    doc: dict = {"name": tree.name or tree.file, "bodies": [ground] + bodies, "joints": joints}
     if tree.ground != "ground":
         doc["ground"] = tree.ground
     if tree.description:

@@ -204,7 +204,7 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
         qv = (value(j.name),) if t in ("revolute", "prismatic") else ()
         tree.add_joint(TreeJoint(j.name, t, j.parent, j.child, origin, axis, qv, place=f"joint {j.name!r}"))
     for ln in robot.links:
-        tree.add_body(ln.name)
+        tree.add_body(ln.name)  # (ground is not added)
         s = _shape(ln, base, file)
         if s is not None:
             tree.shapes[ln.name] = s
