@@ -277,3 +277,46 @@ def test_dh_q_option_and_json_convert(tmp_path, capsys):
     out = tmp_path / "w.json"
     assert main(["convert", str(DATA / "five_bar_dh.yaml"), "--to", "json", "-o", str(out)]) == 0
     assert answers(out) == answers(DATA / "five_bar_world.yaml")
+
+
+def test_mjcf_tree_kinematics_equal_mujoco():
+    """Our forward kinematics of the MJCF tree reproduces MuJoCo's own xanchor,
+    xaxis and body poses at a random configuration (hinge, slide, ball, free)."""
+    import mujoco
+
+    from mobility.importers.mjcf import compile_mjcf, mjcf_tree
+    from mobility.importers.tree import forward_kinematics
+    model, data = compile_mjcf(DATA / "mixed_joints.xml")
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        qpos = model.qpos0 + rng.normal(size=model.nq) * 0.5
+        for j in range(model.njnt):  # quaternions of ball and free joints normalised
+            a = model.jnt_qposadr[j]
+            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL:
+                qpos[a:a + 4] /= np.linalg.norm(qpos[a:a + 4])
+            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+                qpos[a + 3:a + 7] /= np.linalg.norm(qpos[a + 3:a + 7])
+        data.qpos[:] = qpos
+        mujoco.mj_kinematics(model, data)
+        tree = mjcf_tree(model, qpos, "mixed")
+        poses = forward_kinematics(tree)
+        joints = {j.name: j for j in tree.joints}
+        for j in range(model.njnt):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
+            tj = joints[name]
+            T = poses[tj.parent] @ tj.origin
+            if tj.type != "floating":
+                assert np.allclose(T[:3, 3], data.xanchor[j], atol=1e-12)
+            if tj.axis is not None:
+                assert np.allclose(T[:3, :3] @ tj.axis, data.xaxis[j], atol=1e-12)
+        for b in range(1, model.nbody):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
+            child = poses[name]
+            # MuJoCo's body frame is the tree frame times the last joint's anchor offset
+            jn = model.body_jntnum[b]
+            off = np.eye(4)
+            if jn and model.jnt_type[model.body_jntadr[b] + jn - 1] != mujoco.mjtJoint.mjJNT_FREE:
+                off[:3, 3] = -model.jnt_pos[model.body_jntadr[b] + jn - 1]
+            M = child @ off
+            assert np.allclose(M[:3, 3], data.xpos[b], atol=1e-12)
+            assert np.allclose(M[:3, :3], data.xmat[b].reshape(3, 3), atol=1e-12)

@@ -21,10 +21,11 @@ world anchor and axis (``xanchor``, ``xaxis``) and every body's pose.
 | equality ``joint`` | coupling ``rate(joint1) = P'(q2 − q2₀) rate(joint2)`` linearised at the configuration, or joint1 locked when joint2 is absent |
 
 Equalities that are inactive (``active="false"``) are left out; ``tendon``
-and flex equalities are refused. A loop that does not close at the
-configuration is refused naming the equality and MuJoCo's own violation
-(``efc_pos``) — the one place (:func:`_check_closure`) where an assembly
-would go.
+and flex equalities are refused. The model becomes a joint-coordinate tree
+(:func:`mjcf_tree`, MuJoCo's own kinematic rules) with the equalities as loop
+joints, so a loop that does not close at the configuration is refused by
+:func:`mobility.importers.tree.close_loops`, naming the equality and its
+residual — the one place where an assembly would go.
 """
 from __future__ import annotations
 
@@ -33,13 +34,10 @@ from pathlib import Path
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.importers.tree import (Coupling, LoopJoint, Tree, TreeJoint, transform, translation,
+                                     world_document)
 
 __all__ = ["mjcf_document", "compile_mjcf", "mujoco_mobility"]
-
-#: An equality closes when MuJoCo's violation is at most this times the
-#: characteristic length (positions) or this in radians.
-CLOSURE_TOL = 1e-6
-
 
 def compile_mjcf(path, keyframe=None, q=None):
     """(model, data) compiled from an MJCF file at its configuration, with
@@ -113,116 +111,122 @@ def _name(model, objtype, i, fallback):
     return n if n else fallback
 
 
-def _check_closure(model, data, file, L, names):
-    """MuJoCo's own violation of each active equality (``efc_pos`` of its rows)
-    must be within CLOSURE_TOL; else InputError naming it. The single place
-    where an assembly (projection onto the closure manifold) belongs."""
-    import mujoco
-    m2 = model.__copy__() if hasattr(model, "__copy__") else model
-    m2.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
-    d2 = mujoco.MjData(m2)
-    d2.qpos[:] = data.qpos
-    mujoco.mj_forward(m2, d2)
-    for r in range(d2.nefc):
-        if int(d2.efc_type[r]) != int(mujoco.mjtConstraint.mjCNSTR_EQUALITY):
-            continue
-        e = int(d2.efc_id[r])
-        viol = abs(float(d2.efc_pos[r]))
-        scale = L if int(model.eq_type[e]) != int(mujoco.mjtEq.mjEQ_JOINT) else 1.0
-        if viol > CLOSURE_TOL * max(scale, 1e-12) * 10:
-            raise InputError(file, f"equality {names[e]!r}",
-                             f"a closure that holds at the configuration (MuJoCo's violation within "
-                             f"{CLOSURE_TOL:g}·L)", f"a violation of {viol:.3g}")
+def _pose(pos, quat) -> np.ndarray:
+    """4 x 4 transform from MuJoCo's (pos, quat w x y z)."""
+    from mobility.geometry.poses import rotation_from_quat
+    return transform(rotation_from_quat(*[float(x) for x in quat]), np.asarray(pos, dtype=float))
 
 
-def mjcf_document(path, q=None, keyframe=None) -> dict:
-    """The world-coordinate document of an MJCF file (module docstring)."""
+def _rotvec(quat) -> tuple:
+    w, x, y, z = (float(v) for v in quat)
+    n = float(np.linalg.norm([x, y, z]))
+    if n < 1e-15:
+        return (0.0, 0.0, 0.0)
+    angle = 2.0 * np.arctan2(n, w)
+    return tuple(float(angle * v / n) for v in (x, y, z))
+
+
+def mjcf_tree(model, qpos, file: str) -> Tree:
+    """The joint-coordinate tree of a compiled MuJoCo model at ``qpos``.
+
+    MuJoCo's kinematics [MuJoCo docs, "Computation"; ``mj_kinematics``]: a
+    body's frame is its parent's times ``(body_pos, body_quat)``, then each of
+    its joints in order turns (hinge, by q − qpos0) or slides the frame about
+    its anchor ``jnt_pos`` along ``jnt_axis``; a ball turns it by its
+    quaternion; a free joint places it in the world. A tree body's frame here
+    sits at its last joint's anchor: ``offset`` holds MuJoCo's body frame in it.
+    """
     import mujoco
-    path = Path(path)
-    file = str(path)
-    model, data = compile_mjcf(path, keyframe, q)
-    J = mujoco.mjtJoint
+    J, E = mujoco.mjtJoint, mujoco.mjtEq
     ground = _name(model, mujoco.mjtObj.mjOBJ_BODY, 0, "world")
-    bname = [_name(model, mujoco.mjtObj.mjOBJ_BODY, b, f"body{b}") for b in range(model.nbody)]
+    bname = [ground] + [_name(model, mujoco.mjtObj.mjOBJ_BODY, b, f"body{b}") for b in range(1, model.nbody)]
     jname = [_name(model, mujoco.mjtObj.mjOBJ_JOINT, j, f"{bname[model.jnt_bodyid[j]]}_joint{j}")
              for j in range(model.njnt)]
-    eqname = [_name(model, mujoco.mjtObj.mjOBJ_EQUALITY, e, f"equality{e}") for e in range(model.neq)]
-    pts = np.vstack([data.xpos, data.xanchor]) if model.njnt else data.xpos
-    L = float(np.max(np.linalg.norm(pts - pts.mean(axis=0), axis=1))) or 1.0
-    _check_closure(model, data, file, L, eqname)
-
-    def vec(v):
-        return [0.0 if abs(x) < 1e-14 else float(x) for x in v]
-
-    bodies, joints = [], []
+    tree = Tree(file=file, ground=ground, name=Path(file).stem)
+    offset = {ground: np.eye(4)}
     for b in range(1, model.nbody):
-        parent = bname[model.body_parentid[b]] if model.body_parentid[b] != 0 else ground
-        adr, num = model.body_jntadr[b], model.body_jntnum[b]
+        parent = bname[model.body_parentid[b]]
+        pending = offset[parent] @ _pose(model.body_pos[b], model.body_quat[b])
+        adr, num = int(model.body_jntadr[b]), int(model.body_jntnum[b])
         if num == 0:
-            bodies.append(bname[b])
-            joints.append({"name": f"{bname[b]}_weld", "type": "fixed", "bodies": [parent, bname[b]],
-                           "point": vec(data.xpos[b])})
+            tree.add_joint(TreeJoint(f"{bname[b]}_weld", "fixed", parent, bname[b], pending,
+                                     place=f"body {bname[b]!r}"))
+            offset[bname[b]] = np.eye(4)
             continue
         prev = parent
         for k in range(num):
             j = adr + k
-            body = bname[b] if k == num - 1 else f"{bname[b]}/{jname[j]}"
-            bodies.append(body)
-            t = int(model.jnt_type[j])
+            child = bname[b] if k == num - 1 else f"{bname[b]}/{jname[j]}"
+            t, qa = int(model.jnt_type[j]), int(model.jnt_qposadr[j])
+            place = f"joint {jname[j]!r}"
             if t == int(J.mjJNT_FREE):
-                prev = body
-                continue
-            entry = {"name": jname[j], "bodies": [prev, body], "point": vec(data.xanchor[j])}
-            if t == int(J.mjJNT_HINGE):
-                entry.update(type="revolute", axis=vec(data.xaxis[j]))
-            elif t == int(J.mjJNT_SLIDE):
-                entry.update(type="prismatic", axis=vec(data.xaxis[j]))
+                tree.add_joint(TreeJoint(jname[j], "floating", prev, child,
+                                         _pose(qpos[qa:qa + 3], qpos[qa + 3:qa + 7]), place=place))
+                after = np.eye(4)
             else:
-                entry.update(type="spherical")
-            joints.append(entry)
-            prev = body
-    couplings = []
-    E = mujoco.mjtEq
+                anchor = translation(model.jnt_pos[j])
+                origin = pending @ anchor
+                if t == int(J.mjJNT_BALL):
+                    tree.add_joint(TreeJoint(jname[j], "spherical", prev, child, origin, None,
+                                             _rotvec(qpos[qa:qa + 4]), place=place))
+                else:
+                    kind = "revolute" if t == int(J.mjJNT_HINGE) else "prismatic"
+                    tree.add_joint(TreeJoint(jname[j], kind, prev, child, origin,
+                                             tuple(float(x) for x in model.jnt_axis[j]),
+                                             (float(qpos[qa] - model.qpos0[qa]),), place=place))
+                after = translation(-np.asarray(model.jnt_pos[j], dtype=float))
+            pending = after
+            prev = child
+        offset[bname[b]] = pending
+    # equalities: loop joints and couplings
     for e in range(model.neq):
         if not model.eq_active0[e]:
             continue
+        name = _name(model, mujoco.mjtObj.mjOBJ_EQUALITY, e, f"equality{e}")
+        place = f"equality {name!r}"
         t = int(model.eq_type[e])
         o1, o2 = int(model.eq_obj1id[e]), int(model.eq_obj2id[e])
+        data = np.asarray(model.eq_data[e], dtype=float)
         if t in (int(E.mjEQ_CONNECT), int(E.mjEQ_WELD)):
-            site = int(model.eq_objtype[e]) == int(mujoco.mjtObj.mjOBJ_SITE)
-            if site:
+            if int(model.eq_objtype[e]) == int(mujoco.mjtObj.mjOBJ_SITE):
                 b1, b2 = int(model.site_bodyid[o1]), int(model.site_bodyid[o2])
-                p = data.site_xpos[o1]
-            else:
+                fa = offset[bname[b1]] @ _pose(model.site_pos[o1], model.site_quat[o1])
+                fb = offset[bname[b2]] @ _pose(model.site_pos[o2], model.site_quat[o2])
+            elif t == int(E.mjEQ_CONNECT):  # anchor1 on body1, anchor2 on body2
                 b1, b2 = o1, o2
-                p = data.xpos[b1] + data.xmat[b1].reshape(3, 3) @ model.eq_data[e][:3] \
-                    if t == int(E.mjEQ_CONNECT) else data.xpos[b1]
-            n1 = bname[b1] if b1 else ground
-            n2 = bname[b2] if b2 else ground
-            if n1 == n2:
-                raise InputError(file, f"equality {eqname[e]!r}", "two different bodies", repr(n1))
-            joints.append({"name": eqname[e], "type": "spherical" if t == int(E.mjEQ_CONNECT) else "fixed",
-                           "bodies": [n1, n2], "point": vec(p)})
+                fa = offset[bname[b1]] @ translation(data[0:3])
+                fb = offset[bname[b2]] @ translation(data[3:6])
+            else:  # weld: body2's pose in body1's frame is relpose = data[3:10]
+                b1, b2 = o1, o2
+                fa = offset[bname[b1]] @ _pose(data[3:6], data[6:10])
+                fb = offset[bname[b2]]
+            if b1 == b2:
+                raise InputError(file, place, "two different bodies", repr(bname[b1]))
+            tree.loops.append(LoopJoint(name, "spherical" if t == int(E.mjEQ_CONNECT) else "fixed",
+                                        bname[b1], bname[b2], fa, fb, None, place))
         elif t == int(E.mjEQ_JOINT):
-            poly = model.eq_data[e][:5]
-            if o2 < 0:
-                for entry in joints:
-                    if entry["name"] == jname[o1]:
-                        entry["locked"] = True
+            poly = data[:5]
+            j1 = next(jj for jj in tree.joints if jj.name == jname[o1])
+            if o2 < 0:  # q1 held at qpos0 + a0
+                j1.locked = True
                 continue
-            x = data.qpos[model.jnt_qposadr[o2]] - model.qpos0[model.jnt_qposadr[o2]]
+            a = int(model.jnt_qposadr[o2])
+            x = float(qpos[a] - model.qpos0[a])
             ratio = poly[1] + 2 * poly[2] * x + 3 * poly[3] * x ** 2 + 4 * poly[4] * x ** 3
-            couplings.append({"name": eqname[e], "joints": [jname[o1], jname[o2]], "ratio": float(ratio)})
+            tree.couplings.append(Coupling(name, jname[o1], jname[o2], float(ratio), place))
         else:
             kind = {int(E.mjEQ_TENDON): "tendon", int(E.mjEQ_DISTANCE): "distance"}.get(t, "flex")
-            raise InputError(file, f"equality {eqname[e]!r}",
-                             "an equality connect, weld or joint (tendon and flex equalities are not read)",
-                             kind)
-    doc = {"name": path.stem,
-           "ground": ground, "bodies": [ground] + bodies, "joints": joints}
-    if couplings:
-        doc["couplings"] = couplings
-    return doc
+            raise InputError(file, place,
+                             "an equality connect, weld or joint (tendon and flex equalities are not read)", kind)
+    return tree
+
+
+def mjcf_document(path, q=None, keyframe=None) -> dict:
+    """The world-coordinate document of an MJCF file (module docstring): its
+    tree at the configuration, loops checked by :func:`tree.close_loops`."""
+    path = Path(path)
+    model, data = compile_mjcf(path, keyframe, q)
+    return world_document(mjcf_tree(model, data.qpos, str(path)))
 
 
 def mujoco_mobility(path, keyframe=None) -> tuple[int, int]:

@@ -216,20 +216,17 @@ def forward_kinematics(tree: Tree) -> dict:
                              f"{j.child!r}")
         by_child[j.child] = j
     poses = {tree.ground: np.eye(4)}
-
-    def pose(body, trail=()):
-        if body in poses:
-            return poses[body]
-        if body not in by_child or body in trail:
-            raise InputError(tree.file, f"body {body!r}", "a body joined to ground by tree joints",
-                             "no path to ground" if body not in by_child else "a cycle of parents")
-        j = by_child[body]
-        T = pose(j.parent, trail + (body,)) @ j.origin @ _motion(j)
-        poses[body] = T
-        return T
-
-    for b in tree.bodies:
-        pose(b)
+    for b in tree.bodies:  # iterative: deep trees (hundreds of links) need no recursion
+        chain, seen = [], set()
+        while b not in poses:
+            if b not in by_child or b in seen:
+                raise InputError(tree.file, f"body {b!r}", "a body joined to ground by tree joints",
+                                 "no path to ground" if b not in by_child else "a cycle of parents")
+            seen.add(b)
+            chain.append(by_child[b])
+            b = by_child[b].parent
+        for j in reversed(chain):
+            poses[j.child] = poses[j.parent] @ j.origin @ _motion(j)
     return poses
 
 
