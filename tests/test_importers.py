@@ -320,3 +320,18 @@ def test_mjcf_tree_kinematics_equal_mujoco():
             M = child @ off
             assert np.allclose(M[:3, 3], data.xpos[b], atol=1e-12)
             assert np.allclose(M[:3, :3], data.xmat[b].reshape(3, 3), atol=1e-12)
+
+
+def test_dh_prismatic_row_and_branch_from_a_link():
+    """Hand-computed standard DH: link 1 turned by pi/2 puts frame 1 at (0, 1, 0); the P row
+    slides along z_1 = z; a chain branching from link 1 starts at frame 1."""
+    m = loads_model("""
+chains:
+  - {name: arm, rows: [{type: R, a: 1, alpha: 0, d: 0, q: pi/2}, {type: P, a: 0, alpha: 0, d: 0.5, q: 0.2}]}
+  - {name: branch, parent: arm_link1, rows: [{type: R, a: 0.3, alpha: pi/2, d: 0}]}
+""")
+    j = {x.name: x for x in m.joints}
+    assert j["arm_J2"].type == "prismatic" and np.allclose(j["arm_J2"].axis, [0, 0, 1])
+    assert np.allclose(np.cross(j["arm_J2"].point - [0, 1, 0], [0, 0, 1]), 0, atol=1e-12)
+    assert j["branch_J1"].parent == "arm_link1" and np.allclose(j["branch_J1"].point, [0, 1, 0], atol=1e-12)
+    assert analyze(m).mobility == 3

@@ -123,9 +123,8 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
         if q:
             _set_q(tree, q, file)
         out = world_document(tree)
-        for k in ("expect", "space"):
-            if k in doc:
-                out[k] = doc[k]
+        if "expect" in doc:
+            out["expect"] = doc["expect"]
         return out
     robot = doc["robot"]
     if not isinstance(robot, dict) or "file" not in robot:

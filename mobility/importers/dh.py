@@ -99,6 +99,9 @@ def dh_tree(doc: dict, file: str) -> Tree:
     if "bodies" in doc or "contacts" in doc or "object" in doc:
         key = next(k for k in ("bodies", "contacts", "object") if k in doc)
         r.fail(key, "no world-coordinate bodies, contacts or object beside DH chains", repr(key))
+    if doc.get("space", "spatial") != "spatial":
+        r.fail("space", "'spatial' (DH chains are spatial; a planar chain is one with parallel z axes)",
+               repr(doc.get("space")))
     ground = doc.get("ground", "ground")
     tree = Tree(file=file, ground=ground, name=str(doc.get("name", "")),
                 description=str(doc.get("description", "")), source=str(doc.get("source", "")))
@@ -106,6 +109,7 @@ def dh_tree(doc: dict, file: str) -> Tree:
     if not isinstance(chains, list) or not chains:
         r.fail("chains", "a non-empty list of chains", repr(chains)[:80])
     tools = {}
+    dh_frame = {}  # link -> its DH frame in the link body's frame (where a branch starts)
     for ci, ch in enumerate(chains):
         place = f"chains[{ci}]"
         r.keys(ch, place, CHAIN_KEYS)
@@ -120,7 +124,7 @@ def dh_tree(doc: dict, file: str) -> Tree:
         if parent != ground and parent not in tree.bodies:
             r.fail(f"{place}.parent", "ground or a link of an earlier chain", repr(parent))
         base = r.pose(ch["base"], f"{place}.base") if "base" in ch else np.eye(4)
-        pending = base  # transform from the parent body frame to the next joint frame
+        pending = dh_frame.get(parent, np.eye(4)) @ base  # transform from the parent body frame to the next joint frame
         prev = parent
         for i, row in enumerate(rows):
             rp = f"{place}.rows[{i}]"
@@ -154,6 +158,7 @@ def dh_tree(doc: dict, file: str) -> Tree:
             tree.add_joint(TreeJoint(jname, "revolute" if revolute else "prismatic", prev, link,
                                      origin, axis, (q,), place=rp))
             pending = after
+            dh_frame[link] = after
             prev = link
         tool = r.pose(ch["tool"], f"{place}.tool") if "tool" in ch else np.eye(4)
         tools[cname] = (prev, pending @ tool)
