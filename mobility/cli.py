@@ -101,7 +101,43 @@ def _parser() -> argparse.ArgumentParser:
     out.add_argument("--csv", action="store_true", help="one row a step")
 
     sub.add_parser("catalog", help="list the bundled catalog")
+
+    # model files (URDF, MJCF, DH chains, robot:): joint values and conversion
+    cv = sub.add_parser("convert", help="write the world-coordinate YAML of a model file")
+    cv.add_argument("file", metavar="FILE")
+    cv.add_argument("--to", choices=["yaml", "json"], default="yaml")
+    cv.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of stdout")
+    for sp in (a, c, g, cv):
+        sp.add_argument("--q", action="append", default=[], metavar="NAME=VALUE",
+                        help="a joint value of a model file (repeatable)")
+        sp.add_argument("--keyframe", metavar="NAME", help="an MJCF keyframe")
     return p
+
+
+def _load(path, args):
+    """Read any input file with the command's --q/--keyframe."""
+    from mobility.format import load_model
+    from mobility.importers import parse_q_options
+    q = parse_q_options(getattr(args, "q", None))
+    keyframe = getattr(args, "keyframe", None)
+    return load_model(path, q=q, keyframe=keyframe) if (q or keyframe) else load_model(path)
+
+
+def cmd_convert(args) -> int:
+    from mobility.importers import parse_q_options, world_document_of
+    doc = world_document_of(args.file, parse_q_options(args.q), args.keyframe)
+    _load(args.file, args)  # validate what is written: refuse before writing
+    if args.to == "json":
+        text = json.dumps(doc, indent=2)
+    else:
+        import yaml
+        text = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
+    if args.output:
+        with open(args.output, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
 
 
 def _version() -> str:
@@ -138,7 +174,6 @@ def _floats(text: str, what: str) -> np.ndarray:
 
 
 def cmd_analyze(args) -> int:
-    from mobility.format import load_model
     from mobility.linalg import RTOL
     from mobility.mechanism.analysis import analyze
     from mobility.mechanism.report import mobility_text
@@ -157,7 +192,7 @@ def cmd_analyze(args) -> int:
             loaded.append((f, InputError(str(f), "", "an existing mechanism file or a catalog name",
                                          "no such file")))
         else:
-            loaded.append((f, load_model(path)))
+            loaded.append((f, _load(path, args)))
     out, failed = [], False
     for f, m in loaded:
         if isinstance(m, InputError):
@@ -192,13 +227,12 @@ def _model_path(f: str):
 
 def cmd_check(args) -> int:
     from mobility.check import catalog_files, check_model, collect_files
-    from mobility.format import load_model
 
     files = list(catalog_files()) if args.catalog else []
     files += collect_files(args.paths)
     if not files:
         raise InputError("<command line>", "PATH", "a mechanism file or folder, or --catalog", "nothing")
-    models = [load_model(f) for f in files]
+    models = [_load(f, args) for f in files]
     results = [check_model(m, exact=args.exact) for m in models]
     if args.json:
         _emit_json([r.to_dict() for r in results], True)
@@ -227,11 +261,10 @@ def _short(x) -> str:
 
 
 def cmd_grasp(args) -> int:
-    from mobility.format import load_model
     from mobility.grasp import analyze_grasp
     from mobility.grasp.report import grasp_text
 
-    model = load_model(args.file)
+    model = _load(args.file, args)
     result = analyze_grasp(model)
     if args.json:
         _emit_json([result.to_dict()], False)
@@ -312,7 +345,7 @@ def cmd_catalog(args) -> int:
 
 COMMANDS = {"analyze": cmd_analyze, "analyse": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
             "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog,
-            "move": cmd_move}
+            "move": cmd_move, "convert": cmd_convert}
 
 
 def _join_vector_options(argv: list) -> list:

@@ -26,6 +26,11 @@ the one carried:
   it, so none resists the rotation about that line [PT §28.3];
 - ``bennett``: the Bennett 4R [Bennett 1903; Baker 1979];
 - ``locked``: locked joints among the sources (rigid connections);
+- ``spherical_pair``: two spherical joints between the same two bodies (MuJoCo's two
+  ``connect`` equalities for one hinge) leave a revolute's five equations, so one of
+  their six repeats: both hold the force along the line through their centres;
+- ``coupling``: a joint-rate coupling (URDF ``mimic``, MJCF equality ``joint``) that the
+  other constraints already imply at this configuration;
 - ``special``: none of these; the carried wrench is said instead.
 
 All geometric comparisons use :data:`mobility.linalg.GEOMETRY` through the
@@ -53,7 +58,7 @@ from mobility.words import describe_direction, describe_line, describe_wrench, f
 __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
-               "meet_line", "bennett", "locked", "special")
+               "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
 
 _AXIAL = ("revolute", "helical", "cylindrical")
 _POINTLIKE = ("revolute", "spherical", "universal")  # joints passing any force through their point
@@ -181,6 +186,27 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
                 out.append(Cause("repeated", (other.name, j.name),
                                  f"{j.name} repeats {other.name}: the same {j.type} joint between the "
                                  "same bodies"))
+
+    # two spherical joints between the same two bodies (MuJoCo's two connects for a hinge):
+    # both hold the force along the line through their centres
+    balls: dict = {}
+    for j in js:
+        if j.type == "spherical":
+            balls.setdefault(frozenset((j.parent, j.child)), []).append(j)
+    for group in balls.values():
+        if len(group) >= 2 and not coincident(group[0].point, group[1].point, L):
+            a, b = group[0], group[1]
+            out.append(Cause("spherical_pair", (a.name, b.name),
+                             f"{a.name} and {b.name} are two spherical joints between {a.parent} and "
+                             f"{a.child}: together they leave only the rotation about the line through "
+                             "them, a revolute's 5 equations, so of their 6 one repeats (both hold the "
+                             "force along that line)"))
+    # a joint coupling that the rest of the model already implies
+    for cp in model.extra.get("couplings", ()):
+        if cp.name in wrench_of:
+            out.append(Cause("coupling", (cp.name,),
+                             f"the coupling {cp.name} ({cp.describe()}) is implied by the other "
+                             "constraints at this configuration: they already tie those two joint rates"))
 
     locked = [j for j in js if j.locked]
     free = [j for j in js if not j.locked]

@@ -1,0 +1,250 @@
+"""MJCF (MuJoCo) → the world-coordinate document, through MuJoCo's own compiler.
+
+``mujoco.MjSpec.from_file`` reads the file (includes, defaults,
+``childclass``, frames behave as in MuJoCo); mesh, height-field and texture
+assets are removed from the spec before compiling, so absent asset files
+never stop a kinematic analysis (a warning says so). The configuration is
+``qpos0``, or a keyframe (``--keyframe NAME``), with ``--q NAME=VALUE``
+overriding hinge and slide joints; ``mj_kinematics`` then gives every joint's
+world anchor and axis (``xanchor``, ``xaxis``) and every body's pose.
+
+| MJCF | here |
+|---|---|
+| hinge | revolute at ``xanchor`` about ``xaxis`` |
+| slide | prismatic along ``xaxis`` |
+| ball | spherical at ``xanchor`` |
+| free | none: a free body |
+| a body with no joint | fixed to its parent |
+| several joints in one body | a chain through virtual bodies ``body/joint`` |
+| equality ``connect`` | spherical joint at the anchor (3 equations) |
+| equality ``weld`` | fixed joint (6 equations) |
+| equality ``joint`` | coupling ``rate(joint1) = P'(q2 − q2₀) rate(joint2)`` linearised at the configuration, or joint1 locked when joint2 is absent |
+
+Equalities that are inactive (``active="false"``) are left out; ``tendon``
+and flex equalities are refused. The model becomes a joint-coordinate tree
+(:func:`mjcf_tree`, MuJoCo's own kinematic rules) with the equalities as loop
+joints, so a loop that does not close at the configuration is refused by
+:func:`mobility.importers.tree.close_loops`, naming the equality and its
+residual — the one place where an assembly would go.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mobility.errors import InputError
+from mobility.importers.tree import (Coupling, LoopJoint, Tree, TreeJoint, transform, translation,
+                                     world_document)
+
+__all__ = ["mjcf_document", "compile_mjcf", "mujoco_mobility"]
+
+def compile_mjcf(path, keyframe=None, q=None):
+    """(model, data) compiled from an MJCF file at its configuration, with
+    mesh/height-field/texture assets removed; ``mj_kinematics`` done."""
+    import mujoco
+    file = str(path)
+    try:
+        spec = mujoco.MjSpec.from_file(str(path))
+    except Exception as exc:
+        raise InputError(file, "", "an MJCF file MuJoCo can read", str(exc).strip().splitlines()[0]
+                         if str(exc).strip() else type(exc).__name__) from None
+    removed = _strip_assets(spec)
+    try:
+        model = spec.compile()
+    except Exception as exc:
+        raise InputError(file, "", "an MJCF model MuJoCo can compile",
+                         str(exc).strip().replace("\n", " ")) from None
+    if removed:
+        from mobility.importers import warn
+        warn(f"{file}: {removed} mesh/height-field/texture asset(s) and their geoms left out "
+             "(kinematics does not need them)")
+    data = mujoco.MjData(model)
+    if keyframe is not None:
+        k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, str(keyframe))
+        if k < 0:
+            names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_KEY, i) for i in range(model.nkey)]
+            raise InputError(file, "--keyframe", "the name of a keyframe: " + (", ".join(map(str, names)) or "none"),
+                             repr(keyframe))
+        data.qpos[:] = model.key_qpos[k]
+    else:
+        data.qpos[:] = model.qpos0
+    for name, v in (q or {}).items():
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if j < 0 or int(model.jnt_type[j]) not in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
+            names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
+                     if int(model.jnt_type[i]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
+            raise InputError(file, f"q.{name}", "the name of a hinge or slide joint: " + ", ".join(map(str, names))[:300],
+                             repr(name))
+        from mobility.literals import NumberError, parse_number
+        try:
+            data.qpos[model.jnt_qposadr[j]] = parse_number(v).value
+        except NumberError as exc:
+            raise InputError(file, f"q.{name}", "a finite number", str(exc)) from None
+    mujoco.mj_kinematics(model, data)
+    return model, data
+
+
+def _strip_assets(spec) -> int:
+    import mujoco
+    n = 0
+    for g in list(spec.geoms):
+        if g.type in (mujoco.mjtGeom.mjGEOM_MESH, mujoco.mjtGeom.mjGEOM_HFIELD, mujoco.mjtGeom.mjGEOM_SDF):
+            spec.delete(g)
+            n += 1
+    for coll in (spec.meshes, spec.hfields, spec.skins, spec.textures):
+        for a in list(coll):
+            spec.delete(a)
+            n += 1
+    if n:  # bodies left without geoms still compile (masses do not enter kinematics)
+        spec.compiler.boundmass = max(spec.compiler.boundmass, 1e-6)
+        spec.compiler.boundinertia = max(spec.compiler.boundinertia, 1e-9)
+        for m in list(spec.materials):
+            for i in range(len(m.textures)):
+                m.textures[i] = ""
+    return n
+
+
+def _name(model, objtype, i, fallback):
+    import mujoco
+    n = mujoco.mj_id2name(model, objtype, i)
+    return n if n else fallback
+
+
+def _pose(pos, quat) -> np.ndarray:
+    """4 x 4 transform from MuJoCo's (pos, quat w x y z)."""
+    from mobility.geometry.poses import rotation_from_quat
+    return transform(rotation_from_quat(*[float(x) for x in quat]), np.asarray(pos, dtype=float))
+
+
+def _rotvec(quat) -> tuple:
+    w, x, y, z = (float(v) for v in quat)
+    n = float(np.linalg.norm([x, y, z]))
+    if n < 1e-15:
+        return (0.0, 0.0, 0.0)
+    angle = 2.0 * np.arctan2(n, w)
+    return tuple(float(angle * v / n) for v in (x, y, z))
+
+
+def mjcf_tree(model, qpos, file: str) -> Tree:
+    """The joint-coordinate tree of a compiled MuJoCo model at ``qpos``.
+
+    MuJoCo's kinematics [MuJoCo docs, "Computation"; ``mj_kinematics``]: a
+    body's frame is its parent's times ``(body_pos, body_quat)``, then each of
+    its joints in order turns (hinge, by q − qpos0) or slides the frame about
+    its anchor ``jnt_pos`` along ``jnt_axis``; a ball turns it by its
+    quaternion; a free joint places it in the world. A tree body's frame here
+    sits at its last joint's anchor: ``offset`` holds MuJoCo's body frame in it.
+    """
+    import mujoco
+    J, E = mujoco.mjtJoint, mujoco.mjtEq
+    ground = _name(model, mujoco.mjtObj.mjOBJ_BODY, 0, "world")
+    bname = [ground] + [_name(model, mujoco.mjtObj.mjOBJ_BODY, b, f"body{b}") for b in range(1, model.nbody)]
+    jname = [_name(model, mujoco.mjtObj.mjOBJ_JOINT, j, f"{bname[model.jnt_bodyid[j]]}_joint{j}")
+             for j in range(model.njnt)]
+    tree = Tree(file=file, ground=ground, name=Path(file).stem)
+    offset = {ground: np.eye(4)}
+    for b in range(1, model.nbody):
+        parent = bname[model.body_parentid[b]]
+        pending = offset[parent] @ _pose(model.body_pos[b], model.body_quat[b])
+        adr, num = int(model.body_jntadr[b]), int(model.body_jntnum[b])
+        if num == 0:
+            tree.add_joint(TreeJoint(f"{bname[b]}_weld", "fixed", parent, bname[b], pending,
+                                     place=f"body {bname[b]!r}"))
+            offset[bname[b]] = np.eye(4)
+            continue
+        prev = parent
+        for k in range(num):
+            j = adr + k
+            child = bname[b] if k == num - 1 else f"{bname[b]}/{jname[j]}"
+            t, qa = int(model.jnt_type[j]), int(model.jnt_qposadr[j])
+            place = f"joint {jname[j]!r}"
+            if t == int(J.mjJNT_FREE):
+                tree.add_joint(TreeJoint(jname[j], "floating", prev, child,
+                                         _pose(qpos[qa:qa + 3], qpos[qa + 3:qa + 7]), place=place))
+                after = np.eye(4)
+            else:
+                anchor = translation(model.jnt_pos[j])
+                origin = pending @ anchor
+                if t == int(J.mjJNT_BALL):
+                    tree.add_joint(TreeJoint(jname[j], "spherical", prev, child, origin, None,
+                                             _rotvec(qpos[qa:qa + 4]), place=place))
+                else:
+                    kind = "revolute" if t == int(J.mjJNT_HINGE) else "prismatic"
+                    tree.add_joint(TreeJoint(jname[j], kind, prev, child, origin,
+                                             tuple(float(x) for x in model.jnt_axis[j]),
+                                             (float(qpos[qa] - model.qpos0[qa]),), place=place))
+                after = translation(-np.asarray(model.jnt_pos[j], dtype=float))
+            pending = after
+            prev = child
+        offset[bname[b]] = pending
+    # equalities: loop joints and couplings
+    for e in range(model.neq):
+        if not model.eq_active0[e]:
+            continue
+        name = _name(model, mujoco.mjtObj.mjOBJ_EQUALITY, e, f"equality{e}")
+        place = f"equality {name!r}"
+        t = int(model.eq_type[e])
+        o1, o2 = int(model.eq_obj1id[e]), int(model.eq_obj2id[e])
+        data = np.asarray(model.eq_data[e], dtype=float)
+        if t in (int(E.mjEQ_CONNECT), int(E.mjEQ_WELD)):
+            if int(model.eq_objtype[e]) == int(mujoco.mjtObj.mjOBJ_SITE):
+                b1, b2 = int(model.site_bodyid[o1]), int(model.site_bodyid[o2])
+                fa = offset[bname[b1]] @ _pose(model.site_pos[o1], model.site_quat[o1])
+                fb = offset[bname[b2]] @ _pose(model.site_pos[o2], model.site_quat[o2])
+            elif t == int(E.mjEQ_CONNECT):  # anchor1 on body1, anchor2 on body2
+                b1, b2 = o1, o2
+                fa = offset[bname[b1]] @ translation(data[0:3])
+                fb = offset[bname[b2]] @ translation(data[3:6])
+            else:  # weld: body2's pose in body1's frame is relpose = data[3:10]
+                b1, b2 = o1, o2
+                fa = offset[bname[b1]] @ _pose(data[3:6], data[6:10])
+                fb = offset[bname[b2]]
+            if b1 == b2:
+                raise InputError(file, place, "two different bodies", repr(bname[b1]))
+            tree.loops.append(LoopJoint(name, "spherical" if t == int(E.mjEQ_CONNECT) else "fixed",
+                                        bname[b1], bname[b2], fa, fb, None, place))
+        elif t == int(E.mjEQ_JOINT):
+            poly = data[:5]
+            j1 = next(jj for jj in tree.joints if jj.name == jname[o1])
+            if o2 < 0:  # q1 held at qpos0 + a0
+                j1.locked = True
+                continue
+            a = int(model.jnt_qposadr[o2])
+            x = float(qpos[a] - model.qpos0[a])
+            ratio = poly[1] + 2 * poly[2] * x + 3 * poly[3] * x ** 2 + 4 * poly[4] * x ** 3
+            tree.couplings.append(Coupling(name, jname[o1], jname[o2], float(ratio), place))
+        else:
+            kind = {int(E.mjEQ_TENDON): "tendon", int(E.mjEQ_DISTANCE): "distance"}.get(t, "flex")
+            raise InputError(file, place,
+                             "an equality connect, weld or joint (tendon and flex equalities are not read)", kind)
+    return tree
+
+
+def mjcf_document(path, q=None, keyframe=None) -> dict:
+    """The world-coordinate document of an MJCF file (module docstring): its
+    tree at the configuration, loops checked by :func:`tree.close_loops`."""
+    path = Path(path)
+    model, data = compile_mjcf(path, keyframe, q)
+    return world_document(mjcf_tree(model, data.qpos, str(path)))
+
+
+def mujoco_mobility(path, keyframe=None) -> tuple[int, int]:
+    """(nv, rank of MuJoCo's equality-constraint Jacobian ``efc_J``) at the
+    configuration, contacts and limits disabled: MuJoCo's own count, an oracle
+    independent of this package (mobility = nv − rank)."""
+    import mujoco
+    model, data = compile_mjcf(path, keyframe)
+    model.opt.disableflags |= (int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+                               | int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
+                               | int(mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS))
+    model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+    qpos = data.qpos.copy()
+    mujoco.mj_resetData(model, data)
+    data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    Jm = np.asarray(data.efc_J).reshape(data.nefc, model.nv)
+    if data.nefc == 0:
+        return model.nv, 0
+    s = np.linalg.svd(Jm, compute_uv=False)
+    return model.nv, int(np.sum(s > 1e-9 * s[0]))

@@ -1,0 +1,338 @@
+"""Model files: DH chains, URDF, MJCF, robots with objects (mobility.importers).
+
+Each import is checked against the same mechanism written by hand in world
+coordinates (tests/data/models/*_world.yaml, or the catalog), and MJCF models
+against MuJoCo's own constraint Jacobian (efc_J rank, mobility = nv − rank).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mobility.cli import main
+from mobility.errors import InputError
+from mobility.format import load_model, loads_model
+from mobility.importers import world_document_of
+from mobility.mechanism.analysis import analyze
+
+DATA = Path(__file__).parent / "data" / "models"
+CATALOG = Path(__file__).parent.parent / "mechanisms"
+
+
+def answers(path, **kw):
+    r = analyze(load_model(path, **kw))
+    return r.count, r.rank, r.dependent, r.mobility
+
+
+@pytest.mark.parametrize("dh, world", [
+    ("wam_held_dh.yaml", "wam_held.yaml"),
+    ("puma560_held_craig.yaml", "puma560_held.yaml"),
+    ("puma560_held_craig_wrist_singular.yaml", "puma560_held_wrist_singular.yaml"),
+])
+def test_dh_tables_agree_with_catalog(dh, world):
+    assert answers(DATA / dh) == answers(CATALOG / world)
+
+
+def test_wam_dh_geometry_equals_catalog_axes():
+    """The standard-DH forward kinematics reproduces the catalog's axes and points."""
+    a, b = load_model(DATA / "wam_held_dh.yaml"), load_model(CATALOG / "wam_held.yaml")
+    for ja, jb in zip(a.joints[:7], b.joints[:7]):
+        assert np.allclose(ja.axis, jb.axis, atol=1e-12)
+        assert np.allclose(ja.point, jb.point, atol=1e-12)
+
+
+@pytest.mark.parametrize("model, world", [
+    ("four_bar_urdf.yaml", "four_bar_world.yaml"),
+    ("four_bar_connect.xml", "four_bar_connect_world.yaml"),
+    ("gripper_mimic.urdf", "gripper_mimic_world.yaml"),
+    ("gripper_linkage.xml", "gripper_linkage_world.yaml"),
+    ("planar_slider.urdf", "planar_slider_world.yaml"),
+    ("five_bar_dh.yaml", "five_bar_world.yaml"),
+])
+def test_model_files_agree_with_world_yaml(model, world):
+    assert answers(DATA / model) == answers(DATA / world)
+
+
+@pytest.mark.parametrize("name", ["four_bar_connect.xml", "gripper_linkage.xml", "mixed_joints.xml"])
+def test_mjcf_mobility_equals_mujoco_efc_rank(name):
+    from mobility.importers.mjcf import mujoco_mobility
+    nv, rank = mujoco_mobility(DATA / name)
+    assert answers(DATA / name)[3] == nv - rank
+
+
+def test_two_connects_show_the_redundant_closure():
+    r = analyze(load_model(DATA / "four_bar_connect.xml"))
+    # 18 freedoms, 15 + 6 equations, rank 17: the two connects give 6 equations where a
+    # revolute needs 5, and the planar loop adds its out-of-plane repeats
+    assert (r.freedoms, r.constraints, r.rank, r.mobility) == (18, 21, 17, 1)
+    sources = {row.source for row in r.dependent_constraints}
+    assert sources & {"C_front", "C_back"}
+    assert any({"C_front", "C_back"} <= set(s for g in d.carried for s in g[0]) for d in r.dependencies)
+    assert any("two spherical joints" in c.text and c.kind == "spherical_pair"
+               for d in r.dependencies for c in d.causes)
+
+
+def test_door_on_two_connects_six_equations_for_five():
+    from mobility.importers.mjcf import mujoco_mobility
+    r = analyze(load_model(DATA / "door_two_connects.xml"))
+    assert (r.freedoms, r.constraints, r.rank, r.dependent, r.mobility) == (6, 6, 5, 1, 1)
+    nv, rank = mujoco_mobility(DATA / "door_two_connects.xml")
+    assert nv - rank == r.mobility
+    (dep,) = r.dependencies
+    assert "two spherical joints between world and door" in " ".join(c.text for c in dep.causes) or \
+        "two spherical joints between door and world" in " ".join(c.text for c in dep.causes)
+    # the repeated equation is the force along the hinge line, carried by both
+    assert {s for g in dep.carried for s in g[0]} == {"top", "bottom"}
+
+
+def test_seven_r_urdf_held_keeps_its_self_motion():
+    r = analyze(load_model(DATA / "wam7_held.yaml"))
+    c = analyze(load_model(CATALOG / "wam_held.yaml"))
+    assert (r.count, r.dependent, r.mobility) == (c.count, c.dependent, c.mobility) == (1, 0, 1)
+
+
+def test_floating_base_only_when_asked():
+    fixed, floating = analyze(load_model(DATA / "wam7.urdf")), analyze(load_model(DATA / "floating_arm.yaml"))
+    assert (fixed.mobility, floating.mobility) == (7, 13)
+
+
+def test_mjcf_joint_kinds():
+    m = load_model(DATA / "mixed_joints.xml")
+    kinds = {j.name: (j.type, j.locked) for j in m.joints}
+    assert kinds["u1"] == kinds["u2"] == ("revolute", False)
+    assert kinds["slide"][0] == "prismatic" and kinds["ball"][0] == "spherical"
+    assert kinds["glue"][0] == "fixed" and kinds["tipj"] == ("revolute", True)
+    assert "fly" not in kinds and "loose" in m.moving_bodies  # a free joint: a free body
+    # the second hinge of body u goes through a virtual body
+    assert [j.bodies if hasattr(j, "bodies") else (j.parent, j.child) for j in m.joints[:2]] == \
+        [("world", "u/u1"), ("u/u1", "u")]
+
+
+def test_real_world_urdf_loads_with_absent_meshes(capsys):
+    m = load_model(DATA / "wam7.urdf")
+    assert len(m.joints) == 8 and m.ground == "base"
+    assert "not found" in capsys.readouterr().err
+
+
+def test_mimic_coupling_counted_and_explained_when_dependent():
+    # a parallelogram: the loop already makes the rocker turn with the crank, so a
+    # coupling saying so is a dependent equation, and the analysis names it
+    m = loads_model("""
+ground: g
+bodies: [g, crank, coupler, rocker]
+joints:
+  - {name: A, type: R, bodies: [g, crank], point: [0, 0, 0], axis: [0, 0, 1]}
+  - {name: B, type: R, bodies: [crank, coupler], point: [0, 1, 0], axis: [0, 0, 1]}
+  - {name: C, type: R, bodies: [coupler, rocker], point: [2, 1, 0], axis: [0, 0, 1]}
+  - {name: D, type: R, bodies: [g, rocker], point: [2, 0, 0], axis: [0, 0, 1]}
+couplings: [{name: tie, joints: [D, A], ratio: 1}]
+""")
+    r = analyze(m)
+    assert ("1 joint coupling × 1", -1) in r.tally
+    assert r.mobility == 1  # the parallelogram's own freedom survives (ratio 1 is consistent)
+    assert (r.count, r.rank, r.dependent) == (-3, 17, 4)  # 3 planar-loop repeats + the coupling
+    tie = [d for d in r.dependencies if d.row.source == "tie"]
+    assert tie and {"A", "D"} <= {s for g in tie[0].carried for s in g[0]}
+    # a coupling the loop forbids (ratio 2) removes the motion
+    m2 = loads_model("""
+ground: g
+bodies: [g, crank, coupler, rocker]
+joints:
+  - {name: A, type: R, bodies: [g, crank], point: [0, 0, 0], axis: [0, 0, 1]}
+  - {name: B, type: R, bodies: [crank, coupler], point: [0, 1, 0], axis: [0, 0, 1]}
+  - {name: C, type: R, bodies: [coupler, rocker], point: [2, 1, 0], axis: [0, 0, 1]}
+  - {name: D, type: R, bodies: [g, rocker], point: [2, 0, 0], axis: [0, 0, 1]}
+couplings: [{name: tie, joints: [D, A], ratio: 2}]
+""")
+    assert analyze(m2).mobility == 0
+
+
+def test_mimic_exact_rank_agrees():
+    r = analyze(load_model(DATA / "gripper_mimic_world.yaml"), exact=True)
+    assert r.mobility == 1 and r.exact["agrees"]
+
+
+def test_grasp_jacobian_combines_mimic_columns():
+    """J of the coupled hand = J_left − J_right of the same hand without the coupling."""
+    from mobility.grasp import grasp_matrices
+    coupled = grasp_matrices(load_model(DATA / "gripper_grasp_sphere.yaml"))
+    doc = world_document_of(DATA / "gripper_grasp_sphere.yaml")
+    del doc["couplings"]
+    import yaml
+    free = grasp_matrices(loads_model(yaml.safe_dump(doc), file="free", base_dir=DATA))
+    assert coupled.J.shape[1] == 1 and free.J.shape[1] == 2
+    assert np.allclose(coupled.J[:, 0], free.J[:, 0] - free.J[:, 1])
+    # contacts detected on the pads' inner faces
+    assert np.allclose(coupled.points, [[-0.04, 0, 0.1], [0.04, 0, 0.1]], atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["gripper_grasp_box.yaml", "gripper_grasp_sphere.yaml",
+                                  "gripper_grasp_mesh.yaml"])
+def test_grasp_cli_runs(name, capsys):
+    assert main(["grasp", str(DATA / name), "--json"]) == 0
+    assert '"G"' in capsys.readouterr().out
+
+
+def test_convert_round_trip(tmp_path, capsys):
+    for name in ("gripper_mimic.urdf", "four_bar_connect.xml", "wam_held_dh.yaml"):
+        out = tmp_path / (Path(name).stem + ".yaml")
+        assert main(["convert", str(DATA / name), "-o", str(out)]) == 0
+        assert answers(out) == answers(DATA / name)
+
+
+def test_q_and_keyframe(capsys):
+    # a --q that keeps the mimic gripper assembled moves its fingers
+    m = load_model(DATA / "gripper_mimic.urdf", q={"left": "0.2"})
+    assert m.joints[1].point.tolist() == [0.045, 0, 0]
+    # a keyframe that opens the connect loop is refused, naming the equality
+    with pytest.raises(InputError, match="equality 'C_front'"):
+        load_model(DATA / "four_bar_connect.xml", keyframe="open")
+
+
+def test_loop_residual_refused():
+    doc = """
+chains:
+  - {name: a, rows: [{type: R, a: 1, alpha: 0, d: 0, q: 0}]}
+  - {name: b, base: {position: [3, 0, 0]}, rows: [{type: R, a: 1, alpha: 0, d: 0, q: pi}]}
+closures: [{name: meet, type: R, bodies: [a, b]}]
+"""
+    with pytest.raises(InputError, match="closures\\[0\\].*residual of 1 in position"):
+        loads_model(doc)
+
+
+def _bad(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+URDF_HEAD = '<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+
+
+@pytest.mark.parametrize("name, text, where", [
+    ("bad.urdf", "<robot name='r'><link name='a'>", "well-formed XML"),
+    ("bad.urdf", URDF_HEAD + '<joint name="j" type="hinge"><parent link="a"/><child link="b"/></joint></robot>',
+     "joint 'j' type"),
+    ("bad.urdf", URDF_HEAD + '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/>'
+     '<mimic joint="j2"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
+     '<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><mimic joint="j1"/>'
+     '<limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>', "mimic joints without a cycle"),
+    ("bad.urdf", URDF_HEAD + '<joint name="finger_2" type="revolute"><parent link="a"/><child link="b"/>'
+     '<mimic joint="nope"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
+     '<joint name="k" type="fixed"><parent link="b"/><child link="c"/></joint></robot>', "joint 'finger_2' mimic"),
+    ("bad.yaml", "chains: [{rows: [{type: R, a: 0, d: 0}]}]", "chains[0].rows[0].alpha"),
+    ("bad.xml", "<mujoco><worldbody><body><joint type='hinge'/></body></worldbody", "MJCF"),
+])
+def test_bad_input_one_line_exit_2(tmp_path, capsys, name, text, where):
+    p = _bad(tmp_path, name, text)
+    assert main(["analyze", str(p)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(p) in err and where in err
+
+
+def test_unknown_q_name_exit_2(capsys):
+    assert main(["analyze", str(DATA / "gripper_mimic.urdf"), "--q", "elbow=1"]) == 2
+    err = capsys.readouterr().err
+    assert "q.elbow" in err and "left" in err
+    assert main(["analyze", str(DATA / "gripper_mimic.urdf"), "--q", "right=1"]) == 2
+    assert "mimics 'left'" in capsys.readouterr().err
+
+
+def test_three_finger_hand_couplings_and_closure():
+    from mobility.grasp import analyze_grasp, grasp_matrices
+    path = DATA / "three_finger_sphere.yaml"
+    gm = grasp_matrices(load_model(path))
+    doc = world_document_of(path)
+    assert len(doc["couplings"]) == 3
+    import yaml
+    del doc["couplings"]
+    free = grasp_matrices(loads_model(yaml.safe_dump(doc), file="free", base_dir=DATA))
+    # each finger's column is its proximal plus its distal column (multiplier 1)
+    assert gm.J.shape[1] == 3 and free.J.shape[1] == 6
+    for k in range(3):
+        assert np.allclose(gm.J[:, k], free.J[:, 2 * k] + free.J[:, 2 * k + 1])
+    # fingertips touch the sphere on its equator at 0, 120, 240 degrees
+    phi = 2 * np.pi * np.arange(3) / 3
+    expected = np.column_stack([0.03 * np.cos(phi), 0.03 * np.sin(phi), np.full(3, 0.12)])
+    assert np.allclose(gm.points, expected, atol=1e-6)
+    # a frictionless 3-contact grasp can never be form closed (6 + 1 contacts needed)
+    assert analyze_grasp(load_model(path)).to_dict()["force_closure"] is True
+    fl = [dict(c) for c in doc["contacts"]]
+    for c in fl:
+        c.pop("friction", None)
+        c["model"] = "frictionless"
+    r = analyze_grasp(loads_model(yaml.safe_dump(dict(doc, contacts=fl)), file="fl", base_dir=DATA))
+    assert r.to_dict()["force_closure"] is False
+
+
+def test_palm_shape_kept_on_ground():
+    doc = world_document_of(DATA / "gripper_mimic.urdf")
+    assert doc["bodies"][0]["name"] == "palm" and "box" in doc["bodies"][0]["shape"]
+
+
+def test_dh_q_option_and_json_convert(tmp_path, capsys):
+    assert main(["analyze", str(DATA / "five_bar_dh.yaml"), "--q", "a_J1=pi/3", "--json"]) == 2
+    assert "closures[0]" in capsys.readouterr().err  # moving one joint alone opens the loop
+    out = tmp_path / "w.json"
+    assert main(["convert", str(DATA / "five_bar_dh.yaml"), "--to", "json", "-o", str(out)]) == 0
+    assert answers(out) == answers(DATA / "five_bar_world.yaml")
+
+
+def test_mjcf_tree_kinematics_equal_mujoco():
+    """Our forward kinematics of the MJCF tree reproduces MuJoCo's own xanchor,
+    xaxis and body poses at a random configuration (hinge, slide, ball, free)."""
+    import mujoco
+
+    from mobility.importers.mjcf import compile_mjcf, mjcf_tree
+    from mobility.importers.tree import forward_kinematics
+    model, data = compile_mjcf(DATA / "mixed_joints.xml")
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        qpos = model.qpos0 + rng.normal(size=model.nq) * 0.5
+        for j in range(model.njnt):  # quaternions of ball and free joints normalised
+            a = model.jnt_qposadr[j]
+            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL:
+                qpos[a:a + 4] /= np.linalg.norm(qpos[a:a + 4])
+            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+                qpos[a + 3:a + 7] /= np.linalg.norm(qpos[a + 3:a + 7])
+        data.qpos[:] = qpos
+        mujoco.mj_kinematics(model, data)
+        tree = mjcf_tree(model, qpos, "mixed")
+        poses = forward_kinematics(tree)
+        joints = {j.name: j for j in tree.joints}
+        for j in range(model.njnt):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
+            tj = joints[name]
+            T = poses[tj.parent] @ tj.origin
+            if tj.type != "floating":
+                assert np.allclose(T[:3, 3], data.xanchor[j], atol=1e-12)
+            if tj.axis is not None:
+                assert np.allclose(T[:3, :3] @ tj.axis, data.xaxis[j], atol=1e-12)
+        for b in range(1, model.nbody):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
+            child = poses[name]
+            # MuJoCo's body frame is the tree frame times the last joint's anchor offset
+            jn = model.body_jntnum[b]
+            off = np.eye(4)
+            if jn and model.jnt_type[model.body_jntadr[b] + jn - 1] != mujoco.mjtJoint.mjJNT_FREE:
+                off[:3, 3] = -model.jnt_pos[model.body_jntadr[b] + jn - 1]
+            M = child @ off
+            assert np.allclose(M[:3, 3], data.xpos[b], atol=1e-12)
+            assert np.allclose(M[:3, :3], data.xmat[b].reshape(3, 3), atol=1e-12)
+
+
+def test_dh_prismatic_row_and_branch_from_a_link():
+    """Hand-computed standard DH: link 1 turned by pi/2 puts frame 1 at (0, 1, 0); the P row
+    slides along z_1 = z; a chain branching from link 1 starts at frame 1."""
+    m = loads_model("""
+chains:
+  - {name: arm, rows: [{type: R, a: 1, alpha: 0, d: 0, q: pi/2}, {type: P, a: 0, alpha: 0, d: 0.5, q: 0.2}]}
+  - {name: branch, parent: arm_link1, rows: [{type: R, a: 0.3, alpha: pi/2, d: 0}]}
+""")
+    j = {x.name: x for x in m.joints}
+    assert j["arm_J2"].type == "prismatic" and np.allclose(j["arm_J2"].axis, [0, 0, 1])
+    assert np.allclose(np.cross(j["arm_J2"].point - [0, 1, 0], [0, 0, 1]), 0, atol=1e-12)
+    assert j["branch_J1"].parent == "arm_link1" and np.allclose(j["branch_J1"].point, [0, 1, 0], atol=1e-12)
+    assert analyze(m).mobility == 3
