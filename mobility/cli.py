@@ -8,7 +8,9 @@ import sys
 
 import numpy as np
 
-from mobility.errors import InputError
+from mobility.errors import ArgumentError, InputError
+
+__all__ = ["main"]
 
 EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED = 0, 1, 2
 
@@ -69,11 +71,27 @@ def _emit_json(items, many: bool):
 
 
 def _json_default(x):
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    if isinstance(x, (np.floating, np.integer, np.bool_)):
-        return x.item()
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+    from mobility.plain import to_plain
+
+    plain = to_plain(x)
+    if plain is x:
+        raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+    return plain
+
+
+class _flags:
+    """Library argument errors as the command line words them: parameter -> flag."""
+
+    def __init__(self, **flags: str):
+        self.flags = flags
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if isinstance(exc, ArgumentError) and exc.parameter in self.flags:
+            raise exc.as_flag(self.flags[exc.parameter]) from None
+        return False
 
 
 def _floats(text: str, what: str) -> np.ndarray:
@@ -157,10 +175,11 @@ def cmd_velocity(args) -> int:
 
     model = load_model(args.file)
     gm = grasp_matrices(model)
-    if args.qdot is not None:
-        result = forward_velocity(gm, _floats(args.qdot, "--qdot"))
-    else:
-        result = inverse_velocity(gm, _floats(args.twist, "--twist"))
+    with _flags(qdot="--qdot", twist="--twist"):
+        if args.qdot is not None:
+            result = forward_velocity(gm, _floats(args.qdot, "--qdot"))
+        else:
+            result = inverse_velocity(gm, _floats(args.twist, "--twist"))
     if args.json:
         _emit_json([result.to_dict()], False)
     else:
@@ -174,7 +193,8 @@ def cmd_contacts(args) -> int:
 
     model = load_model(args.file)
     if args.write:
-        write_explicit(model, args.file, args.write)
+        with _flags(out="--write"):
+            write_explicit(model, args.file, args.write)
     if args.json:
         report = contacts_report(model)
         if args.write:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mobility.errors import InputError
+from mobility.errors import ArgumentError
 from mobility.model import Contact, Model
 
 __all__ = ["contacts_report", "contacts_text", "explicit_document", "write_explicit"]
@@ -127,7 +127,7 @@ def explicit_document(model: Model, src_file) -> dict:
                 if key in item:
                     entry[key] = item[key]
         new.append(entry)
-    out = {}
+    out: dict = {}
     if "name" not in doc:
         out["name"] = model.name
     for k, v in doc.items():
@@ -165,7 +165,8 @@ def write_explicit(model: Model, src_file, out) -> None:
     """Write ``src_file`` with its contacts made explicit (:func:`explicit_document`)
     to ``out``: YAML (``yaml.safe_dump``, keys in file order), or JSON when ``out``
     ends in ``.json``. Mesh paths are rewritten relative to ``out``'s folder.
-    ``mobility analyze``/``grasp`` on ``out`` give the results of ``src_file``."""
+    ``mobility analyze``/``grasp`` on ``out`` give the results of ``src_file``.
+    An unwritable ``out``: :class:`~mobility.errors.ArgumentError` (``out``)."""
     import yaml
 
     doc = explicit_document(model, src_file)
@@ -181,5 +182,4 @@ def write_explicit(model: Model, src_file, out) -> None:
     try:
         out.write_text(text, encoding="utf-8")
     except OSError as exc:
-        raise InputError("<command line>", "--write", "a writable file",
-                         f"{out}: {exc.strerror or exc}") from None
+        raise ArgumentError("out", "a writable file", f"{out}: {exc.strerror or exc}") from None

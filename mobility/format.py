@@ -223,7 +223,7 @@ class _Validator:
         contacts_raw = doc.get("contacts") or []
         bodies_by_name = {b.name: b for b in bodies}
         contacts = self.contacts(contacts_raw, names, bodies_by_name, start=len(joints))
-        used = {}
+        used: dict = {}
         for item in list(joints) + list(contacts):
             if item.name in used:
                 self.fail(f"{item.place}.name", "a name not used by another joint or contact",

@@ -43,7 +43,8 @@ from typing import Callable
 
 from mobility.screws import cross, describe_direction, perpendiculars
 
-__all__ = ["JointType", "JOINT_TYPES", "ALIASES", "canonical_type", "unit_float", "project_planar"]
+__all__ = ["JointType", "JOINT_TYPES", "ALIASES", "canonical_type", "unit_float", "project_planar",
+           "joint_freedoms", "joint_rows"]
 
 X, Y, Z = (1, 0, 0), (0, 1, 0), (0, 0, 1)
 ORIGIN = (0, 0, 0)

@@ -19,11 +19,13 @@ from fractions import Fraction
 
 import numpy as np
 
+from mobility.words import format_number, format_vector  # the describers' numbers
+
 __all__ = [
     "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
     "complete_frame_2d", "frame_from_normal",
     "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "describe_direction",
-    "describe_twist", "describe_wrench", "Screw", "NamedPoints", "format_number", "format_vector",
+    "describe_twist", "describe_wrench", "Screw", "NamedPoints",
 ]
 
 
@@ -249,18 +251,6 @@ def describe_direction(d, digits=3) -> str:
         if abs(abs(d[k]) - 1.0) < 1e-9:
             return name if d[k] > 0 else "-" + name
     return format_vector(d, digits)
-
-
-def format_number(x, digits=3) -> str:
-    x = float(x)
-    if abs(x) < 0.5 * 10 ** (-digits):
-        return "0"
-    s = f"{x:.{digits}f}".rstrip("0").rstrip(".")
-    return s
-
-
-def format_vector(v, digits=3) -> str:
-    return "(" + ", ".join(format_number(x, digits) for x in v) + ")"
 
 
 def describe_twist(twist, at=None, point_names=None) -> str:

@@ -15,9 +15,10 @@ import sympy
 from hypothesis import given, settings, strategies as st
 
 from mobility.errors import InputError
+from mobility.grasp.blocks import ContactBlock, blocks_from_models, normal_columns
 from mobility.grasp.closure import (
-    ContactBlock, blocks_from_models, describe_twist, force_closure, form_closure, form_closure_batch,
-    frictional_form_closure, normal_columns,
+    force_closure, form_closure, form_closure_batch, frictional_form_closure,
+    twist_words_and_screw as describe_twist,
 )
 
 

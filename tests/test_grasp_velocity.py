@@ -170,7 +170,7 @@ def test_wrong_number_of_values_is_refused():
     gm = catalog("grasp_three_finger_sphere")
     with pytest.raises(InputError) as e:
         forward_velocity(gm, [1, 2])
-    assert e.value.place == "--qdot" and "knuckle1.parent" in e.value.expected
+    assert e.value.place == "qdot" and "knuckle1.parent" in e.value.expected
     with pytest.raises(InputError):
         inverse_velocity(gm, [1, 2, 3])
     planar = catalog("grasp_planar_redundant_finger")
@@ -198,3 +198,20 @@ def test_text_reports():
     assert "exists: NO" in t and "c2.n" in t
     t = velocity_text(inverse_velocity(catalog("grasp_planar_redundant_finger"), [0.1, 0, 0.2]))
     assert "joint motions that move no contact" in t
+
+
+def test_library_errors_name_parameters_and_the_cli_names_flags(capsys):
+    # Called from Python, the error names the parameter (no "<command line>", no flag);
+    # the command line reports the same refusal at its flag.
+    from mobility.check import catalog_path
+    from mobility.cli import main
+    from mobility.errors import ArgumentError
+
+    gm = catalog("grasp_three_finger_sphere")
+    with pytest.raises(ArgumentError) as e:
+        inverse_velocity(gm, [1, 2, 3])
+    assert e.value.parameter == "twist" and str(e.value).startswith("twist: expected 6 finite numbers")
+    assert "<command line>" not in str(e.value) and "--" not in str(e.value)
+    assert main(["velocity", str(catalog_path("grasp_three_finger_sphere")), "--twist", "1,2,3"]) == 2
+    err = capsys.readouterr().err
+    assert "<command line>: --twist: expected 6 finite numbers" in err

@@ -14,7 +14,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from mobility.errors import InputError
-from mobility.grasp.closure import ContactBlock, blocks_from_models, frictional_form_closure
+from mobility.grasp.blocks import ContactBlock, blocks_from_models
+from mobility.grasp.closure import frictional_form_closure
 from mobility.grasp.quality import (
     contact_offsets, default_torque_scale, epsilon, epsilon_batch, grasp_quality, gws_volume,
     primitive_forces, primitive_wrenches, sigma_min, sigma_min_batch,

@@ -242,11 +242,12 @@ def _seg_seg(P, Q, eps: float):
         u = (wx * dy - wy * dx) / den
         if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0:
             return [(px + t * dx, py + t * dy)]
-    best = None
+    best: tuple | None = None
     for x, (a, b) in ((P[0], Q), (P[1], Q), (Q[0], P), (Q[1], P)):
         d = _seg_dist(x, a, b)
         if best is None or d < best[0]:
             best = (d, x, a, b)
+    assert best is not None
     d, x, a, b = best
     if d > eps:
         return None

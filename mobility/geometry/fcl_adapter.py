@@ -35,7 +35,7 @@ candidate pairs of a scene with many bodies.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Hashable, Sequence
+from typing import Hashable, Sequence, cast
 
 import fcl
 import numpy as np
@@ -162,7 +162,7 @@ class FclScene:
             shape, pose = self._shapes[key]
             geom = make_geometry(shape, self.unit)
         else:
-            body, tri = key  # a triangle of a mesh body
+            body, tri = cast("tuple[Hashable, int]", key)  # a triangle of a mesh body
             shape, pose = self._shapes[body]
             geom = make_geometry(shape, self.unit, triangle=int(tri))
         self.builds += 1

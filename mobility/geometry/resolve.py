@@ -191,10 +191,10 @@ def _detected(scene, it: PendingContact, bodies_by_name, file, planar) -> list[C
                             float(c.depth)))
     else:
         for r, cs in regions.items():
-            n = np.asarray(cs[0].normal, dtype=float)
+            n_r = np.asarray(cs[0].normal, dtype=float)
             P = np.array([c.point for c in cs], dtype=float)
-            for i in _order(P, n, R):
-                corners.append((P[i], n, r, cs[i].kind, float(cs[i].depth)))
+            for i in _order(P, n_r, R):
+                corners.append((P[i], n_r, r, cs[i].kind, float(cs[i].depth)))
     count = len(corners)
     per_region: dict[int, int] = {}
     for _, _, r, _, _ in corners:
@@ -202,9 +202,9 @@ def _detected(scene, it: PendingContact, bodies_by_name, file, planar) -> list[C
     seen: dict[int, int] = {}
     dims = 2 if planar else 3
     out = []
-    for k, (p, n, r, kind, dep) in enumerate(corners):
-        p = _clean(p[:dims], _SNAP * scene.scale) + [0.0] * (3 - dims)
-        n = _clean(n[:dims], _SNAP) + [0.0] * (3 - dims)
+    for k, (p_raw, n_raw, r, kind, dep) in enumerate(corners):
+        p = _clean(p_raw[:dims], _SNAP * scene.scale) + [0.0] * (3 - dims)
+        n = _clean(n_raw[:dims], _SNAP) + [0.0] * (3 - dims)
         nq = tuple(_q(x) for x in n)
         R_c, cols = frame_from_normal(np.array(n), nq, planar)
         point = np.array(p)

@@ -9,7 +9,9 @@ velocity kinematics (``Gᵀ v = J q̇``), plus closure and quality.
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
+from typing import Any
 
 from mobility.grasp.classes import GraspClass, GraspClasses, grasp_classes
 from mobility.grasp.matrices import GraspMatrices, grasp_matrices, grasp_matrix_batch
@@ -36,7 +38,19 @@ class GraspResult:
 
     matrices: GraspMatrices
     classes: GraspClasses
-    security: object = None  # GraspSecurity
+    security: Any = None  # GraspSecurity
+
+    def __str__(self) -> str:
+        """The text report of ``mobility grasp`` (:func:`mobility.grasp.report.grasp_text`)."""
+        from mobility.grasp.report import grasp_text
+
+        return grasp_text(self)
+
+    def __repr__(self) -> str:
+        gm = self.matrices
+        flags = ", ".join(k for k, v in self.classes.flags().items() if v) or "none"
+        return (f"GraspResult({gm.name!r}, {gm.n_c} contacts, G {gm.G.shape[0]}x{gm.G.shape[1]}, "
+                f"classes: {flags})")
 
     def to_dict(self) -> dict:
         d = self.matrices.to_dict()
@@ -47,13 +61,16 @@ class GraspResult:
         return d
 
 
-def analyze_grasp(model: Model, rtol: float = RTOL) -> GraspResult:
-    """Grasp matrices and classes of a grasp file (``model.object`` set).
+def analyze_grasp(model: Model | str | os.PathLike, rtol: float = RTOL) -> GraspResult:
+    """Grasp matrices and classes of a grasp file (``model.object`` set); ``model``
+    may be the file's path (str or Path).
 
     Raises :class:`mobility.errors.InputError` for what is not a grasp (see
     :func:`mobility.grasp.matrices.check_grasp`).
     """
     from mobility.grasp.security import grasp_security
+    from mobility.mechanism.analysis import as_model
 
+    model = as_model(model)
     gm = grasp_matrices(model)
     return GraspResult(gm, grasp_classes(gm, rtol), grasp_security(gm, model))

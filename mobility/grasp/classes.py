@@ -34,9 +34,10 @@ import scipy.linalg
 
 from mobility.grasp.matrices import GraspMatrices
 from mobility.linalg import RTOL, RankInfo, null_space, numeric_rank
-from mobility.screws import format_number, describe_twist, describe_wrench
+from mobility.screws import describe_twist, describe_wrench
+from mobility.words import format_number
 
-__all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING",
+__all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING", "SUBSPACE",
            "embed_planar", "readable_basis", "world_basis", "terms"]
 
 CLASSES = ("redundant", "indeterminate", "graspable", "defective")

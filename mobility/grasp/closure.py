@@ -6,7 +6,9 @@ Pure functions on the grasp matrix ``G`` (``docs/conventions.md``): ``G`` is
 the object reference point, grouped by contact in file order, each contact's
 components in the order of its model: frictionless ``[n]``, hard finger
 ``[n, t, o]`` (planar ``[n, t]``), soft finger ``[n, t, o, moment about n]``.
-The column blocks are described by a sequence of :class:`ContactBlock`.
+The column blocks are described by a sequence of
+:class:`~mobility.grasp.blocks.ContactBlock` (:mod:`mobility.grasp.blocks`); the
+friction cones are :mod:`mobility.grasp.cones`.
 
 Definitions follow Prattichizzo & Trinkle, "Grasping", Springer Handbook of
 Robotics (1st ed. 2008, ch. 28, §28.4 restraint analysis; 2nd ed. 2016, ch. 38) — "the
@@ -31,215 +33,30 @@ subspace, the soft-finger cone, tolerances).
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
-from functools import lru_cache
-from typing import Sequence
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from mobility import screws
+from mobility.errors import ArgumentError
+from mobility.grasp.blocks import block_starts, check_grasp_matrix, check_matrix
+from mobility.grasp.cones import cone_kind, kept_components, sphere_polytope
 from mobility.linalg import numeric_rank
-from mobility.errors import InputError
+from mobility.plain import PlainFields
+from mobility.words import force_closure_failing, form_closure_failing, frictional_closure_failing
 
 __all__ = [
-    "ContactBlock", "blocks_from_models", "block_sizes", "block_starts", "normal_columns",
     "FormClosureResult", "FrictionalClosureResult", "ForceClosureResult", "FormClosureBatch",
     "form_closure", "frictional_form_closure", "force_closure", "form_closure_batch",
-    "describe_twist", "polyhedral_cone", "MODELS",
+    "twist_words_and_screw", "TOL",
 ]
 
-MODELS = ("frictionless", "hard_finger", "soft_finger")
-_WHERE = "<arguments>"   # the `file` of an InputError raised on array arguments
 TOL = 1e-8               # default: relative singular-value threshold and margin threshold
 
 _HANDBOOK = "Prattichizzo & Trinkle, Grasping, Springer Handbook of Robotics, ch. 28 (2nd ed. ch. 38)"
-
-
-# --------------------------------------------------------------------------- contacts
-
-@dataclass(frozen=True)
-class ContactBlock:
-    """One contact's block of columns in G.
-
-    Parameters
-    ----------
-    model : str
-        ``"frictionless"``, ``"hard_finger"`` or ``"soft_finger"``.
-    mu : float or None
-        Coulomb friction coefficient (≥ 0); required for hard and soft fingers,
-        ignored for frictionless contacts. ``mu = 0`` makes the contact behave as
-        frictionless (its tangential columns carry no force).
-    torsion : float or None
-        Torsional friction coefficient ``μ_t`` of a soft finger (≥ 0, a length in
-        the units of G's moment rows): the largest moment about the normal is
-        ``μ_t λn``. Required for soft fingers.
-
-    >>> ContactBlock("hard_finger", 0.5).size(6), ContactBlock("hard_finger", 0.5).size(3)
-    (3, 2)
-    """
-
-    model: str
-    mu: float | None = None
-    torsion: float | None = None
-
-    def __post_init__(self):
-        if self.model not in MODELS:
-            raise InputError(_WHERE, "contacts.model", f"one of {', '.join(MODELS)}", repr(self.model))
-        for name in ("mu", "torsion"):
-            val = getattr(self, name)
-            if val is None:
-                continue
-            try:
-                fval = float(val)
-            except (TypeError, ValueError):
-                raise InputError(_WHERE, f"contacts.{name}", "a number", repr(val)) from None
-            if not math.isfinite(fval) or fval < 0:
-                raise InputError(_WHERE, f"contacts.{name}", "a finite number ≥ 0", repr(val))
-            object.__setattr__(self, name, fval)
-        if self.model in ("hard_finger", "soft_finger") and self.mu is None:
-            raise InputError(_WHERE, "contacts.mu", f"a friction coefficient for a {self.model}", "None")
-        if self.model == "soft_finger" and self.torsion is None:
-            raise InputError(_WHERE, "contacts.torsion", "a torsional friction coefficient for a soft_finger",
-                             "None")
-
-    def size(self, d: int) -> int:
-        """Number of G columns of this contact for wrench dimension ``d`` (3 or 6)."""
-        if d == 6:
-            return {"frictionless": 1, "hard_finger": 3, "soft_finger": 4}[self.model]
-        if d == 3:
-            if self.model == "soft_finger":
-                raise InputError(_WHERE, "contacts.model", "frictionless or hard_finger in a planar grasp",
-                                 "soft_finger (its moment about n leaves the plane)")
-            return {"frictionless": 1, "hard_finger": 2}[self.model]
-        raise InputError(_WHERE, "G", "3 (planar) or 6 (spatial) rows", f"{d} rows")
-
-
-def blocks_from_models(models: Sequence[str], mus=None, torsions=None, planar: bool = False
-                       ) -> tuple[ContactBlock, ...]:
-    """Build the :class:`ContactBlock` tuple from per-contact models.
-
-    ``mus`` and ``torsions`` are a number (used for every contact that needs it), a
-    sequence (one per contact, ``None`` where unused) or ``None``.
-
-    >>> blocks_from_models(["frictionless", "hard_finger"], 0.5, planar=True)
-    (ContactBlock(model='frictionless', mu=None, torsion=None), ContactBlock(model='hard_finger', mu=0.5, torsion=None))
-    """
-    models = list(models)
-    n = len(models)
-
-    def per_contact(vals, name):
-        if vals is None or np.isscalar(vals):
-            return [vals] * n
-        vals = list(vals)
-        if len(vals) != n:
-            raise InputError(_WHERE, name, f"{n} values (one per contact)", f"{len(vals)}")
-        return vals
-
-    mus_l = per_contact(mus, "mus")
-    tor_l = per_contact(torsions, "torsions")
-    out = []
-    for i, (mod, mu, tor) in enumerate(zip(models, mus_l, tor_l)):
-        if mod not in MODELS:
-            raise InputError(_WHERE, f"models[{i}]", f"one of {', '.join(MODELS)}", repr(mod))
-        if planar and mod == "soft_finger":
-            raise InputError(_WHERE, f"models[{i}]", "frictionless or hard_finger in a planar grasp",
-                             "soft_finger")
-        out.append(ContactBlock(mod,
-                                None if mod == "frictionless" else mu,
-                                tor if mod == "soft_finger" else None))
-    return tuple(out)
-
-
-def _as_blocks(contacts) -> tuple[ContactBlock, ...]:
-    out = []
-    for i, c in enumerate(contacts):
-        if isinstance(c, ContactBlock):
-            out.append(c)
-        elif isinstance(c, str):
-            out.append(ContactBlock(c))
-        else:
-            raise InputError(_WHERE, f"contacts[{i}]", "a ContactBlock", type(c).__name__)
-    if not out:
-        raise InputError(_WHERE, "contacts", "at least one contact", "none")
-    return tuple(out)
-
-
-def block_sizes(contacts, d: int) -> list[int]:
-    """Column counts of the contacts for wrench dimension ``d``."""
-    return [c.size(d) for c in _as_blocks(contacts)]
-
-
-def block_starts(contacts, d: int) -> list[int]:
-    """Index of each contact's first (normal) column in G."""
-    sizes = block_sizes(contacts, d)
-    return [int(s) for s in np.concatenate([[0], np.cumsum(sizes)[:-1]])]
-
-
-def _check_matrix(M, name: str, *, rows=None, ndim=2) -> np.ndarray:
-    try:
-        A = np.asarray(M, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(_WHERE, name, "a numeric array", type(M).__name__) from None
-    if A.ndim != ndim:
-        raise InputError(_WHERE, name, f"a {ndim}-D array", f"shape {A.shape}")
-    if rows is not None and A.shape[-2] not in rows:
-        raise InputError(_WHERE, name, "3 (planar) or 6 (spatial) rows", f"shape {A.shape}")
-    if not np.all(np.isfinite(A)):
-        raise InputError(_WHERE, name, "finite entries", "NaN or infinity")
-    return A
-
-
-def _check_G(G, contacts, name="G", ndim=2):
-    A = _check_matrix(G, name, rows=(3, 6), ndim=ndim)
-    blocks = _as_blocks(contacts)
-    d = A.shape[-2]
-    m = sum(block_sizes(blocks, d))
-    if A.shape[-1] != m:
-        raise InputError(_WHERE, name, f"{m} columns for the contacts' models", f"shape {A.shape}")
-    return A, blocks, d
-
-
-def normal_columns(G, contacts) -> np.ndarray:
-    """``G_n``: the normal column (first column) of every contact, ``(d, n_c) float``.
-
-    >>> G = np.arange(9.0).reshape(3, 3)
-    >>> normal_columns(G, [ContactBlock("hard_finger", 0.3), ContactBlock("frictionless")]).tolist()
-    [[0.0, 2.0], [3.0, 5.0], [6.0, 8.0]]
-    """
-    A, blocks, d = _check_G(G, contacts)
-    return A[:, block_starts(blocks, d)]
-
-
-# --------------------------------------------------------------------------- helpers
-
-def _plain(x):
-    """Convert numpy scalars/arrays and tuples to JSON-ready Python values."""
-    if dataclasses.is_dataclass(x) and not isinstance(x, type):
-        return x.to_dict()
-    if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
-    if isinstance(x, (np.bool_, bool)):
-        return bool(x)
-    if isinstance(x, (np.integer,)):
-        return int(x)
-    if isinstance(x, (np.floating, float)):
-        f = float(x)
-        return f if math.isfinite(f) else None
-    return x
-
-
-class _ToDict:
-    def to_dict(self) -> dict:
-        """JSON-ready plain Python types (lists, floats, ints, bools, strings, None)."""
-        return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
 
 def _svd_rank(M: np.ndarray, tol: float):
@@ -277,7 +94,7 @@ def _canonical_sign(v: np.ndarray) -> np.ndarray:
     return v + 0.0
 
 
-def describe_twist(v) -> tuple[str, dict]:
+def twist_words_and_screw(v) -> tuple[str, dict]:
     """A twist ``[v; ω]`` as a screw, in words and as a dict (``docs/conventions.md``).
 
     A thin wrapper over :func:`mobility.screws.describe_twist` and
@@ -295,15 +112,15 @@ def describe_twist(v) -> tuple[str, dict]:
         :meth:`mobility.screws.Screw.to_dict` (``kind``, ``point``, ``direction``,
         ``pitch`` (None for a translation), ``magnitude``).
 
-    >>> describe_twist([0, 0, 0, 0, 0, 1])[0]
+    >>> twist_words_and_screw([0, 0, 0, 0, 0, 1])[0]
     'rotation about the axis through (0, 0, 0) along z'
-    >>> text, screw = describe_twist([0.5, 0, 1])
+    >>> text, screw = twist_words_and_screw([0.5, 0, 1])
     >>> text, screw["point"]
     ('rotation about the axis through (0, 0.5, 0) along z', [0.0, 0.5])
     """
     v = np.asarray(v, dtype=float).ravel()
     if v.size not in (3, 6):
-        raise InputError(_WHERE, "twist", "3 or 6 components", f"{v.size}")
+        raise ArgumentError("twist", "3 or 6 components", f"{v.size}")
     planar = v.size == 3
     t = np.array([v[0], v[1], 0.0, 0.0, 0.0, v[2]]) if planar else v
     d = screws.twist_screw(t).to_dict()
@@ -318,7 +135,7 @@ def describe_twist(v) -> tuple[str, dict]:
 # --------------------------------------------------------------------------- form closure
 
 @dataclass(frozen=True)
-class FormClosureResult(_ToDict):
+class FormClosureResult(PlainFields):
     """Outcome of :func:`form_closure`.
 
     Fields
@@ -352,7 +169,7 @@ class FormClosureResult(_ToDict):
     escape_description : str or None
         The escape twist as a screw, in words.
     escape_screw : dict or None
-        ``{"kind", "point", "direction", "pitch", "magnitude"}`` (:func:`describe_twist`).
+        ``{"kind", "point", "direction", "pitch", "magnitude"}`` (:func:`twist_words_and_screw`).
     failing : str or None
         The failing condition in plain words (``None`` when closed).
     singular_values : tuple of float
@@ -458,7 +275,7 @@ def form_closure(G_n, *, tol: float = TOL) -> FormClosureResult:
     ----------
     G_n : (d, n_c) float
         The contacts' unit normal wrenches at the reference point (``d`` = 3 or 6),
-        e.g. :func:`normal_columns` of G. Lengths should be dimensionless.
+        e.g. :func:`~mobility.grasp.blocks.normal_columns` of G. Lengths should be dimensionless.
     tol : float
         Singular values ≤ ``tol·max(1, σ_max)`` count as zero; ``d* ≤ tol`` counts as 0.
 
@@ -479,10 +296,10 @@ def form_closure(G_n, *, tol: float = TOL) -> FormClosureResult:
     >>> r.closed, r.rank, r.escape_description
     (False, 2, 'rotation about the axis through (0, 0, 0) along z')
     """
-    Gn = _check_matrix(G_n, "G_n", rows=(3, 6))
+    Gn = check_matrix(G_n, "G_n", rows=(3, 6))
     d, n = Gn.shape
     if n == 0:
-        raise InputError(_WHERE, "G_n", "at least one contact column", f"shape {Gn.shape}")
+        raise ArgumentError("G_n", "at least one contact column", f"shape {Gn.shape}")
     rank, s, U = _svd_rank(Gn, tol)
     dstar, lam, _status = _form_closure_lp_batch(Gn[None])
     margin = float(dstar[0]) if dstar[0] > tol else 0.0
@@ -508,31 +325,22 @@ def form_closure(G_n, *, tol: float = TOL) -> FormClosureResult:
             escape = _breaking_twist(Gn, S)
             kind = "breaking" if escape is not None else None
         if escape is not None:
-            desc, screw = describe_twist(escape)
+            desc, screw = twist_words_and_screw(escape)
             gaps = Gn.T @ escape
             breaks = tuple(int(i) for i in np.nonzero(gaps > 1e-7)[0])
-        parts = []
-        if rank < d:
-            parts.append(f"rank(G_n) = {rank} < {d}: the contact normals span only {rank} of the {d} "
-                         f"wrench directions, so {d - rank} independent twist(s) move the object without "
-                         f"breaking or penetrating any contact")
-        if margin <= 0:
-            need = f" (at least {d + 1} contacts are needed, there are {n})" if n <= d else ""
-            parts.append("the LP optimum d* = 0: no strictly positive combination of the contact normal "
-                         "wrenches is zero, so some twist opens a contact without penetrating any" + need)
-        failing = "; ".join(parts)  # the escape twist is its own field
-        escape = tuple(float(x) for x in escape) if escape is not None else None
+        failing = form_closure_failing(rank, d, margin, n)  # the escape twist is its own field
+    escape_twist = tuple(float(x) for x in escape) if escape is not None else None
 
     return FormClosureResult(
         closed=bool(closed), margin=margin, rank=int(rank), dim=d, n_contacts=n,
         equilibrium=tuple(float(x) for x in lam), closed_dim=int(closed_dim), free_dim=int(d - rank),
-        free_twists=free_basis, escape_twist=escape, escape_kind=kind, escape_breaks=breaks,
+        free_twists=free_basis, escape_twist=escape_twist, escape_kind=kind, escape_breaks=breaks,
         escape_description=desc, escape_screw=screw, failing=failing,
         singular_values=tuple(float(x) for x in s))
 
 
 @dataclass(frozen=True)
-class FormClosureBatch(_ToDict):
+class FormClosureBatch(PlainFields):
     """Outcome of :func:`form_closure_batch`: arrays with one entry per grasp.
 
     Fields: ``closed`` (k,) bool, ``margin`` (k,) float (``d*``), ``rank`` (k,) int,
@@ -564,7 +372,7 @@ def form_closure_batch(G_n, *, tol: float = TOL, chunk: int = 256) -> FormClosur
     >>> form_closure_batch(Gn).closed.tolist()
     [True, True]
     """
-    A = _check_matrix(G_n, "G_n", rows=(3, 6), ndim=3)
+    A = check_matrix(G_n, "G_n", rows=(3, 6), ndim=3)
     k, d, n = A.shape
     if k == 0:
         return FormClosureBatch(np.zeros(0, bool), np.zeros(0), np.zeros(0, int), d)
@@ -580,96 +388,8 @@ def form_closure_batch(G_n, *, tol: float = TOL, chunk: int = 256) -> FormClosur
     return FormClosureBatch(closed=closed, margin=margin, rank=rank, dim=d)
 
 
-# --------------------------------------------------------------------------- friction cones
-
-@lru_cache(maxsize=32)
-def _sphere_polytope(edges: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Vertices on the unit sphere and the facets (a·x ≤ b) of their hull.
-
-    Rings of ``edges`` points at latitudes 0 and ±45° (the 45° rings turned by half
-    a step) plus the poles: an inscribed polytope, used for the soft-finger cone.
-    """
-    from scipy.spatial import ConvexHull
-
-    th = 2 * np.pi * np.arange(edges) / edges
-    half = th + np.pi / edges
-    c45 = math.sqrt(0.5)
-    pts = [np.c_[np.cos(th), np.sin(th), np.zeros(edges)],
-           np.c_[c45 * np.cos(half), c45 * np.sin(half), np.full(edges, c45)],
-           np.c_[c45 * np.cos(half), c45 * np.sin(half), np.full(edges, -c45)],
-           np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]])]
-    V = np.vstack(pts)
-    hull = ConvexHull(V)
-    eq = hull.equations
-    a, b = eq[:, :3], -eq[:, 3]
-    # merge coplanar triangles
-    key = np.round(np.c_[a, b], 10)
-    _, idx = np.unique(key, axis=0, return_index=True)
-    return V, a[np.sort(idx)], b[np.sort(idx)]
-
-
-def polyhedral_cone(block: ContactBlock, d: int, edges: int = 8) -> np.ndarray:
-    """Generators (edges) of the linearised friction cone of one contact.
-
-    Returns ``(size, n_e) float``: columns are contact-force vectors in the
-    contact's component order with unit normal component. The cone is inscribed in
-    the exact one (never more optimistic): hard finger ``n + μ(cos θ_j t + sin θ_j o)``,
-    ``θ_j = 2πj/edges``; planar hard finger ``n ± μ t`` (exact); soft finger
-    ``n + μ x_j t + μ y_j o + μ_t z_j m`` for the vertices ``(x, y, z)`` of a polytope
-    inscribed in the unit sphere (``edges`` per ring, rings at 0 and ±45°, poles).
-    A contact with ``μ = 0`` keeps only its normal (and a soft finger its torsion).
-
-    >>> polyhedral_cone(ContactBlock("hard_finger", 0.5), 3).tolist()
-    [[1.0, 1.0], [0.5, -0.5]]
-    """
-    size = block.size(d)
-    kind = _cone_kind(block, d)
-    out = []
-    if kind == "ray":
-        out = [np.eye(size)[:, 0]]
-    elif kind == "planar":
-        out = [np.r_[1.0, block.mu], np.r_[1.0, -block.mu]]
-    elif kind == "cone":
-        th = 2 * np.pi * np.arange(edges) / edges
-        for t in th:
-            g = np.zeros(size)
-            g[0], g[1], g[2] = 1.0, block.mu * math.cos(t), block.mu * math.sin(t)
-            out.append(g)
-    elif kind == "torsion":
-        for sgn in (1.0, -1.0):
-            g = np.zeros(size)
-            g[0], g[3] = 1.0, sgn * block.torsion
-            out.append(g)
-    elif kind == "ellipse":
-        V, _, _ = _sphere_polytope(edges)
-        for x, y, z in V:
-            out.append(np.array([1.0, block.mu * x, block.mu * y, block.torsion * z]))
-    return np.array(out).T
-
-
-def _cone_kind(block: ContactBlock, d: int) -> str:
-    if block.model == "frictionless":
-        return "ray"
-    mu = block.mu or 0.0
-    if d == 3:
-        return "planar" if mu > 0 else "ray"
-    if block.model == "hard_finger":
-        return "cone" if mu > 0 else "ray"
-    tor = block.torsion or 0.0
-    if mu > 0 and tor > 0:
-        return "ellipse"
-    if mu > 0:
-        return "cone"
-    return "torsion" if tor > 0 else "ray"
-
-
-def _kept_components(kind: str) -> tuple[int, ...]:
-    return {"ray": (0,), "planar": (0, 1), "cone": (0, 1, 2), "torsion": (0, 3),
-            "ellipse": (0, 1, 2, 3)}[kind]
-
-
 @dataclass(frozen=True)
-class FrictionalClosureResult(_ToDict):
+class FrictionalClosureResult(PlainFields):
     """Outcome of :func:`frictional_form_closure`.
 
     Fields
@@ -733,8 +453,8 @@ def _ffc_layout(blocks, d):
     layout = []
     kept_cols = []
     for blk, st in zip(blocks, starts):
-        kind = _cone_kind(blk, d)
-        comps = _kept_components(kind)
+        kind = cone_kind(blk, d)
+        comps = kept_components(kind)
         idx = [len(kept_cols) + j for j in range(len(comps))]
         kept_cols.extend(st + c for c in comps)
         layout.append((kind, blk, idx))
@@ -833,7 +553,7 @@ def _ffc_linear(Ge, layout, n_c, edges):
                 r[n_i], r[S] = -cosk, cosk
                 A_ub.append(r)
         elif kind == "ellipse":                                     # facets of the inscribed polytope
-            _, a, bb = _sphere_polytope(edges)
+            _, a, bb = sphere_polytope(edges)
             for aj, bj in zip(a, bb):
                 r = np.zeros(nv)
                 r[idx[1]], r[idx[2]], r[idx[3]] = aj
@@ -885,23 +605,24 @@ def frictional_form_closure(G, contacts, *, method: str = "exact", edges: int = 
 
     >>> # planar disk, antipodal hard fingers at (-1, 0) and (1, 0), μ = 0.3
     >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
+    >>> from mobility.grasp.blocks import blocks_from_models
     >>> cs = blocks_from_models(["hard_finger"] * 2, 0.3, planar=True)
     >>> r = frictional_form_closure(G, cs)
     >>> r.closed, r.rank, round(r.margin, 6)
     (True, 3, 1.0)
     """
-    A, blocks, d = _check_G(G, contacts)
+    A, blocks, d = check_grasp_matrix(G, contacts)
     if method not in ("exact", "linear"):
-        raise InputError(_WHERE, "method", '"exact" or "linear"', repr(method))
+        raise ArgumentError("method", '"exact" or "linear"', repr(method))
     if not isinstance(edges, (int, np.integer)) or edges < 3:
-        raise InputError(_WHERE, "edges", "an integer ≥ 3", repr(edges))
+        raise ArgumentError("edges", "an integer ≥ 3", repr(edges))
     n_c = len(blocks)
     layout, kept = _ffc_layout(blocks, d)
     Ge = A[:, kept]
     rank, _, U = _svd_rank(Ge, tol)
     free = U[:, rank:]
     free_basis = tuple(tuple(float(x) for x in _canonical_sign(free[:, j])) for j in range(free.shape[1]))
-    free_desc = describe_twist(_canonical_sign(free[:, 0]))[0] if free.shape[1] else None
+    free_desc = twist_words_and_screw(_canonical_sign(free[:, 0]))[0] if free.shape[1] else None
     if method == "exact":
         s, lam_e, status = _ffc_exact(Ge, layout, n_c)
     else:
@@ -912,14 +633,7 @@ def frictional_form_closure(G, contacts, *, method: str = "exact", edges: int = 
     closed = rank == d and margin > 0
     failing = None
     if not closed:
-        parts = []
-        if rank < d:
-            parts.append(f"rank(G) = {rank} < {d}: the contact forces span only {rank} of the {d} wrench "
-                         f"directions; no contact force resists the {free_desc}")
-        if margin <= 0:
-            cone = "linearised friction cones" if method == "linear" else "friction cones"
-            parts.append(f"no internal force G λ = 0 lies strictly inside the {cone} (margin 0)")
-        failing = "; ".join(parts)
+        failing = frictional_closure_failing(rank, d, margin, method, free_desc)
     return FrictionalClosureResult(
         closed=bool(closed), margin=float(margin), rank=int(rank), dim=d, method=method,
         edges=int(edges), internal_force=tuple(float(x) for x in lam), free_twists=free_basis,
@@ -929,7 +643,7 @@ def frictional_form_closure(G, contacts, *, method: str = "exact", edges: int = 
 # --------------------------------------------------------------------------- force closure
 
 @dataclass(frozen=True)
-class ForceClosureResult(_ToDict):
+class ForceClosureResult(PlainFields):
     """Outcome of :func:`force_closure`.
 
     Fields
@@ -974,17 +688,18 @@ def force_closure(G, J, contacts, *, tol: float = TOL, **kw) -> ForceClosureResu
     cannot squeeze it up or down.
 
     >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
+    >>> from mobility.grasp.blocks import blocks_from_models
     >>> cs = blocks_from_models(["hard_finger"] * 2, 0.3, planar=True)
     >>> force_closure(G, np.eye(4), cs).closed
     True
     >>> force_closure(G, np.zeros((4, 1)), cs).uncontrollable_dim
     1
     """
-    A, blocks, d = _check_G(G, contacts)
-    Jm = _check_matrix(J, "J")
+    A, blocks, d = check_grasp_matrix(G, contacts)
+    Jm = check_matrix(J, "J")
     m = A.shape[1]
     if Jm.shape[0] != m:
-        raise InputError(_WHERE, "J", f"{m} rows (one per column of G)", f"shape {Jm.shape}")
+        raise ArgumentError("J", f"{m} rows (one per column of G)", f"shape {Jm.shape}")
     ffc = frictional_form_closure(A, blocks, tol=tol, **kw)
     rG = _svd_rank(A, tol)[0]
     M = np.vstack([A, Jm.T])
@@ -997,13 +712,7 @@ def force_closure(G, J, contacts, *, tol: float = TOL, **kw) -> ForceClosureResu
     closed = ffc.closed and ndim == 0
     failing = None
     if not closed:
-        parts = []
-        if not ffc.closed:
-            parts.append(f"not frictionally form-closed: {ffc.failing}")
-        if ndim:
-            parts.append(f"N(G) ∩ N(Jᵀ) has dimension {ndim}: internal forces that load no joint, so the "
-                         f"hand cannot control them")
-        failing = "; ".join(parts)
+        failing = force_closure_failing(None if ffc.closed else ffc.failing, ndim)
     return ForceClosureResult(
         closed=bool(closed), frictional=ffc, internal_dim=int(m - rG), uncontrollable_dim=int(ndim),
         uncontrollable_forces=tuple(tuple(float(x) for x in basis[:, j]) for j in range(ndim)),

@@ -57,7 +57,7 @@ import numpy as np
 
 from mobility import contact_models
 from mobility.mechanism.constraints import joint_geometry, scaling
-from mobility.errors import InputError
+from mobility.errors import ArgumentError, InputError
 from mobility.joints import JOINT_TYPES, joint_freedoms, unit_float
 from mobility.model import Model
 from mobility.screws import frame_bar, twist_transform
@@ -300,7 +300,8 @@ def joint_columns(model: Model, ref) -> tuple[list, dict]:
     ``ref``; ``of_joint`` maps a joint name to its column indices (none for
     locked and fixed joints).
     """
-    cols, of_joint = [], {}
+    cols: list = []
+    of_joint: dict = {}
     for j in model.joints:
         if j.locked:
             of_joint[j.name] = []
@@ -443,14 +444,14 @@ def grasp_matrix_batch(points, frames, origin, models, planar: bool = False) -> 
     pts = np.asarray(points, dtype=float)
     R = np.asarray(frames, dtype=float)
     if pts.ndim != 3 or pts.shape[-1] != 3 or R.shape != pts.shape + (3,):
-        raise InputError("<arguments>", "points, frames", "shapes (k, n_c, 3) and (k, n_c, 3, 3)",
+        raise ArgumentError("points, frames", "shapes (k, n_c, 3) and (k, n_c, 3, 3)",
                          f"{pts.shape} and {R.shape}")
     k, n_c = pts.shape[:2]
     if isinstance(models, str):
         models = [models] * n_c
     models = [contact_models.canonical_model(mname) for mname in models]
     if len(models) != n_c or None in models:
-        raise InputError("<arguments>", "models", f"{n_c} contact model names", repr(models))
+        raise ArgumentError("models", f"{n_c} contact model names", repr(models))
     p = np.broadcast_to(np.asarray(origin, dtype=float), (k, 3))
     r = pts - p[:, None, :]
     S = np.einsum("ijk,...j->...ik", _EPS, r)

@@ -1,7 +1,7 @@
 """Grasp quality on arrays: Ferrari–Canny ε (L1 and L∞), σ_min(G), GWS volume.
 
 Inputs as in :mod:`mobility.grasp.closure`: ``G`` is ``(d, m) float`` (d = 6 or 3)
-and ``contacts`` a sequence of :class:`~mobility.grasp.closure.ContactBlock`.
+and ``contacts`` a sequence of :class:`~mobility.grasp.blocks.ContactBlock`.
 
 Every wrench-space measure mixes forces and moments, so the moment rows are
 divided by an explicit **torque scale** ``ρ`` (a length): ``w = [f; m/ρ]``. The
@@ -23,7 +23,7 @@ References
    Autonomous Robots 38 (2015): survey of ε, σ_min(G) and the GWS volume.
 
 >>> import numpy as np
->>> from mobility.grasp.closure import blocks_from_models
+>>> from mobility.grasp.blocks import blocks_from_models
 >>> # unit disk, antipodal hard fingers at (-1, 0) and (1, 0), μ = 0.5
 >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
 >>> cs = blocks_from_models(["hard_finger"] * 2, 0.5, planar=True)
@@ -38,10 +38,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mobility.errors import InputError
-from mobility.grasp.closure import (
-    _WHERE, _ToDict, _check_G, _check_matrix, _as_blocks, block_starts, block_sizes, polyhedral_cone,
-)
+from mobility.errors import ArgumentError
+from mobility.grasp.blocks import as_blocks, block_sizes, block_starts, check_grasp_matrix, check_matrix
+from mobility.grasp.cones import polyhedral_cone
+from mobility.plain import PlainFields
 
 __all__ = [
     "EpsilonResult", "QualityResult", "EpsilonBatch",
@@ -57,15 +57,15 @@ def primitive_forces(contacts, d: int, edges: int = 8) -> tuple[np.ndarray, np.n
 
     Returns ``E`` ``(m, n_w) float`` and ``owner`` ``(n_w,) int``: column ``j`` of
     ``E`` is a contact force with unit normal component at contact ``owner[j]``
-    (:func:`~mobility.grasp.closure.polyhedral_cone`); ``G @ E`` are the primitive
+    (:func:`~mobility.grasp.cones.polyhedral_cone`); ``G @ E`` are the primitive
     wrenches.
 
-    >>> from mobility.grasp.closure import ContactBlock
+    >>> from mobility.grasp.blocks import ContactBlock
     >>> E, owner = primitive_forces([ContactBlock("frictionless"), ContactBlock("hard_finger", 1.0)], 3)
     >>> E.tolist(), owner.tolist()
     ([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0], [0.0, 1.0, -1.0]], [0, 1, 1])
     """
-    blocks = _as_blocks(contacts)
+    blocks = as_blocks(contacts)
     sizes = block_sizes(blocks, d)
     starts = block_starts(blocks, d)
     m = sum(sizes)
@@ -95,12 +95,12 @@ def _scale_rows(G: np.ndarray, rho) -> np.ndarray:
 def primitive_wrenches(G, contacts, *, edges: int = 8, torque_scale: float = 1.0) -> np.ndarray:
     """Primitive (edge) wrenches ``[f; m/ρ]`` of all contacts, ``(d, n_w) float``.
 
-    >>> from mobility.grasp.closure import ContactBlock
+    >>> from mobility.grasp.blocks import ContactBlock
     >>> G = np.array([[1., 0.], [0., 1.], [0., -1.]])     # hard finger at (-1, 0), normal +x
     >>> primitive_wrenches(G, [ContactBlock("hard_finger", 0.5)]).tolist()
     [[1.0, 1.0], [0.5, -0.5], [-0.5, 0.5]]
     """
-    A, blocks, d = _check_G(G, contacts)
+    A, blocks, d = check_grasp_matrix(G, contacts)
     rho = _check_scale(torque_scale)
     E, _ = primitive_forces(blocks, d, edges)
     return _scale_rows(A, rho) @ E
@@ -110,9 +110,9 @@ def _check_scale(rho) -> float:
     try:
         r = float(rho)
     except (TypeError, ValueError):
-        raise InputError(_WHERE, "torque_scale", "a positive length", repr(rho)) from None
+        raise ArgumentError("torque_scale", "a positive length", repr(rho)) from None
     if not math.isfinite(r) or r <= 0:
-        raise InputError(_WHERE, "torque_scale", "a positive length", repr(rho))
+        raise ArgumentError("torque_scale", "a positive length", repr(rho))
     return r
 
 
@@ -123,19 +123,20 @@ def contact_offsets(G, contacts) -> np.ndarray:
     contact's ``n`` and ``t`` columns fix it exactly. For a frictionless contact the
     point on its normal line nearest the reference point is returned.
 
-    >>> from mobility.grasp.closure import ContactBlock
+    >>> from mobility.grasp.blocks import ContactBlock
     >>> G = np.array([[1., 0.], [0., 1.], [0., -1.]])
     >>> contact_offsets(G, [ContactBlock("hard_finger", 0.5)]).round(12).tolist()
     [[-1.0, 0.0]]
     """
-    A, blocks, d = _check_G(G, contacts)
+    A, blocks, d = check_grasp_matrix(G, contacts)
     starts = block_starts(blocks, d)
     sizes = block_sizes(blocks, d)
     out = []
     for st, sz in zip(starts, sizes):
         nforce = 2 if d == 3 else 3
         ncols = min(sz, nforce)          # force columns of this contact: n (, t (, o))
-        rows, rhs = [], []
+        rows: list = []
+        rhs: list = []
         for j in range(st, st + ncols):
             a, mom = A[:nforce, j], A[nforce:, j]
             if d == 3:   # r × a = r_x a_y − r_y a_x
@@ -156,7 +157,7 @@ def contact_offsets(G, contacts) -> np.ndarray:
 def default_torque_scale(G, contacts) -> float:
     """The default torque scale: ``max_i ‖r_i‖`` over the contacts (1 if all are 0).
 
-    >>> from mobility.grasp.closure import ContactBlock
+    >>> from mobility.grasp.blocks import ContactBlock
     >>> G = np.array([[1., 0.], [0., 1.], [0., -2.]])
     >>> default_torque_scale(G, [ContactBlock("hard_finger", 0.5)])
     2.0
@@ -167,7 +168,7 @@ def default_torque_scale(G, contacts) -> float:
 
 
 @dataclass(frozen=True)
-class EpsilonResult(_ToDict):
+class EpsilonResult(PlainFields):
     """Outcome of :func:`epsilon`.
 
     Fields
@@ -278,7 +279,7 @@ def _check_norm(norm):
         return "L1"
     if key in ("linf", "inf", "l_inf", "max"):
         return "Linf"
-    raise InputError(_WHERE, "norm", '"L1" or "Linf"', repr(norm))
+    raise ArgumentError("norm", '"L1" or "Linf"', repr(norm))
 
 
 def epsilon(G, contacts, *, norm: str = "L1", torque_scale: float | None = None,
@@ -307,13 +308,13 @@ def epsilon(G, contacts, *, norm: str = "L1", torque_scale: float | None = None,
         is degenerate (``QhullError`` caught). ``ε > 0`` iff the linearised grasp is
         frictionally form-closed.
 
-    >>> from mobility.grasp.closure import blocks_from_models
+    >>> from mobility.grasp.blocks import blocks_from_models
     >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
     >>> cs = blocks_from_models(["hard_finger"] * 2, 1.0, planar=True)
     >>> round(epsilon(G, cs).epsilon, 6), round(epsilon(G, cs, norm="Linf").epsilon, 6)
     (0.57735, 0.816497)
     """
-    A, blocks, d = _check_G(G, contacts)
+    A, blocks, d = check_grasp_matrix(G, contacts)
     nm = _check_norm(norm)
     rho = default_torque_scale(A, blocks) if torque_scale is None else _check_scale(torque_scale)
     E, owner = primitive_forces(blocks, d, edges)
@@ -330,7 +331,7 @@ def gws_volume(G, contacts, *, torque_scale: float | None = None, edges: int = 8
     In the scaled units ``[f; m/ρ]`` (so it scales as ``ρ^-3`` spatial, ``ρ^-1``
     planar); 0 when the set is degenerate.
 
-    >>> from mobility.grasp.closure import blocks_from_models
+    >>> from mobility.grasp.blocks import blocks_from_models
     >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
     >>> round(gws_volume(G, blocks_from_models(["hard_finger"] * 2, 1.0, planar=True)), 6)
     2.666667
@@ -346,7 +347,7 @@ def sigma_min(G, *, torque_scale: float = 1.0) -> float:
     >>> round(sigma_min(np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])), 6)
     1.414214
     """
-    A = _check_matrix(G, "G", rows=(3, 6))
+    A = check_matrix(G, "G", rows=(3, 6))
     rho = _check_scale(torque_scale)
     d, m = A.shape
     if m < d:
@@ -356,7 +357,7 @@ def sigma_min(G, *, torque_scale: float = 1.0) -> float:
 
 
 @dataclass(frozen=True)
-class QualityResult(_ToDict):
+class QualityResult(PlainFields):
     """Outcome of :func:`grasp_quality`: ε (L1, L∞), L1 volume and σ_min at one torque scale."""
 
     epsilon_l1: float
@@ -371,13 +372,13 @@ class QualityResult(_ToDict):
 def grasp_quality(G, contacts, *, torque_scale: float | None = None, edges: int = 8) -> QualityResult:
     """All quality measures at one torque scale (σ_min also uses it).
 
-    >>> from mobility.grasp.closure import blocks_from_models
+    >>> from mobility.grasp.blocks import blocks_from_models
     >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
     >>> q = grasp_quality(G, blocks_from_models(["hard_finger"] * 2, 1.0, planar=True))
     >>> round(q.epsilon_l1, 6), q.torque_scale
     (0.57735, 1.0)
     """
-    A, blocks, d = _check_G(G, contacts)
+    A, blocks, d = check_grasp_matrix(G, contacts)
     rho = default_torque_scale(A, blocks) if torque_scale is None else _check_scale(torque_scale)
     e1 = epsilon(A, blocks, norm="L1", torque_scale=rho, edges=edges)
     einf = epsilon(A, blocks, norm="Linf", torque_scale=rho, edges=edges)
@@ -388,7 +389,7 @@ def grasp_quality(G, contacts, *, torque_scale: float | None = None, edges: int 
 # --------------------------------------------------------------------------- batch
 
 @dataclass(frozen=True)
-class EpsilonBatch(_ToDict):
+class EpsilonBatch(PlainFields):
     """Outcome of :func:`epsilon_batch`: ``epsilon`` (k,), ``volume`` (k,), ``degenerate`` (k,),
     the ``torque_scale`` used (k,), ``norm`` and ``edges``."""
 
@@ -418,13 +419,13 @@ def epsilon_batch(G, contacts, *, norm: str = "L1", torque_scale=None, edges: in
     The primitive wrenches of all grasps come from one batched product
     ``G_k @ E``; the hulls are built one per grasp.
 
-    >>> from mobility.grasp.closure import blocks_from_models
+    >>> from mobility.grasp.blocks import blocks_from_models
     >>> G = np.array([[1., 0., -1., 0.], [0., 1., 0., -1.], [0., -1., 0., -1.]])
     >>> cs = blocks_from_models(["hard_finger"] * 2, 1.0, planar=True)
     >>> epsilon_batch(np.stack([G, G]), cs).epsilon.round(6).tolist()
     [0.57735, 0.57735]
     """
-    A, blocks, d = _check_G(G, contacts, ndim=3)
+    A, blocks, d = check_grasp_matrix(G, contacts, ndim=3)
     nm = _check_norm(norm)
     k = A.shape[0]
     if torque_scale is None:
@@ -434,7 +435,7 @@ def epsilon_batch(G, contacts, *, norm: str = "L1", torque_scale=None, edges: in
         arr = np.asarray(torque_scale, dtype=float)
         rhos = np.full(k, _check_scale(arr)) if arr.ndim == 0 else arr
         if rhos.shape != (k,) or not np.all(np.isfinite(rhos)) or np.any(rhos <= 0):
-            raise InputError(_WHERE, "torque_scale", f"a positive length or {k} of them",
+            raise ArgumentError("torque_scale", f"a positive length or {k} of them",
                              f"shape {rhos.shape}")
     E, owner = primitive_forces(blocks, d, edges)
     W = np.einsum("kdm,mw->kdw", _scale_rows(A, rhos), E)
@@ -455,13 +456,13 @@ def sigma_min_batch(G, *, torque_scale=1.0) -> np.ndarray:
     >>> sigma_min_batch(np.stack([G, 2 * G])).round(6).tolist()
     [1.414214, 2.828427]
     """
-    A = _check_matrix(G, "G", rows=(3, 6), ndim=3)
+    A = check_matrix(G, "G", rows=(3, 6), ndim=3)
     k, d, m = A.shape
     arr = np.asarray(torque_scale, dtype=float)
     if arr.ndim == 0:
         arr = np.full(k, _check_scale(arr))
     if arr.shape != (k,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise InputError(_WHERE, "torque_scale", f"a positive length or {k} of them", f"shape {arr.shape}")
+        raise ArgumentError("torque_scale", f"a positive length or {k} of them", f"shape {arr.shape}")
     if m < d or k == 0:
         return np.zeros(k)
     s = np.linalg.svd(_scale_rows(A, arr), compute_uv=False)

@@ -28,9 +28,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mobility.grasp import closure as cl
+from mobility.grasp.blocks import ContactBlock, normal_columns
 from mobility.grasp import quality as ql
 from mobility.grasp.matrices import GraspMatrices
 from mobility.screws import NamedPoints, describe_twist, twist_screw
+from mobility.words import (
+    force_closure_reasons, form_closure_reasons, frictional_closure_failing, frictional_closure_reasons,
+)
 
 __all__ = ["GraspSecurity", "grasp_security", "world_twist"]
 
@@ -43,12 +47,15 @@ class GraspSecurity:
     frictional: cl.FrictionalClosureResult
     frictional_linear: cl.FrictionalClosureResult
     force: cl.ForceClosureResult
-    epsilon_l1: object
-    epsilon_linf: object | None
+    epsilon_l1: ql.EpsilonResult
+    epsilon_linf: ql.EpsilonResult | None
     sigma_min: float
     escape: dict | None
     notes: tuple = field(default=())
     frictional_free: tuple = field(default=())  # (twist at the world origin, words), world units
+    #: Why each failed verdict fails, in plain words (mobility.words), composed here
+    #: where the verdicts are found: keys form, frictional, frictional_linear, force.
+    reasons: dict = field(default_factory=dict)
 
     @property
     def form_closure(self) -> bool:
@@ -69,8 +76,9 @@ class GraspSecurity:
         if not self.frictional_free:
             return d
         words = "; ".join(w for _, w in self.frictional_free)
-        if d.get("failing") and d.get("free_description"):
-            d["failing"] = d["failing"].replace(d["free_description"], words)
+        if d.get("failing") and d.get("free_description"):  # the same sentence, in world words
+            d["failing"] = frictional_closure_failing(result.rank, result.dim, result.margin, result.method,
+                                                      words)
         d["free_twists"] = [list(map(float, t)) for t, _ in self.frictional_free]
         d["free_description"] = words
         return d
@@ -115,7 +123,7 @@ def _blocks(gm: GraspMatrices, model, scaled: bool):
                 notes.append(f"{name}: no torsion given, taken as 0")
             if scaled:
                 torsion = torsion / gm.length
-        blocks.append(cl.ContactBlock(mod, mu, torsion))
+        blocks.append(ContactBlock(mod, mu, torsion))
     return tuple(blocks), notes
 
 
@@ -155,7 +163,7 @@ def grasp_security(gm: GraspMatrices, model, *, edges: int = 8, tol: float = cl.
     Gs, Js = gm.dimensionless()
     blocks_s, notes = _blocks(gm, model, scaled=True)
     blocks_w, _ = _blocks(gm, model, scaled=False)
-    form = cl.form_closure(cl.normal_columns(Gs, blocks_s), tol=tol)
+    form = cl.form_closure(normal_columns(Gs, blocks_s), tol=tol)
     ffc = cl.frictional_form_closure(Gs, blocks_s, method="exact", tol=tol)
     ffc_lin = cl.frictional_form_closure(Gs, blocks_s, method="linear", edges=edges, tol=tol)
     force = cl.force_closure(Gs, Js, blocks_s, tol=tol)
@@ -186,4 +194,14 @@ def grasp_security(gm: GraspMatrices, model, *, edges: int = 8, tol: float = cl.
         einf = ql.epsilon(gm.G, blocks_w, norm="Linf", edges=edges if gm.planar else 4,
                           torque_scale=e1.torque_scale)
     smin = float(ql.sigma_min(gm.G, torque_scale=e1.torque_scale))
-    return GraspSecurity(form, ffc, ffc_lin, force, e1, einf, smin, escape, tuple(notes), frictional_free)
+    free_words = [w for _, w in frictional_free]
+    reasons = {
+        "form": () if form.closed else form_closure_reasons(form.rank, form.dim, form.margin, form.n_contacts),
+        "force": () if force.closed else force_closure_reasons(ffc.closed, force.uncontrollable_dim, gm.n_q == 0),
+    }
+    for key, r, cones in (("frictional", ffc, "friction cones"),
+                          ("frictional_linear", ffc_lin, f"{ffc_lin.edges}-edge friction cones")):
+        reasons[key] = () if r.closed else frictional_closure_reasons(r.rank, r.dim, r.margin, free_words, cones,
+                                                                      force.internal_dim)
+    return GraspSecurity(form, ffc, ffc_lin, force, e1, einf, smin, escape, tuple(notes), frictional_free,
+                         reasons)

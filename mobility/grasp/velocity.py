@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mobility.errors import InputError
+from mobility.errors import ArgumentError
 from mobility.grasp.classes import embed_planar, terms, world_basis
 from mobility.grasp.matrices import GraspMatrices, grasp_matrices
 from mobility.linalg import RTOL, null_space, numeric_rank
@@ -131,9 +131,9 @@ def _vector(x, n, place, labels) -> np.ndarray:
     try:
         v = np.asarray(x, dtype=float).ravel()
     except (TypeError, ValueError):
-        raise InputError("<command line>", place, f"{n} numbers", repr(x)) from None
+        raise ArgumentError(place, f"{n} numbers", repr(x)) from None
     if v.size != n or not np.all(np.isfinite(v)):
-        raise InputError("<command line>", place,
+        raise ArgumentError(place,
                          f"{n} finite number{'s' if n != 1 else ''} ({', '.join(labels)})",
                          f"{v.size} value{'s' if v.size != 1 else ''}: {', '.join(f'{a:g}' for a in v)}")
     return v
@@ -200,11 +200,11 @@ def _velocity(grasp, direction: str, given, rtol: float) -> VelocityResult:
     gm = _as_matrices(grasp)
     Gs, Js = gm.dimensionless()
     if direction == "forward":
-        y = _vector(given, gm.n_q, "--qdot", gm.joint_labels)
+        y = _vector(given, gm.n_q, "qdot", gm.joint_labels)
         A, B, y_scale, x_scale = Gs.T, Js, gm.rate_scale(), gm.twist_scale()
         in_labels, out_labels = gm.joint_labels, gm.twist_labels
     else:
-        y = _vector(given, gm.d, "--twist", gm.twist_labels)
+        y = _vector(given, gm.d, "twist", gm.twist_labels)
         A, B, y_scale, x_scale = Js, Gs.T, gm.twist_scale(), gm.rate_scale()
         in_labels, out_labels = gm.twist_labels, gm.joint_labels
     y_s = y * y_scale
@@ -241,8 +241,9 @@ def forward_velocity(grasp, qdot, rtol: float = RTOL) -> VelocityResult:
 
     Raises
     ------
-    InputError
-        ``qdot`` of the wrong length or not finite.
+    ArgumentError
+        ``qdot`` of the wrong length or not finite (the error's ``parameter`` is
+        ``"qdot"``; the command line reports it as ``--qdot``).
     """
     return _velocity(grasp, "forward", qdot, rtol)
 
@@ -265,7 +266,8 @@ def inverse_velocity(grasp, twist, rtol: float = RTOL) -> VelocityResult:
 
     Raises
     ------
-    InputError
-        ``twist`` of the wrong length or not finite.
+    ArgumentError
+        ``twist`` of the wrong length or not finite (``parameter`` ``"twist"``;
+        ``--twist`` on the command line).
     """
     return _velocity(grasp, "inverse", twist, rtol)

@@ -29,6 +29,7 @@ References
 """
 from __future__ import annotations
 
+import os
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -44,7 +45,7 @@ from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
 from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
 
-__all__ = ["analyze", "MobilityResult", "Dependency", "Motion", "tally"]
+__all__ = ["analyze", "as_model", "MobilityResult", "Dependency", "Motion", "tally"]
 
 
 @dataclass(frozen=True)
@@ -142,6 +143,16 @@ class MobilityResult:
     def effective_mobility(self) -> int:
         return self.mobility - self.idle
 
+    def __str__(self) -> str:
+        """The text report of ``mobility analyze`` (:func:`mobility.mechanism.report.mobility_text`)."""
+        from mobility.mechanism.report import mobility_text
+
+        return mobility_text(self)
+
+    def __repr__(self) -> str:
+        return (f"MobilityResult({self.name!r}, {self.space}, count={self.count}, rank={self.rank}, "
+                f"dependent={self.dependent}, mobility={self.mobility}, idle={self.idle})")
+
     @property
     def clear(self) -> bool:
         return all(b.clear for b in self.blocks)
@@ -184,7 +195,7 @@ def tally(model: Model) -> tuple:
     d = model.body_dof
     n = len(model.moving_bodies)
     rows = [(f"{n} moving bod{'y' if n == 1 else 'ies'} × {d}", n * d)]
-    groups = Counter()
+    groups: Counter = Counter()
     for j in model.joints:
         groups[(j.type, j.locked)] += 1
     for (t, locked), k in groups.items():
@@ -213,12 +224,31 @@ def _point_names(model: Model) -> NamedPoints:
     return NamedPoints(names)
 
 
-def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityResult:
+def as_model(model: Model | str | os.PathLike) -> Model:
+    """``model`` itself, or the file at that path loaded; TypeError otherwise.
+
+    >>> as_model(3)
+    Traceback (most recent call last):
+    ...
+    TypeError: expected a Model or the path of a mechanism file (str or Path), got int
+    """
+    if isinstance(model, Model):
+        return model
+    if isinstance(model, (str, os.PathLike)):
+        from mobility.format import load_model
+
+        return load_model(model)
+    raise TypeError("expected a Model or the path of a mechanism file (str or Path), "
+                    f"got {type(model).__name__}")
+
+
+def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float = RTOL) -> MobilityResult:
     """Count, rank, dependent constraints, motions and idle freedoms of a model.
 
     Parameters
     ----------
-    model : Model
+    model : Model, or the path (str or Path) of a mechanism file to load
+        (:func:`mobility.format.load_model`); another type: TypeError.
     exact : bool
         Compute ranks and the dependent equations in exact rational arithmetic
         (sympy ``DomainMatrix``) from the file's values; the floating-point
@@ -242,6 +272,7 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     >>> [row.label() for row in r.dependent_constraints]
     ['bottom force along x', 'bottom force along y', 'bottom force along z', 'bottom moment about x', 'bottom moment about y']
     """
+    model = as_model(model)
     system = build_system(model)
     d = system.d
     freedoms = d * len(model.moving_bodies)
@@ -355,7 +386,7 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names) -> De
         src = rows[k].source
         w = system.W[block.rows[k]] * lk
         carried[src] = carried.get(src, 0) + w
-    groups = []  # (sources, wrench)
+    groups: list = []  # (sources, wrench)
     for src, w in carried.items():
         ww = system.unscale_wrench(w)
         if np.linalg.norm(ww) < 1e-12:
@@ -398,7 +429,7 @@ def _motions(system: ConstraintSystem, model, blocks, anchor, floating, block_mo
     cols = system.columns
     nb = len(cols)
     col = system.col_of
-    raw = []  # (kind, global vector)
+    raw: list = []  # (kind, global vector, carrier)
     for block, N in block_motions:
         members = set(block.bodies)
         carrier = {b: _ancestor_in(b, anchor, members) for b in cols}

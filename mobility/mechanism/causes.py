@@ -76,7 +76,7 @@ def causes_of(model, sources, row, carried, point_names) -> list[str]:
     out = []
 
     # 1. the same joint twice between the same bodies
-    seen = {}
+    seen: dict = {}
     for j in js:
         key = (frozenset((j.parent, j.child)), j.type)
         for other in seen.get(key, []):

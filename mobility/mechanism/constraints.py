@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -31,7 +32,7 @@ from mobility import contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, unit_float
 from mobility.model import Model
 
-__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling"]
+__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry"]
 
 
 @dataclass(frozen=True)
@@ -137,7 +138,7 @@ class ConstraintSystem:
                 self.rows.append(ConstraintRow(len(self.rows), c.name, "contact", name, c.hand, c.object))
                 wrenches.append(w)
         self.W = np.array(wrenches, dtype=float).reshape(len(wrenches), self.d)
-        self._exact = None
+        self._exact: list | None = None
 
     # -- exact rows ---------------------------------------------------------
     def exact_wrenches(self) -> list:
@@ -159,7 +160,9 @@ class ConstraintSystem:
         """The constraint Jacobian (m x d·n_moving), sparse: row i has +wᵢ in
         its second body's columns and −wᵢ in its first body's (none for ground)."""
         d = self.d
-        ri, ci, vals = [], [], []
+        ri: list = []
+        ci: list = []
+        vals: list = []
         for row, w in zip(self.rows, self.W):
             for body, sign in ((row.second, 1.0), (row.first, -1.0)):
                 k = self.col_of.get(body)
@@ -177,6 +180,8 @@ class ConstraintSystem:
         Fractions."""
         d = self.d
         col = {b: k for k, b in enumerate(block.bodies)}
+        W: Any
+        out: Any
         if exact:
             W = self.exact_wrenches()
             out = [[Fraction(0)] * (d * len(block.bodies)) for _ in block.rows]

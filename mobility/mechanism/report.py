@@ -1,9 +1,12 @@
 """Results as text for a person (the JSON is each result's ``to_dict()``)."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from mobility.mechanism.analysis import MobilityResult
+if TYPE_CHECKING:  # results know nothing of their report, the report only their type
+    from mobility.mechanism.analysis import MobilityResult
 
 __all__ = ["mobility_text", "verdict"]
 

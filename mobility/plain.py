@@ -1,0 +1,50 @@
+"""Plain JSON values from results: the one converter behind every ``to_dict``.
+
+Results are dataclasses; their ``to_dict()`` is their JSON (CLI.md) in plain
+Python types. :func:`to_plain` makes that conversion once for the package, and
+:class:`PlainFields` gives a dataclass a ``to_dict`` built from it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["to_plain", "PlainFields"]
+
+
+def to_plain(x: Any) -> Any:
+    """``x`` as JSON-ready Python values: arrays and tuples to lists, numpy
+    scalars to ``bool``/``int``/``float``, non-finite floats to None, mapping
+    keys to ``str``, a dataclass through its ``to_dict()``; anything else as is.
+
+    >>> to_plain({"a": np.array([1.0, np.inf]), 2: (np.int64(3), np.bool_(True))})
+    {'a': [1.0, None], '2': [3, True]}
+    """
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return x.to_dict()  # type: ignore[attr-defined]
+    if isinstance(x, np.ndarray):
+        return to_plain(x.tolist())
+    if isinstance(x, (list, tuple)):
+        return [to_plain(v) for v in x]
+    if isinstance(x, dict):
+        return {str(k): to_plain(v) for k, v in x.items()}
+    if isinstance(x, (np.bool_, bool)):
+        return bool(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (np.floating, float)):
+        f = float(x)
+        return f if math.isfinite(f) else None
+    return x
+
+
+class PlainFields:
+    """Mixin for result dataclasses: ``to_dict()`` = every field through :func:`to_plain`."""
+
+    def to_dict(self) -> dict:
+        """JSON-ready plain Python types (lists, floats, ints, bools, strings, None)."""
+        return {f.name: to_plain(getattr(self, f.name))
+                for f in dataclasses.fields(self)}  # type: ignore[arg-type]

@@ -1,0 +1,177 @@
+"""Words: the one home of number formatting and of the grasp verdicts' sentences.
+
+Maths modules compute; this module turns their numbers into text, so that each
+sentence is composed once, from data, by one function here. The grasp closure
+verdicts (:mod:`mobility.grasp.closure`, :mod:`mobility.grasp.security`) get
+their sentences here where the verdict is computed; the reports
+(:mod:`mobility.grasp.report`) print them.
+
+Numbers
+-------
+>>> format_number(0.1 + 0.2), format_vector([1, -0.5, 1e-9])
+('0.3', '(1, -0.5, 0)')
+>>> significant(2 / 3), significant(-1e-13), significant_vector([1, 2.5])
+('0.6667', '0', '(1, 2.5)')
+>>> plural(1, "contact"), plural(3, "contact"), join_names(["c1", "c2", "c3"])
+('1 contact', '3 contacts', 'c1, c2 and c3')
+"""
+from __future__ import annotations
+
+from typing import Iterable, Sequence
+
+__all__ = [
+    "format_number", "format_vector", "significant", "significant_vector", "terms", "plural",
+    "join_names",
+    "form_closure_failing", "frictional_rank_failing", "frictional_closure_failing",
+    "force_closure_failing", "form_closure_reasons", "frictional_closure_reasons",
+    "force_closure_reasons",
+]
+
+
+# -- numbers -----------------------------------------------------------------
+
+def format_number(x: float, digits: int = 3) -> str:
+    """``x`` with at most ``digits`` decimals, trailing zeros dropped; ``0`` below
+    half a unit of the last decimal."""
+    x = float(x)
+    if abs(x) < 0.5 * 10 ** (-digits):
+        return "0"
+    s = f"{x:.{digits}f}".rstrip("0").rstrip(".")
+    return s
+
+
+def format_vector(v: Iterable[float], digits: int = 3) -> str:
+    """``(x, y, z)`` of :func:`format_number`\\ s."""
+    return "(" + ", ".join(format_number(x, digits) for x in v) + ")"
+
+
+def significant(x: float, digits: int = 4) -> str:
+    """A number for a table: ``0`` for |x| < 1e-12 (relative noise), else up to
+    ``digits`` significant digits."""
+    x = float(x)
+    if abs(x) < 1e-12:
+        return "0"
+    s = f"{x:.{digits}g}"
+    return "0" if s in ("-0", "0") else s
+
+
+def significant_vector(v: Iterable[float]) -> str:
+    """``(x, y, z)`` of :func:`significant`\\ s."""
+    return "(" + ", ".join(significant(x) for x in v) + ")"
+
+
+def terms(vec: Iterable[float], labels: Iterable[str]) -> str:
+    """``a = 1, b = 0.5`` (``(none)`` when empty).
+
+    >>> terms([1, 0.5], ["a", "b"]), terms([], [])
+    ('a = 1, b = 0.5', '(none)')
+    """
+    return ", ".join(f"{lab} = {significant(x)}" for lab, x in zip(labels, vec)) or "(none)"
+
+
+def plural(k: int, word: str) -> str:
+    """``1 motion``, ``2 motions``."""
+    return f"{k} {word}" + ("" if k == 1 else "s")
+
+
+def join_names(items: Iterable[str]) -> str:
+    """``a``, ``a and b``, ``a, b and c``."""
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+# -- grasp closure: the solver's sentences (JSON ``failing``) ------------------------
+
+def form_closure_failing(rank: int, d: int, margin: float, n: int) -> str:
+    """Why first-order form closure fails, in the Handbook's terms (§28.4)."""
+    parts = []
+    if rank < d:
+        parts.append(f"rank(G_n) = {rank} < {d}: the contact normals span only {rank} of the {d} "
+                     f"wrench directions, so {d - rank} independent twist(s) move the object without "
+                     f"breaking or penetrating any contact")
+    if margin <= 0:
+        need = f" (at least {d + 1} contacts are needed, there are {n})" if n <= d else ""
+        parts.append("the LP optimum d* = 0: no strictly positive combination of the contact normal "
+                     "wrenches is zero, so some twist opens a contact without penetrating any" + need)
+    return "; ".join(parts)
+
+
+def frictional_rank_failing(rank: int, d: int, free_words: str | None) -> str:
+    """The rank part of a failed frictional form closure: what no contact force resists."""
+    return (f"rank(G) = {rank} < {d}: the contact forces span only {rank} of the {d} wrench "
+            f"directions; no contact force resists the {free_words}")
+
+
+def frictional_closure_failing(rank: int, d: int, margin: float, method: str,
+                               free_words: str | None) -> str:
+    """Why frictional form closure fails: the rank part (:func:`frictional_rank_failing`)
+    and/or no internal force strictly inside the (exact or linearised) cones."""
+    parts = []
+    if rank < d:
+        parts.append(frictional_rank_failing(rank, d, free_words))
+    if margin <= 0:
+        cone = "linearised friction cones" if method == "linear" else "friction cones"
+        parts.append(f"no internal force G λ = 0 lies strictly inside the {cone} (margin 0)")
+    return "; ".join(parts)
+
+
+def force_closure_failing(frictional_failing: str | None, uncontrollable: int) -> str:
+    """Why force closure fails: not frictionally form closed, and/or internal forces
+    that load no joint (``N(G) ∩ N(Jᵀ)`` of dimension ``uncontrollable``)."""
+    parts = []
+    if frictional_failing is not None:
+        parts.append(f"not frictionally form-closed: {frictional_failing}")
+    if uncontrollable:
+        parts.append(f"N(G) ∩ N(Jᵀ) has dimension {uncontrollable}: internal forces that load no joint, so "
+                     f"the hand cannot control them")
+    return "; ".join(parts)
+
+
+# -- grasp closure: plain words for a person (the text report) ----------------------
+
+def form_closure_reasons(rank: int, d: int, margin: float, n: int) -> tuple[str, ...]:
+    """Why form closure fails, in plain words, one sentence a condition."""
+    why = []
+    if rank < d:
+        why.append(f"the contact normals span only {rank} of the {d} wrench directions, so "
+                   f"{plural(d - rank, 'independent motion')} of the object "
+                   f"{'keeps' if d - rank == 1 else 'keep'} every contact")
+    if margin <= 0:
+        need = (f" (frictionless contacts need at least {d + 1}; there "
+                f"{'is' if n == 1 else 'are'} {n})" if n <= d else "")
+        why.append("no balance of normal forces has every contact pressing (d* = 0), so the "
+                   "object can move off some contacts without pressing into any" + need)
+    return tuple(why)
+
+
+def frictional_closure_reasons(rank: int, d: int, margin: float, free_words: Sequence[str],
+                               cones: str, internal_dim: int) -> tuple[str, ...]:
+    """Why frictional form closure fails, in plain words: the motions no contact
+    force resists (``free_words``, world units), and/or no strict squeeze."""
+    why = []
+    if rank < d:
+        k = d - rank
+        what = free_words[0] if k == 1 else f"{k} independent motions: " + "; ".join(free_words)
+        why.append(f"the contact forces span only {rank} of the {d} wrench directions, "
+                   f"so no contact force resists {what}")
+    if margin <= 0:
+        if internal_dim == 0:
+            why.append("the contacts admit no internal force (no squeeze), so some load pulls the "
+                       "object off a contact")
+        else:
+            why.append(f"no internal force lies strictly inside the {cones} (margin 0): every "
+                       "squeeze makes some contact slip or pull away")
+    return tuple(why)
+
+
+def force_closure_reasons(frictional_closed: bool, uncontrollable: int, no_joints: bool) -> tuple[str, ...]:
+    """Why force closure fails, in plain words."""
+    why = []
+    if not frictional_closed:
+        why.append("not frictionally form closed (above)")
+    if uncontrollable:
+        k = uncontrollable
+        why.append(f"{plural(k, 'internal force')} {'loads' if k == 1 else 'load'} no joint, so the "
+                   f"hand cannot squeeze or release {'it' if k == 1 else 'them'}"
+                   + (" (the hand has no joint freedom)" if no_joints else ""))
+    return tuple(why)
