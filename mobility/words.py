@@ -22,7 +22,7 @@ from typing import Iterable, Sequence
 __all__ = [
     "format_number", "format_vector", "significant", "significant_vector", "terms", "plural",
     "join_names",
-    "form_closure_failing", "frictional_rank_failing", "frictional_closure_failing",
+    "form_closure_sentences", "form_closure_failing", "frictional_rank_failing", "frictional_closure_failing",
     "force_closure_failing", "form_closure_reasons", "frictional_closure_reasons",
     "force_closure_reasons",
 ]
@@ -82,18 +82,34 @@ def join_names(items: Iterable[str]) -> str:
 
 # -- grasp closure: the solver's sentences (JSON ``failing``) ------------------------
 
-def form_closure_failing(rank: int, d: int, margin: float, n: int) -> str:
-    """Why first-order form closure fails, in the Handbook's terms (§28.4)."""
-    parts = []
+def form_closure_sentences(rank: int, d: int, margin: float, n: int, *, plain: bool = False
+                           ) -> tuple[str, ...]:
+    """Why first-order form closure fails, one sentence a failed condition (rank of the
+    normals, LP optimum d* = 0): in the Handbook's terms (§28.4), or ``plain`` words
+    for a person."""
+    why = []
     if rank < d:
-        parts.append(f"rank(G_n) = {rank} < {d}: the contact normals span only {rank} of the {d} "
-                     f"wrench directions, so {d - rank} independent twist(s) move the object without "
-                     f"breaking or penetrating any contact")
-    if margin <= 0:
+        why.append(f"the contact normals span only {rank} of the {d} wrench directions, so "
+                   f"{plural(d - rank, 'independent motion')} of the object "
+                   f"{'keeps' if d - rank == 1 else 'keep'} every contact" if plain else
+                   f"rank(G_n) = {rank} < {d}: the contact normals span only {rank} of the {d} "
+                   f"wrench directions, so {d - rank} independent twist(s) move the object without "
+                   f"breaking or penetrating any contact")
+    if margin <= 0 and plain:
+        need = (f" (frictionless contacts need at least {d + 1}; there "
+                f"{'is' if n == 1 else 'are'} {n})" if n <= d else "")
+        why.append("no balance of normal forces has every contact pressing (d* = 0), so the "
+                   "object can move off some contacts without pressing into any" + need)
+    elif margin <= 0:
         need = f" (at least {d + 1} contacts are needed, there are {n})" if n <= d else ""
-        parts.append("the LP optimum d* = 0: no strictly positive combination of the contact normal "
-                     "wrenches is zero, so some twist opens a contact without penetrating any" + need)
-    return "; ".join(parts)
+        why.append("the LP optimum d* = 0: no strictly positive combination of the contact normal "
+                   "wrenches is zero, so some twist opens a contact without penetrating any" + need)
+    return tuple(why)
+
+
+def form_closure_failing(rank: int, d: int, margin: float, n: int) -> str:
+    """The solver's sentence (JSON ``failing``): :func:`form_closure_sentences` joined."""
+    return "; ".join(form_closure_sentences(rank, d, margin, n))
 
 
 def frictional_rank_failing(rank: int, d: int, free_words: str | None) -> str:
@@ -130,18 +146,8 @@ def force_closure_failing(frictional_failing: str | None, uncontrollable: int) -
 # -- grasp closure: plain words for a person (the text report) ----------------------
 
 def form_closure_reasons(rank: int, d: int, margin: float, n: int) -> tuple[str, ...]:
-    """Why form closure fails, in plain words, one sentence a condition."""
-    why = []
-    if rank < d:
-        why.append(f"the contact normals span only {rank} of the {d} wrench directions, so "
-                   f"{plural(d - rank, 'independent motion')} of the object "
-                   f"{'keeps' if d - rank == 1 else 'keep'} every contact")
-    if margin <= 0:
-        need = (f" (frictionless contacts need at least {d + 1}; there "
-                f"{'is' if n == 1 else 'are'} {n})" if n <= d else "")
-        why.append("no balance of normal forces has every contact pressing (d* = 0), so the "
-                   "object can move off some contacts without pressing into any" + need)
-    return tuple(why)
+    """Why form closure fails, in plain words (:func:`form_closure_sentences`)."""
+    return form_closure_sentences(rank, d, margin, n, plain=True)
 
 
 def frictional_closure_reasons(rank: int, d: int, margin: float, free_words: Sequence[str],
