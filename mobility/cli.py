@@ -9,7 +9,9 @@ import sys
 
 import numpy as np
 
-from mobility.errors import InputError
+from mobility.errors import ArgumentError, InputError
+
+__all__ = ["main"]
 
 EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED, EXIT_INTERNAL = 0, 1, 2, 3
 TIME_LIMIT = 60.0  # seconds a command may run (--time-limit), docs/cli.md
@@ -124,8 +126,9 @@ def _load(path, args):
 
 
 def cmd_convert(args) -> int:
-    from mobility.importers import parse_q_options, world_document_of
-    doc = world_document_of(args.file, parse_q_options(args.q), args.keyframe)
+    from mobility.format import world_document
+    from mobility.importers import parse_q_options
+    doc = world_document(args.file, parse_q_options(args.q), args.keyframe)
     _load(args.file, args)  # validate what is written: refuse before writing
     if args.to == "json":
         text = json.dumps(doc, indent=2)
@@ -151,11 +154,27 @@ def _emit_json(items, many: bool):
 
 
 def _json_default(x):
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    if isinstance(x, (np.floating, np.integer, np.bool_)):
-        return x.item()
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+    from mobility.plain import to_plain
+
+    plain = to_plain(x)
+    if plain is x:
+        raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+    return plain
+
+
+class _flags:
+    """Library argument errors as the command line words them: parameter -> flag."""
+
+    def __init__(self, **flags: str):
+        self.flags = flags
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if isinstance(exc, ArgumentError) and exc.parameter in self.flags:
+            raise exc.as_flag(self.flags[exc.parameter]) from None
+        return False
 
 
 def _floats(text: str, what: str) -> np.ndarray:
@@ -280,10 +299,11 @@ def cmd_velocity(args) -> int:
 
     model = load_model(args.file)
     gm = grasp_matrices(model)
-    if args.qdot is not None:
-        result = forward_velocity(gm, _floats(args.qdot, "--qdot"))
-    else:
-        result = inverse_velocity(gm, _floats(args.twist, "--twist"))
+    with _flags(qdot="--qdot", twist="--twist"):
+        if args.qdot is not None:
+            result = forward_velocity(gm, _floats(args.qdot, "--qdot"))
+        else:
+            result = inverse_velocity(gm, _floats(args.twist, "--twist"))
     if args.json:
         _emit_json([result.to_dict()], False)
     else:
@@ -297,7 +317,8 @@ def cmd_contacts(args) -> int:
 
     model = load_model(args.file)
     if args.write:
-        write_explicit(model, args.file, args.write)
+        with _flags(out="--write"):
+            write_explicit(model, args.file, args.write)
     if args.json:
         report = contacts_report(model)
         if args.write:

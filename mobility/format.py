@@ -46,7 +46,7 @@ from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, par
 from mobility.model import Body, Contact, Joint, Model, PendingContact
 from mobility.screws import cross, direction_scaled, frame_from_normal
 
-__all__ = ["load_model", "loads_model", "read_document"]
+__all__ = ["load_model", "loads_model", "read_document", "world_document"]
 
 TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object", "expect",
             "description", "source", "couplings"}
@@ -202,7 +202,8 @@ def load_model(path, q=None, keyframe=None, max_bytes: int | None = None) -> Mod
     Parameters
     ----------
     path : str or pathlib.Path
-        ``.urdf``, ``.xml``/``.mjcf`` (MJCF) go to :mod:`mobility.importers`.
+        ``.yaml``/``.json`` (FORMAT.md, with the ``chains:`` and ``robot:`` extensions),
+        ``.urdf``, ``.xml``/``.mjcf`` (MJCF): see :func:`world_document`.
     q, keyframe : joint values ``{name: value}`` and an MJCF keyframe (model files).
     max_bytes : int, optional
         The file-size cap (default :data:`MAX_BYTES`, the CLI's ``--max-bytes``).
@@ -217,12 +218,34 @@ def load_model(path, q=None, keyframe=None, max_bytes: int | None = None) -> Mod
         Unreadable file or any breach of FORMAT.md.
     """
     p = Path(path)
-    if q or keyframe or p.suffix.lower() in (".urdf", ".xml", ".mjcf"):
-        read_text(p, str(path), max_bytes=max_bytes)  # the same regular-file and size checks
-        from mobility.importers import load_any
-        return load_any(p, q=q, keyframe=keyframe)
-    text = read_text(p, str(path), max_bytes=max_bytes)
-    return loads_model(text, file=str(path), base_dir=p.parent)
+    return _Validator(str(path), p.parent).model(world_document(p, q, keyframe, max_bytes))
+
+
+def world_document(path, q=None, keyframe=None, max_bytes: int | None = None) -> dict:
+    """The world-coordinate document (FORMAT.md) of any input file at its
+    configuration, not yet validated: model files
+    (:data:`mobility.importers.MODEL_SUFFIXES`: URDF, MJCF) through :mod:`mobility.importers`,
+    YAML/JSON as read (``chains:``/``robot:`` expanded). Every file passes the same
+    regular-file and size checks (:func:`read_text`)."""
+    from mobility.importers import MODEL_SUFFIXES
+    p = Path(path)
+    if p.suffix.lower() in MODEL_SUFFIXES:
+        read_text(p, str(path), max_bytes=max_bytes)
+        from mobility.importers import model_document
+        return model_document(p, q, keyframe)
+    return _document_of_text(read_text(p, str(path), max_bytes=max_bytes), str(path), p.parent, q, keyframe)
+
+
+def _document_of_text(text: str, file: str, base_dir: Path, q=None, keyframe=None):
+    doc = read_document(text, file)
+    if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):  # joint coordinates
+        from mobility.importers import expand_document
+        return expand_document(doc, file, base_dir, q=q, keyframe=keyframe)
+    if q or keyframe:
+        raise InputError("<command line>", "--q" if q else "--keyframe",
+                         "joint values only for model files (URDF, MJCF, DH chains, robot:)",
+                         f"{Path(file).name} in world coordinates")
+    return doc
 
 
 def read_text(p: Path, file: str, max_bytes: int | None = None) -> str:
@@ -263,11 +286,8 @@ def _os_reason(exc: Exception) -> str:
 
 def loads_model(text: str, file: str = "<string>", base_dir=None) -> Model:
     """Validate a mechanism given as YAML/JSON text (see :func:`load_model`)."""
-    doc = read_document(text, file)
-    if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):  # joint coordinates
-        from mobility.importers import expand_document
-        doc = expand_document(doc, file, Path(base_dir) if base_dir else Path.cwd())
-    return _Validator(file, Path(base_dir) if base_dir else Path.cwd()).model(doc)
+    base = Path(base_dir) if base_dir else Path.cwd()
+    return _Validator(file, base).model(_document_of_text(text, file, base))
 
 
 def _found(x) -> str:
@@ -416,7 +436,7 @@ class _Validator:
         contacts_raw = doc.get("contacts") or []
         bodies_by_name = {b.name: b for b in bodies}
         contacts = self.contacts(contacts_raw, names, bodies_by_name, start=len(joints))
-        used = {}
+        used: dict = {}
         for item in list(joints) + list(contacts):
             if item.name in used:
                 self.fail(f"{item.place}.name", "a name not used by another joint or contact",

@@ -44,7 +44,8 @@ from typing import Callable
 from mobility.screws import cross, direction_scaled, perpendiculars
 from mobility.words import describe_direction
 
-__all__ = ["JointType", "JOINT_TYPES", "ALIASES", "canonical_type", "unit_float", "project_planar"]
+__all__ = ["JointType", "JOINT_TYPES", "ALIASES", "canonical_type", "unit_float", "project_planar",
+           "joint_freedoms", "joint_rows"]
 
 X, Y, Z = (1, 0, 0), (0, 1, 0), (0, 0, 1)
 ORIGIN = (0, 0, 0)

@@ -20,25 +20,13 @@ from fractions import Fraction
 
 import numpy as np
 
+
 __all__ = [
     "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
     "complete_frame_2d", "frame_from_normal",
     "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "Screw",
     "unit_direction", "direction_scaled",
 ]
-
-# The sentence builders moved to :mod:`mobility.words`; these names still resolve
-# from here (lazily, no copy) so older imports keep working.
-_MOVED = ("describe_direction", "describe_twist", "describe_wrench", "NamedPoints",
-          "format_number", "format_vector")
-
-
-def __getattr__(name):
-    if name in _MOVED:
-        from mobility import words
-        return getattr(words, name)
-    raise AttributeError(f"module 'mobility.screws' has no attribute {name!r}")
-
 
 # -- generic vector arithmetic (floats or Fractions) --------------------------
 
@@ -233,7 +221,7 @@ class Screw:
         self.pitch, self.magnitude = pitch, magnitude
 
     def to_dict(self) -> dict:
-        from mobility.words import json_vector
+        from mobility.plain import json_vector
         return {
             "kind": self.kind,
             "point": None if self.point is None else json_vector(self.point),

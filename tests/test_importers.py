@@ -14,7 +14,7 @@ import pytest
 from mobility.cli import main
 from mobility.errors import InputError
 from mobility.format import load_model, loads_model
-from mobility.importers import world_document_of
+from mobility.format import world_document as world_document_of
 from mobility.mechanism.analysis import analyze
 
 DATA = Path(__file__).parent / "data" / "models"

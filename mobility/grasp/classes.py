@@ -36,7 +36,7 @@ from mobility.grasp.matrices import GraspMatrices
 from mobility.linalg import RTOL, RankInfo, null_space, numeric_rank
 from mobility.words import format_number, describe_twist, describe_wrench
 
-__all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING",
+__all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING", "SUBSPACE",
            "embed_planar", "readable_basis", "world_basis", "terms"]
 
 CLASSES = ("redundant", "indeterminate", "graspable", "defective")

@@ -4,7 +4,8 @@ Each reader builds a joint-coordinate :class:`~mobility.importers.tree.Tree`
 (or, for MJCF, the world document from MuJoCo's own compiler) and ends in the
 world-coordinate document of FORMAT.md, which :mod:`mobility.format` then
 validates like any file. The reader is chosen by suffix in one place,
-:func:`load_any`; ``mobility convert`` writes :func:`world_document_of`.
+:func:`mobility.format.world_document` (which calls :func:`model_document` here for
+model files); ``mobility convert`` writes that document.
 
 - ``.urdf`` → :mod:`.urdf` (yourdfpy, parsing only);
 - ``.xml`` / ``.mjcf`` → :mod:`.mjcf` (``mujoco.MjSpec``, ``mj_kinematics``);
@@ -19,7 +20,7 @@ from pathlib import Path
 
 from mobility.errors import InputError
 
-__all__ = ["load_any", "world_document_of", "expand_document", "parse_q_options", "warn"]
+__all__ = ["model_document", "expand_document", "parse_q_options", "warn", "MODEL_SUFFIXES"]
 
 MODEL_SUFFIXES = {".urdf": "urdf", ".xml": "mjcf", ".mjcf": "mjcf"}
 ROBOT_KEYS = {"file", "q", "keyframe", "ground", "floating_base"}
@@ -45,7 +46,7 @@ def parse_q_options(items) -> dict:
     return out
 
 
-def _model_document(path: Path, q=None, keyframe=None, ground=None, floating_base=False) -> dict:
+def model_document(path: Path, q=None, keyframe=None, ground=None, floating_base=False) -> dict:
     kind = MODEL_SUFFIXES.get(path.suffix.lower())
     if kind == "urdf":
         if keyframe:
@@ -59,34 +60,6 @@ def _model_document(path: Path, q=None, keyframe=None, ground=None, floating_bas
                          "its free joints are free)", str(path))
     from mobility.importers.mjcf import mjcf_document
     return mjcf_document(path, q or {}, keyframe)
-
-
-def world_document_of(path, q=None, keyframe=None) -> dict:
-    """The world-coordinate document of any input file at its configuration."""
-    path = Path(path)
-    if path.suffix.lower() in MODEL_SUFFIXES:
-        return _model_document(path, q, keyframe)
-    from mobility.format import read_document
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(str(path), "", "a readable UTF-8 text file", str(exc)) from None
-    doc = read_document(text, str(path))
-    if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):
-        return expand_document(doc, str(path), path.parent, q=q, keyframe=keyframe)
-    if q or keyframe:
-        raise InputError("<command line>", "--q" if q else "--keyframe",
-                         "joint values only for model files (URDF, MJCF, DH chains, robot:)",
-                         f"{path.name} in world coordinates")
-    return doc
-
-
-def load_any(path, q=None, keyframe=None):
-    """Read any input file (by suffix) into a validated Model."""
-    from mobility.format import _Validator
-    path = Path(path)
-    doc = world_document_of(path, q, keyframe)
-    return _Validator(str(path), path.parent).model(doc)
 
 
 def _set_q(tree, values: dict, file: str):
@@ -143,7 +116,7 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
     fb = robot.get("floating_base", False)
     if not isinstance(fb, bool):
         raise InputError(file, "robot.floating_base", "true or false", repr(fb))
-    out = _model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
+    out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
                           floating_base=fb)
     names = {b if isinstance(b, str) else b.get("name") for b in out["bodies"]}
     for k, v in doc.items():

@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -32,7 +33,7 @@ from mobility import contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, project_planar, unit_float
 from mobility.model import Model
 
-__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling"]
+__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry"]
 
 
 @dataclass(frozen=True)
@@ -149,7 +150,7 @@ class ConstraintSystem:
                 self.rows.append(ConstraintRow(len(self.rows), c.name, "contact", name, c.hand, c.object))
                 wrenches.append(w)
         self.W = np.array(wrenches, dtype=float).reshape(len(wrenches), self.d)
-        self._exact = None
+        self._exact: list | None = None
 
     def _rate(self, j, exact=False):
         """The joint-rate functional λ/(λ·ξ) of a 1-freedom joint (mobility.couplings)."""
@@ -235,6 +236,8 @@ class ConstraintSystem:
         Fractions."""
         d = self.d
         col = {b: k for k, b in enumerate(block.bodies)}
+        W: Any
+        out: Any
         if exact:
             W = self.exact_wrenches()
             out = [[Fraction(0)] * (d * len(block.bodies)) for _ in block.rows]
