@@ -55,6 +55,13 @@ def _parser() -> argparse.ArgumentParser:
     k.add_argument("--write", metavar="OUT", help="write the file with explicit contacts to OUT")
 
     sub.add_parser("catalog", help="list the bundled catalog")
+
+    r = sub.add_parser("report", help="a self-contained HTML report, or a static figure (--png/--svg)")
+    r.add_argument("file", metavar="FILE")
+    r.add_argument("-o", "--output", metavar="OUT.html", help="the HTML report (default FILE's name .html)")
+    fig = r.add_mutually_exclusive_group()
+    fig.add_argument("--png", metavar="OUT.png", help="a static figure instead (matplotlib)")
+    fig.add_argument("--svg", metavar="OUT.svg", help="a static figure instead (matplotlib)")
     return p
 
 
@@ -197,8 +204,27 @@ def cmd_catalog(args) -> int:
     return EXIT_OK
 
 
+def cmd_report(args) -> int:
+    import pathlib
+
+    from mobility.format import load_model
+    from mobility.viz import write_report
+
+    model = load_model(args.file)
+    html_out = args.output
+    if html_out is None and args.png is None and args.svg is None:
+        html_out = pathlib.Path(args.file).with_suffix(".html").name
+    for p in (html_out, args.png, args.svg):
+        if p is not None and not pathlib.Path(p).resolve().parent.is_dir():
+            raise InputError("<command line>", "output", "a path in an existing folder", repr(str(p)))
+    for p in write_report(model, html_out, args.png, args.svg):
+        print(f"wrote {p}")
+    return EXIT_OK
+
+
 COMMANDS = {"analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
-            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
+            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog,
+            "report": cmd_report}
 
 
 def _join_vector_options(argv: list) -> list:

@@ -1,0 +1,59 @@
+"""Pictures of a mechanism or grasp: the HTML report (plotly.js embedded,
+no network) and static figures (matplotlib).
+
+- :mod:`mobility.viz.scene` — what is drawn where (numpy only);
+- :mod:`mobility.viz.html` — the self-contained HTML page;
+- :mod:`mobility.viz.static` — PNG/SVG figures.
+
+``mobility report FILE [-o OUT.html] [--png OUT.png | --svg OUT.svg]`` calls
+:func:`write_report`. plotly and matplotlib are imported only here.
+"""
+from __future__ import annotations
+
+import pathlib
+
+from mobility.model import Model
+
+__all__ = ["analyse_for_pictures", "write_report"]
+
+
+def analyse_for_pictures(model: Model):
+    """(mobility result, grasp result or None, text report): the same
+    analyses and the same sentences as ``mobility analyze`` and
+    ``mobility grasp``."""
+    from mobility.mechanism.analysis import analyze
+    from mobility.mechanism.report import mobility_text
+
+    result = analyze(model)
+    text = mobility_text(result, model.file)
+    grasp = None
+    if model.object is not None:
+        from mobility.grasp import analyze_grasp
+        from mobility.grasp.report import grasp_text
+
+        grasp = analyze_grasp(model)
+        text += "\n\n" + grasp_text(grasp)
+    return result, grasp, text
+
+
+def write_report(model: Model, html_out=None, png=None, svg=None) -> list:
+    """Write the HTML report and/or static figures of a model; returns the
+    paths written."""
+    from mobility.viz.scene import build_scene
+
+    result, grasp, text = analyse_for_pictures(model)
+    scene = build_scene(model, result, grasp)
+    written = []
+    if html_out is not None:
+        from mobility.viz.html import report_html
+
+        p = pathlib.Path(html_out)
+        p.write_text(report_html(model, result, grasp, text, scene), encoding="utf-8")
+        written.append(p)
+    for out, fmt in ((png, "png"), (svg, "svg")):
+        if out is not None:
+            from mobility.viz.static import save_figure
+
+            save_figure(scene, out, fmt)
+            written.append(pathlib.Path(out))
+    return written

@@ -1,0 +1,145 @@
+"""Static figures (matplotlib, Agg backend): the mechanism with its joints
+and axes, the first free motion's velocity arrows and the self-stress lines,
+for papers and docs.
+
+The figure draws the same :class:`~mobility.viz.scene.Scene` as the HTML
+report; the free motion is shown by the velocity v(x) = v₀ + ω × x of the
+points drawn on each moving body (arrows, in purple), for the first
+effective motion (else the first motion).
+"""
+from __future__ import annotations
+
+import pathlib
+
+import numpy as np
+
+from mobility.viz.scene import Scene, _at_world_origin
+
+__all__ = ["figure", "save_figure", "motion_arrows", "MOTION_COLOUR"]
+
+MOTION_COLOUR = "#6a3d9a"
+
+
+def motion_arrows(scene: Scene, model=None, result=None) -> list:
+    """(start, vector) arrows of the first motion: the velocity of the points
+    of each moving body (its line and joint points), from the first
+    animation's first non-trivial frame direction (the pose's derivative at
+    θ = 0 is the twist: we use the poses at θ₁ and difference them)."""
+    if not scene.animations:
+        return []
+    anim = scene.animations[0]
+    if len(anim.poses) < 2:
+        return []
+    k = int(np.argmax(np.abs(anim.parameter))) if anim.parameter else 1
+    poses = anim.poses[k]
+    out = []
+    seen = []
+    for it in scene.items:
+        if it.body is None or it.body not in poses or it.kind == "mesh" and it.group != "body":
+            continue
+        if it.group not in ("body", "contact", "joint") or it.kind == "mesh":
+            continue
+        T = poses[it.body]
+        P = it.xyz[np.all(np.isfinite(it.xyz), axis=1)]
+        for p in P:
+            if any(np.linalg.norm(p - q) < 1e-9 * scene.L for q in seen):
+                continue
+            seen.append(p)
+            q = T[:3, :3] @ p + T[:3, 3]
+            out.append((p, q - p))
+    return out
+
+
+def _equal_3d(ax, lo, hi):
+    mid = (lo + hi) / 2
+    r = float(np.max(hi - lo)) / 2 or 1.0
+    ax.set_xlim(mid[0] - r, mid[0] + r)
+    ax.set_ylim(mid[1] - r, mid[1] + r)
+    ax.set_zlim(mid[2] - r, mid[2] + r)
+    try:
+        ax.set_box_aspect((1, 1, 1))
+    except AttributeError:  # pragma: no cover - old matplotlib
+        pass
+
+
+def figure(scene: Scene, size=(6.4, 5.2)):
+    """A matplotlib Figure of the scene (Agg; no window)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    from matplotlib.figure import Figure
+
+    from mobility.viz.html import _hull_order
+
+    fig = Figure(figsize=size, dpi=100)
+    planar = scene.planar
+    ax = fig.add_subplot(111) if planar else fig.add_subplot(111, projection="3d")
+    drawn_deps = set()
+    for it in scene.items:
+        if it.group == "highlight":
+            continue
+        label = None
+        if it.group == "dep" and it.dep not in drawn_deps and it.kind == "line":
+            drawn_deps.add(it.dep)
+            label = f"self-stress {it.dep + 1}"
+        if planar:
+            P = it.xyz[:, :2]
+            if it.kind == "mesh":
+                h = _hull_order(P)
+                ax.fill(P[h, 0], P[h, 1], color=it.colour, alpha=max(it.opacity, 0.3), lw=0.5, zorder=2)
+            elif it.kind == "points":
+                ax.plot(P[:, 0], P[:, 1], "o", color=it.colour, ms=5, zorder=4)
+            else:
+                ax.plot(P[:, 0], P[:, 1], "--" if it.dash else "-", color=it.colour,
+                        lw=it.width / 2.2, zorder=3 if it.group != "dep" else 5, label=label)
+        else:
+            X = it.xyz
+            if it.kind == "mesh":
+                from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+                tri = X[np.asarray(it.faces, int)]
+                ax.add_collection3d(Poly3DCollection(tri, facecolor=it.colour, edgecolor="none",
+                                                     alpha=max(it.opacity, 0.25) if it.group != "body" else 0.2))
+            elif it.kind == "points":
+                ax.scatter(X[:, 0], X[:, 1], X[:, 2], color=it.colour, s=14)
+            else:
+                ax.plot(X[:, 0], X[:, 1], X[:, 2], "--" if it.dash else "-", color=it.colour,
+                        lw=it.width / 2.2, label=label)
+    arrows = motion_arrows(scene)
+    if arrows:
+        starts = np.array([a for a, _ in arrows])
+        vecs = np.array([v for _, v in arrows])
+        label = scene.animations[0].label.split(":")[0] + " (velocities)"
+        if planar:
+            ax.quiver(starts[:, 0], starts[:, 1], vecs[:, 0], vecs[:, 1], color=MOTION_COLOUR, angles="xy",
+                      scale_units="xy", scale=1, width=0.006, zorder=6, label=label)
+        else:
+            ax.quiver(starts[:, 0], starts[:, 1], starts[:, 2], vecs[:, 0], vecs[:, 1], vecs[:, 2],
+                      color=MOTION_COLOUR, arrow_length_ratio=0.25, lw=1.5, label=label)
+    lo, hi = scene.bounds
+    pad = 0.1 * scene.L
+    if planar:
+        ax.set_aspect("equal")
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+    else:
+        _equal_3d(ax, lo - pad, hi + pad)
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        ax.set_zlabel("z")
+        ax.view_init(elev=22, azim=-60)
+    ax.set_title(scene.name, fontsize=10)
+    if arrows or drawn_deps:
+        ax.legend(loc="upper left", fontsize=7, framealpha=0.8)
+    fig.tight_layout()
+    return fig
+
+
+def save_figure(scene: Scene, path, fmt: str | None = None, dpi: int = 80) -> pathlib.Path:
+    """Write the figure as PNG or SVG."""
+    path = pathlib.Path(path)
+    fig = figure(scene)
+    fig.savefig(path, format=fmt or path.suffix.lstrip("."), dpi=dpi)
+    return path
