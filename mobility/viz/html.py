@@ -29,14 +29,10 @@ _DECIMALS = [4]
 def _num(a) -> list:
     """Coordinates rounded for the page (to 10⁻⁴ of the drawing's size, set
     by :func:`_precision`), NaN as null (a break in a line)."""
-    d = _DECIMALS[0]
-    out = []
-    for x in np.asarray(a, float).ravel():
-        if not np.isfinite(x):
-            out.append(None)
-        else:
-            r = round(float(x), d)
-            out.append(int(r) if r == int(r) else r)
+    r = np.round(np.asarray(a, float).ravel(), _DECIMALS[0]) + 0.0
+    out = r.tolist()
+    if not np.all(np.isfinite(r)):
+        out = [x if np.isfinite(x) else None for x in out]
     return out
 
 
@@ -106,7 +102,7 @@ def _layout(scene: Scene, lo, hi, title: str, height: int = 560) -> dict:
         lay["scene"] = {"aspectmode": "manual",
                         "aspectratio": {"x": ratio[0], "y": ratio[1], "z": ratio[2]},
                         "xaxis": {"range": rng[0]}, "yaxis": {"range": rng[1]}, "zaxis": {"range": rng[2]},
-                        "camera": {"eye": {"x": 1.5, "y": -1.6, "z": 1.0}}}
+                        "camera": {"eye": {"x": 1.05, "y": -1.15, "z": 0.7}}}
     return lay
 
 
@@ -170,6 +166,13 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
     items = [it for it in scene.items if it.group not in ("dep", "highlight")]
     hulls = _hulls(items, scene.planar)
     data = [_trace(it, scene.planar, h) for it, h in zip(items, hulls)]
+    for it in items:  # the file's configuration, faint, to compare with
+        if it.group == "body" and it.kind == "line":
+            ghost = _trace(it, scene.planar)
+            ghost.update(name=f"{it.name} at rest", hovertext=f"{it.name} in the file's configuration",
+                         opacity=0.25, meta={"group": "ghost"})
+            ghost["line"] = {**ghost["line"], "color": "#999999"}
+            data.append(ghost)
     moving = [i for i, it in enumerate(items) if it.body is not None
               and any(it.body in p for p in anim.poses)]
     frames, allpts = [], [it.xyz for it in items]
@@ -186,10 +189,12 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
             allpts.append(moved[i].xyz)
         frames.append({"name": str(k), "data": fd, "traces": moving})
     P = np.vstack([p[np.all(np.isfinite(p), axis=1)] for p in allpts])
-    lay = _layout(scene, P.min(axis=0), P.max(axis=0), anim.label, 480)
+    lay = _layout(scene, P.min(axis=0), P.max(axis=0), anim.label, 520)
+    lay["margin"]["b"] = 70
     redraw = not scene.planar
     lay["updatemenus"] = [{
-        "type": "buttons", "showactive": False, "x": 0.02, "y": 0.02, "xanchor": "left", "yanchor": "bottom",
+        "type": "buttons", "showactive": False, "x": 0.0, "y": 1.0, "xanchor": "left", "yanchor": "top",
+        "direction": "left",
         "buttons": [
             {"label": "▶ play", "method": "animate",
              "args": [None, {"frame": {"duration": 90, "redraw": redraw}, "fromcurrent": True,
@@ -198,9 +203,9 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
              "args": [[None], {"frame": {"duration": 0, "redraw": redraw}, "mode": "immediate",
                                "transition": {"duration": 0}}]}]}]
     lay["sliders"] = [{
-        "active": 0, "x": 0.2, "len": 0.78, "y": 0.02, "yanchor": "bottom",
+        "active": 0, "x": 0.05, "len": 0.9, "y": 0, "yanchor": "top", "pad": {"t": 10},
         "currentvalue": {"prefix": "θ = ", "font": {"size": 12}},
-        "steps": [{"label": f"{th:.3g}", "method": "animate",
+        "steps": [{"label": f"{th + 0.0:.2f}" if abs(th) >= 5e-3 else "0", "method": "animate",
                    "args": [[str(k)], {"frame": {"duration": 0, "redraw": redraw}, "mode": "immediate",
                                        "transition": {"duration": 0}}]}
                   for k, th in enumerate(anim.parameter)]}]
@@ -258,13 +263,28 @@ function selectDependency(sel){
   document.body.dataset.selected = sel;
   return Plotly.restyle(gd, {visible: vis});
 }
+async function showMotion(k){
+  const a = window.mobilityAnimations[k];
+  const div = document.getElementById('fig-anim');
+  Plotly.purge(div);
+  await Plotly.newPlot(div, {data: a.fig.data, layout: a.fig.layout, frames: a.fig.frames,
+                             config: {displaylogo: false, responsive: true}});
+  document.getElementById('motion-words').innerHTML = a.words;
+  document.getElementById('motion-select').value = String(k);
+  document.body.dataset.motion = String(k);
+}
 async function main(){
   await loadPlotly();
-  const figs = JSON.parse(document.getElementById('figures').textContent);
+  const all = JSON.parse(document.getElementById('figures').textContent);
   const config = {displaylogo: false, responsive: true};
-  for (const f of figs) {
+  for (const f of all.figures) {
     const div = document.getElementById(f.div);
-    await Plotly.newPlot(div, {data: f.fig.data, layout: f.fig.layout, frames: f.fig.frames || [], config: config});
+    await Plotly.newPlot(div, {data: f.fig.data, layout: f.fig.layout, config: config});
+  }
+  window.mobilityAnimations = all.animations;
+  if (all.animations.length) {
+    await showMotion(0);
+    document.getElementById('motion-select').addEventListener('change', e => showMotion(parseInt(e.target.value)));
   }
   const sel = document.getElementById('dep-select');
   if (sel) {
@@ -323,11 +343,13 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
     scene = scene or build_scene(model, result, grasp)
     _precision(scene.L)
     figs = [{"div": "fig-main", "fig": scene_figure(scene)}]
+    anims = [{"label": a.label, "fig": animation_figure(scene, a), "words": _words(a)}
+             for a in scene.animations]
     anim_html = []
-    for k, anim in enumerate(scene.animations):
-        div = f"fig-anim-{k}"
-        figs.append({"div": div, "fig": animation_figure(scene, anim)})
-        anim_html.append(f"<div class='fig'><div id='{div}'></div>{_words(anim)}</div>")
+    if anims:
+        opts = "".join(f"<option value='{k}'>{html.escape(a['label'])}</option>" for k, a in enumerate(anims))
+        anim_html.append(f"<div class='fig'><label>Motion: <select id='motion-select'>{opts}</select></label>"
+                         f"<div id='fig-anim'></div><div id='motion-words'></div></div>")
     head = [f"<h1>{html.escape(model.name)}</h1>"]
     if result is not None:
         head.append(f"<div class='verdict'>Verdict: {html.escape(verdict(result))}.</div>")
@@ -348,7 +370,8 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
                "only (joints open by O(θ²)); a traced finite motion would replace these frames.</p>"
                + "<div class='row'>" + "".join(anim_html) + "</div>") if anim_html else (
         "<h2>Motions</h2><p>No free motion: the system is rigid at this configuration.</p>")
-    figures_json = json.dumps(figs, separators=(",", ":")).replace("</", "<\\/")
+    figures_json = json.dumps({"figures": figs, "animations": anims},
+                              separators=(",", ":")).replace("</", "<\\/")
     return "\n".join([
         "<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
         f"<title>{html.escape(model.name)} — mobility report</title>",

@@ -128,15 +128,30 @@ def _hat(twist) -> np.ndarray:
 
 def screw_pose(twist_at_origin, theta: float) -> np.ndarray:
     """T = exp([ξ] θ), the rigid displacement of moving along the twist
-    ξ = [v; ω] (given at the world origin) for "time" θ [Lynch & Park eq. 3.88].
+    ξ = [v; ω] (given at the world origin) for "time" θ, in closed form
+    [Lynch & Park, *Modern Robotics*, eq. 3.88; Rodrigues' formula for R]:
+    with φ = |ω| θ, ŵ = ω/|ω|, R = I + sin φ [ŵ] + (1 − cos φ)[ŵ]² and
+    p = (I φ + (1 − cos φ)[ŵ] + (φ − sin φ)[ŵ]²) v/|ω|; for ω = 0, R = I and
+    p = v θ.
 
     >>> T = screw_pose([0, -1, 0, 0, 0, 1], np.pi)   # half turn about z through (1, 0, 0)
     >>> (T[:3, :3] @ [0, 0, 0] + T[:3, 3]).round(12).tolist()
     [2.0, 0.0, 0.0]
     """
-    from scipy.linalg import expm
-
-    return expm(_hat(twist_at_origin) * float(theta))
+    t = np.asarray(twist_at_origin, float)
+    v, w = t[:3], t[3:]
+    T = np.eye(4)
+    nw = float(np.linalg.norm(w))
+    if nw * abs(theta) < 1e-15:
+        T[:3, 3] = v * theta
+        return T
+    phi = nw * float(theta)
+    K = _hat(np.r_[np.zeros(3), w / nw])[:3, :3]
+    K2 = K @ K
+    s, c = np.sin(phi), np.cos(phi)
+    T[:3, :3] = np.eye(3) + s * K + (1 - c) * K2
+    T[:3, 3] = (np.eye(3) * phi + (1 - c) * K + (phi - s) * K2) @ (v / nw)
+    return T
 
 
 def _at_world_origin(twist, origin) -> np.ndarray:
@@ -441,7 +456,38 @@ def _sticks(model: Model, L: float) -> list:
             continue
         poly = np.array(uniq + ([uniq[0]] if len(uniq) > 2 else []))
         out.append(Item("line", poly, b.name, "body", BODY_COLOUR, b.name, width=7, hover=f"body {b.name}"))
+        axes = [j.axis for j in model.joints if b.name in (j.parent, j.child) and j.axis is not None
+                and j.type in ("revolute", "cylindrical", "helical")]
+        flag = _flag(np.array(uniq), np.asarray(b.origin, float), L, model.planar, axes)
+        if flag is not None:
+            out.append(Item("line", flag, b.name, "body", BODY_COLOUR, b.name, width=5,
+                            hover=f"body {b.name} (a flag: its points are on one line)"))
     return out
+
+
+def _flag(P: np.ndarray, origin: np.ndarray, L: float, planar: bool, axes=()):
+    """A body whose points all lie on one line that is also the axis of one
+    of its joints (a door on its hinges) turns about that line invisibly:
+    give it a flag, a segment from the line's middle towards the body's
+    origin (or a fixed perpendicular), 0.2 L long."""
+    d = P[-1] - P[0]
+    if np.linalg.norm(d) < 1e-12 * L:
+        return None
+    d = d / np.linalg.norm(d)
+    if not any(np.linalg.norm(np.cross(d, a)) < 1e-6 for a in axes):
+        return None
+    off = np.linalg.norm(np.cross(P - P[0], d), axis=1)
+    if off.max() > 1e-6 * L:
+        return None
+    mid = P.mean(axis=0)
+    r = origin - mid
+    r = r - d * (r @ d)
+    if np.linalg.norm(r) < 1e-6 * L:
+        r = np.cross([0.0, 0, 1], d) if planar else _basis(d)[0]
+    if np.linalg.norm(r) < 1e-12:
+        return None
+    r = r / np.linalg.norm(r)
+    return np.array([mid, mid + 0.2 * L * r, mid + 0.2 * L * r + 0.15 * L * d, mid + 0.15 * L * d])
 
 
 def _ground_marks(model: Model, L: float) -> list:
@@ -474,6 +520,15 @@ def _shapes(model: Model) -> list:
         out.append(Item("mesh", V, b.name, "ground" if fixed else "body", "#8c8c8c" if fixed else "#aec7e8",
                         None if fixed else b.name, faces=F, opacity=0.35 if not fixed else 0.25,
                         hover=f"body {b.name}: {b.shape.kind}"))
+        if b.shape.kind == "sphere" and not fixed:  # meridians, so a spin shows
+            pose = b.pose
+            c = np.zeros(3) if pose is None else pose.p
+            R = np.eye(3) if pose is None else pose.R
+            r = 1.01 * b.shape.params[0]
+            rings = [_arc(c, R[:, k], r, 0.0, 2 * np.pi, 48) for k in range(3)]
+            P = np.vstack([np.vstack([ring, [[np.nan] * 3]]) for ring in rings])
+            out.append(Item("line", P, b.name, "body", "#5b7fa8", b.name, width=2,
+                            hover=f"body {b.name}: great circles of its sphere"))
     return out
 
 

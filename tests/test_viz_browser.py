@@ -1,0 +1,137 @@
+"""The HTML report in a real browser: headless Chromium (Debian's
+``chromium``) driven by Playwright, offline.
+
+For several catalog files: the page loads with no JavaScript error and no
+network request, the main figure is not blank, the dependency selector
+changes what is drawn, and the animation moves the picture.
+
+Without Playwright or Chromium the test is skipped with a loud reason (run
+pytest with ``-rs`` to see it; ``.ci/run`` installs ``chromium``). Set
+``MOBILITY_SCREENSHOTS=DIR`` to keep the screenshots.
+"""
+import io
+import os
+import pathlib
+import shutil
+import tempfile
+
+import numpy as np
+import pytest
+
+from mobility.check import catalog_path
+from mobility.format import load_model
+from mobility.viz import write_report
+
+FILES = ["bennett", "planar_shaky_triad", "grasp_two_finger_spin", "door_two_hinges"]
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync", "--no-first-run",
+         "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+
+
+def _browser_or_skip() -> str:
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        pytest.skip("BROWSER TEST SKIPPED: the Python package 'playwright' is not installed "
+                    "(pip install '.[test]')")
+    for exe in (os.environ.get("MOBILITY_CHROMIUM"), shutil.which("chromium"), "/usr/bin/chromium",
+                shutil.which("chromium-browser")):
+        if exe and pathlib.Path(exe).exists():
+            return exe
+    pytest.skip("BROWSER TEST SKIPPED: no Chromium found (apt-get install -y chromium, or set "
+                "MOBILITY_CHROMIUM to its path); the HTML report was NOT checked in a browser")
+
+
+def _pixels(png: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+
+
+def _changed(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of pixels that differ noticeably."""
+    if a.shape != b.shape:
+        return 1.0
+    return float((np.abs(a - b).max(axis=2) > 30).mean())
+
+
+@pytest.fixture(scope="module")
+def browser():
+    exe = _browser_or_skip()
+    from playwright.sync_api import sync_playwright
+
+    profile = tempfile.mkdtemp(prefix="mobility-chromium-")
+    with sync_playwright() as p:
+        ctx = p.chromium.launch_persistent_context(profile, executable_path=exe, headless=True, args=FLAGS,
+                                                   viewport={"width": 1300, "height": 1000}, offline=True)
+        yield ctx
+        ctx.close()
+    shutil.rmtree(profile, ignore_errors=True)
+
+
+def _keep(name: str, png: bytes):
+    d = os.environ.get("MOBILITY_SCREENSHOTS")
+    if d:
+        pathlib.Path(d).mkdir(parents=True, exist_ok=True)
+        (pathlib.Path(d) / name).write_bytes(png)
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_report_in_chromium(browser, tmp_path, name):
+    m = load_model(catalog_path(name))
+    out = tmp_path / f"{name}.html"
+    write_report(m, out)
+    page = browser.new_page()
+    errors, requests = [], []
+    page.on("console", lambda msg: errors.append(msg.text) if msg.type == "error" else None)
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.on("request", lambda req: requests.append(req.url))
+    try:
+        page.goto(out.as_uri())
+        page.wait_for_function("document.body.dataset.ready", timeout=90_000)
+        assert page.evaluate("document.body.dataset.ready") == "1", errors
+        assert not errors, errors
+        remote = [u for u in requests if not u.startswith(("file:", "data:", "blob:"))]
+        assert not remote, remote
+        # the main figure: not blank
+        fig = page.locator("#fig-main")
+        shot = fig.screenshot()
+        _keep(f"{name}-main.png", shot)
+        px = _pixels(shot)
+        assert px.std() > 10 and len(np.unique(px.reshape(-1, 3), axis=0)) > 30
+        has_3d = page.evaluate("document.querySelectorAll('#fig-main canvas').length") > 0
+        assert has_3d == (not m.planar)
+        # the dependency selector changes what is drawn
+        if page.locator("#dep-select").count():
+            page.select_option("#dep-select", "0")
+            page.wait_for_timeout(400)
+            shot1 = fig.screenshot()
+            _keep(f"{name}-dep1.png", shot1)
+            assert _changed(px, _pixels(shot1)) > 0.002
+            page.select_option("#dep-select", "none")
+            page.wait_for_timeout(400)
+            assert _changed(_pixels(shot1), _pixels(fig.screenshot())) > 0.002
+            assert page.evaluate("document.body.dataset.selected") == "none"
+        # the first animation moves the mechanism when its slider is moved
+        if page.locator("#fig-anim").count():
+            anim = page.locator("#fig-anim")
+            anim.scroll_into_view_if_needed()
+            before = _pixels(anim.screenshot())
+            page.evaluate("""() => { const gd = document.getElementById('fig-anim');
+                const steps = gd.layout.sliders[0].steps;
+                let best = 0, k = 0;
+                steps.forEach((s, i) => { const v = Math.abs(parseFloat(s.label)); if (v > best) { best = v; k = i; } });
+                return Plotly.animate(gd, [String(k)], {frame: {duration: 0, redraw: true}, mode: 'immediate',
+                                                        transition: {duration: 0}}); }""")
+            page.wait_for_timeout(600)
+            shot2 = anim.screenshot()
+            _keep(f"{name}-motion.png", shot2)
+            assert _changed(before, _pixels(shot2)) > 0.001
+            n = page.locator("#motion-select option").count()
+            if n > 1:  # another motion replaces the animation
+                page.select_option("#motion-select", str(n - 1))
+                page.wait_for_function(f"document.body.dataset.motion === '{n - 1}'")
+                assert _changed(_pixels(shot2), _pixels(anim.screenshot())) > 0.001
+        assert not errors, errors
+    finally:
+        page.close()
