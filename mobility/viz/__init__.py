@@ -36,11 +36,24 @@ def analyse_for_pictures(model: Model):
     return result, grasp, text
 
 
+def _require(*modules) -> None:
+    """Refuse, with one message, when a plotting library is missing."""
+    import importlib.util
+
+    from mobility.errors import InputError
+
+    for mod in modules:
+        if mod is not None and importlib.util.find_spec(mod) is None:
+            raise InputError("<command line>", "report", f"{mod} installed (pip install 'mobility[viz]')",
+                             f"no module {mod}")
+
+
 def write_report(model: Model, html_out=None, png=None, svg=None) -> list:
     """Write the HTML report and/or static figures of a model; returns the
     paths written."""
     from mobility.viz.scene import build_scene
 
+    _require("plotly" if html_out is not None else None, "matplotlib" if (png or svg) else None)
     result, grasp, text = analyse_for_pictures(model)
     scene = build_scene(model, result, grasp)
     written = []

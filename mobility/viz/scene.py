@@ -615,12 +615,16 @@ def dependency_items(k: int, dep, model: Model, L: float, centre) -> tuple:
     return out, carriers
 
 
-def build_scene(model: Model, result=None, grasp=None, n_frames: int = 16, max_motions: int = 6) -> Scene:
+def build_scene(model: Model, result=None, grasp=None, n_frames: int = 16, max_motions: int = 6,
+                animations: list | None = None) -> Scene:
     """The scene of a model: bodies, joints, contacts, the self-stresses of
     ``result`` (a :class:`~mobility.mechanism.analysis.MobilityResult`) and
     its motions as animations, and for ``grasp`` (a
     :class:`~mobility.grasp.GraspResult`) contact frames, internal forces and
-    the escape motion."""
+    the escape motion.
+
+    ``animations`` (e.g. a traced finite motion, :func:`frames_from_poses`)
+    are shown first, before the instantaneous screw displacements."""
     L = characteristic_length(model)
     items = _shapes(model) + _sticks(model, L) + _ground_marks(model, L)
     for j in model.joints:
@@ -630,7 +634,7 @@ def build_scene(model: Model, result=None, grasp=None, n_frames: int = 16, max_m
     lo, hi = _bounds(model)
     centre = (lo + hi) / 2
     deps = []
-    animations = []
+    animations = list(animations or [])
     if result is not None:
         for k, dep in enumerate(result.dependencies):
             its, carriers = dependency_items(k, dep, model, L, centre)

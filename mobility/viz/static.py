@@ -1,11 +1,11 @@
 """Static figures (matplotlib, Agg backend): the mechanism with its joints
-and axes, the first free motion's velocity arrows and the self-stress lines,
+and axes, the first free motion's displacement arrows and the self-stress lines,
 for papers and docs.
 
 The figure draws the same :class:`~mobility.viz.scene.Scene` as the HTML
-report; the free motion is shown by the velocity v(x) = v₀ + ω × x of the
-points drawn on each moving body (arrows, in purple), for the first
-effective motion (else the first motion).
+report; the first free motion is shown by arrows (purple) from the points
+drawn on each moving body to where its largest animation frame puts them
+(the instantaneous screw displacement, or a finite motion's frame).
 """
 from __future__ import annotations
 
@@ -15,19 +15,27 @@ import numpy as np
 
 from mobility.viz.scene import Scene, _at_world_origin
 
-__all__ = ["figure", "save_figure", "motion_arrows", "MOTION_COLOUR"]
+__all__ = ["figure", "save_figure", "motion_arrows", "first_motion", "MOTION_COLOUR"]
 
 MOTION_COLOUR = "#6a3d9a"
 
 
-def motion_arrows(scene: Scene, model=None, result=None) -> list:
-    """(start, vector) arrows of the first motion: the velocity of the points
-    of each moving body (its line and joint points), from the first
-    animation's first non-trivial frame direction (the pose's derivative at
-    θ = 0 is the twist: we use the poses at θ₁ and difference them)."""
-    if not scene.animations:
+def first_motion(scene: Scene):
+    """The animation the static figure shows: the first free (effective)
+    motion, else the first animation (an idle or escape motion), else None."""
+    for a in scene.animations:
+        if a.label.startswith(("free motion", "finite motion")):
+            return a
+    return scene.animations[0] if scene.animations else None
+
+
+def motion_arrows(scene: Scene) -> list:
+    """(start, vector) arrows of the first free motion (:func:`first_motion`):
+    the displacement of the points drawn on each moving body (stick corners,
+    joint and contact points) at the animation's largest θ."""
+    anim = first_motion(scene)
+    if anim is None:
         return []
-    anim = scene.animations[0]
     if len(anim.poses) < 2:
         return []
     k = int(np.argmax(np.abs(anim.parameter))) if anim.parameter else 1
@@ -109,7 +117,7 @@ def figure(scene: Scene, size=(6.4, 5.2)):
     if arrows:
         starts = np.array([a for a, _ in arrows])
         vecs = np.array([v for _, v in arrows])
-        label = scene.animations[0].label.split(":")[0] + " (velocities)"
+        label = first_motion(scene).label.split(":")[0] + " (displacement arrows)"
         if planar:
             ax.quiver(starts[:, 0], starts[:, 1], vecs[:, 0], vecs[:, 1], color=MOTION_COLOUR, angles="xy",
                       scale_units="xy", scale=1, width=0.006, zorder=6, label=label)
