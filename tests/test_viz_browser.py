@@ -63,7 +63,7 @@ def browser():
     profile = tempfile.mkdtemp(prefix="mobility-chromium-")
     with sync_playwright() as p:
         ctx = p.chromium.launch_persistent_context(profile, executable_path=exe, headless=True, args=FLAGS,
-                                                   viewport={"width": 1300, "height": 1000}, offline=True)
+                                                   viewport={"width": 1100, "height": 850}, offline=True)
         yield ctx
         ctx.close()
     shutil.rmtree(profile, ignore_errors=True)

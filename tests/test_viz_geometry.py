@@ -244,3 +244,25 @@ def test_grasp_internal_forces_balance_at_the_contacts():
         g_ = cn.xyz[1:-1] - cn.xyz[0]
         ang = np.arccos(g_ @ c.normal / np.linalg.norm(g_, axis=1))
         assert np.allclose(ang, np.arctan(0.5))
+
+
+def test_escape_animation_turns_the_pinwheel_square_off_its_contacts():
+    """The pinwheel square escapes by turning counter-clockwise about its
+    centre, opening all four contacts (the file's description): the escape
+    frames move the object alone, rigidly about (0, 0), away from every
+    hand (displacement along +n, the normal into the object)."""
+    from mobility.grasp import analyze_grasp
+
+    m = load_model(catalog_path("closure_square_pinwheel"))
+    scene = build_scene(m, analyze(m), analyze_grasp(m))
+    (esc,) = [a for a in scene.animations if a.label.startswith("escape")]
+    k = int(np.argmax(esc.parameter))
+    T = esc.poses[k][m.object]
+    assert set(esc.poses[k]) == {m.object}
+    assert np.allclose(T[:3, 3], 0, atol=1e-12)  # about the centre
+    assert np.arctan2(T[1, 0], T[0, 0]) > 0.05  # counter-clockwise
+    for c in m.contacts:
+        d = T[:3, :3] @ c.point + T[:3, 3] - c.point
+        assert d @ c.normal > 0, c.name
+    centre = [it for it in scene.items if it.group == "escape" and it.kind == "points"]
+    assert np.allclose(centre[0].xyz, 0, atol=1e-12)

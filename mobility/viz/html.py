@@ -23,21 +23,19 @@ from mobility.viz.scene import Animation, Item, Scene, build_scene
 __all__ = ["report_html", "scene_figure", "animation_figure"]
 
 
-_DECIMALS = [4]
-
-
-def _num(a) -> list:
-    """Coordinates rounded for the page (to 10⁻⁴ of the drawing's size, set
-    by :func:`_precision`), NaN as null (a break in a line)."""
-    r = np.round(np.asarray(a, float).ravel(), _DECIMALS[0]) + 0.0
+def _num(a, digits: int = 4) -> list:
+    """Coordinates rounded for the page to ``digits`` decimals (10⁻⁴ of the
+    drawing's size, :func:`_decimals`), NaN as null (a break in a line)."""
+    r = np.round(np.asarray(a, float).ravel(), digits) + 0.0
     out = r.tolist()
     if not np.all(np.isfinite(r)):
         out = [x if np.isfinite(x) else None for x in out]
     return out
 
 
-def _precision(L: float) -> None:
-    _DECIMALS[0] = max(0, int(4 - np.floor(np.log10(L))))
+def _decimals(L: float) -> int:
+    """Decimals that keep 10⁻⁴ of a drawing of size L."""
+    return max(0, int(4 - np.floor(np.log10(L))))
 
 
 def _hull_order(xy: np.ndarray) -> np.ndarray:
@@ -54,7 +52,7 @@ def _hull_order(xy: np.ndarray) -> np.ndarray:
         return np.array([int(np.argmin(s)), int(np.argmax(s))])
 
 
-def _trace(it: Item, planar: bool, hull=None) -> dict:
+def _trace(it: Item, planar: bool, hull=None, digits: int = 4) -> dict:
     """A plotly trace (dict) of one item."""
     x, y, z = it.xyz[:, 0], it.xyz[:, 1], it.xyz[:, 2]
     meta = {"group": it.group, "dep": it.dep, "source": it.source}
@@ -63,22 +61,26 @@ def _trace(it: Item, planar: bool, hull=None) -> dict:
     if planar:
         if it.kind == "mesh":
             idx = list(hull) + [hull[0]]
-            return {**base, "type": "scatter", "x": _num(x[idx]), "y": _num(y[idx]), "mode": "lines",
+            return {**base, "type": "scatter", "x": _num(x[idx], digits), "y": _num(y[idx], digits),
+                    "mode": "lines",
                     "fill": "toself", "fillcolor": it.colour, "line": {"color": it.colour, "width": 1}}
         if it.kind == "points":
-            return {**base, "type": "scatter", "x": _num(x), "y": _num(y), "mode": "markers",
+            return {**base, "type": "scatter", "x": _num(x, digits), "y": _num(y, digits), "mode": "markers",
                     "marker": {"color": it.colour, "size": max(it.width, 9)}}
-        return {**base, "type": "scatter", "x": _num(x), "y": _num(y), "mode": "lines",
+        return {**base, "type": "scatter", "x": _num(x, digits), "y": _num(y, digits), "mode": "lines",
                 "line": {"color": it.colour, "width": it.width, "dash": "dash" if it.dash else "solid"}}
     if it.kind == "mesh":
         F = np.asarray(it.faces, int)
-        return {**base, "type": "mesh3d", "x": _num(x), "y": _num(y), "z": _num(z),
+        return {**base, "type": "mesh3d", "x": _num(x, digits), "y": _num(y, digits),
+                "z": _num(z, digits),
                 "i": F[:, 0].tolist(), "j": F[:, 1].tolist(), "k": F[:, 2].tolist(),
                 "color": it.colour, "flatshading": True}
     if it.kind == "points":
-        return {**base, "type": "scatter3d", "x": _num(x), "y": _num(y), "z": _num(z), "mode": "markers",
+        return {**base, "type": "scatter3d", "x": _num(x, digits), "y": _num(y, digits),
+                "z": _num(z, digits), "mode": "markers",
                 "marker": {"color": it.colour, "size": max(it.width / 2, 5)}}
-    return {**base, "type": "scatter3d", "x": _num(x), "y": _num(y), "z": _num(z), "mode": "lines",
+    return {**base, "type": "scatter3d", "x": _num(x, digits), "y": _num(y, digits),
+            "z": _num(z, digits), "mode": "lines",
             "line": {"color": it.colour, "width": it.width, "dash": "dash" if it.dash else "solid"}}
 
 
@@ -89,6 +91,7 @@ def _layout(scene: Scene, lo, hi, title: str, height: int = 560) -> dict:
            "margin": {"l": 10, "r": 10, "t": 40, "b": 10}, "paper_bgcolor": "white", "hovermode": "closest",
            "legend": {"orientation": "h", "x": 0, "y": -0.02, "yanchor": "top", "font": {"size": 11}}}
     if scene.planar:
+        lay["margin"]["l"] = 50
         lay["xaxis"] = {"range": [lo[0], hi[0]], "zeroline": False, "title": {"text": "x"}}
         lay["yaxis"] = {"range": [lo[1], hi[1]], "zeroline": False, "scaleanchor": "x", "scaleratio": 1,
                         "title": {"text": "y"}}
@@ -127,7 +130,9 @@ def _legend_entries(scene: Scene) -> list:
     from mobility.viz import scene as sc
 
     groups = {it.group for it in scene.items}
-    entries = [("body", sc.BODY_COLOUR), ("joint (axis dashed)", sc.JOINT_COLOUR)]
+    entries = [("body", sc.BODY_COLOUR)]
+    if "joint" in groups:
+        entries.append(("joint (axis dashed)", sc.JOINT_COLOUR))
     if any(it.colour == sc.LOCKED_COLOUR for it in scene.items if it.group == "joint"):
         entries.append(("locked joint", sc.LOCKED_COLOUR))
     if "normal" in groups:
@@ -137,7 +142,7 @@ def _legend_entries(scene: Scene) -> list:
     if "force" in groups:
         entries.append(("internal force", sc.FORCE_COLOUR))
     if "escape" in groups:
-        entries.append(("escape axis", sc.ESCAPE_COLOUR))
+        entries.append(("escape (form closure fails)", sc.ESCAPE_COLOUR))
     for d in scene.dependencies:
         entries.append((f"self-stress {d['index'] + 1}", d["colour"]))
     return entries
@@ -149,7 +154,7 @@ def scene_figure(scene: Scene) -> dict:
     items = scene.items
     data = []
     for it, h in zip(items, _hulls(items, scene.planar)):
-        t = _trace(it, scene.planar, h)
+        t = _trace(it, scene.planar, h, _decimals(scene.L))
         if it.group == "highlight":
             t["visible"] = False
         data.append(t)
@@ -165,10 +170,10 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
     traces updated frame by frame (a slider and a play button)."""
     items = [it for it in scene.items if it.group not in ("dep", "highlight")]
     hulls = _hulls(items, scene.planar)
-    data = [_trace(it, scene.planar, h) for it, h in zip(items, hulls)]
+    data = [_trace(it, scene.planar, h, _decimals(scene.L)) for it, h in zip(items, hulls)]
     for it in items:  # the file's configuration, faint, to compare with
         if it.group == "body" and it.kind == "line":
-            ghost = _trace(it, scene.planar)
+            ghost = _trace(it, scene.planar, None, _decimals(scene.L))
             ghost.update(name=f"{it.name} at rest", hovertext=f"{it.name} in the file's configuration",
                          opacity=0.25, meta={"group": "ghost"})
             ghost["line"] = {**ghost["line"], "color": "#999999"}
@@ -181,7 +186,7 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
         moved = [m for m in moved if m.group not in ("dep", "highlight")]
         fd = []
         for i in moving:
-            t = _trace(moved[i], scene.planar, hulls[i])
+            t = _trace(moved[i], scene.planar, hulls[i], _decimals(scene.L))
             keep = {"x": t["x"], "y": t["y"]}
             if not scene.planar:
                 keep["z"] = t["z"]
@@ -341,7 +346,6 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
     from mobility.mechanism.report import verdict
 
     scene = scene or build_scene(model, result, grasp)
-    _precision(scene.L)
     figs = [{"div": "fig-main", "fig": scene_figure(scene)}]
     anims = [{"label": a.label, "fig": animation_figure(scene, a), "words": _words(a)}
              for a in scene.animations]

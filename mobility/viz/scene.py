@@ -20,8 +20,8 @@ Examples
 >>> T = screw_pose([0, 0, 0, 0, 0, 1], np.pi / 2)   # quarter turn about z through the origin
 >>> (T[:3, :3] @ [1, 0, 0]).round(12).tolist()
 [0.0, 1.0, 0.0]
->>> cone_half_angle(0.5) == np.arctan(0.5)
-True
+>>> round(float(np.degrees(cone_half_angle(0.5))), 4)   # μ = 0.5: atan μ
+26.5651
 """
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ GROUND_COLOUR = "#222222"
 CONTACT_COLOUR = "#2ca02c"
 CONE_COLOUR = "#98df8a"
 FORCE_COLOUR = "#e6550d"
-ESCAPE_COLOUR = "#d62728"
+ESCAPE_COLOUR = "#8e0152"
 
 
 @dataclass
@@ -721,7 +721,17 @@ def grasp_items(model: Model, grasp, L: float) -> list:
                              f"{np.round(f, 3).tolist()}", source=name)
         if sec.escape:
             s = sec.escape["screw"]
-            if s["point"] is not None:
+            if s["point"] is not None and planar:  # a rotation about z: its centre, and an arc
+                p = np.asarray(s["point"], float)
+                sense = np.sign(np.asarray(s["direction"], float)[2]) or 1.0
+                arc = _arc(p, [0, 0, sense], 0.08 * L, 0.3, 1.5 * np.pi)
+                hover = f"escape: {sec.escape['description']}"
+                out.append(Item("points", np.array([p]), "escape centre", "escape", ESCAPE_COLOUR, None,
+                                hover=hover, width=10))
+                out.append(Item("line", arc, "escape axis", "escape", ESCAPE_COLOUR, None, width=3, hover=hover))
+                out += arrow(arc[-2], (arc[-1] - arc[-2]) * 6, 0.03 * L, ESCAPE_COLOUR, "escape axis", "escape",
+                             None, True, width=3, hover=hover)
+            elif s["point"] is not None:
                 p, d = np.asarray(s["point"], float), np.asarray(s["direction"], float)
                 out.append(Item("line", np.array([p - 0.5 * L * d, p + 0.5 * L * d]), "escape axis", "escape",
                                 ESCAPE_COLOUR, None, width=4, dash=True,
