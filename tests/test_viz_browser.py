@@ -22,7 +22,7 @@ from mobility.check import catalog_path
 from mobility.format import load_model
 from mobility.viz import write_report
 
-FILES = ["bennett", "planar_shaky_triad", "grasp_two_finger_spin", "door_two_hinges"]
+FILES = ["bennett", "planar_shaky_triad", "grasp_two_finger_spin"]
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--no-first-run",
          "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]

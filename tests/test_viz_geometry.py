@@ -161,8 +161,12 @@ def test_screw_displacement_keeps_the_joints_to_first_order(name):
     assert _joint_errors(m, _poses(m, wrong, h)).max() / L > 1e-2 * h
 
 
-def test_animation_frames_move_each_body_rigidly():
-    m = load_model(catalog_path("bennett"))
+@pytest.mark.parametrize("name", ["bennett", "door_two_hinges", "grasp_two_finger_spin"])
+def test_animation_frames_move_each_body_rigidly(name):
+    """Each frame moves every drawn item rigidly, and visibly: even a door
+    turning about its own hinge line (a flag) or a sphere spinning about the
+    line through its contacts (great circles)."""
+    m = load_model(catalog_path(name))
     r = analyze(m)
     scene = build_scene(m, r)
     anim = scene.animations[0]

@@ -91,3 +91,14 @@ def test_static_figure_draws_motion_and_self_stress(tmp_path):
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert sum(lab.startswith("self-stress") for lab in labels) == r.dependent
     assert any("free motion" in lab for lab in labels)
+
+
+def test_gallery_shows_every_catalog_file():
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    text = (root / "docs" / "gallery.md").read_text()
+    for f in catalog_files():
+        assert f"(gallery/{f.stem}.png)" in text, f.stem
+        png = root / "docs" / "gallery" / f"{f.stem}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size < 60_000

@@ -446,7 +446,11 @@ def _sticks(model: Model, L: float) -> list:
         for q in P:
             if all(np.linalg.norm(q - u) > 1e-9 * L for u in uniq):
                 uniq.append(q)
-        if b.name == model.ground:
+        if b.name == model.ground:  # the fixed link between its joints, lighter
+            if len(uniq) >= 2 and model.joints:
+                poly = np.array(uniq + ([uniq[0]] if len(uniq) > 2 else []))
+                out.append(Item("line", poly, b.name, "ground", "#9a9a9a", None, width=5,
+                                hover=f"ground {b.name} (fixed)"))
             continue
         if len(uniq) == 1:
             o = np.asarray(b.origin, float)
