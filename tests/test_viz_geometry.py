@@ -270,3 +270,27 @@ def test_escape_animation_turns_the_pinwheel_square_off_its_contacts():
         assert d @ c.normal > 0, c.name
     centre = [it for it in scene.items if it.group == "escape" and it.kind == "points"]
     assert np.allclose(centre[0].xyz, 0, atol=1e-12)
+
+
+@pytest.mark.parametrize("t", ["R", "P", "H", "C", "U", "S", "E"])
+def test_joint_glyphs_sit_on_their_joint(t):
+    """Every type's glyph is centred on the joint's point, and a prismatic
+    slot and a cylinder run along the joint's axis (their longest extent)."""
+    from mechgen import joint_dict
+
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        d = joint_dict("J", t, "ground", "b", rng)
+        if t == "P":
+            d["point"] = [float(x) for x in rng.normal(size=3)]
+        m = loads_model("bodies: [ground, b]\njoints: [" + repr(d).replace("'", '"') + "]")
+        j = m.joints[0]
+        L = 3.0
+        meshes = [it for it in joint_items(m, j, L) if it.kind == "mesh"]
+        assert meshes
+        for it in meshes:
+            assert np.allclose(it.xyz.mean(axis=0), j.point, atol=1e-9)
+        if t in ("P", "R", "C", "H"):
+            V = meshes[-1].xyz - j.point
+            u = np.linalg.svd(V, full_matrices=False)[2][0]
+            assert abs(u @ j.axis) == pytest.approx(1, abs=1e-9)
