@@ -25,7 +25,7 @@ Examples
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -112,7 +112,7 @@ class Scene:
                 out.append(it)
                 continue
             xyz = it.xyz @ T[:3, :3].T + T[:3, 3]
-            out.append(Item(**{**it.__dict__, "xyz": xyz}))
+            out.append(replace(it, xyz=xyz))
         return out
 
 

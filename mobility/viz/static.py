@@ -13,7 +13,7 @@ import pathlib
 
 import numpy as np
 
-from mobility.viz.scene import Scene, _at_world_origin
+from mobility.viz.scene import Scene
 
 __all__ = ["figure", "save_figure", "motion_arrows", "first_motion", "MOTION_COLOUR"]
 
@@ -43,9 +43,7 @@ def motion_arrows(scene: Scene) -> list:
     out = []
     seen = []
     for it in scene.items:
-        if it.body is None or it.body not in poses or it.kind == "mesh" and it.group != "body":
-            continue
-        if it.group not in ("body", "contact", "joint") or it.kind == "mesh":
+        if it.body not in poses or it.kind == "mesh" or it.group not in ("body", "contact", "joint"):
             continue
         T = poses[it.body]
         P = it.xyz[np.all(np.isfinite(it.xyz), axis=1)]
