@@ -109,7 +109,15 @@ def _parser() -> argparse.ArgumentParser:
     cv.add_argument("file", metavar="FILE")
     cv.add_argument("--to", choices=["yaml", "json"], default="yaml")
     cv.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of stdout")
-    for sp in (a, c, g, cv):
+
+    r = sub.add_parser("report", help="a self-contained HTML report, or a static figure (--png/--svg)")
+    r.add_argument("file", metavar="FILE")
+    r.add_argument("-o", "--output", metavar="OUT.html", help="the HTML report (default FILE's name .html)")
+    fig = r.add_mutually_exclusive_group()
+    fig.add_argument("--png", metavar="OUT.png", help="a static figure instead (matplotlib)")
+    fig.add_argument("--svg", metavar="OUT.svg", help="a static figure instead (matplotlib)")
+
+    for sp in (a, c, g, cv, r, mv):
         sp.add_argument("--q", action="append", default=[], metavar="NAME=VALUE",
                         help="a joint value of a model file (repeatable)")
         sp.add_argument("--keyframe", metavar="NAME", help="an MJCF keyframe")
@@ -332,10 +340,9 @@ def cmd_contacts(args) -> int:
 
 
 def cmd_move(args) -> int:
-    from mobility.format import load_model
     from mobility.mechanism.continuation import move, path_csv, path_text
 
-    model = load_model(args.file)
+    model = _load(args.file, args)
     rng = None
     if args.range is not None:
         rng = tuple(_floats(args.range, "--range"))
@@ -364,9 +371,26 @@ def cmd_catalog(args) -> int:
     return EXIT_OK
 
 
+def cmd_report(args) -> int:
+    import pathlib
+
+    from mobility.viz import write_report
+
+    model = _load(args.file, args)
+    html_out = args.output
+    if html_out is None and args.png is None and args.svg is None:
+        html_out = pathlib.Path(args.file).with_suffix(".html").name
+    for p in (html_out, args.png, args.svg):
+        if p is not None and not pathlib.Path(p).resolve().parent.is_dir():
+            raise InputError("<command line>", "output", "a path in an existing folder", repr(str(p)))
+    for p in write_report(model, html_out, args.png, args.svg):
+        print(f"wrote {p}")
+    return EXIT_OK
+
+
 COMMANDS = {"analyze": cmd_analyze, "analyse": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
             "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog,
-            "move": cmd_move, "convert": cmd_convert}
+            "move": cmd_move, "convert": cmd_convert, "report": cmd_report}
 
 
 def _join_vector_options(argv: list) -> list:
