@@ -139,7 +139,7 @@ class _Validator:
             n = parse_number(x)
         except NumberError as exc:
             self.fail(place, "a finite number", str(exc))
-        if not n.exact:
+        if not n.exact and n.sym is None:
             self.inexact.append(place)
         return n
 
@@ -150,7 +150,7 @@ class _Validator:
             self.fail(place, what, _found(x))
         nums = [self.number(v, f"{place}[{i}]") for i, v in enumerate(x)]
         f = np.array([n.value for n in nums], dtype=float)
-        q = tuple(n.q for n in nums)
+        q = tuple(n.q if n.sym is None else n.sym for n in nums)  # exact: rational or algebraic
         if nonzero and (not np.all(np.isfinite(f)) or np.linalg.norm(f) <= 1e-12 * max(1.0, np.abs(f).max())
                         or all(v == 0 for v in q)):
             self.fail(place, f"a nonzero {dim}-vector", _found(x))

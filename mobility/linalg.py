@@ -56,7 +56,7 @@ import numpy as np
 
 __all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
-           "exact_rank", "exact_independent_rows", "orthonormal_complement", "canonical_basis"]
+           "exact_rank", "exact_field", "exact_independent_rows", "orthonormal_complement", "canonical_basis"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
@@ -78,6 +78,8 @@ def written_step(values) -> float:
     from fractions import Fraction
     k = 0
     for v in values:
+        if not isinstance(v, (int, Fraction)):
+            continue  # an exact algebraic input (sqrt(2)/2): not a rounded decimal
         d = Fraction(v).denominator
         if d == 1:
             continue
@@ -289,24 +291,50 @@ def independent_rows(A, tol: float) -> list[int]:
 
 
 def _domain_matrix(rows):
+    """A sympy DomainMatrix over QQ, or, when some entry is an algebraic
+    irrational (a sympy expression such as ``sqrt(2)/2``), over the algebraic
+    field QQ<θ> those entries generate (a primitive element θ; exact
+    arithmetic, no rounding)."""
     from sympy import QQ
     from sympy.polys.matrices import DomainMatrix
 
-    rows = [[QQ(int(Fraction(x).numerator), int(Fraction(x).denominator)) for x in r] for r in rows]
     ncols = len(rows[0]) if rows else 0
-    return DomainMatrix(rows, (len(rows), ncols), QQ)
+    if all(isinstance(x, (int, Fraction)) for r in rows for x in r):
+        q = [[QQ(int(Fraction(x).numerator), int(Fraction(x).denominator)) for x in r] for r in rows]
+        return DomainMatrix(q, (len(rows), ncols), QQ)
+    import sympy
+    sym = [[sympy.Rational(x.numerator, x.denominator) if isinstance(x, Fraction) else sympy.sympify(x)
+            for x in r] for r in rows]
+    return DomainMatrix.from_list_sympy(len(rows), ncols, sym, extension=True)
 
 
 def exact_rank(rows) -> int:
-    """Exact rank of a matrix of rationals (a list of rows of Fractions/ints).
+    """Exact rank of a matrix of rationals (a list of rows of Fractions/ints),
+    or of algebraic numbers (sympy expressions), over the field they generate.
 
     >>> from fractions import Fraction as F
     >>> exact_rank([[F(1, 3), 1], [1, 3]])
+    1
+    >>> import sympy
+    >>> exact_rank([[sympy.sqrt(2), 1], [2, sympy.sqrt(2)]])   # row 2 = √2 · row 1
     1
     """
     if not rows or not rows[0]:
         return 0
     return int(_domain_matrix(rows).rank())
+
+
+def exact_field(rows) -> str:
+    """The field exact rank works over: ``"QQ"``, or ``"QQ<sqrt(3)>"`` for
+    algebraic entries.
+
+    >>> import sympy
+    >>> exact_field([[1, sympy.sqrt(3) / 2]])
+    'QQ<sqrt(3)>'
+    """
+    if not rows or not rows[0]:
+        return "QQ"
+    return str(_domain_matrix(rows).domain)
 
 
 def exact_independent_rows(rows) -> list[int]:

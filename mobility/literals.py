@@ -8,7 +8,11 @@ arithmetic expression of ``pi``, ``sqrt``, ``sin``, ``cos``, ``tan``, ``atan``,
 - as a :class:`fractions.Fraction` for exact rank: YAML numbers at their
   shortest decimal value (``0.1`` is ``1/10``, not the binary double), rationals
   and arithmetic of them exactly. An expression with an irrational value is
-  rounded to its float's decimal value and flagged ``exact=False``.
+  rounded to its float's decimal value and flagged ``exact=False``; when that
+  value is an algebraic number (``sqrt(2)/2``, ``sin(pi/3)``, ``cos(2*pi/5)``,
+  sines and cosines of rational multiples of ``pi`` or of ``deg(...)``), ``sym``
+  holds it exactly as a sympy expression, so exact rank can work over the
+  algebraic field these numbers generate (:func:`mobility.linalg.exact_rank`).
 
 Nothing here evaluates arbitrary code: expressions are parsed with :mod:`ast`
 and only the names above and ``+ - * / **`` are allowed.
@@ -21,12 +25,16 @@ Number(value=0.3333333333333333, q=Fraction(1, 3), exact=True)
 Fraction(1, 10)
 >>> parse_number("sqrt(3)/2").exact
 False
+>>> parse_number("sin(pi/3)").sym
+sqrt(3)/2
+>>> parse_number("sin(1)").sym is None       # transcendental: rounded
+True
 """
 from __future__ import annotations
 
 import ast
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 __all__ = ["Number", "parse_number", "NumberError"]
@@ -39,11 +47,13 @@ class NumberError(ValueError):
 @dataclass(frozen=True)
 class Number:
     """A number from a file: its float ``value``, its rational ``q``, and
-    whether ``q`` is the number exactly (``exact``)."""
+    whether ``q`` is the number exactly (``exact``); ``sym`` the exact
+    algebraic value (a sympy expression) of an irrational algebraic input."""
 
     value: float
     q: Fraction
     exact: bool
+    sym: object = field(default=None, repr=False, compare=False)
 
 
 _FUNCS = {
@@ -112,6 +122,55 @@ def _eval(node):
                       "pi, sqrt, sin, cos, tan, atan, atan2, deg")
 
 
+_SYM_FUNCS = ("sqrt", "sin", "cos", "tan")
+
+
+def _algebraic(tree):
+    """The exact value of an (already float-evaluated) expression as a sympy
+    number, when it is algebraic; None otherwise (``atan``, ``sin(1)``, …)."""
+    import sympy
+
+    def ev(node):
+        if isinstance(node, ast.Expression):
+            return ev(node.body)
+        if isinstance(node, ast.Constant):
+            v = node.value
+            return sympy.Integer(v) if isinstance(v, int) else sympy.Rational(repr(float(v)))
+        if isinstance(node, ast.UnaryOp):
+            v = ev(node.operand)
+            return -v if isinstance(node.op, ast.USub) else v
+        if isinstance(node, ast.BinOp):
+            a, b = ev(node.left), ev(node.right)
+            ops = {ast.Add: lambda: a + b, ast.Sub: lambda: a - b, ast.Mult: lambda: a * b,
+                   ast.Div: lambda: a / b, ast.Pow: lambda: a ** b}
+            return ops[type(node.op)]()
+        if isinstance(node, ast.Name):  # pi (the only constant)
+            return sympy.pi
+        name = node.func.id
+        args = [ev(a) for a in node.args]
+        if name == "deg":
+            return args[0] * sympy.pi / 180
+        if name in _SYM_FUNCS:
+            return getattr(sympy, name)(*args)
+        raise ValueError(name)
+
+    try:
+        v = ev(tree)
+    except (ValueError, TypeError, KeyError, ZeroDivisionError):
+        return None
+    if v.has(sympy.pi) or v.has(sympy.sin, sympy.cos, sympy.tan):
+        # sin/cos of rational multiples of pi that sympy leaves unevaluated: algebraic, but
+        # only written in radicals when sympy can; keep those it cannot for rounding
+        v = sympy.simplify(v)
+        if v.has(sympy.pi) or v.has(sympy.sin, sympy.cos, sympy.tan):
+            return None
+    if v.is_algebraic is not True or v.is_real is not True:
+        return None
+    if v.is_Rational:
+        return Fraction(int(v.p), int(v.q))
+    return v
+
+
 def parse_number(x) -> Number:
     """Read one number from a file value.
 
@@ -159,5 +218,5 @@ def parse_number(x) -> Number:
             return Number(f, v, True)
         if not math.isfinite(v):
             raise NumberError(repr(x))
-        return Number(v, _float_to_q(v), False)
+        return Number(v, _float_to_q(v), False, _algebraic(tree))
     raise NumberError(f"{type(x).__name__} {x!r}")

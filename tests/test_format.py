@@ -106,10 +106,13 @@ def test_ground_implicit_and_floating_bodies_allowed():
 
 
 def test_rational_and_expression_numbers():
-    m = loads_model("bodies: [ground, a]\njoints: [{type: R, bodies: [ground, a], point: ['1/3', 'sqrt(2)', 0], axis: [0, 0, 1]}]")
+    # issue 9: algebraic irrationals (sqrt(2)) are kept exact; transcendental ones (sin(1)) rounded
+    m = loads_model("bodies: [ground, a]\njoints: [{type: R, bodies: [ground, a], point: ['1/3', 'sqrt(2)', 'sin(1)'], axis: [0, 0, 1]}]")
     j = m.joints[0]
     assert j.point_q[0] == __import__("fractions").Fraction(1, 3)
-    assert np.isclose(j.point[1], 2 ** 0.5) and m.inexact == ("joints[0].point[1]",)
+    assert np.isclose(j.point[1], 2 ** 0.5) and m.inexact == ("joints[0].point[2]",)
+    import sympy
+    assert j.point_q[1] == sympy.sqrt(2)
 
 
 def test_cli_refusal_exit_2_no_traceback(tmp_path):

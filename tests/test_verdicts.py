@@ -250,7 +250,7 @@ def test_four_digit_bennett_is_not_clear_cut_and_hedges():
 
 def test_twelve_digit_bennett_exact_disagreement_keeps_float_verdict():
     r = analyze(model_of(_bennett_decimals(12)), exact=True)
-    assert r.exact == {"rank": 18, "float_rank": 17, "agrees": False, "rounded_inputs": []}
+    assert r.exact == {"rank": 18, "float_rank": 17, "agrees": False, "rounded_inputs": [], "field": "QQ"}
     h = r.readings
     assert h["float_mobility"] == 1 and h["float_clear"] and h["sigma"] < 1e-10
     from mobility.mechanism.report import verdict
@@ -302,3 +302,45 @@ def test_check_without_expectations_counted_apart(tmp_path):
     assert "no expectations" in r.stdout and "1 ok, 0 failed, 1 with no expectations" in r.stdout
     j = json.loads(_run("check", "--json", str(tmp_path)).stdout)
     assert [x["status"] for x in j] == ["no expectations", "ok"]
+
+
+def _bennett_60():
+    """A Bennett linkage with twists 60° and 120°, a = b = 1 (a/sin α = b/sin β), from standard
+    DH with d = 0 at θ1 = 90°, θ2 = 2·atan(2) (tan(θ1/2)·tan(θ2/2) = sin 90°/sin 30° = 2),
+    θ3 = −θ1, θ4 = −θ2 [Bennett 1903; FIELD.md]: frames composed exactly with sympy, the loop
+    checked to close, and every coordinate written as an expression in sqrt(3)."""
+    import sympy as S
+
+    def Rz(t):
+        c, s = S.cos(t), S.sin(t)
+        return S.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+    def Rx(t):
+        c, s = S.cos(t), S.sin(t)
+        return S.Matrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
+
+    def Tx(a):
+        return S.Matrix([[1, 0, 0, a], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    th = [S.pi / 2, 2 * S.atan(2), -S.pi / 2, -2 * S.atan(2)]
+    al = [S.pi / 3, 2 * S.pi / 3] * 2
+    frames = [S.eye(4)]
+    for i in range(4):
+        frames.append(S.simplify(frames[-1] * Rz(th[i]) * Tx(1) * Rx(al[i])))
+    assert S.simplify(frames[-1] - S.eye(4)) == S.zeros(4, 4)  # the loop closes
+    bodies = ["ground", "l1", "l2", "l3"]
+    joints = [{"name": f"J{i + 1}", "type": "R", "bodies": [bodies[i], bodies[(i + 1) % 4]],
+               "point": [str(S.nsimplify(frames[i][k, 3])) for k in range(3)],
+               "axis": [str(S.nsimplify(frames[i][k, 2])) for k in range(3)]} for i in range(4)]
+    return {"name": "bennett 60", "bodies": bodies, "joints": joints}
+
+
+def test_bennett_with_60_degree_twists_is_certified_mobile():
+    doc = _bennett_60()
+    assert any("sqrt(3)" in x for j in doc["joints"] for x in j["axis"])
+    r = analyze(model_of(doc), exact=True)
+    assert r.exact["rounded_inputs"] == [] and r.exact["field"] == "QQ<sqrt(3)>"
+    assert (r.exact["rank"], r.exact["agrees"], r.mobility) == (17, True, 1)
+    # control: the same linkage with one coordinate written as a 10-digit decimal is exactly rigid
+    doc["joints"][1]["axis"][0] = "0.8660254038"
+    r = analyze(model_of(doc), exact=True)
+    assert (r.exact["rank"], r.exact["float_rank"], r.mobility) == (18, 17, 0)

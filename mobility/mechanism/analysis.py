@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import numpy as np
 
@@ -38,7 +39,8 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_independent_rows, exact_rank,
+from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_field, exact_independent_rows,
+                             exact_rank,
                              independent_rows, null_space, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
@@ -306,7 +308,10 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     point_names = _point_names(model)
-    step = written_step(_written_values(model))
+    written = _written_values(model)
+    step = written_step(written)
+    algebraic = any(not isinstance(v, (int, Fraction)) for v in written)
+    fields: set | None = set() if exact else None
     for block in blocks:
         A = system.block_matrix(block)
         doubt = doubt_threshold(A.shape, step, system.L)
@@ -317,6 +322,8 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
         if exact:
             Aq = system.block_matrix(block, exact=True)
             r = exact_rank(Aq)
+            if fields is not None and algebraic:
+                fields.add(exact_field(Aq))
             info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
             keep = exact_independent_rows(Aq)
         else:
@@ -354,7 +361,8 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     exact_info = None
     if exact:
         exact_info = {"rank": rank, "float_rank": float_total, "agrees": rank == float_total,
-                      "rounded_inputs": list(model.inexact)}
+                      "rounded_inputs": list(model.inexact),
+                      "field": " and ".join(sorted(fields)) if fields else "QQ"}
         if model.inexact:
             notes.append("exact rank used rounded values for irrational expressions at: "
                          + ", ".join(model.inexact[:6]) + (" …" if len(model.inexact) > 6 else ""))

@@ -103,6 +103,13 @@ def contact_rows(c, planar, c0=None, L=None, exact=False):
     return [(n, wr[k]) for n, k in zip(names, contact_models.selected(c.model, planar))]
 
 
+def _exact_entry(x):
+    """A Fraction, or a sympy algebraic number (inputs like ``sqrt(2)/2``)."""
+    if isinstance(x, (int, Fraction)):
+        return Fraction(x)
+    return x
+
+
 class ConstraintSystem:
     """The named constraint rows of a model and their matrices.
 
@@ -151,7 +158,7 @@ class ConstraintSystem:
                 out += [w for _, w in joint_rows(jt, P, a, axes, h, j.locked, self.planar, ident)]
             for c in self.model.contacts:
                 out += [w for _, w in contact_rows(c, self.planar, exact=True)]
-            self._exact = [tuple(Fraction(x) for x in w) for w in out]
+            self._exact = [tuple(_exact_entry(x) for x in w) for w in out]
         return self._exact
 
     # -- matrices -----------------------------------------------------------

@@ -27,7 +27,8 @@ def verdict(r: MobilityResult) -> str:
                 return (f"{_dof(h['float_mobility'])} (floating point, clear-cut); the decimals as "
                         f"written are exactly a different mechanism ({_dof(h['as_written'])}, exact "
                         f"rank {r.rank}): they break {near} by σ = {h['sigma']:.2g}. Write the "
-                        "geometry exactly (rationals, e.g. unit axes with rational entries such as (3/5, 4/5, 0)) to "
+                        "geometry exactly (rationals such as \"3/5\", or algebraic expressions such as "
+                        "\"sqrt(3)/2\", \"sin(pi/3)\") to "
                         "decide the mechanism you meant")
             return (f"{_dof(h['as_written'])} if these decimals are exact (exact rank {r.rank}); the "
                     f"floating-point rank says {_dof(h['float_mobility'])}, not clear-cut")
@@ -89,7 +90,9 @@ def mobility_text(r: MobilityResult, file: str | None = None) -> str:
                f"({gap_s}; {clear})")
     if r.exact is not None:
         agree = "agrees" if r.exact["agrees"] else f"DISAGREES with floating point ({r.exact['float_rank']})"
-        out.append(f"    exact rational rank {r.exact['rank']}: {agree}")
+        over = r.exact.get("field", "QQ")
+        what = "exact rational rank" if over == "QQ" else f"exact rank over {over} (the algebraic numbers of the file)"
+        out.append(f"    {what} {r.exact['rank']}: {agree}")
     out.append(f"  Dependent equations               {r.dependent}")
     out.append(f"  Mobility (instantaneous)          {r.mobility}"
                + (f"   of which idle {r.idle}, effective {r.effective_mobility}" if r.idle else ""))
