@@ -344,3 +344,23 @@ def test_bennett_with_60_degree_twists_is_certified_mobile():
     doc["joints"][1]["axis"][0] = "0.8660254038"
     r = analyze(model_of(doc), exact=True)
     assert (r.exact["rank"], r.exact["float_rank"], r.mobility) == (18, 17, 0)
+
+
+def test_delta_effective_motions_clean():
+    # A Delta platform only translates; each parallelogram's twin rods stay parallel, so with
+    # the idle spins removed they share one angular velocity, with no part along the rod.
+    from mobility.check import catalog_path
+    from mobility.format import load_model
+    m = load_model(catalog_path("delta"))
+    r = analyze(m)
+    eff = [x for x in r.motions if x.kind == "effective"]
+    assert len(eff) == 3 and r.idle == 6
+    assert [x.words["platform"] for x in eff] == ["translation along x", "translation along y",
+                                                  "translation along z"]
+    pts = {j.name: j.point for j in m.joints if j.point is not None}
+    for x in eff:
+        for k in "123":
+            wa, wb = x.twists[f"rod{k}a"][3:], x.twists[f"rod{k}b"][3:]
+            assert np.allclose(wa, wb, atol=1e-9)
+            axis = pts[f"S{k}a_platform"] - pts[f"S{k}a_arm"]
+            assert abs(wa @ axis) <= 1e-9 * np.linalg.norm(axis)

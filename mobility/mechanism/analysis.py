@@ -505,17 +505,54 @@ def _motions(system: ConstraintSystem, model, blocks, anchor, floating, block_mo
     eff = [(v, c) for kind, v, c in raw if kind == "effective"]
     flo = [v for kind, v, _ in raw if kind == "floating"]
     if idle and eff:
-        Q, _ = np.linalg.qr(np.array(idle_vecs).T)
-        proj = [v - Q @ (Q.T @ v) for v, _ in eff]
-        M = np.array(proj).T
-        u, s, _ = np.linalg.svd(M, full_matrices=False)
         keep = len(eff) - idle
-        eff = [(u[:, i], None) for i in range(max(keep, 0))]
+        E = _without_idle(system, [v for v, _ in eff], idle_vecs, keep)
+        eff = [(E[:, i], None) for i in range(E.shape[1])]
     for v, carrier in eff:
         motions.append(_as_motion(system, model, "effective", v, point_names, carrier))
     for v in flo:
         motions.append(_as_motion(system, model, "floating", v, point_names))
     return motions, idle
+
+
+def _without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.ndarray:
+    """A basis of the effective motions with the idle freedoms projected out.
+
+    Each idle motion moves one body alone (a rod spinning about its own axis);
+    from every motion, remove the multiple of it that cancels that body's spin
+    about the idle axis (or its slide along it), so no effective motion carries
+    an idle spin. Of the ``keep`` independent motions left, the basis is then
+    made clean for the output body (the moving body whose twists span the most,
+    the last in file order on a tie): its twists become the readable basis of
+    :func:`mobility.linalg.canonical_basis` (translations along x, y, z for a
+    Delta's platform)."""
+    d = system.d
+    ang = slice(d - 1, d) if system.planar else slice(3, 6)
+    lin = slice(0, d - 1) if system.planar else slice(0, 3)
+    out = [np.array(v, dtype=float) for v in vecs]
+    for iv in idle_vecs:
+        body = int(np.argmax([np.linalg.norm(iv[d * k:d * k + d]) for k in range(len(system.columns))]))
+        t = iv[d * body:d * body + d]
+        part = ang if np.linalg.norm(t[ang]) > 1e-9 * np.linalg.norm(t) else lin
+        axis = t[part] / np.linalg.norm(t[part])
+        for v in out:
+            tb = v[d * body:d * body + d]
+            v -= (float(tb[part] @ axis) / float(t[part] @ axis)) * iv
+    u, sv, _ = np.linalg.svd(np.array(out).T, full_matrices=False)
+    E = u[:, :max(keep, 0)]
+    if E.shape[1] == 0:
+        return E
+    ranks = []
+    for k in range(len(system.columns)):
+        P = E[d * k:d * k + d]
+        ranks.append(numeric_rank(P).rank if np.abs(P).max() > 1e-12 else 0)
+    best = max(range(len(ranks)), key=lambda k: (ranks[k], k))
+    if ranks[best] == E.shape[1]:
+        P = E[d * best:d * best + d]
+        B = canonical_basis(P)
+        C, *_ = np.linalg.lstsq(P, B, rcond=None)
+        E = E @ C
+    return E
 
 
 def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
