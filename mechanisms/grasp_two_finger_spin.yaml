@@ -9,7 +9,8 @@
 #   N(G) = the squeeze along the x axis (graspable); J is 6 x 6 and invertible (neither redundant
 #   nor defective). Count: 5 moving bodies (30) - 2 U x 4 - 2 R x 5 - 2 x 3 = 6; J invertible: any
 #   object twist keeps the contacts with some joint rates, mobility 6, and one of the 6 is the
-#   object's spin alone inside the loop (idle 1).
+#   object's spin alone: the grasp's indeterminate motion, a real motion of the object, so
+#   idle 0 (a body held by contacts is never idle: the same answer as with fingertips as ground).
 name: Two fingers pinching a sphere (the object can spin)
 space: spatial
 description: >-
@@ -41,5 +42,5 @@ object: sphere
 expect:
   count: 6
   mobility: 6
-  idle: 1
+  idle: 0
   classes: {redundant: false, indeterminate: true, graspable: true, defective: false}

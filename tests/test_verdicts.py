@@ -364,3 +364,24 @@ def test_delta_effective_motions_clean():
             assert np.allclose(wa, wb, atol=1e-9)
             axis = pts[f"S{k}a_platform"] - pts[f"S{k}a_arm"]
             assert abs(wa @ axis) <= 1e-9 * np.linalg.norm(axis)
+
+
+def test_spin_between_fingertips_is_not_idle_however_fingers_are_modelled():
+    # A ball pinched at (±1, 0, 0) by two hard fingers: the spin about x is the grasp's
+    # indeterminate motion. Fingertips as ground, or as bodies on locked hinges: same answer.
+    cs = lambda a, b: [
+        {"name": "c1", "model": "hard_finger", "bodies": [a, "ball"], "point": [1, 0, 0],
+         "normal": [-1, 0, 0], "friction": 0.5},
+        {"name": "c2", "model": "hard_finger", "bodies": [b, "ball"], "point": [-1, 0, 0],
+         "normal": [1, 0, 0], "friction": 0.5}]
+    ground = {"name": "g", "bodies": ["ground", "ball"], "contacts": cs("ground", "ground")}
+    locked = {"name": "l", "bodies": ["ground", "f1", "f2", "ball"], "joints": [
+        {"name": "h1", "type": "R", "bodies": ["ground", "f1"], "point": [2, 1, 0], "axis": [0, 0, 1],
+         "locked": True},
+        {"name": "h2", "type": "R", "bodies": ["ground", "f2"], "point": [-2, 1, 0], "axis": [0, 0, 1],
+         "locked": True}], "contacts": cs("f1", "f2")}
+    for doc in (ground, locked):
+        r = analyze(model_of(doc))
+        assert (r.mobility, r.idle, r.effective_mobility) == (1, 0, 1)
+        (m,) = r.motions
+        assert m.kind == "effective" and m.words["ball"] == "rotation about the line through c1 and c2"

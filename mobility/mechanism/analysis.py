@@ -558,7 +558,10 @@ def _without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.nd
 def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     """Motions of one body alone inside a loop: a body with at least two
     distinct neighbours, in a block with a cycle through three or more bodies,
-    that can move while every other body stays still."""
+    held by joints only, that can move while every other body stays still. A
+    body touched by a contact is never idle (its lone motion is a real,
+    indeterminate motion of the grasped object), so the rule does not depend
+    on whether the fingers are modelled as ground or as locked bodies."""
     d = system.d
     g = system.body_graph()
     in_loop = set()
@@ -575,6 +578,11 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
         if body not in in_loop or g.degree(body) < 2:
             continue
         touching = touching_rows[body]
+        if any(system.rows[k].kind == "contact" for k in touching):
+            # A body held by contacts that moves alone (an object spinning between two
+            # fingertips) is the grasp's indeterminate motion, not an idle freedom: the same
+            # answer whether the fingers are ground or bodies on locked joints.
+            continue
         Wb = system.W[touching]
         info = numeric_rank(Wb, rtol)
         if info.rank >= d:
