@@ -385,3 +385,19 @@ def test_spin_between_fingertips_is_not_idle_however_fingers_are_modelled():
         assert (r.mobility, r.idle, r.effective_mobility) == (1, 0, 1)
         (m,) = r.motions
         assert m.kind == "effective" and m.words["ball"] == "rotation about the line through c1 and c2"
+
+
+def test_positive_margin_beside_failed_closure_is_explained(tmp_path):
+    # Three planar frictionless contacts whose normals meet at the disk's centre: d* = 1 but
+    # rank(G_n) = 2 (FIELD.md, Handbook LP paired with the rank test).
+    import yaml
+    c = [{"name": f"c{k}", "model": "frictionless", "bodies": ["ground", "disk"],
+          "point": [math.cos(t), math.sin(t)], "normal": [-math.cos(t), -math.sin(t)]}
+         for k, t in enumerate((0.0, 2 * math.pi / 3, 4 * math.pi / 3), 1)]
+    f = tmp_path / "disk.yaml"
+    f.write_text(yaml.safe_dump({"name": "disk", "space": "planar", "bodies": ["ground", "disk"],
+                                 "contacts": c, "object": "disk"}))
+    out = _run("grasp", str(f)).stdout
+    line = next(x for x in out.splitlines() if "form closure (frictionless" in x)
+    assert "NO" in line and "positive, but not enough: the rank fails" in line and "2 of 3" in line
+    assert "Nguyen and Lynch & Park call force closure" in out

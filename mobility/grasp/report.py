@@ -135,10 +135,15 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
         items = list(items)
         return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
-    out = ["Grasp security (Prattichizzo & Trinkle, Handbook of Robotics §28.4)"]
+    out = ["Grasp security (Prattichizzo & Trinkle, Handbook of Robotics §28.4)",
+           "  (the Handbook's \"frictional form closure\" is what Nguyen and Lynch & Park call force "
+           "closure, for fixtures; its \"force closure\" adds that the hand can control the internal "
+           "forces)"]
     f = s.form
+    margin = (f"margin d* = {number(f.margin)}" if f.closed or f.margin <= 0 else
+              f"margin d* = {number(f.margin)} (positive, but not enough: the rank fails)")
     out.append(f"  form closure (frictionless, first order): {_verdict(f.closed)}   "
-               f"margin d* = {number(f.margin)}, rank(G_n) = {f.rank} of {f.dim}, "
+               f"{margin}, rank(G_n) = {f.rank} of {f.dim}, "
                f"closed in {f.closed_dim} of {f.dim} freedoms")
     if not f.closed:
         why = []
@@ -174,7 +179,9 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
             ("frictional form closure (exact cones)", s.frictional, "friction cones"),
             (f"frictional form closure ({s.frictional_linear.edges}-edge cones)", s.frictional_linear,
              f"{s.frictional_linear.edges}-edge friction cones")):
-        out.append(f"  {label}: {_verdict(r.closed)}   margin {number(r.margin)}, rank(G) = {r.rank} of {r.dim}")
+        rm = (f"margin {number(r.margin)}" if r.closed or r.margin <= 0 else
+              f"margin {number(r.margin)} (positive, but not enough: the rank fails)")
+        out.append(f"  {label}: {_verdict(r.closed)}   {rm}, rank(G) = {r.rank} of {r.dim}")
         if r.closed:
             continue
         why = []
