@@ -48,13 +48,14 @@ from weakref import WeakKeyDictionary
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.linalg import CONTACT_GAP
 from mobility.model import Contact, Model
 
 __all__ = ["DETECTION_TOL", "resolve_contacts", "contacts_report", "contacts_text", "explicit_document",
            "write_explicit", "expanded_name", "detection_info"]
 
 #: Contact tolerance, relative to the scene scale (docs/geometry.md).
-DETECTION_TOL = 1e-6
+DETECTION_TOL = CONTACT_GAP
 #: Below a full turn by less than this (radians), a corner's angle counts as 0.
 _ANGLE_SNAP = 1e-9
 #: Components smaller than this (unit normals; points: times the scene scale) are

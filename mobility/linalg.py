@@ -27,6 +27,10 @@ flags as not clear-cut; so a pattern is named exactly when the rank decision
 says the equations are dependent or in doubt, never on geometry the rank has
 clearly ruled out.
 
+Named tolerances of the other wings, here so one page lists them all:
+:data:`CLOSURE_TOL` (grasp closure LPs and ranks) and :data:`CONTACT_GAP`
+(contact detection, relative to the scene scale).
+
 Doubt: a kept singular value is *doubtful* when it is small enough that the
 decimals written in the file could have produced it by rounding a geometry
 where it is zero. Rounding every entry of an m × n matrix by at most δ moves
@@ -54,7 +58,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
+__all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
            "exact_rank", "exact_field", "exact_independent_rows", "orthonormal_complement", "canonical_basis"]
 
@@ -62,6 +66,12 @@ RTOL = 1e-9
 ROUNDOFF = 1e-12
 SMALL_KEPT = 1e-6
 GEOMETRY = SMALL_KEPT
+#: Grasp closure (mobility.grasp.closure): the relative singular-value threshold of G and G_n and
+#: the margin below which an LP's optimum d* counts as 0 (a margin is a force ratio, order 1).
+CLOSURE_TOL = 1e-8
+#: Contact detection (mobility.detection): two shapes touch when their gap is below this fraction
+#: of the scene scale (python-fcl misses a 1e-9 gap, FIELD.md; docs/geometry.md).
+CONTACT_GAP = 1e-6
 
 
 def written_step(values) -> float:

@@ -401,3 +401,29 @@ def test_positive_margin_beside_failed_closure_is_explained(tmp_path):
     line = next(x for x in out.splitlines() if "form closure (frictionless" in x)
     assert "NO" in line and "positive, but not enough: the rank fails" in line and "2 of 3" in line
     assert "Nguyen and Lynch & Park call force closure" in out
+
+
+def _grasp_doc(contacts):
+    return {"name": "ball", "bodies": ["ground", "ball"], "object": "ball", "contacts": contacts}
+
+
+def test_internal_forces_pairwise_push_and_torsion():
+    from mobility.grasp import analyze_grasp
+    # Three hard fingers at 120° on the unit sphere's equator, normals into the centre:
+    # N(G) has dimension 3 and the three pairwise squeezes span it.
+    cs = [{"name": f"c{k + 1}", "model": "hard_finger", "bodies": ["ground", "ball"],
+           "point": [math.cos(t), math.sin(t), 0], "normal": [-math.cos(t), -math.sin(t), 0],
+           "friction": 0.5} for k, t in enumerate((0, 2 * math.pi / 3, 4 * math.pi / 3))]
+    g = analyze_grasp(model_of(_grasp_doc(cs)))
+    words = g.classes.graspable.words
+    assert len(words) == 3
+    for w, (a, b) in zip(words, [("c1", "c2"), ("c1", "c3"), ("c2", "c3")]):
+        assert w.startswith(f"{a} pushes: a force along the line through {a} and {b}; {b} pushes")
+    # Two soft fingers pinching at (±1, 0, 0): one internal force is a pure pair of torsions.
+    soft = [{"name": "c1", "model": "soft_finger", "bodies": ["ground", "ball"], "point": [1, 0, 0],
+             "normal": [-1, 0, 0], "friction": 0.5, "torsion": 0.1},
+            {"name": "c2", "model": "soft_finger", "bodies": ["ground", "ball"], "point": [-1, 0, 0],
+             "normal": [1, 0, 0], "friction": 0.5, "torsion": 0.1}]
+    words = analyze_grasp(model_of(_grasp_doc(soft))).classes.graspable.words
+    assert any(w.startswith("c1 twists: a torsion of") and "c2 twists: a torsion of" in w for w in words)
+    assert any("c1 pushes: a force along the line through c1, c2" in w for w in words)

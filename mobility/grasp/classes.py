@@ -165,19 +165,80 @@ def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
     return tuple(out)
 
 
+def _pairwise_squeezes(gm: GraspMatrices, B) -> np.ndarray:
+    """N(G) in the natural basis of pairwise squezes when they span it: for each
+    pair of contacts, equal and opposite forces along the line through their
+    points, pushing both (kept when both contacts transmit that force and it
+    exerts no net wrench). Otherwise B unchanged."""
+    k = B.shape[1]
+    if k == 0 or gm.G.shape[0] != 6 or gm.frames.shape[1:] != (3, 3):
+        return B
+    cands = []
+    for i in range(gm.n_c):
+        for j in range(i + 1, gm.n_c):
+            u = gm.points[j] - gm.points[i]
+            nu = np.linalg.norm(u)
+            if nu <= 1e-9 * max(gm.length, 1e-300):
+                continue
+            u = u / nu
+            lam = np.zeros(len(gm.component_labels))
+            ok = True
+            for c, f in ((i, u), (j, -u)):
+                local = gm.frames[c].T @ f  # components along n, t, o
+                sl = np.flatnonzero(gm.component_of == c)
+                names = [gm.component_labels[m].split(".")[-1] for m in sl]
+                got = np.zeros(3)
+                for m, name in zip(sl, names):
+                    if name in ("n", "t", "o"):
+                        idx = "nto".index(name)
+                        lam[m] = local[idx]
+                        got[idx] = local[idx]
+                if np.linalg.norm(got - local) > 1e-9:
+                    ok = False
+            if ok and np.linalg.norm(gm.G @ lam) <= 1e-9 * max(1.0, np.abs(gm.G).max()):
+                cands.append(lam)
+    if len(cands) < k:
+        return B
+    pick: list = []
+    for lam in cands:
+        M = np.array(pick + [lam]).T
+        if np.linalg.matrix_rank(M, tol=1e-9) == len(pick) + 1:
+            pick.append(lam)
+        if len(pick) == k:
+            return np.array(pick).T
+    return B
+
+
 def _words_graspable(gm: GraspMatrices, B) -> tuple:
+    """Each internal force in words, contact by contact: whether the contact
+    pushes or pulls (the sign of its normal component), the line of its force,
+    and a soft finger's torsion as a torsion about its normal."""
     out = []
     for k in range(B.shape[1]):
         lam = B[:, k]
+        big = float(np.abs(lam).max())
         parts = []
         for i in range(gm.n_c):
-            sl = gm.component_of == i
-            if not np.any(np.abs(lam[sl]) > 1e-9 * np.abs(lam).max()):
+            sl = np.flatnonzero(gm.component_of == i)
+            if not np.any(np.abs(lam[sl]) > 1e-9 * big):
                 continue
-            wrench = gm.G[:, sl] @ lam[sl]   # this contact's wrench on the object, at its origin
-            parts.append(f"{gm.contacts[i]}: {describe_wrench(embed_planar(wrench), at=gm.origin, point_names=gm.point_names)}")
-        out.append("internal force (contact forces with no net wrench on the object): "
-                   + "; ".join(parts) + f" ({terms(lam, gm.component_labels)})")
+            names = [gm.component_labels[m].split(".")[-1] for m in sl]
+            force = [m for m, nm in zip(sl, names) if nm in ("n", "t", "o")]
+            torsion = [m for m, nm in zip(sl, names) if nm == "wn"]
+            normal = [lam[m] for m, nm in zip(sl, names) if nm == "n"]
+            verb = ("pushes" if normal and normal[0] > 1e-9 * big else
+                    "pulls" if normal and normal[0] < -1e-9 * big else
+                    "twists" if all(abs(lam[m]) <= 1e-9 * big for m in force) else "acts")
+            words = []
+            if any(abs(lam[m]) > 1e-9 * big for m in force):
+                wrench = gm.G[:, force] @ lam[force]
+                words.append(describe_wrench(embed_planar(wrench), at=gm.origin,
+                                             point_names=gm.point_names))
+            for m in torsion:
+                if abs(lam[m]) > 1e-9 * big:
+                    words.append(f"a torsion of {format_number(lam[m])} about its normal")
+            parts.append(f"{gm.contacts[i]} {verb}: {' with '.join(words)}")
+        out.append("; ".join(parts) + f" ({terms(lam, gm.component_labels)})")
     return tuple(out)
 
 
@@ -258,7 +319,7 @@ def grasp_classes(gm: GraspMatrices, rtol: float = RTOL) -> GraspClasses:
     # world units: q̇ = E⁻¹ q̇_s, v = Dv⁻¹ v_s, contact forces λ = Dc λ_s (see dimensionless())
     N_J = world_basis(null_space(Js, info_J.rank), 1.0 / gm.rate_scale())
     N_Gt = world_basis(null_space(Gs.T, info_G.rank), 1.0 / gm.twist_scale())
-    N_G = world_basis(null_space(Gs, info_G.rank), dc)
+    N_G = _pairwise_squeezes(gm, world_basis(null_space(Gs, info_G.rank), dc))
     N_Jt, fixed = _left_null_J(gm, Js, info_J.rank, dc)
     return GraspClasses(
         redundant=GraspClass("redundant", N_J.shape[1] > 0, N_J, gm.joint_labels,

@@ -42,7 +42,7 @@ import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from mobility import screws
-from mobility.linalg import numeric_rank
+from mobility.linalg import CLOSURE_TOL, numeric_rank
 from mobility.errors import InputError
 
 __all__ = [
@@ -54,7 +54,7 @@ __all__ = [
 
 MODELS = ("frictionless", "hard_finger", "soft_finger")
 _WHERE = "<arguments>"   # the `file` of an InputError raised on array arguments
-TOL = 1e-8               # default: relative singular-value threshold and margin threshold
+TOL = CLOSURE_TOL        # default: relative singular-value threshold and margin threshold
 
 _HANDBOOK = "Prattichizzo & Trinkle, Grasping, Springer Handbook of Robotics, ch. 28 (2nd ed. ch. 38)"
 

@@ -283,7 +283,7 @@ def _axis_causes(free, wrench_of, L, point_names, have) -> list:
     if x is not None and all(_force_through(wrench_of[j.name], x, L) for j in ax):
         where = describe_point(x, point_names)
         out.append(Cause("concurrent", tuple(j.name for j in ax),
-                         f"the axes of {join_names(j.name for j in ax)} meet at one point ({where}): "
+                         f"the axes of {join_names(j.name for j in ax)} meet at one point {where}: "
                          "the loop is spherical, so a force through that point is resisted by every "
                          "joint around it"))
     # parallel slides
@@ -297,7 +297,9 @@ def _axis_causes(free, wrench_of, L, point_names, have) -> list:
 def describe_point(x, point_names) -> str:
     """A point by the names sitting at it, else by its coordinates."""
     at = [n for n in point_names.names if coincident(point_names.point(n), x, point_names.scale)]
-    return ("the common point of " + join_names(at)) if len(at) > 1 else at[0] if at else format_vector(x)
+    if len(at) > 1:
+        return f"(the common point of {join_names(at)})"
+    return f"({at[0]})" if at else format_vector(x)
 
 
 def _collinear_causes(js, cs, carried, L, point_names, planar) -> list:
@@ -369,11 +371,11 @@ def _contact_causes(cs, wrench_of, L, point_names, planar, row_wrenches, already
             where = describe_point(x, point_names)
             if flat:
                 out.append(Cause("coplanar", tuple(c.name for c in cs),
-                                 f"the normals of {names} meet at one point ({where}) and lie in one "
+                                 f"the normals of {names} meet at one point {where} and lie in one "
                                  "plane: forces through one point in one plane span only 2 directions"))
             else:
                 out.append(Cause("concurrent", tuple(c.name for c in cs),
-                                 f"the normals of {names} meet at one point ({where}): forces through "
+                                 f"the normals of {names} meet at one point {where}: forces through "
                                  f"one point span only {'2' if planar else '3'} directions"))
             return out
     # normals meeting one line: the object spins about it
