@@ -427,3 +427,17 @@ def test_internal_forces_pairwise_push_and_torsion():
     words = analyze_grasp(model_of(_grasp_doc(soft))).classes.graspable.words
     assert any(w.startswith("c1 twists: a torsion of") and "c2 twists: a torsion of" in w for w in words)
     assert any("c1 pushes: a force along the line through c1, c2" in w for w in words)
+
+
+def test_loose_rtol_bennett_every_stage_follows_the_rank():
+    # --rtol 1e-4 drops the 2e-5 singular value of the 4-digit Bennett: the rank is in doubt, so
+    # the second-order test is not run on it, the Bennett pattern is still recognised within the
+    # same doubt threshold, and each self-stress lists its one wrench once.
+    r = analyze(model_of(_bennett_decimals(4)), rtol=1e-4)
+    assert (r.rank, r.mobility, r.clear) == (17, 1, False)
+    assert r.second_order["assessed"] is False and r.second_order["mobility"] is None
+    assert any(c.kind == "bennett" for d in r.dependencies for c in d.causes)
+    assert all(len(d.carried) == 1 and len(d.carried[0][0]) == 4 for d in r.dependencies)
+    from mobility.mechanism.report import verdict
+    v = verdict(r)
+    assert "NOT clear-cut" in v and "rigid if the dropped singular values" in v and "Bennett" in v

@@ -43,7 +43,7 @@ from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_field
                              exact_rank,
                              independent_rows, null_space, numeric_rank, written_step)
 from mobility.model import Model
-from mobility.mechanism.second_order import block_second_order
+from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.screws import wrench_screw
 from mobility.words import NamedPoints, describe_twist, describe_wrench, json_vector
 
@@ -348,9 +348,17 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
         beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
         for i in dep_local:
             dependent_rows.append(block.rows[i])
-            dependencies.append(_self_stress(system, block, A, keep, i, point_names, counted, beyond))
+            dependencies.append(_self_stress(system, block, A, keep, i, point_names, counted, beyond,
+                                             doubt))
         block_motions.append((block, canonical_basis(null_space(A, r))))
-        second.append(block_second_order(system, block, A, r))
+        if info.doubtful_dropped and len(block.rows) > r:
+            # the first-order space itself is in doubt: a second-order verdict on it would
+            # decide what the rank could not
+            second.append(SecondOrder(A.shape[1] - r, None, False,
+                                      "the rank is not clear-cut, so the second-order test is not run; "
+                                      "decide the rank first with --exact or exact geometry"))
+        else:
+            second.append(block_second_order(system, block, A, r))
 
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
@@ -403,7 +411,7 @@ def _match_rank(A, keep, r) -> list:
 
 
 def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names, counted=None,
-                 beyond=1) -> Dependency:
+                 beyond=1, doubt=1e-7) -> Dependency:
     """The self-stress of dependent row i of a block: λ_i = 1 and the kept rows
     solve Σ λ_k a_k = 0 in least squares. Its causes: ``counted`` (the block's
     count cause, or None) and, when the block has dependencies ``beyond`` the
@@ -436,7 +444,9 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names, count
             ref = g[1]
             scale = np.linalg.norm(ref)
             s = float(ref @ ww) / scale**2
-            if np.linalg.norm(ww - s * ref) <= 1e-7 * max(scale, np.linalg.norm(ww)):
+            # one wrench carried by several sources is listed once: alike within the
+            # block's doubt threshold (the rank's own tolerance rule)
+            if np.linalg.norm(ww - s * ref) <= max(1e-7, doubt) * max(scale, np.linalg.norm(ww)):
                 g[0].append(src)
                 break
         else:
@@ -451,7 +461,7 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names, count
             if row.kind == "contact":
                 row_wrenches.setdefault(row.source, []).append(system.unscale_wrench(system.W[k]))
         causes += causes_of(system.model, [(tuple(srcs), w) for srcs, w in groups], point_names,
-                            row_wrenches=row_wrenches)
+                            row_wrenches=row_wrenches, tol=doubt)
     return Dependency(rows[i], repeats, carried_out, tuple(causes))
 
 

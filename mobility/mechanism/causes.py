@@ -142,7 +142,7 @@ def _lines_meet(points, dirs, L) -> np.ndarray | None:
 
 
 def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
-              row_wrenches=None) -> list:
+              row_wrenches=None, tol=GEOMETRY) -> list:
     """The geometric causes of one dependency beyond the count, each checked
     against the wrench its members carry.
 
@@ -155,6 +155,9 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
     point_names : NamedPoints
     row_wrenches : dict, optional
         Each source's constraint wrenches (world units), for contact patterns.
+    tol : float
+        The block's doubt threshold (:func:`mobility.linalg.doubt_threshold`):
+        the Bennett pattern is recognised within it, as the rank decision was.
 
     Returns a list of :class:`Cause`, never empty: ``special`` when no pattern
     fits.
@@ -195,7 +198,7 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
     out += _contact_causes(cs, wrench_of, L, point_names, model.planar, row_wrenches, out)
     if not model.planar and not out and len(js) == 4 and all(j.type == "revolute" and not j.locked
                                                              for j in js):
-        b = _bennett(js, L)
+        b = _bennett(js, L, max(tol, GEOMETRY))
         if b:
             out.append(b)
     # parallel carried forces: parallel links, as in a parallelogram

@@ -37,8 +37,9 @@ def verdict(r: MobilityResult) -> str:
                     f"{_dof(h['special'])} if the geometry is {near} they approximate (smallest kept "
                     f"σ {h['sigma']:.2g} is within what rounding the written digits can produce)")
         if h.get("tighter") is not None:
-            return (f"NOT clear-cut: {_dof(h['as_written'])} at this tolerance; {_dof(h['tighter'])} "
-                    "if the dropped singular values above round-off are real")
+            like = f", as {near} the decimals approximate would" if h.get("near") else ""
+            return (f"NOT clear-cut: {_dof(h['as_written'])} at this tolerance{like}; "
+                    f"{_dof(h['tighter'])} if the dropped singular values above round-off are real")
     so = (r.second_order or {}).get("mobility")
     if so is not None and so < r.mobility:
         if so == 0:
