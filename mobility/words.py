@@ -15,7 +15,8 @@ from mobility.linalg import GEOMETRY, coincident
 from mobility.screws import twist_screw, wrench_screw
 
 __all__ = ["describe_direction", "describe_twist", "describe_wrench", "describe_line",
-           "NamedPoints", "format_number", "format_vector", "join_names", "json_vector"]
+           "describe_plane_point", "NamedPoints", "format_number", "format_vector", "join_names",
+           "json_vector"]
 
 
 # == mechanism sentences: screws, lines and named points (helper h2) =========
@@ -46,18 +47,21 @@ def json_vector(v) -> list:
     return [0.0 if is_negligible(x, big) else x for x in v]
 
 
-def describe_direction(d, digits=3) -> str:
-    """``"x"``, ``"-z"`` for world axes, else the rounded vector.
+def describe_direction(d, digits=3, planar: bool = False) -> str:
+    """``"x"``, ``"-z"`` for world axes, else the rounded vector (in the plane
+    of a planar model, two components).
 
     >>> describe_direction([0, 0, -1]), describe_direction([0.6, 0.8, 0])
     ('-z', '(0.6, 0.8, 0)')
+    >>> describe_direction([0.6, 0.8, 0], planar=True)
+    '(0.6, 0.8)'
     """
     d = np.asarray(d, dtype=float)
     d = d / np.linalg.norm(d)
     for k, name in enumerate("xyz"):
         if abs(abs(d[k]) - 1.0) < GEOMETRY:
             return name if d[k] > 0 else "-" + name
-    return format_vector(d, digits)
+    return format_vector(d[:2] if planar else d, digits)
 
 
 def format_number(x, digits=3) -> str:
@@ -86,7 +90,7 @@ def _pitch(p: float) -> str:
     return f"{p:.3g}"
 
 
-def describe_twist(twist, at=None, point_names=None) -> str:
+def describe_twist(twist, at=None, point_names=None, planar: bool = False) -> str:
     """A twist in words: rotation/translation/screw motion and its axis.
 
     ``point_names`` maps names to points; an axis through two of them is said
@@ -96,19 +100,24 @@ def describe_twist(twist, at=None, point_names=None) -> str:
     'rotation about the axis through (1, 0, 0) along z'
     >>> describe_twist([1e-12, -1, 0, 0, 0, 1])   # pitch 1e-12: a rotation, not "pitch 0"
     'rotation about the axis through (1, 0, 0) along z'
+    >>> describe_twist([0, -1, 0, 0, 0, 1], planar=True)
+    'counterclockwise rotation about (1, 0)'
     """
     s = twist_screw(twist, at)
     if s.kind == "zero":
         return "no motion"
     if s.kind == "translation":
-        return f"translation along {describe_direction(s.direction)}"
+        return f"translation along {describe_direction(s.direction, planar=planar)}"
+    if planar:  # a rotation in the plane: about a point, counterclockwise or clockwise
+        sense = "counterclockwise" if s.direction[2] > 0 else "clockwise"
+        return f"{sense} rotation about {describe_plane_point(s.point, point_names)}"
     line = describe_line(s.point, s.direction, point_names)
     if s.kind == "rotation" or abs(s.pitch) <= GEOMETRY * _length(point_names):
         return f"rotation about {line}"
     return f"screw motion of pitch {_pitch(s.pitch)} about {line}"
 
 
-def describe_wrench(wrench, at=None, point_names=None) -> str:
+def describe_wrench(wrench, at=None, point_names=None, planar: bool = False) -> str:
     """A wrench in words: a force on a line, a pure moment, or a wrench of
     some pitch (a force along a line with a moment about it).
 
@@ -121,8 +130,10 @@ def describe_wrench(wrench, at=None, point_names=None) -> str:
     if s.kind == "zero":
         return "no wrench"
     if s.kind == "moment":
+        if planar:
+            return "a pure moment (a couple in the plane)"
         return f"a pure moment about {describe_direction(s.direction)}"
-    line = describe_line(s.point, s.direction, point_names)
+    line = describe_line(s.point, s.direction, point_names, planar=planar)
     if s.kind == "force" or abs(s.pitch) <= GEOMETRY * _length(point_names):
         return f"a force along {line}"
     return (f"a wrench of pitch {_pitch(s.pitch)} on {line} (a force along it with a moment "
@@ -173,7 +184,17 @@ class NamedPoints:
         return groups
 
 
-def describe_line(point, direction, point_names=None) -> str:
+def describe_plane_point(point, point_names=None) -> str:
+    """A point of the plane: by the names sitting there, else ``(x, y)``."""
+    if point_names:
+        named = point_names if isinstance(point_names, NamedPoints) else NamedPoints(point_names)
+        at = named.on_line(point, [0.0, 0.0, 1.0])
+        if at:
+            return join_names(at)
+    return format_vector(np.asarray(point, dtype=float)[:2])
+
+
+def describe_line(point, direction, point_names=None, planar: bool = False) -> str:
     """A line in words. It is "the line through A, B and C" only when the
     named points on it are at least two distinct points (so the names fix the
     line); named points that coincide fix only a point, so the axis is named by
@@ -192,10 +213,12 @@ def describe_line(point, direction, point_names=None) -> str:
         on = named.on_line(point, direction)
     if on and len(named.distinct(on)) >= 2:
         return "the line through " + join_names(on)
+    d = describe_direction(direction, planar=planar)
     if len(on) == 1:
-        return f"the axis through {on[0]} along {describe_direction(direction)}"
+        return f"the axis through {on[0]} along {d}"
     if on:
-        return f"the axis through {join_names(on)} (one point) along {describe_direction(direction)}"
-    return f"the axis through {format_vector(point)} along {describe_direction(direction)}"
+        return f"the axis through {join_names(on)} (one point) along {d}"
+    p = np.asarray(point, dtype=float)
+    return f"the axis through {format_vector(p[:2] if planar else p)} along {d}"
 
 # == end of mechanism sentences (helper h2) ==================================

@@ -441,3 +441,15 @@ def test_loose_rtol_bennett_every_stage_follows_the_rank():
     from mobility.mechanism.report import verdict
     v = verdict(r)
     assert "NOT clear-cut" in v and "rigid if the dropped singular values" in v and "Bennett" in v
+
+
+def test_planar_reports_in_planar_words():
+    # A planar four-bar (ground 4, crank 1, coupler 3, rocker 2: Grashof), 1 dof.
+    doc = loop([("R", [0, 0], None), ("R", [0, 1], None), ("R", [3, 1.5], None), ("R", [4, 0], None)],
+               space="planar")
+    r = analyze(model_of(doc))
+    assert r.mobility == 1
+    words = list(r.motions[0].words.values())
+    assert words[0] in ("counterclockwise rotation about J1", "clockwise rotation about J1")
+    text = mobility_text(r)
+    assert "along z" not in text and "along -z" not in text and ", 0)" not in text

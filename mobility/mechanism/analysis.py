@@ -451,7 +451,7 @@ def _self_stress(system: ConstraintSystem, block, A, keep, i, point_names, count
                 break
         else:
             groups.append(([src], ww / np.linalg.norm(ww)))
-    carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names))
+    carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names, planar=system.planar))
                         for srcs, w in groups)
     causes = [] if counted is None else [counted]
     if beyond > 0 or counted is None:
@@ -634,5 +634,6 @@ def _as_motion(system: ConstraintSystem, model, kind, vec, point_names, carrier=
         if c is not None and c != b:
             words[b] = f"moves rigidly with {c}"
         else:
-            words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names)
+            words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names,
+                                      planar=system.planar)
     return Motion(kind, twists, words)
