@@ -159,11 +159,9 @@ def _algebraic(tree):
     except (ValueError, TypeError, KeyError, ZeroDivisionError):
         return None
     if v.has(sympy.pi) or v.has(sympy.sin, sympy.cos, sympy.tan):
-        # sin/cos of rational multiples of pi that sympy leaves unevaluated: algebraic, but
-        # only written in radicals when sympy can; keep those it cannot for rounding
-        v = sympy.simplify(v)
-        if v.has(sympy.pi) or v.has(sympy.sin, sympy.cos, sympy.tan):
-            return None
+        # sin/cos of rational multiples of pi that sympy does not write in radicals on its
+        # own (cos(pi/7)) are algebraic but not in a form a DomainMatrix takes: rounded
+        return None
     if v.is_algebraic is not True or v.is_real is not True:
         return None
     if v.is_Rational:
