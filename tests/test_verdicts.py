@@ -453,3 +453,19 @@ def test_planar_reports_in_planar_words():
     assert words[0] in ("counterclockwise rotation about J1", "clockwise rotation about J1")
     text = mobility_text(r)
     assert "along z" not in text and "along -z" not in text and ", 0)" not in text
+
+
+def test_failed_frictional_closure_names_the_internal_force(tmp_path):
+    # Unit disk pinched at (±4/5, 3/5): the only squeeze runs along y = 3/5, leaning
+    # atan(3/4) from each inward normal; with μ = 0.5 < 3/4 it leaves the cones (Nguyen 1988).
+    import yaml
+    c = [{"name": "c1", "model": "hard_finger", "bodies": ["ground", "disk"], "point": ["4/5", "3/5"],
+          "normal": ["-4/5", "-3/5"], "friction": 0.5},
+         {"name": "c2", "model": "hard_finger", "bodies": ["ground", "disk"], "point": ["-4/5", "3/5"],
+          "normal": ["4/5", "-3/5"], "friction": 0.5}]
+    f = tmp_path / "disk.yaml"
+    f.write_text(yaml.safe_dump({"name": "disk", "space": "planar", "bodies": ["ground", "disk"],
+                                 "contacts": c, "object": "disk"}))
+    out = _run("grasp", str(f)).stdout
+    assert "the only internal force (c1 pushes: a force along the line through c1 and c2" in out
+    assert "needs a friction coefficient above 0.75 at c1, c2" in out and "36.87°" in out

@@ -119,6 +119,38 @@ def _verdict(closed: bool) -> str:
     return "yes" if closed else "NO"
 
 
+def _failing_internal(gm: GraspMatrices) -> str:
+    """The one internal force of a grasp, named, with the friction it needs at
+    each contact (tangential over normal component: it lies in a cone of
+    coefficient μ only if μ exceeds that ratio)."""
+    from mobility.grasp.classes import grasp_classes
+    g = grasp_classes(gm).graspable
+    if g.basis.shape[1] != 1:
+        return ""
+    lam = g.basis[:, 0]
+    labels = [x.split(".") for x in gm.component_labels]
+    normal = {c: lam[k] for k, (c, comp) in enumerate(labels) if comp == "n"}
+    if sum(normal.values()) < 0:
+        lam = -lam
+        normal = {c: -v for c, v in normal.items()}
+    need, pulls = {}, []
+    for c, n in normal.items():
+        t = float(np.sqrt(sum(lam[k] ** 2 for k, (cc, comp) in enumerate(labels)
+                              if cc == c and comp in ("t", "o"))))
+        if n <= 0:
+            pulls.append(c)
+        else:
+            need[c] = t / n
+    words = g.words[0].split(" (")[0]
+    out = f"; the only internal force ({words})"
+    if pulls:
+        return out + f" pulls at {', '.join(pulls)}"
+    worst = max(need.values()) if need else 0.0
+    at = [c for c, v in need.items() if abs(v - worst) <= 1e-9 * max(1.0, worst)]
+    return out + (f" needs a friction coefficient above {number(worst)} at {', '.join(at)} "
+                  f"(its force leans {number(np.degrees(np.arctan(worst)))}° from the normal there)")
+
+
 def security_text(s, gm: GraspMatrices | None = None) -> str:
     """Closure verdicts with margins, the failing condition and the escape
     motion in plain words, then quality (see :mod:`mobility.grasp.security`).
@@ -200,7 +232,8 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
                            "object off a contact")
             else:
                 why.append(f"no internal force lies strictly inside the {cones} (margin 0): every "
-                           "squeeze makes some contact slip or pull away")
+                           "squeeze makes some contact slip or pull away"
+                           + (_failing_internal(gm) if gm is not None and s.force.internal_dim == 1 else ""))
         out.append("    fails: " + "; and ".join(why))
     fc = s.force
     out.append(f"  force closure: {_verdict(fc.closed)}   internal forces {fc.internal_dim}, "
