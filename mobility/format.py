@@ -319,7 +319,7 @@ class _Validator:
         except NumberError as exc:
             what = f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}" if bounded else "a finite number"
             self.fail(place, what, str(exc))
-        if not n.exact:
+        if not n.exact and n.sym is None:
             self.inexact.append(place)
         return n
 
@@ -335,7 +335,7 @@ class _Validator:
             self.fail(place, what, _found(x))
         nums = [self.number(v, f"{place}[{i}]", bounded=not nonzero) for i, v in enumerate(x)]
         f = np.array([n.value for n in nums], dtype=float)
-        q = tuple(n.q for n in nums)
+        q = tuple(n.q if n.sym is None else n.sym for n in nums)  # exact: rational or algebraic
         if nonzero:
             u = direction_scaled(f)
             if u is None or all(v == 0 for v in q):

@@ -36,10 +36,11 @@ from mobility.screws import twist_screw, wrench_screw
 __all__ = [
     "format_number", "format_vector", "significant", "significant_vector", "terms", "plural",
     "join_names",
-    "describe_direction", "describe_twist", "describe_wrench", "describe_line", "NamedPoints",
+    "describe_direction", "describe_twist", "describe_wrench", "describe_line",
+    "describe_plane_point", "NamedPoints",
     "form_closure_sentences", "form_closure_failing", "frictional_rank_failing", "frictional_closure_failing",
     "force_closure_failing", "form_closure_reasons", "frictional_closure_reasons",
-    "force_closure_reasons",
+    "force_closure_reasons", "one_internal_force_words",
 ]
 
 
@@ -103,25 +104,28 @@ def join_names(items: Iterable[str]) -> str:
 
 # -- screws in words: lines and named points ---------------------------------
 
-def describe_direction(d, digits=3) -> str:
-    """``"x"``, ``"-z"`` for world axes, else the rounded vector.
+def describe_direction(d, digits=3, planar: bool = False) -> str:
+    """``"x"``, ``"-z"`` for world axes, else the rounded vector (in the plane
+    of a planar model, two components).
 
     >>> describe_direction([0, 0, -1]), describe_direction([0.6, 0.8, 0])
     ('-z', '(0.6, 0.8, 0)')
+    >>> describe_direction([0.6, 0.8, 0], planar=True)
+    '(0.6, 0.8)'
     """
     d = np.asarray(d, dtype=float)
     d = d / np.linalg.norm(d)
     for k, name in enumerate("xyz"):
         if abs(abs(d[k]) - 1.0) < GEOMETRY:
             return name if d[k] > 0 else "-" + name
-    return format_vector(d, digits)
+    return format_vector(d[:2] if planar else d, digits)
 
 
 def _pitch(p: float) -> str:
     return f"{p:.3g}"
 
 
-def describe_twist(twist, at=None, point_names=None) -> str:
+def describe_twist(twist, at=None, point_names=None, planar: bool = False) -> str:
     """A twist in words: rotation/translation/screw motion and its axis.
 
     ``point_names`` maps names to points; an axis through two of them is said
@@ -131,19 +135,24 @@ def describe_twist(twist, at=None, point_names=None) -> str:
     'rotation about the axis through (1, 0, 0) along z'
     >>> describe_twist([1e-12, -1, 0, 0, 0, 1])   # pitch 1e-12: a rotation, not "pitch 0"
     'rotation about the axis through (1, 0, 0) along z'
+    >>> describe_twist([0, -1, 0, 0, 0, 1], planar=True)
+    'counterclockwise rotation about (1, 0)'
     """
     s = twist_screw(twist, at)
     if s.kind == "zero":
         return "no motion"
     if s.kind == "translation":
-        return f"translation along {describe_direction(s.direction)}"
+        return f"translation along {describe_direction(s.direction, planar=planar)}"
+    if planar:  # a rotation in the plane: about a point, counterclockwise or clockwise
+        sense = "counterclockwise" if s.direction[2] > 0 else "clockwise"
+        return f"{sense} rotation about {describe_plane_point(s.point, point_names)}"
     line = describe_line(s.point, s.direction, point_names)
     if s.kind == "rotation" or abs(s.pitch) <= GEOMETRY * _length(point_names):
         return f"rotation about {line}"
     return f"screw motion of pitch {_pitch(s.pitch)} about {line}"
 
 
-def describe_wrench(wrench, at=None, point_names=None) -> str:
+def describe_wrench(wrench, at=None, point_names=None, planar: bool = False) -> str:
     """A wrench in words: a force on a line, a pure moment, or a wrench of
     some pitch (a force along a line with a moment about it).
 
@@ -156,8 +165,10 @@ def describe_wrench(wrench, at=None, point_names=None) -> str:
     if s.kind == "zero":
         return "no wrench"
     if s.kind == "moment":
+        if planar:
+            return "a pure moment (a couple in the plane)"
         return f"a pure moment about {describe_direction(s.direction)}"
-    line = describe_line(s.point, s.direction, point_names)
+    line = describe_line(s.point, s.direction, point_names, planar=planar)
     if s.kind == "force" or abs(s.pitch) <= GEOMETRY * _length(point_names):
         return f"a force along {line}"
     return (f"a wrench of pitch {_pitch(s.pitch)} on {line} (a force along it with a moment "
@@ -208,7 +219,17 @@ class NamedPoints:
         return groups
 
 
-def describe_line(point, direction, point_names=None) -> str:
+def describe_plane_point(point, point_names=None) -> str:
+    """A point of the plane: by the names sitting there, else ``(x, y)``."""
+    if point_names:
+        named = point_names if isinstance(point_names, NamedPoints) else NamedPoints(point_names)
+        at = named.on_line(point, [0.0, 0.0, 1.0])
+        if at:
+            return join_names(at)
+    return format_vector(np.asarray(point, dtype=float)[:2])
+
+
+def describe_line(point, direction, point_names=None, planar: bool = False) -> str:
     """A line in words. It is "the line through A, B and C" only when the
     named points on it are at least two distinct points (so the names fix the
     line); named points that coincide fix only a point, so the axis is named by
@@ -227,11 +248,13 @@ def describe_line(point, direction, point_names=None) -> str:
         on = named.on_line(point, direction)
     if on and len(named.distinct(on)) >= 2:
         return "the line through " + join_names(on)
+    d = describe_direction(direction, planar=planar)
     if len(on) == 1:
-        return f"the axis through {on[0]} along {describe_direction(direction)}"
+        return f"the axis through {on[0]} along {d}"
     if on:
-        return f"the axis through {join_names(on)} (one point) along {describe_direction(direction)}"
-    return f"the axis through {format_vector(point)} along {describe_direction(direction)}"
+        return f"the axis through {join_names(on)} (one point) along {d}"
+    p = np.asarray(point, dtype=float)
+    return f"the axis through {format_vector(p[:2] if planar else p)} along {d}"
 
 
 # -- grasp closure: the solver's sentences (JSON ``failing``) ------------------------
@@ -304,10 +327,27 @@ def form_closure_reasons(rank: int, d: int, margin: float, n: int) -> tuple[str,
     return form_closure_sentences(rank, d, margin, n, plain=True)
 
 
+def one_internal_force_words(words: str, need: dict, pulls: Sequence[str]) -> str:
+    """The clause naming the one internal force of a grasp and where it fails
+    (:func:`mobility.grasp.security.one_internal_force`): where it pulls, or the
+    friction coefficient it needs at the worst contacts and how far its force leans
+    from the normal there (atan of that coefficient)."""
+    import math
+    out = f"; the only internal force ({words})"
+    if pulls:
+        return out + f" pulls at {', '.join(pulls)}"
+    worst = max(need.values()) if need else 0.0
+    at = [c for c, v in need.items() if abs(v - worst) <= 1e-9 * max(1.0, worst)]
+    return out + (f" needs a friction coefficient above {format_number(worst)} at {', '.join(at)} "
+                  f"(its force leans {format_number(math.degrees(math.atan(worst)))}° from the normal there)")
+
+
 def frictional_closure_reasons(rank: int, d: int, margin: float, free_words: Sequence[str],
-                               cones: str, internal_dim: int) -> tuple[str, ...]:
+                               cones: str, internal_dim: int, internal=None) -> tuple[str, ...]:
     """Why frictional form closure fails, in plain words: the motions no contact
-    force resists (``free_words``, world units), and/or no strict squeeze."""
+    force resists (``free_words``, world units), and/or no strict squeeze
+    (naming the one internal force, ``internal`` = ``(words, need, pulls)``, when
+    there is exactly one)."""
     why = []
     if rank < d:
         k = d - rank
@@ -320,7 +360,8 @@ def frictional_closure_reasons(rank: int, d: int, margin: float, free_words: Seq
                        "object off a contact")
         else:
             why.append(f"no internal force lies strictly inside the {cones} (margin 0): every "
-                       "squeeze makes some contact slip or pull away")
+                       "squeeze makes some contact slip or pull away"
+                       + (one_internal_force_words(*internal) if internal is not None else ""))
     return tuple(why)
 
 

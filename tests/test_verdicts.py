@@ -250,7 +250,7 @@ def test_four_digit_bennett_is_not_clear_cut_and_hedges():
 
 def test_twelve_digit_bennett_exact_disagreement_keeps_float_verdict():
     r = analyze(model_of(_bennett_decimals(12)), exact=True)
-    assert r.exact == {"rank": 18, "float_rank": 17, "agrees": False, "rounded_inputs": []}
+    assert r.exact == {"rank": 18, "float_rank": 17, "agrees": False, "rounded_inputs": [], "field": "QQ"}
     h = r.readings
     assert h["float_mobility"] == 1 and h["float_clear"] and h["sigma"] < 1e-10
     from mobility.mechanism.report import verdict
@@ -302,3 +302,170 @@ def test_check_without_expectations_counted_apart(tmp_path):
     assert "no expectations" in r.stdout and "1 ok, 0 failed, 1 with no expectations" in r.stdout
     j = json.loads(_run("check", "--json", str(tmp_path)).stdout)
     assert [x["status"] for x in j] == ["no expectations", "ok"]
+
+
+def _bennett_60():
+    """A Bennett linkage with twists 60° and 120°, a = b = 1 (a/sin α = b/sin β), from standard
+    DH with d = 0 at θ1 = 90°, θ2 = 2·atan(2) (tan(θ1/2)·tan(θ2/2) = sin 90°/sin 30° = 2),
+    θ3 = −θ1, θ4 = −θ2 [Bennett 1903; FIELD.md]: frames composed exactly with sympy, the loop
+    checked to close, and every coordinate written as an expression in sqrt(3)."""
+    import sympy as S
+
+    def Rz(t):
+        c, s = S.cos(t), S.sin(t)
+        return S.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+    def Rx(t):
+        c, s = S.cos(t), S.sin(t)
+        return S.Matrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
+
+    def Tx(a):
+        return S.Matrix([[1, 0, 0, a], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    th = [S.pi / 2, 2 * S.atan(2), -S.pi / 2, -2 * S.atan(2)]
+    al = [S.pi / 3, 2 * S.pi / 3] * 2
+    frames = [S.eye(4)]
+    for i in range(4):
+        frames.append(S.simplify(frames[-1] * Rz(th[i]) * Tx(1) * Rx(al[i])))
+    assert S.simplify(frames[-1] - S.eye(4)) == S.zeros(4, 4)  # the loop closes
+    bodies = ["ground", "l1", "l2", "l3"]
+    joints = [{"name": f"J{i + 1}", "type": "R", "bodies": [bodies[i], bodies[(i + 1) % 4]],
+               "point": [str(S.nsimplify(frames[i][k, 3])) for k in range(3)],
+               "axis": [str(S.nsimplify(frames[i][k, 2])) for k in range(3)]} for i in range(4)]
+    return {"name": "bennett 60", "bodies": bodies, "joints": joints}
+
+
+def test_bennett_with_60_degree_twists_is_certified_mobile():
+    doc = _bennett_60()
+    assert any("sqrt(3)" in x for j in doc["joints"] for x in j["axis"])
+    r = analyze(model_of(doc), exact=True)
+    assert r.exact["rounded_inputs"] == [] and r.exact["field"] == "QQ<sqrt(3)>"
+    assert (r.exact["rank"], r.exact["agrees"], r.mobility) == (17, True, 1)
+    # control: the same linkage with one coordinate written as a 10-digit decimal is exactly rigid
+    doc["joints"][1]["axis"][0] = "0.8660254038"
+    r = analyze(model_of(doc), exact=True)
+    assert (r.exact["rank"], r.exact["float_rank"], r.mobility) == (18, 17, 0)
+
+
+def test_delta_effective_motions_clean():
+    # A Delta platform only translates; each parallelogram's twin rods stay parallel, so with
+    # the idle spins removed they share one angular velocity, with no part along the rod.
+    from mobility.check import catalog_path
+    from mobility.format import load_model
+    m = load_model(catalog_path("delta"))
+    r = analyze(m)
+    eff = [x for x in r.motions if x.kind == "effective"]
+    assert len(eff) == 3 and r.idle == 6
+    assert [x.words["platform"] for x in eff] == ["translation along x", "translation along y",
+                                                  "translation along z"]
+    pts = {j.name: j.point for j in m.joints if j.point is not None}
+    for x in eff:
+        for k in "123":
+            wa, wb = x.twists[f"rod{k}a"][3:], x.twists[f"rod{k}b"][3:]
+            assert np.allclose(wa, wb, atol=1e-9)
+            axis = pts[f"S{k}a_platform"] - pts[f"S{k}a_arm"]
+            assert abs(wa @ axis) <= 1e-9 * np.linalg.norm(axis)
+
+
+def test_spin_between_fingertips_is_not_idle_however_fingers_are_modelled():
+    # A ball pinched at (±1, 0, 0) by two hard fingers: the spin about x is the grasp's
+    # indeterminate motion. Fingertips as ground, or as bodies on locked hinges: same answer.
+    cs = lambda a, b: [
+        {"name": "c1", "model": "hard_finger", "bodies": [a, "ball"], "point": [1, 0, 0],
+         "normal": [-1, 0, 0], "friction": 0.5},
+        {"name": "c2", "model": "hard_finger", "bodies": [b, "ball"], "point": [-1, 0, 0],
+         "normal": [1, 0, 0], "friction": 0.5}]
+    ground = {"name": "g", "bodies": ["ground", "ball"], "contacts": cs("ground", "ground")}
+    locked = {"name": "l", "bodies": ["ground", "f1", "f2", "ball"], "joints": [
+        {"name": "h1", "type": "R", "bodies": ["ground", "f1"], "point": [2, 1, 0], "axis": [0, 0, 1],
+         "locked": True},
+        {"name": "h2", "type": "R", "bodies": ["ground", "f2"], "point": [-2, 1, 0], "axis": [0, 0, 1],
+         "locked": True}], "contacts": cs("f1", "f2")}
+    for doc in (ground, locked):
+        r = analyze(model_of(doc))
+        assert (r.mobility, r.idle, r.effective_mobility) == (1, 0, 1)
+        (m,) = r.motions
+        assert m.kind == "effective" and m.words["ball"] == "rotation about the line through c1 and c2"
+
+
+def test_positive_margin_beside_failed_closure_is_explained(tmp_path):
+    # Three planar frictionless contacts whose normals meet at the disk's centre: d* = 1 but
+    # rank(G_n) = 2 (FIELD.md, Handbook LP paired with the rank test).
+    import yaml
+    c = [{"name": f"c{k}", "model": "frictionless", "bodies": ["ground", "disk"],
+          "point": [math.cos(t), math.sin(t)], "normal": [-math.cos(t), -math.sin(t)]}
+         for k, t in enumerate((0.0, 2 * math.pi / 3, 4 * math.pi / 3), 1)]
+    f = tmp_path / "disk.yaml"
+    f.write_text(yaml.safe_dump({"name": "disk", "space": "planar", "bodies": ["ground", "disk"],
+                                 "contacts": c, "object": "disk"}))
+    out = _run("grasp", str(f)).stdout
+    line = next(x for x in out.splitlines() if "form closure (frictionless" in x)
+    assert "NO" in line and "positive, but not enough: the rank fails" in line and "2 of 3" in line
+    assert "Nguyen and Lynch & Park call force closure" in out
+
+
+def _grasp_doc(contacts):
+    return {"name": "ball", "bodies": ["ground", "ball"], "object": "ball", "contacts": contacts}
+
+
+def test_internal_forces_pairwise_push_and_torsion():
+    from mobility.grasp import analyze_grasp
+    # Three hard fingers at 120° on the unit sphere's equator, normals into the centre:
+    # N(G) has dimension 3 and the three pairwise squeezes span it.
+    cs = [{"name": f"c{k + 1}", "model": "hard_finger", "bodies": ["ground", "ball"],
+           "point": [math.cos(t), math.sin(t), 0], "normal": [-math.cos(t), -math.sin(t), 0],
+           "friction": 0.5} for k, t in enumerate((0, 2 * math.pi / 3, 4 * math.pi / 3))]
+    g = analyze_grasp(model_of(_grasp_doc(cs)))
+    words = g.classes.graspable.words
+    assert len(words) == 3
+    for w, (a, b) in zip(words, [("c1", "c2"), ("c1", "c3"), ("c2", "c3")]):
+        assert w.startswith(f"{a} pushes: a force along the line through {a} and {b}; {b} pushes")
+    # Two soft fingers pinching at (±1, 0, 0): one internal force is a pure pair of torsions.
+    soft = [{"name": "c1", "model": "soft_finger", "bodies": ["ground", "ball"], "point": [1, 0, 0],
+             "normal": [-1, 0, 0], "friction": 0.5, "torsion": 0.1},
+            {"name": "c2", "model": "soft_finger", "bodies": ["ground", "ball"], "point": [-1, 0, 0],
+             "normal": [1, 0, 0], "friction": 0.5, "torsion": 0.1}]
+    words = analyze_grasp(model_of(_grasp_doc(soft))).classes.graspable.words
+    assert any(w.startswith("c1 twists: a torsion of") and "c2 twists: a torsion of" in w for w in words)
+    assert any("c1 pushes: a force along the line through c1, c2" in w for w in words)
+
+
+def test_loose_rtol_bennett_every_stage_follows_the_rank():
+    # --rtol 1e-4 drops the 2e-5 singular value of the 4-digit Bennett: the rank is in doubt, so
+    # the second-order test is not run on it, the Bennett pattern is still recognised within the
+    # same doubt threshold, and each self-stress lists its one wrench once.
+    r = analyze(model_of(_bennett_decimals(4)), rtol=1e-4)
+    assert (r.rank, r.mobility, r.clear) == (17, 1, False)
+    assert r.second_order["assessed"] is False and r.second_order["mobility"] is None
+    assert any(c.kind == "bennett" for d in r.dependencies for c in d.causes)
+    assert all(len(d.carried) == 1 and len(d.carried[0][0]) == 4 for d in r.dependencies)
+    from mobility.mechanism.report import verdict
+    v = verdict(r)
+    assert "NOT clear-cut" in v and "rigid if the dropped singular values" in v and "Bennett" in v
+
+
+def test_planar_reports_in_planar_words():
+    # A planar four-bar (ground 4, crank 1, coupler 3, rocker 2: Grashof), 1 dof.
+    doc = loop([("R", [0, 0], None), ("R", [0, 1], None), ("R", [3, 1.5], None), ("R", [4, 0], None)],
+               space="planar")
+    r = analyze(model_of(doc))
+    assert r.mobility == 1
+    words = list(r.motions[0].words.values())
+    assert words[0] in ("counterclockwise rotation about J1", "clockwise rotation about J1")
+    text = mobility_text(r)
+    assert "along z" not in text and "along -z" not in text and ", 0)" not in text
+
+
+def test_failed_frictional_closure_names_the_internal_force(tmp_path):
+    # Unit disk pinched at (±4/5, 3/5): the only squeeze runs along y = 3/5, leaning
+    # atan(3/4) from each inward normal; with μ = 0.5 < 3/4 it leaves the cones (Nguyen 1988).
+    import yaml
+    c = [{"name": "c1", "model": "hard_finger", "bodies": ["ground", "disk"], "point": ["4/5", "3/5"],
+          "normal": ["-4/5", "-3/5"], "friction": 0.5},
+         {"name": "c2", "model": "hard_finger", "bodies": ["ground", "disk"], "point": ["-4/5", "3/5"],
+          "normal": ["4/5", "-3/5"], "friction": 0.5}]
+    f = tmp_path / "disk.yaml"
+    f.write_text(yaml.safe_dump({"name": "disk", "space": "planar", "bodies": ["ground", "disk"],
+                                 "contacts": c, "object": "disk"}))
+    out = _run("grasp", str(f)).stdout
+    assert "the only internal force (c1 pushes: a force along the line through c1 and c2" in out
+    assert "needs a friction coefficient above 0.75 at c1, c2" in out and "36.87°" in out

@@ -49,13 +49,14 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.linalg import CONTACT_GAP
 from mobility.model import Body, Contact, Detection, PendingContact
 from mobility.screws import frame_from_normal
 
 __all__ = ["DETECTION_TOL", "resolve_contacts", "expanded_name"]
 
 #: Contact tolerance, relative to the scene scale (docs/geometry.md).
-DETECTION_TOL = 1e-6
+DETECTION_TOL = CONTACT_GAP
 #: Below a full turn by less than this (radians), a corner's angle counts as 0.
 _ANGLE_SNAP = 1e-9
 #: Components smaller than this (unit normals; points: times the scene scale) are

@@ -44,7 +44,7 @@ from mobility import screws, words
 from mobility.errors import ArgumentError
 from mobility.grasp.blocks import block_starts, check_grasp_matrix, check_matrix
 from mobility.grasp.cones import cone_kind, kept_components, sphere_polytope
-from mobility.linalg import numeric_rank
+from mobility.linalg import CLOSURE_TOL, numeric_rank
 from mobility.plain import PlainFields
 from mobility.words import force_closure_failing, form_closure_failing, frictional_closure_failing
 
@@ -54,7 +54,7 @@ __all__ = [
     "twist_words_and_screw", "TOL",
 ]
 
-TOL = 1e-8               # default: relative singular-value threshold and margin threshold
+TOL = CLOSURE_TOL        # default: relative singular-value threshold and margin threshold
 
 _HANDBOOK = "Prattichizzo & Trinkle, Grasping, Springer Handbook of Robotics, ch. 28 (2nd ed. ch. 38)"
 

@@ -114,10 +114,15 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
     world units through the contact points); this prints them. ``gm`` is not
     needed any more (kept for callers).
     """
-    out = ["Grasp security (Prattichizzo & Trinkle, Handbook of Robotics §28.4)"]
+    out = ["Grasp security (Prattichizzo & Trinkle, Handbook of Robotics §28.4)",
+           "  (the Handbook's \"frictional form closure\" is what Nguyen and Lynch & Park call force "
+           "closure, for fixtures; its \"force closure\" adds that the hand can control the internal "
+           "forces)"]
     f = s.form
+    margin = (f"margin d* = {significant(f.margin)}" if f.closed or f.margin <= 0 else
+              f"margin d* = {significant(f.margin)} (positive, but not enough: the rank fails)")
     out.append(f"  form closure (frictionless, first order): {_verdict(f.closed)}   "
-               f"margin d* = {significant(f.margin)}, rank(G_n) = {f.rank} of {f.dim}, "
+               f"{margin}, rank(G_n) = {f.rank} of {f.dim}, "
                f"closed in {f.closed_dim} of {f.dim} freedoms")
     if not f.closed:
         out.append("    fails: " + "; and ".join(s.reasons["form"]))

@@ -37,7 +37,7 @@ from mobility.words import (
     frictional_closure_reasons,
 )
 
-__all__ = ["GraspSecurity", "grasp_security", "world_twist"]
+__all__ = ["GraspSecurity", "grasp_security", "world_twist", "one_internal_force"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -139,6 +139,33 @@ def world_twist(gm: GraspMatrices, v_scaled) -> np.ndarray:
     return np.r_[v[:3] - np.cross(v[3:], p), v[3:]]
 
 
+def one_internal_force(gm: GraspMatrices):
+    """The one internal force of a grasp whose N(G) is one-dimensional, oriented to
+    press on the whole: ``(words, need, pulls)`` with ``need[c]`` the friction
+    coefficient it needs at contact c (its tangential over its normal component: it
+    lies in a cone of coefficient μ only if μ exceeds that ratio) and ``pulls`` the
+    contacts where it pulls; None when N(G) is not one-dimensional."""
+    from mobility.grasp.classes import grasp_classes
+    g = grasp_classes(gm).graspable
+    if g.basis.shape[1] != 1:
+        return None
+    lam = g.basis[:, 0]
+    labels = [x.split(".") for x in gm.component_labels]
+    normal = {c: lam[k] for k, (c, comp) in enumerate(labels) if comp == "n"}
+    if sum(normal.values()) < 0:
+        lam = -lam
+        normal = {c: -v for c, v in normal.items()}
+    need, pulls = {}, []
+    for c, n in normal.items():
+        t = float(np.sqrt(sum(lam[k] ** 2 for k, (cc, comp) in enumerate(labels)
+                              if cc == c and comp in ("t", "o"))))
+        if n <= 0:
+            pulls.append(c)
+        else:
+            need[c] = t / n
+    return g.words[0].split(" (")[0], need, pulls
+
+
 def grasp_security(gm: GraspMatrices, model, *, edges: int = 8, tol: float = cl.TOL) -> GraspSecurity:
     """Closure and quality of a grasp.
 
@@ -202,7 +229,8 @@ def grasp_security(gm: GraspMatrices, model, *, edges: int = 8, tol: float = cl.
     }
     for key, r, cones in (("frictional", ffc, "friction cones"),
                           ("frictional_linear", ffc_lin, f"{ffc_lin.edges}-edge friction cones")):
+        internal = one_internal_force(gm) if not r.closed and r.margin <= 0 and force.internal_dim == 1 else None
         reasons[key] = () if r.closed else frictional_closure_reasons(r.rank, r.dim, r.margin, free_words, cones,
-                                                                      force.internal_dim)
+                                                                      force.internal_dim, internal)
     return GraspSecurity(form, ffc, ffc_lin, force, e1, einf, smin, escape, tuple(notes), frictional_free,
                          reasons)

@@ -34,6 +34,7 @@ import re
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import numpy as np
 
@@ -41,10 +42,10 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_independent_rows, exact_rank,
-                             factor_rows, null_space, numeric_rank, written_step)
+from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_field, exact_independent_rows,
+                             exact_rank, factor_rows, null_space, numeric_rank, written_step)
 from mobility.model import Model
-from mobility.mechanism.second_order import block_second_order
+from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.screws import wrench_screw
 from mobility.plain import json_vector
 from mobility.words import NamedPoints, describe_twist, describe_wrench
@@ -459,7 +460,10 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     point_names = _point_names(model)
-    step = written_step(_written_values(model))
+    written = _written_values(model)
+    step = written_step(written)
+    algebraic = any(not isinstance(v, (int, Fraction)) for v in written)
+    fields: set | None = set() if exact else None
     for block in blocks:
         A = system.block_matrix(block)
         doubt = doubt_threshold(A.shape, step, system.L)
@@ -470,6 +474,8 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         if exact:
             Aq = system.block_matrix(block, exact=True)
             r = exact_rank(Aq)
+            if fields is not None and algebraic:
+                fields.add(exact_field(Aq))
             info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
             fac = factor_rows(A, info.tol, keep=exact_independent_rows(Aq))
         else:
@@ -497,9 +503,16 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         for j, i in enumerate(dep_local):
             dependent_rows.append(block.rows[i])
             dependencies.append(_self_stress(system, block, keep, i, fac.coefficients[j], point_names,
-                                             counted, beyond))
+                                             counted, beyond, doubt))
         block_motions.append((block, canonical_basis(fac.null)))
-        second.append(block_second_order(system, block, A, r, null=fac.null, stresses=fac.stresses))
+        if info.doubtful_dropped and len(block.rows) > r:
+            # the first-order space itself is in doubt: a second-order verdict on it would
+            # decide what the rank could not
+            second.append(SecondOrder(A.shape[1] - r, None, False,
+                                      "the rank is not clear-cut, so the second-order test is not run; "
+                                      "decide the rank first with --exact or exact geometry"))
+        else:
+            second.append(block_second_order(system, block, A, r, null=fac.null, stresses=fac.stresses))
 
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
@@ -510,7 +523,8 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     exact_info = None
     if exact:
         exact_info = {"rank": rank, "float_rank": float_total, "agrees": rank == float_total,
-                      "rounded_inputs": list(model.inexact)}
+                      "rounded_inputs": list(model.inexact),
+                      "field": " and ".join(sorted(fields)) if fields else "QQ"}
         if model.inexact:
             notes.append("exact rank used rounded values for irrational expressions at: "
                          + ", ".join(model.inexact[:6]) + (" …" if len(model.inexact) > 6 else ""))
@@ -570,7 +584,7 @@ class _BlockRows:
 
 
 def _self_stress(system: ConstraintSystem, block, keep, i, x, point_names, counted=None,
-                 beyond=1) -> Dependency:
+                 beyond=1, doubt=1e-7) -> Dependency:
     """The self-stress of dependent row i of a block: λ_i = 1 and λ_keep = −x,
     with ``x`` the row's coefficients on the kept rows (``a_i = Σ x_k a_k``,
     from the block's one factorisation, :func:`mobility.linalg.factor_rows`). Its causes:
@@ -598,12 +612,14 @@ def _self_stress(system: ConstraintSystem, block, keep, i, x, point_names, count
             ref = g[1]
             scale = np.linalg.norm(ref)
             s = float(ref @ ww) / scale**2
-            if np.linalg.norm(ww - s * ref) <= 1e-7 * max(scale, np.linalg.norm(ww)):
+            # one wrench carried by several sources is listed once: alike within the
+            # block's doubt threshold (the rank's own tolerance rule)
+            if np.linalg.norm(ww - s * ref) <= max(1e-7, doubt) * max(scale, np.linalg.norm(ww)):
                 g[0].append(src)
                 break
         else:
             groups.append(([src], ww / np.linalg.norm(ww)))
-    carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names))
+    carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names, planar=system.planar))
                         for srcs, w in groups)
     causes = [] if counted is None else [counted]
     if beyond > 0 or counted is None:
@@ -613,7 +629,7 @@ def _self_stress(system: ConstraintSystem, block, keep, i, x, point_names, count
             if row.kind == "contact":
                 row_wrenches.setdefault(row.source, []).append(system.unscale_wrench(system.W[k]))
         causes += causes_of(system.model, [(tuple(srcs), w) for srcs, w in groups], point_names,
-                            row_wrenches=row_wrenches)
+                            row_wrenches=row_wrenches, tol=doubt)
     return Dependency(rows[i], repeats, carried_out, tuple(causes))
 
 
@@ -734,13 +750,10 @@ def _motions(system: ConstraintSystem, model, blocks, anchor, floating, block_mo
             effective.append((block, N[:, m].reshape(len(block.bodies), d)))
     if idle and effective:
         eff_vecs = [_dense(system, tree, block, T) for block, T in effective]
-        Q, _ = np.linalg.qr(np.array(idle_vecs).T)
-        proj = [v - Q @ (Q.T @ v) for v in eff_vecs]
-        u, s, _ = np.linalg.svd(np.array(proj).T, full_matrices=False)
-        keep = len(eff_vecs) - idle
-        for i in range(max(keep, 0)):
+        E = _without_idle(system, eff_vecs, idle_vecs, len(eff_vecs) - idle)
+        for i in range(E.shape[1]):
             motions.append(_as_motion(system, "effective", list(system.columns),
-                                      _signed(u[:, i]).reshape(-1, d), origin_of, point_names))
+                                      E[:, i].reshape(-1, d), origin_of, point_names))
     else:
         for block, T in effective:
             motions.append(_as_motion(system, "effective", list(block.bodies), T, origin_of,
@@ -767,16 +780,53 @@ def _dense(system, tree, block, T) -> np.ndarray:
     return vec
 
 
-def _signed(v: np.ndarray) -> np.ndarray:
-    """A singular vector with its sign fixed: the first entry above round-off positive."""
-    big = np.flatnonzero(np.abs(v) > 1e-9 * max(float(np.abs(v).max(initial=0.0)), 1e-300))
-    return -v if len(big) and v[big[0]] < 0 else v
+def _without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.ndarray:
+    """A basis of the effective motions with the idle freedoms projected out.
+
+    Each idle motion moves one body alone (a rod spinning about its own axis);
+    from every motion, remove the multiple of it that cancels that body's spin
+    about the idle axis (or its slide along it), so no effective motion carries
+    an idle spin. Of the ``keep`` independent motions left, the basis is then
+    made clean for the output body (the moving body whose twists span the most,
+    the last in file order on a tie): its twists become the readable basis of
+    :func:`mobility.linalg.canonical_basis` (translations along x, y, z for a
+    Delta's platform)."""
+    d = system.d
+    ang = slice(d - 1, d) if system.planar else slice(3, 6)
+    lin = slice(0, d - 1) if system.planar else slice(0, 3)
+    out = [np.array(v, dtype=float) for v in vecs]
+    for iv in idle_vecs:
+        body = int(np.argmax([np.linalg.norm(iv[d * k:d * k + d]) for k in range(len(system.columns))]))
+        t = iv[d * body:d * body + d]
+        part = ang if np.linalg.norm(t[ang]) > 1e-9 * np.linalg.norm(t) else lin
+        axis = t[part] / np.linalg.norm(t[part])
+        for v in out:
+            tb = v[d * body:d * body + d]
+            v -= (float(tb[part] @ axis) / float(t[part] @ axis)) * iv
+    u, sv, _ = np.linalg.svd(np.array(out).T, full_matrices=False)
+    E = u[:, :max(keep, 0)]
+    if E.shape[1] == 0:
+        return E
+    ranks = []
+    for k in range(len(system.columns)):
+        P = E[d * k:d * k + d]
+        ranks.append(numeric_rank(P).rank if np.abs(P).max() > 1e-12 else 0)
+    best = max(range(len(ranks)), key=lambda k: (ranks[k], k))
+    if ranks[best] == E.shape[1]:
+        P = E[d * best:d * best + d]
+        B = canonical_basis(P)
+        C, *_ = np.linalg.lstsq(P, B, rcond=None)
+        E = E @ C
+    return E
 
 
 def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     """Motions of one body alone inside a loop: a body with at least two
     distinct neighbours, in a block with a cycle through three or more bodies,
-    that can move while every other body stays still."""
+    held by joints only, that can move while every other body stays still. A
+    body touched by a contact is never idle (its lone motion is a real,
+    indeterminate motion of the grasped object), so the rule does not depend
+    on whether the fingers are modelled as ground or as locked bodies."""
     d = system.d
     g = system.body_graph()
     in_loop = set()
@@ -793,6 +843,11 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
         if body not in in_loop or g.degree(body) < 2:
             continue
         touching = touching_rows[body]
+        if any(system.rows[k].kind == "contact" for k in touching):
+            # A body held by contacts that moves alone (an object spinning between two
+            # fingertips) is the grasp's indeterminate motion, not an idle freedom: the same
+            # answer whether the fingers are ground or bodies on locked joints.
+            continue
         Wb = system.W[touching] if not system.terms else np.array(
             [system.body_wrench(r, body) for r in touching])
         info = numeric_rank(Wb, rtol)
@@ -832,7 +887,8 @@ def _as_motion(system: ConstraintSystem, kind, bodies, T, origin_of, point_names
             continue
         own[b] = np.concatenate([Vo[k], W[k]])
         world[b] = (V[k], W[k])
-        words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names)
+        words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names,
+                                  planar=system.planar)
     carriers = [b for b in own if tree is not None and tree.children.get(b)]
     twists = _MotionTwists(own, world, carriers, tree, origin_of)
     return Motion(kind, twists, _MotionWords(words, twists))

@@ -147,7 +147,7 @@ def _lines_meet(points, dirs, L) -> np.ndarray | None:
 
 
 def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
-              row_wrenches=None) -> list:
+              row_wrenches=None, tol=GEOMETRY) -> list:
     """The geometric causes of one dependency beyond the count, each checked
     against the wrench its members carry.
 
@@ -160,6 +160,9 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
     point_names : NamedPoints
     row_wrenches : dict, optional
         Each source's constraint wrenches (world units), for contact patterns.
+    tol : float
+        The block's doubt threshold (:func:`mobility.linalg.doubt_threshold`):
+        the Bennett pattern is recognised within it, as the rank decision was.
 
     Returns a list of :class:`Cause`, never empty: ``special`` when no pattern
     fits.
@@ -221,7 +224,7 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
     out += _contact_causes(cs, wrench_of, L, point_names, model.planar, row_wrenches, out)
     if not model.planar and not out and len(js) == 4 and all(j.type == "revolute" and not j.locked
                                                              for j in js):
-        b = _bennett(js, L)
+        b = _bennett(js, L, max(tol, GEOMETRY))
         if b:
             out.append(b)
     # parallel carried forces: parallel links, as in a parallelogram
@@ -309,7 +312,7 @@ def _axis_causes(free, wrench_of, L, point_names, have) -> list:
     if x is not None and all(_force_through(wrench_of[j.name], x, L) for j in ax):
         where = describe_point(x, point_names)
         out.append(Cause("concurrent", tuple(j.name for j in ax),
-                         f"the axes of {join_names(j.name for j in ax)} meet at one point ({where}): "
+                         f"the axes of {join_names(j.name for j in ax)} meet at one point {where}: "
                          "the loop is spherical, so a force through that point is resisted by every "
                          "joint around it"))
     # parallel slides
@@ -323,7 +326,9 @@ def _axis_causes(free, wrench_of, L, point_names, have) -> list:
 def describe_point(x, point_names) -> str:
     """A point by the names sitting at it, else by its coordinates."""
     at = [n for n in point_names.names if coincident(point_names.point(n), x, point_names.scale)]
-    return ("the common point of " + join_names(at)) if len(at) > 1 else at[0] if at else format_vector(x)
+    if len(at) > 1:
+        return f"(the common point of {join_names(at)})"
+    return f"({at[0]})" if at else format_vector(x)
 
 
 def _collinear_causes(js, cs, carried, L, point_names, planar) -> list:
@@ -395,11 +400,11 @@ def _contact_causes(cs, wrench_of, L, point_names, planar, row_wrenches, already
             where = describe_point(x, point_names)
             if flat:
                 out.append(Cause("coplanar", tuple(c.name for c in cs),
-                                 f"the normals of {names} meet at one point ({where}) and lie in one "
+                                 f"the normals of {names} meet at one point {where} and lie in one "
                                  "plane: forces through one point in one plane span only 2 directions"))
             else:
                 out.append(Cause("concurrent", tuple(c.name for c in cs),
-                                 f"the normals of {names} meet at one point ({where}): forces through "
+                                 f"the normals of {names} meet at one point {where}: forces through "
                                  f"one point span only {'2' if planar else '3'} directions"))
             return out
     # normals meeting one line: the object spins about it
