@@ -127,11 +127,12 @@ def _tangent(JF, prev=None):
 def _correct(curve, x, tol=TOL, max_iter=8):
     """Moore–Penrose corrector: y ← y − JF⁺ F, the pseudo-inverse of rank n − 1."""
     ps = curve.ps
+    moved = 0.0
     for it in range(max_iter + 1):
         F, JF, J = curve.evaluate(x)
         r = float(np.abs(F).max()) if len(F) else 0.0
         if r <= tol:
-            return x, r, it, JF, J
+            return x, r, it, JF, J, moved
         if it == max_iter:
             break
         u, s, vt = np.linalg.svd(JF, full_matrices=False)
@@ -139,8 +140,10 @@ def _correct(curve, x, tol=TOL, max_iter=8):
         keep = s[:k] > 1e-12 * s[0]
         coef = np.zeros(len(s))
         coef[:k][keep] = (u[:, :k][:, keep].T @ F) / s[:k][keep]
-        x = ps.retract(x, -(vt.T @ coef))
-    return x, r, max_iter, JF, J
+        dx = vt.T @ coef
+        moved += float(np.linalg.norm(dx))
+        x = ps.retract(x, -dx)
+    return x, r, max_iter, JF, J, moved
 
 
 def _choose_held(ps, x, J, drive, along, rtol):
@@ -188,6 +191,16 @@ def _choose_held(ps, x, J, drive, along, rtol):
 def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
          step: float = 0.05, joint_range: tuple | None = None, rtol: float = RTOL,
          max_step: float | None = None) -> Path:
+    """Trace the motion of ``model`` from its file's configuration (see
+    :func:`_move` for the parameters); BLAS held to one thread."""
+    from mobility.mechanism.position import one_blas_thread
+
+    with one_blas_thread():
+        return _move(model, drive=drive, along=along, steps=steps, step=step,
+                     joint_range=joint_range, rtol=rtol, max_step=max_step)
+
+
+def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> Path:
     """Trace the motion of ``model`` from its file's configuration.
 
     Parameters
@@ -253,8 +266,9 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
         ok = False
         while h >= 1e-7:
             xp = ps.retract(x, h * tau)
-            y, r, it, JF_new, J_new = _correct(curve, xp)
-            if r <= TOL and np.linalg.norm(ps.local(xp, y)) <= 0.5 * h:
+            y, r, it, JF_new, J_new, moved = _correct(curve, xp)
+            # the corrector's path length bounds its distance from the prediction
+            if r <= TOL and moved <= 0.5 * h:
                 tau_new = _tangent(JF_new, tau)
                 if float(tau_new @ tau) > np.cos(0.3):
                     ok = True
@@ -319,7 +333,7 @@ def _branch_event(ps, curve, path, k, rtol):
 
 
 def _at(curve, x, tau, s):
-    y, r, it, JF, J = _correct(curve, curve.ps.retract(x, s * tau))
+    y, r, it, JF, J, _ = _correct(curve, curve.ps.retract(x, s * tau))
     return y, _tangent(JF, tau)
 
 

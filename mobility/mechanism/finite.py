@@ -527,6 +527,13 @@ def finite_mobility(model, rtol: float = RTOL, seed: int = 0) -> FiniteResult:
     >>> f.mobility, f.decided, f.instantaneous
     (1, True, 1)
     """
+    from mobility.mechanism.position import one_blas_thread
+
+    with one_blas_thread():
+        return _finite_mobility(model, rtol, seed)
+
+
+def _finite_mobility(model, rtol, seed) -> FiniteResult:
     from mobility.mechanism.constraints import build_system
     from mobility.mechanism.position import PositionSystem
     from mobility.mechanism.second_order import block_second_order

@@ -69,7 +69,16 @@ import numpy as np
 
 from mobility.mechanism.constraints import build_system, joint_geometry
 
-__all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "KINDS"]
+__all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "KINDS", "one_blas_thread"]
+
+
+def one_blas_thread():
+    """A context holding BLAS to one thread: the many small SVDs of assembly,
+    sampling and continuation run 5–300× slower with competing BLAS threads on
+    a loaded machine (FIELD.md, measured)."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
 
 FORCE, ALIGN, CROSS, TURN, HELICAL = range(5)
 KINDS = ("force", "align", "cross", "turn", "helical")
@@ -96,6 +105,15 @@ def _hat(w):
     W[..., 1, 0], W[..., 1, 2] = w[..., 2], -w[..., 0]
     W[..., 2, 0], W[..., 2, 1] = -w[..., 1], w[..., 0]
     return W
+
+
+def _cross(a, b):
+    """Row-wise a × b of (n, 3) arrays (np.cross is slow on small stacks)."""
+    out = np.empty(np.broadcast(a, b).shape)
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
 
 def _vee_asym(S):
@@ -309,7 +327,7 @@ class PositionSystem:
             phi[i] = np.einsum("ni,ni->n", e, P2 - P1)
             if jacobian:
                 W2[i, :3] = e
-                W2[i, 3:] = np.cross(P2, e)
+                W2[i, 3:] = _cross(P2, e)
                 W1[i] = W2[i]
         i = rows[ALIGN]
         if len(i):
@@ -317,7 +335,7 @@ class PositionSystem:
             a2 = np.einsum("nij,nj->ni", R[self.second[i]], self.a2[i])
             phi[i] = np.einsum("ni,ni->n", b, a2)
             if jacobian:
-                W2[i, 3:] = np.cross(a2, b)
+                W2[i, 3:] = _cross(a2, b)
                 W1[i] = W2[i]
         i = rows[CROSS]
         if len(i):
@@ -326,7 +344,7 @@ class PositionSystem:
             s0 = self.scale[i]
             phi[i] = (self.const[i] - np.einsum("ni,ni->n", a1, a2)) / s0
             if jacobian:
-                W2[i, 3:] = np.cross(a1, a2) / s0[:, None]
+                W2[i, 3:] = _cross(a1, a2) / s0[:, None]
                 W1[i] = W2[i]
         i = rows[TURN]
         if len(i):
@@ -341,7 +359,7 @@ class PositionSystem:
                 M2 = trS[:, None, None] * np.eye(3) - S
                 M1 = trS[:, None, None] * np.eye(3) - np.transpose(S, (0, 2, 1))
                 W2[i, 3:] = 0.5 * np.einsum("nji,nj->ni", M2, e)
-                W1[i, 3:] = 0.5 * np.einsum("nji,nj->ni", M1, e) - np.cross(e, v)
+                W1[i, 3:] = 0.5 * np.einsum("nji,nj->ni", M1, e) - _cross(e, v)
         i = rows[HELICAL]
         if len(i):
             R1, R2 = R[self.first[i]], R[self.second[i]]
@@ -352,7 +370,7 @@ class PositionSystem:
             phi[i] = np.einsum("ni,ni->n", a, P2 - P1) - self.h[i] * theta
             if jacobian:
                 W2[i, :3] = a
-                W2[i, 3:] = np.cross(P2, a) - self.h[i][:, None] * g
+                W2[i, 3:] = _cross(P2, a) - self.h[i][:, None] * g
                 W1[i] = W2[i]
         if not jacobian:
             return phi, None
