@@ -335,3 +335,28 @@ def test_cli_analyze_finite_and_move():
     assert len(csv) == 5 and csv[0].startswith("step,s,residual,rank")
     bad = _cli("move", g, "--drive", "nope")
     assert bad.returncode == 2 and "--drive" in bad.stderr
+
+
+def test_move_switches_branches_at_the_change_point_on_request():
+    """From the folded-flat 2-1-2-1 four-bar, --along 1 and 2 follow the two
+    branches: one keeps the rocker parallel to the crank (parallelogram), the
+    other is the crossed solution of the circle intersection (closed form)."""
+    A, B, C, D = (np.array(p) for p in ([0.0, 0], [1.0, 0], [3.0, 0], [2.0, 0]))
+    m = model(four_bar_doc(A, B, C, D))
+    kinds = set()
+    for k in (1, 2):
+        p = move(m, along=k, steps=12, step=0.05)
+        assert p.events[0].kind == "branch_point" and not p.held
+        para = all(np.isclose(q.joints["A"], -q.joints["D"], atol=1e-8) for q in p.path)
+        if not para:
+            for q in p.path[1:]:
+                th1 = q.joints["A"]                 # crank angle (from the flat pose)
+                th3 = -q.joints["D"]                # rocker angle (D's parent is the rocker)
+                sols = []
+                for elbow in (1, -1):
+                    Pc = four_bar_points(2.0, 1.0, 2.0, 1.0, th1, elbow=elbow)[2] - D
+                    sols.append(np.arctan2(Pc[1], Pc[0]))
+                crossed = [s for s in sols if not np.isclose(s, th1, atol=1e-6)]
+                assert crossed and np.isclose(th3, crossed[0], atol=1e-7)
+        kinds.add(para)
+    assert kinds == {True, False}

@@ -240,13 +240,17 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
         if dj is None or dj.type not in DRIVABLE or dj.locked:
             raise InputError(model.file, "--drive", "the name of an unlocked revolute, prismatic, "
                              "helical or cylindrical joint", repr(drive))
-    held, t_along, K = _choose_held(ps, x, J, dj, along, rtol)
+    branch_tau, events = _start_branch(ps, model, J, along, dj, rtol)
+    if branch_tau is not None:
+        held, t_along, K = [], branch_tau, null_space(J, numeric_rank(J, rtol).rank)
+    else:
+        held, t_along, K = _choose_held(ps, x, J, dj, along, rtol)
     if K.shape[1] == 0:
         raise InputError(model.file, "", "a mechanism that moves (instantaneous mobility ≥ 1)",
                          "no instantaneous motion")
     curve = _Curve(ps, x, held)
     F, JF, J = curve.evaluate(x)
-    tau = _tangent(JF)
+    tau = _tangent(JF) if branch_tau is None else branch_tau.copy()
     if t_along is not None and float(tau @ t_along) < 0:
         tau = -tau
     if dj is not None:
@@ -256,7 +260,6 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
     hmax = max_step if max_step is not None else max(4 * step, 0.2)
     h = step
     path = [_point(ps, model, x, J, 0, 0.0, 0, rtol)]
-    events = []
     s_total = 0.0
     prev_rate = float(ps.joint_value(x, dj)[1] @ tau) if dj is not None else None
     prev_sigma = path[0].singular_values
@@ -316,6 +319,38 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
             h *= 0.7
     return Path(model.name, drive, tuple(j.name for j in held), tuple(path), tuple(events),
                 time.perf_counter() - t0)
+
+
+def _start_branch(ps, model, J, along, drive, rtol):
+    """At a start with self-stress where branches cross (a change point), the
+    tangent of the ``along``-th branch found by the finite-mobility bracket
+    (branch switching on request), and a ``branch_point`` event at step 0;
+    (None, []) at a regular start or one with a single branch."""
+    sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
+    r = numeric_rank(J, rtol, svd=sv).rank if J.size else 0
+    if J.shape[0] - r == 0 or J.shape[1] - r < 2:
+        return None, []
+    from mobility.mechanism.finite import finite_mobility
+
+    fin = finite_mobility(model, rtol=rtol)
+    if fin.mobility != 1 or len(fin.branches) < 2:
+        return None, []
+    sy = ps.system
+    tangents = []
+    for root, bodies, br in fin.branches:
+        if br.dimension != 1:
+            continue
+        t = np.zeros(ps.n)
+        for i, b in enumerate(bodies):
+            k = sy.col_of[b]
+            t[sy.d * k:sy.d * k + sy.d] = br.tangent[0][sy.d * i:sy.d * i + sy.d]
+        tangents.append(t / np.linalg.norm(t))
+    if len(tangents) < 2:
+        return None, []
+    pick = tangents[(along - 1) % len(tangents)]
+    ev = Event(0.0, "branch_point", r, f"{len(tangents)} branches cross at the start; following "
+               f"branch {(along - 1) % len(tangents) + 1} (choose with --along K)")
+    return pick, [ev]
 
 
 def _sigma_kept(J, rtol, s=None):
