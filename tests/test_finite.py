@@ -360,3 +360,29 @@ def test_move_switches_branches_at_the_change_point_on_request():
                 assert crossed and np.isclose(th3, crossed[0], atol=1e-7)
         kinds.add(para)
     assert kinds == {True, False}
+
+
+def test_two_change_point_loops_sharing_a_link_four_branches():
+    """Two 2-1-2-1 four-bars laid flat, the second driven by the first's rocker:
+    one block with two self-stresses, instantaneous 3, the second-order cone is
+    four lines, finite 1 with four branches. Each loop is parallelogram (rocker
+    rate = input rate) or crossed (−3 × the input rate, the closed form of the
+    circle intersection above), so rocker2/crank ∈ {1, −3, −3, 9}."""
+    doc = {"space": "planar", "bodies": ["ground", "crank", "coupler", "rocker", "coupler2", "rocker2"],
+           "joints": [{"name": "A", "type": "R", "bodies": ["ground", "crank"], "point": [0, 0]},
+                      {"name": "B", "type": "R", "bodies": ["crank", "coupler"], "point": [1, 0]},
+                      {"name": "C", "type": "R", "bodies": ["coupler", "rocker"], "point": [3, 0]},
+                      {"name": "D", "type": "R", "bodies": ["rocker", "ground"], "point": [2, 0]},
+                      {"name": "C2", "type": "R", "bodies": ["rocker", "coupler2"], "point": [3, 0]},
+                      {"name": "E", "type": "R", "bodies": ["coupler2", "rocker2"], "point": [5, 0]},
+                      {"name": "F", "type": "R", "bodies": ["rocker2", "ground"], "point": [4, 0]}]}
+    m = model(doc)
+    r = analyze(m, finite=True)
+    assert r.mobility == 3 and r.dependent == 2
+    fin = r.finite
+    assert fin["mobility"] == 1 and fin["branch_count"] == 4
+    ratios = []
+    for br in fin["branches"]:
+        tw = br["tangent"][0]
+        ratios.append((round(tw["rocker"][5] / tw["crank"][5], 3), round(tw["rocker2"][5] / tw["crank"][5], 3)))
+    assert sorted(ratios) == [(-3.0, -3.0), (-3.0, 9.0), (1.0, -3.0), (1.0, 1.0)]

@@ -372,10 +372,31 @@ def _branches(system, found, inst, rng, n_shells, cone=()):
         Jp = system.evaluate(p)[1]
         nullity = Jp.shape[1] - numeric_rank(Jp, 1e-7).rank
         info.append((si, s, dim, T, nullity))
+    # the lines of the second-order cone (each once): a 1-dimensional branch
+    # belongs to the line its secants approach
+    lines = []
+    for c in cone:
+        c = c / np.linalg.norm(c)
+        if all(abs(float(c @ u)) < 0.999 for u in lines):
+            lines.append(c)
     groups: list = []
     for item in info:
         si, s, dim, T, nul = item
+        if dim == 1 and lines:
+            cos = [abs(float(s @ u)) for u in lines]
+            best = int(np.argmax(cos))
+            if cos[best] > np.cos(0.3):
+                key = ("line", best)
+                for g in groups:
+                    if g.get("key") == key:
+                        g["members"].append(item)
+                        break
+                else:
+                    groups.append({"s": s, "dim": dim, "T": T, "members": [item], "key": key})
+                continue
         for g in groups:
+            if g.get("key") is not None:
+                continue
             s0, d0, T0 = g["s"], g["dim"], g["T"]
             if d0 != dim:
                 continue
