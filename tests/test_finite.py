@@ -386,3 +386,28 @@ def test_two_change_point_loops_sharing_a_link_four_branches():
         tw = br["tangent"][0]
         ratios.append((round(tw["rocker"][5] / tw["crank"][5], 3), round(tw["rocker2"][5] / tw["crank"][5], 3)))
     assert sorted(ratios) == [(-3.0, -3.0), (-3.0, 9.0), (1.0, -3.0), (1.0, 1.0)]
+
+
+def _dh(a, alpha, theta):
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+                     [0, sa, ca, 0], [0, 0, 0, 1]])
+
+
+@pytest.mark.parametrize("b, moves", [(0.11, True), (0.15, False)])
+def test_bennett_proportions_decide_the_motion(b, moves):
+    """The 4R chain a = 0.22, α = 90°, β = 150° read at Bennett's angles, with the
+    closing joint J4 seen from ground where DH says (frame 0 · DH₄⁻¹): for
+    b = 0.11 (a/sin α = b/sin β) it is closed and moves (finite 1); for b = 0.15 it
+    does not close, assembly projects it onto Φ = 0, and there it is rigid."""
+    al, be, t1 = np.radians(90), np.radians(150), 0.7
+    t2 = bennett_theta2(t1, al, be)
+    a, alpha, th = [0.22, b, 0.22, b], [al, be, al, be], [t1, t2, -t1, -t2]
+    doc, Tend = dh_loop_doc(a, alpha, th)
+    F3g = np.linalg.inv(_dh(a[3], alpha[3], th[3]))
+    m = model(doc)
+    asm = assemble(m, child_ends={"J4": {"point": F3g[:3, 3].tolist(), "axis": F3g[:3, 2].tolist()}})
+    assert asm.residual < 1e-10
+    assert (np.abs(Tend - np.eye(4)).max() < 1e-12) == moves
+    f = finite_mobility(asm.model)
+    assert f.decided and f.mobility == (1 if moves else 0)
