@@ -47,16 +47,10 @@ def dh_loop_doc(a, alpha, theta, name="loop"):
         T = T @ Ti
         frames.append(T.copy())
     bodies = ["ground", "l1", "l2", "l3"]
-    joints = []
-    for i in range(4):
-        F = frames[i]
-        joints.append({"name": f"J{i + 1}", "type": "R",
-                       "bodies": [bodies[i - 1] if i else "ground", bodies[i]] if i < 4 else None,
-                       "point": [float(x) for x in F[:3, 3]], "axis": [float(x) for x in F[:3, 2]]})
-    joints[0]["bodies"] = ["ground", "l1"]
-    joints[1]["bodies"] = ["l1", "l2"]
-    joints[2]["bodies"] = ["l2", "l3"]
-    joints[3]["bodies"] = ["l3", "ground"]
+    pairs = [("ground", "l1"), ("l1", "l2"), ("l2", "l3"), ("l3", "ground")]
+    joints = [{"name": f"J{i + 1}", "type": "R", "bodies": list(pairs[i]),
+               "point": [float(x) for x in frames[i][:3, 3]],
+               "axis": [float(x) for x in frames[i][:3, 2]]} for i in range(4)]
     return {"name": name, "bodies": bodies, "joints": joints}, frames[-1]
 
 

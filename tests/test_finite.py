@@ -58,7 +58,7 @@ def test_retract_is_the_group_exponential():
     P = np.array([0.3, -0.2, 0.0])  # scaled point
     w = np.pi / 2
     dx = np.zeros(ps.n)
-    dx[0:3] = [-w * -P[1] * -1 * 0 + w * P[1], -w * P[0], w]  # v = -ω × P keeps P still
+    dx[0:3] = [w * P[1], -w * P[0], w]  # v = −ω × P keeps P still
     x = ps.retract(x0, dx)
     assert np.allclose(x.R[0] @ P + x.t[0], P, atol=1e-12)
     assert np.allclose(x.R[0] @ [1, 0, 0], [0, 1, 0], atol=1e-12)
