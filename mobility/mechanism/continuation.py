@@ -191,16 +191,6 @@ def _choose_held(ps, x, J, drive, along, rtol):
 def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
          step: float = 0.05, joint_range: tuple | None = None, rtol: float = RTOL,
          max_step: float | None = None) -> Path:
-    """Trace the motion of ``model`` from its file's configuration (see
-    :func:`_move` for the parameters); BLAS held to one thread."""
-    from mobility.mechanism.position import one_blas_thread
-
-    with one_blas_thread():
-        return _move(model, drive=drive, along=along, steps=steps, step=step,
-                     joint_range=joint_range, rtol=rtol, max_step=max_step)
-
-
-def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> Path:
     """Trace the motion of ``model`` from its file's configuration.
 
     Parameters
@@ -211,7 +201,8 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
         start. Default: the ``along``-th basis motion.
     along : int
         Which free motion to follow (1-based, the canonical basis of the
-        instantaneous motions) when no joint drives.
+        instantaneous motions) when no joint drives; at a start where branches
+        cross (a change point), which branch (branch switching).
     steps : int
         Number of accepted steps.
     step : float
@@ -220,11 +211,22 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
     joint_range : (lo, hi), optional
         Stop when the driving joint leaves this range (event ``range_end``).
 
+    BLAS is held to one thread while it runs.
+
     Raises
     ------
     InputError
         Unknown or non-drivable joint, a rigid mechanism, bad step sizes.
     """
+    from mobility.mechanism.position import one_blas_thread
+
+    with one_blas_thread():
+        return _move(model, drive=drive, along=along, steps=steps, step=step,
+                     joint_range=joint_range, rtol=rtol, max_step=max_step)
+
+
+def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> Path:
+    """The body of :func:`move`."""
     import time
 
     t0 = time.perf_counter()

@@ -492,9 +492,11 @@ class FiniteResult:
             parts.append("shaky")
         if self.kinematotropic:
             parts.append("kinematotropic")
-        if not self.decided:
-            parts.append(f"undecided between {self.lower} and {self.upper}")
         bases = sorted({b.basis for _, _, b in self.blocks if b.self_stresses})
+        if not self.decided:
+            open_ = sorted({b.basis for _, _, b in self.blocks if not b.decided})
+            parts.append(f"undecided between {self.lower} and {self.upper}: " + "; ".join(open_))
+            return "; ".join(parts)
         if not parts:
             parts.append("; ".join(bases) if bases else "a regular point: no self-stress")
         elif self.decided and bases:
