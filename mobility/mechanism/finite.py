@@ -364,14 +364,6 @@ def _branches(system, found, inst, rng, n_shells, cone=()):
     cone (the secants approach it as ε shrinks) when one lies within 0.5 rad."""
     if not found:
         return []
-    info = []
-    for si, p, dist, s in found:
-        dim, T = _local_dimension(system, p, dist, inst + 3, rng, inst)
-        if dim == 0:
-            continue
-        Jp = system.evaluate(p)[1]
-        nullity = Jp.shape[1] - numeric_rank(Jp, 1e-7).rank
-        info.append((si, s, dim, T, nullity))
     # the lines of the second-order cone (each once): a 1-dimensional branch
     # belongs to the line its secants approach
     lines = []
@@ -379,6 +371,35 @@ def _branches(system, found, inst, rng, n_shells, cone=()):
         c = c / np.linalg.norm(c)
         if all(abs(float(c @ u)) < 0.999 for u in lines):
             lines.append(c)
+
+    def measured(item):
+        si, p, dist, s = item
+        dim, T = _local_dimension(system, p, dist, inst + 3, rng, inst)
+        Jp = system.evaluate(p)[1]
+        return (si, s, dim, T, Jp.shape[1] - numeric_rank(Jp, 1e-7).rank)
+
+    # Points near one cone line: measure the dimension at one point on each of
+    # the two smallest shells; when both are 1-dimensional, the line's other
+    # points are taken as on the same curve (the expensive secant test is not
+    # repeated for each).
+    near: dict = {}
+    info = []
+    for item in found:
+        cos = [abs(float(item[3] @ u)) for u in lines]
+        best = int(np.argmax(cos)) if cos else -1
+        if best >= 0 and cos[best] > np.cos(0.3):
+            near.setdefault(best, []).append(item)
+        else:
+            info.append(measured(item))
+    for items in near.values():
+        by_shell = sorted({it[0] for it in items}, reverse=True)[:2]
+        reps = [measured(next(it for it in items if it[0] == sh)) for sh in by_shell]
+        if len(reps) == 2 and all(r[2] == 1 for r in reps):
+            nul = max(r[4] for r in reps)
+            info += [(si, s, 1, s[None], nul) for si, _, _, s in items]
+        else:
+            info += [measured(it) for it in items]
+    info = [it for it in info if it[2] > 0]
     groups: list = []
     for item in info:
         si, s, dim, T, nul = item
