@@ -53,11 +53,14 @@ def loop_chain(n: int) -> str:
                            "joints": joints}, sort_keys=False)
 
 
-def timed(f, repeat=1):
-    t = time.perf_counter()
+def timed(f, repeat=1, cpu=False):
+    """Mean seconds of f() (wall clock, or CPU time of this process: on a
+    shared, loaded machine the wall clock mostly measures the others)."""
+    clock = time.process_time if cpu else time.perf_counter
+    t = clock()
     for _ in range(repeat):
         out = f()
-    return (time.perf_counter() - t) / repeat, out
+    return (clock() - t) / repeat, out
 
 
 def main():
@@ -78,11 +81,15 @@ def main():
                               ("single four-bar", loop_chain(1), "A")):
         m = loads_model(text)
         ta, r = timed(lambda: analyze(m), 3)
-        tm, path = timed(lambda: move(m, drive=drive, steps=steps, step=0.05))
+        tc, _ = timed(lambda: analyze(m), 3, cpu=True)
+        tw = time.perf_counter()
+        tm, path = timed(lambda: move(m, drive=drive, steps=steps, step=0.05), cpu=True)
+        tw = time.perf_counter() - tw
         n = len(path.path) - 1
-        print(f"{name}: mobility {r.mobility}; plain analyze {ta * 1e3:.1f} ms; move {n} steps "
-              f"{tm:.2f} s = {n / tm:.0f} steps/s ({tm / n / ta:.2f} x analyze a step); "
-              f"events {len(path.events)}; largest residual {max(q.residual for q in path.path):.1e}")
+        print(f"{name}: mobility {r.mobility}; plain analyze {tc * 1e3:.1f} ms CPU; move {n} steps "
+              f"{tm:.2f} s CPU = {n / tm:.0f} steps/s CPU, {n / tw:.0f} steps/s wall "
+              f"({tm / n / tc:.2f} x analyze a step); events {len(path.events)}; "
+              f"largest residual {max(q.residual for q in path.path):.1e}")
 
 
 if __name__ == "__main__":

@@ -15,12 +15,15 @@ Moore–Penrose corrector)]:
   the corrector needs many iterations, the tangent turns by more than 0.3 rad,
   or the corrector lands farther than h/2 from its prediction — a jump that
   would silently flip the mechanism to its mirror assembly branch is refused;
-- **events** are located by bisection along the step: an *input singularity*
-  where the driving joint's rate along the path changes sign (a toggle: the
-  joint cannot drive through it); a *branch point* where the Jacobian loses
-  rank (the smallest kept singular value passes through a minimum near zero;
-  the branches' tangents come from :mod:`mobility.mechanism.finite`); the end of
-  a joint range; and *lock-up* when no step, however small, continues.
+- **events**: an *input singularity* where the driving joint's rate along the
+  path changes sign (a toggle: the joint cannot drive through it) and the end
+  of a joint range are located by bisection inside the step; a *branch point*
+  is reported at the step where the smallest kept singular value of J has a
+  minimum below 1 % of its starting value (not refined further: run
+  ``analyze --finite`` there for the branches); at a start where branches
+  cross, the branches' tangents come from :mod:`mobility.mechanism.finite` and
+  ``along`` chooses one (branch switching); *lock-up* when no step, however
+  small, continues.
 
 Examples
 --------
