@@ -58,7 +58,7 @@ def test_retract_is_the_group_exponential():
     P = np.array([0.3, -0.2, 0.0])  # scaled point
     w = np.pi / 2
     dx = np.zeros(ps.n)
-    dx[0:3] = [-w * -P[1] * -1 * 0 + w * P[1], -w * P[0], w]  # v = -ω × P keeps P still
+    dx[0:3] = [w * P[1], -w * P[0], w]  # v = −ω × P keeps P still
     x = ps.retract(x0, dx)
     assert np.allclose(x.R[0] @ P + x.t[0], P, atol=1e-12)
     assert np.allclose(x.R[0] @ [1, 0, 0], [0, 1, 0], atol=1e-12)
@@ -335,3 +335,79 @@ def test_cli_analyze_finite_and_move():
     assert len(csv) == 5 and csv[0].startswith("step,s,residual,rank")
     bad = _cli("move", g, "--drive", "nope")
     assert bad.returncode == 2 and "--drive" in bad.stderr
+
+
+def test_move_switches_branches_at_the_change_point_on_request():
+    """From the folded-flat 2-1-2-1 four-bar, --along 1 and 2 follow the two
+    branches: one keeps the rocker parallel to the crank (parallelogram), the
+    other is the crossed solution of the circle intersection (closed form)."""
+    A, B, C, D = (np.array(p) for p in ([0.0, 0], [1.0, 0], [3.0, 0], [2.0, 0]))
+    m = model(four_bar_doc(A, B, C, D))
+    kinds = set()
+    for k in (1, 2):
+        p = move(m, along=k, steps=12, step=0.05)
+        assert p.events[0].kind == "branch_point" and not p.held
+        para = all(np.isclose(q.joints["A"], -q.joints["D"], atol=1e-8) for q in p.path)
+        if not para:
+            for q in p.path[1:]:
+                th1 = q.joints["A"]                 # crank angle (from the flat pose)
+                th3 = -q.joints["D"]                # rocker angle (D's parent is the rocker)
+                sols = []
+                for elbow in (1, -1):
+                    Pc = four_bar_points(2.0, 1.0, 2.0, 1.0, th1, elbow=elbow)[2] - D
+                    sols.append(np.arctan2(Pc[1], Pc[0]))
+                crossed = [s for s in sols if not np.isclose(s, th1, atol=1e-6)]
+                assert crossed and np.isclose(th3, crossed[0], atol=1e-7)
+        kinds.add(para)
+    assert kinds == {True, False}
+
+
+def test_two_change_point_loops_sharing_a_link_four_branches():
+    """Two 2-1-2-1 four-bars laid flat, the second driven by the first's rocker:
+    one block with two self-stresses, instantaneous 3, the second-order cone is
+    four lines, finite 1 with four branches. Each loop is parallelogram (rocker
+    rate = input rate) or crossed (−3 × the input rate, the closed form of the
+    circle intersection above), so rocker2/crank ∈ {1, −3, −3, 9}."""
+    doc = {"space": "planar", "bodies": ["ground", "crank", "coupler", "rocker", "coupler2", "rocker2"],
+           "joints": [{"name": "A", "type": "R", "bodies": ["ground", "crank"], "point": [0, 0]},
+                      {"name": "B", "type": "R", "bodies": ["crank", "coupler"], "point": [1, 0]},
+                      {"name": "C", "type": "R", "bodies": ["coupler", "rocker"], "point": [3, 0]},
+                      {"name": "D", "type": "R", "bodies": ["rocker", "ground"], "point": [2, 0]},
+                      {"name": "C2", "type": "R", "bodies": ["rocker", "coupler2"], "point": [3, 0]},
+                      {"name": "E", "type": "R", "bodies": ["coupler2", "rocker2"], "point": [5, 0]},
+                      {"name": "F", "type": "R", "bodies": ["rocker2", "ground"], "point": [4, 0]}]}
+    m = model(doc)
+    r = analyze(m, finite=True)
+    assert r.mobility == 3 and r.dependent == 2
+    fin = r.finite
+    assert fin["mobility"] == 1 and fin["branch_count"] == 4
+    ratios = []
+    for br in fin["branches"]:
+        tw = br["tangent"][0]
+        ratios.append((round(tw["rocker"][5] / tw["crank"][5], 3), round(tw["rocker2"][5] / tw["crank"][5], 3)))
+    assert sorted(ratios) == [(-3.0, -3.0), (-3.0, 9.0), (1.0, -3.0), (1.0, 1.0)]
+
+
+def _dh(a, alpha, theta):
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+                     [0, sa, ca, 0], [0, 0, 0, 1]])
+
+
+@pytest.mark.parametrize("b, moves", [(0.11, True), (0.15, False)])
+def test_bennett_proportions_decide_the_motion(b, moves):
+    """The 4R chain a = 0.22, α = 90°, β = 150° read at Bennett's angles, with the
+    closing joint J4 seen from ground where DH says (frame 0 · DH₄⁻¹): for
+    b = 0.11 (a/sin α = b/sin β) it is closed and moves (finite 1); for b = 0.15 it
+    does not close, assembly projects it onto Φ = 0, and there it is rigid."""
+    al, be, t1 = np.radians(90), np.radians(150), 0.7
+    t2 = bennett_theta2(t1, al, be)
+    a, alpha, th = [0.22, b, 0.22, b], [al, be, al, be], [t1, t2, -t1, -t2]
+    doc, Tend = dh_loop_doc(a, alpha, th)
+    F3g = np.linalg.inv(_dh(a[3], alpha[3], th[3]))
+    m = model(doc)
+    asm = assemble(m, child_ends={"J4": {"point": F3g[:3, 3].tolist(), "axis": F3g[:3, 2].tolist()}})
+    assert asm.residual < 1e-10
+    assert (np.abs(Tend - np.eye(4)).max() < 1e-12) == moves
+    f = finite_mobility(asm.model)
+    assert f.decided and f.mobility == (1 if moves else 0)

@@ -15,12 +15,15 @@ Moore–Penrose corrector)]:
   the corrector needs many iterations, the tangent turns by more than 0.3 rad,
   or the corrector lands farther than h/2 from its prediction — a jump that
   would silently flip the mechanism to its mirror assembly branch is refused;
-- **events** are located by bisection along the step: an *input singularity*
-  where the driving joint's rate along the path changes sign (a toggle: the
-  joint cannot drive through it); a *branch point* where the Jacobian loses
-  rank (the smallest kept singular value passes through a minimum near zero;
-  the branches' tangents come from :mod:`mobility.mechanism.finite`); the end of
-  a joint range; and *lock-up* when no step, however small, continues.
+- **events**: an *input singularity* where the driving joint's rate along the
+  path changes sign (a toggle: the joint cannot drive through it) and the end
+  of a joint range are located by bisection inside the step; a *branch point*
+  is reported at the step where the smallest kept singular value of J has a
+  minimum below 1 % of its starting value (not refined further: run
+  ``analyze --finite`` there for the branches); at a start where branches
+  cross, the branches' tangents come from :mod:`mobility.mechanism.finite` and
+  ``along`` chooses one (branch switching); *lock-up* when no step, however
+  small, continues.
 
 Examples
 --------
@@ -127,11 +130,12 @@ def _tangent(JF, prev=None):
 def _correct(curve, x, tol=TOL, max_iter=8):
     """Moore–Penrose corrector: y ← y − JF⁺ F, the pseudo-inverse of rank n − 1."""
     ps = curve.ps
+    moved = 0.0
     for it in range(max_iter + 1):
         F, JF, J = curve.evaluate(x)
         r = float(np.abs(F).max()) if len(F) else 0.0
         if r <= tol:
-            return x, r, it, JF, J
+            return x, r, it, JF, J, moved
         if it == max_iter:
             break
         u, s, vt = np.linalg.svd(JF, full_matrices=False)
@@ -139,8 +143,10 @@ def _correct(curve, x, tol=TOL, max_iter=8):
         keep = s[:k] > 1e-12 * s[0]
         coef = np.zeros(len(s))
         coef[:k][keep] = (u[:, :k][:, keep].T @ F) / s[:k][keep]
-        x = ps.retract(x, -(vt.T @ coef))
-    return x, r, max_iter, JF, J
+        dx = vt.T @ coef
+        moved += float(np.linalg.norm(dx))
+        x = ps.retract(x, -dx)
+    return x, r, max_iter, JF, J, moved
 
 
 def _choose_held(ps, x, J, drive, along, rtol):
@@ -198,7 +204,8 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
         start. Default: the ``along``-th basis motion.
     along : int
         Which free motion to follow (1-based, the canonical basis of the
-        instantaneous motions) when no joint drives.
+        instantaneous motions) when no joint drives; at a start where branches
+        cross (a change point), which branch (branch switching).
     steps : int
         Number of accepted steps.
     step : float
@@ -207,11 +214,22 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
     joint_range : (lo, hi), optional
         Stop when the driving joint leaves this range (event ``range_end``).
 
+    BLAS is held to one thread while it runs.
+
     Raises
     ------
     InputError
         Unknown or non-drivable joint, a rigid mechanism, bad step sizes.
     """
+    from mobility.mechanism.position import one_blas_thread
+
+    with one_blas_thread():
+        return _move(model, drive=drive, along=along, steps=steps, step=step,
+                     joint_range=joint_range, rtol=rtol, max_step=max_step)
+
+
+def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> Path:
+    """The body of :func:`move`."""
     import time
 
     t0 = time.perf_counter()
@@ -227,13 +245,17 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
         if dj is None or dj.type not in DRIVABLE or dj.locked:
             raise InputError(model.file, "--drive", "the name of an unlocked revolute, prismatic, "
                              "helical or cylindrical joint", repr(drive))
-    held, t_along, K = _choose_held(ps, x, J, dj, along, rtol)
+    branch_tau, events = _start_branch(ps, model, J, along, dj, rtol)
+    if branch_tau is not None:
+        held, t_along, K = [], branch_tau, null_space(J, numeric_rank(J, rtol).rank)
+    else:
+        held, t_along, K = _choose_held(ps, x, J, dj, along, rtol)
     if K.shape[1] == 0:
         raise InputError(model.file, "", "a mechanism that moves (instantaneous mobility ≥ 1)",
                          "no instantaneous motion")
     curve = _Curve(ps, x, held)
     F, JF, J = curve.evaluate(x)
-    tau = _tangent(JF)
+    tau = _tangent(JF) if branch_tau is None else branch_tau.copy()
     if t_along is not None and float(tau @ t_along) < 0:
         tau = -tau
     if dj is not None:
@@ -243,7 +265,6 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
     hmax = max_step if max_step is not None else max(4 * step, 0.2)
     h = step
     path = [_point(ps, model, x, J, 0, 0.0, 0, rtol)]
-    events = []
     s_total = 0.0
     prev_rate = float(ps.joint_value(x, dj)[1] @ tau) if dj is not None else None
     prev_sigma = path[0].singular_values
@@ -253,8 +274,9 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
         ok = False
         while h >= 1e-7:
             xp = ps.retract(x, h * tau)
-            y, r, it, JF_new, J_new = _correct(curve, xp)
-            if r <= TOL and np.linalg.norm(ps.local(xp, y)) <= 0.5 * h:
+            y, r, it, JF_new, J_new, moved = _correct(curve, xp)
+            # the corrector's path length bounds its distance from the prediction
+            if r <= TOL and moved <= 0.5 * h:
                 tau_new = _tangent(JF_new, tau)
                 if float(tau_new @ tau) > np.cos(0.3):
                     ok = True
@@ -304,6 +326,38 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
                 time.perf_counter() - t0)
 
 
+def _start_branch(ps, model, J, along, drive, rtol):
+    """At a start with self-stress where branches cross (a change point), the
+    tangent of the ``along``-th branch found by the finite-mobility bracket
+    (branch switching on request), and a ``branch_point`` event at step 0;
+    (None, []) at a regular start or one with a single branch."""
+    sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
+    r = numeric_rank(J, rtol, svd=sv).rank if J.size else 0
+    if J.shape[0] - r == 0 or J.shape[1] - r < 2:
+        return None, []
+    from mobility.mechanism.finite import finite_mobility
+
+    fin = finite_mobility(model, rtol=rtol)
+    if fin.mobility != 1 or len(fin.branches) < 2:
+        return None, []
+    sy = ps.system
+    tangents = []
+    for root, bodies, br in fin.branches:
+        if br.dimension != 1:
+            continue
+        t = np.zeros(ps.n)
+        for i, b in enumerate(bodies):
+            k = sy.col_of[b]
+            t[sy.d * k:sy.d * k + sy.d] = br.tangent[0][sy.d * i:sy.d * i + sy.d]
+        tangents.append(t / np.linalg.norm(t))
+    if len(tangents) < 2:
+        return None, []
+    pick = tangents[(along - 1) % len(tangents)]
+    ev = Event(0.0, "branch_point", r, f"{len(tangents)} branches cross at the start; following "
+               f"branch {(along - 1) % len(tangents) + 1} (choose with --along K)")
+    return pick, [ev]
+
+
 def _sigma_kept(J, rtol, s=None):
     s = np.linalg.svd(J, compute_uv=False) if s is None else s
     r = numeric_rank(J, rtol, svd=s).rank
@@ -319,7 +373,7 @@ def _branch_event(ps, curve, path, k, rtol):
 
 
 def _at(curve, x, tau, s):
-    y, r, it, JF, J = _correct(curve, curve.ps.retract(x, s * tau))
+    y, r, it, JF, J, _ = _correct(curve, curve.ps.retract(x, s * tau))
     return y, _tangent(JF, tau)
 
 
