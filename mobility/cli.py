@@ -36,7 +36,7 @@ def _global_options() -> argparse.ArgumentParser:
     g.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                    help="show the traceback of an internal error (and numpy's warnings)")
     g.add_argument("--max-bytes", type=int, metavar="N", default=argparse.SUPPRESS,
-                   help="largest mechanism file read, in bytes (default 8 MiB)")
+                   help="largest mechanism file read, in bytes (default 4 MiB)")
     g.add_argument("--time-limit", type=float, metavar="SECONDS", default=argparse.SUPPRESS,
                    help=f"stop a command running longer (default {TIME_LIMIT:g} s; 0: no limit)")
     return g

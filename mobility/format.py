@@ -31,6 +31,7 @@ mobility.errors.InputError: <string>: joints[0].bodies: expected two different b
 """
 from __future__ import annotations
 
+import json
 import os
 import stat
 from fractions import Fraction
@@ -58,9 +59,9 @@ ORTHO_TOL = 1e-6
 
 #: The document budget (docs/format.md): file size, nesting depth, nodes after
 #: alias expansion, digits of an integer literal.
-MAX_BYTES = 8 * 2**20
+MAX_BYTES = 4 * 2**20
 MAX_DEPTH = 100
-MAX_NODES = 1_000_000
+MAX_NODES = 200_000
 MAX_INT_DIGITS = 400
 #: The model budget (docs/format.md): bodies, and joints and contacts together.
 #: Beyond it the analyses' dense linear algebra and their reports (a motion or
@@ -69,8 +70,25 @@ MAX_BODIES = 2_000
 MAX_ITEMS = 4_000
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """SafeLoader that refuses duplicate and unhashable mapping keys (a silent
+if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~8x faster
+    from yaml._yaml import CParser as _Parser
+
+    class _SafeBase(yaml.composer.Composer, _Parser, yaml.constructor.SafeConstructor,
+                    yaml.resolver.Resolver):
+        """libyaml's parser (events) under PyYAML's composer, safe constructor
+        and resolver: the composition, where the budget is kept, stays in Python."""
+
+        def __init__(self, stream):
+            _Parser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+else:  # pragma: no cover - PyYAML built without libyaml
+    _SafeBase = yaml.SafeLoader
+
+
+class _UniqueKeyLoader(_SafeBase):
+    """A safe loader that refuses duplicate and unhashable mapping keys (a silent
     overwrite hides errors) and keeps every document within the budget: nesting
     at most ``MAX_DEPTH`` deep (checked while composing, before Python's
     recursion limit), at most ``MAX_NODES`` nodes once aliases are expanded
@@ -107,33 +125,38 @@ class _UniqueKeyLoader(yaml.SafeLoader):
 
 def _check_expansion(root) -> None:
     """Count the nodes of the document with every alias expanded, without
-    expanding: the count of a node shared by aliases is memoised by identity."""
+    expanding: the count of a node shared by aliases is memoised by identity
+    (iteratively, so no recursion limit is involved)."""
+    if root is None:
+        return
     counts: dict[int, int] = {}
     active: set[int] = set()
-
-    def count(node) -> int:
+    stack = [(root, False)]
+    while stack:
+        node, done = stack.pop()
         key = id(node)
-        if key in counts:
-            return counts[key]
-        if key in active:
-            raise yaml.composer.ComposerError(None, None, "a recursive alias (a node inside itself)",
-                                              node.start_mark)
-        active.add(key)
-        n = 1
+        children = []
         if isinstance(node, yaml.SequenceNode):
-            n += sum(count(c) for c in node.value)
+            children = node.value
         elif isinstance(node, yaml.MappingNode):
-            n += sum(count(k) + count(v) for k, v in node.value)
+            children = [c for kv in node.value for c in kv]
+        if not done:
+            if key in counts:
+                continue
+            if key in active:
+                raise yaml.composer.ComposerError(None, None, "a recursive alias (a node inside itself)",
+                                                  node.start_mark)
+            active.add(key)
+            stack.append((node, True))
+            stack.extend((c, False) for c in children if id(c) not in counts)
+            continue
+        n = 1 + sum(counts[id(c)] for c in children)
         active.discard(key)
         if n > MAX_NODES:
             raise yaml.composer.ComposerError(
                 None, None, f"more than {MAX_NODES:,} values once aliases are expanded "
                 "(an alias bomb?)", node.start_mark)
         counts[key] = n
-        return n
-
-    if root is not None:
-        count(root)
 
 
 def _construct_mapping(loader, node, deep=False):
@@ -150,7 +173,7 @@ def _construct_mapping(loader, node, deep=False):
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r}", key_node.start_mark)
         seen[key] = True
-    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+    return yaml.constructor.SafeConstructor.construct_mapping(loader, node, deep)
 
 
 def _construct_int(loader, node):
@@ -158,7 +181,7 @@ def _construct_int(loader, node):
     if digits > MAX_INT_DIGITS:
         raise yaml.constructor.ConstructorError(
             None, None, f"an integer of {digits:,} digits (at most {MAX_INT_DIGITS})", node.start_mark)
-    return yaml.SafeLoader.construct_yaml_int(loader, node)
+    return yaml.constructor.SafeConstructor.construct_yaml_int(loader, node)
 
 
 _UniqueKeyLoader.add_constructor(
@@ -177,8 +200,11 @@ def read_document(text: str, file: str = "<string>"):
     ...
     mobility.errors.InputError: <string>: line 1, column 3: expected valid YAML (or JSON) with no duplicate keys, within the limits of docs/format.md, found a list as a mapping key (keys must be names)
     """
+    doc = _read_json(text)
+    if doc is not _NOT_JSON:
+        return doc
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a safe loader
     except yaml.reader.ReaderError as exc:  # a character YAML refuses (NUL, control codes)
         line = text.count("\n", 0, exc.position) + 1
         column = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
@@ -194,6 +220,43 @@ def read_document(text: str, file: str = "<string>"):
     except RecursionError:  # not expected within MAX_DEPTH; kept as a clear refusal
         raise InputError(file, "", f"a document nested at most {MAX_DEPTH} levels deep",
                          "deeper nesting") from None
+
+
+_NOT_JSON = object()
+
+
+def _read_json(text: str):
+    """Plain JSON through the standard (C) reader, 50x faster than YAML; any
+    doubt (not JSON, a duplicate key, a long integer, deep nesting) returns
+    ``_NOT_JSON`` and the YAML reader, which says where, decides."""
+    if not text.lstrip().startswith(("{", "[")):
+        return _NOT_JSON
+
+    def pairs(items):
+        out = dict(items)
+        if len(out) != len(items):
+            raise ValueError("duplicate key")
+        return out
+
+    def integer(digits):
+        if len(digits) > MAX_INT_DIGITS:
+            raise ValueError("long integer")
+        return int(digits)
+
+    try:
+        doc = json.loads(text, object_pairs_hook=pairs, parse_int=integer, parse_constant=float)
+    except (ValueError, RecursionError):
+        return _NOT_JSON
+    stack = [(doc, 1)]
+    while stack:
+        v, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            return _NOT_JSON
+        if isinstance(v, dict):
+            stack.extend((w, depth + 1) for w in v.values())
+        elif isinstance(v, list):
+            stack.extend((w, depth + 1) for w in v)
+    return doc
 
 
 def load_model(path, max_bytes: int | None = None) -> Model:
@@ -299,7 +362,9 @@ class _Validator:
         any finite components, not all zero, returned rescaled by a power of two
         (:func:`mobility.screws.direction_scaled`) so that normalising it cannot
         overflow or underflow (``1e160 * a`` and ``1e-320 * a`` read as ``a``),
-        and its exact components."""
+        and its exact components (divided by the largest one's magnitude when
+        that is outside [1e-100, 1e100]: the same direction, so the same exact
+        rank, with no huge or tiny rationals)."""
         dim = dim or self.dim
         what = what or f"a list of {dim} finite numbers"
         if not isinstance(x, (list, tuple)) or len(x) != dim:
@@ -312,6 +377,9 @@ class _Validator:
             if u is None or all(v == 0 for v in q):
                 self.fail(place, f"a nonzero {dim}-vector", _found(x))
             f = u
+            big = max(abs(v) for v in q)
+            if not Fraction(1, 10**100) <= big <= 10**100:  # exact too: largest component ±1
+                q = tuple(v / big for v in q)
         if dim == 2:  # planar: embed at z = 0
             f = np.append(f, 0.0)
             q = q + (Fraction(0),)

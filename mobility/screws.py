@@ -41,8 +41,10 @@ def direction_scaled(v) -> np.ndarray | None:
     neither overflows (``1e160 * a``) nor underflows (``1e-320 * a``), and a
     moderate vector keeps its exact bits.
 
-    >>> direction_scaled([1e-320, 0.0, 0.0]).tolist()
+    >>> direction_scaled([2.0 ** -1070, 0.0, 0.0]).tolist()   # a subnormal, times 2**1070
     [0.5, 0.0, 0.0]
+    >>> direction_scaled([3e160, 0.0, 4e160]).tolist() == [3e160 / 2**534, 0.0, 4e160 / 2**534]
+    True
     >>> direction_scaled([-0.0, 0.0, 0.0]) is None
     True
     """

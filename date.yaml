@@ -1,0 +1,2 @@
+bodies: [ground, a]
+name: 2001-13-45

@@ -1,0 +1,1 @@
+bodies: &x [ground, *x]
