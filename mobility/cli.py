@@ -272,6 +272,7 @@ def main(argv=None) -> int:
     if max_bytes is not None:
         fmt.MAX_BYTES = max_bytes
     alarm = _start_alarm(time_limit)
+    watchdog = _start_watchdog(time_limit, args) if argv is None else None  # the process only
     try:
         if debug:  # numpy's floating-point warnings shown: they point at a cause to fix
             return COMMANDS[args.command](args)
@@ -301,7 +302,29 @@ def main(argv=None) -> int:
         return EXIT_INTERNAL
     finally:
         _stop_alarm(alarm)
+        if watchdog is not None:
+            watchdog.cancel()
         fmt.MAX_BYTES = saved
+
+
+def _start_watchdog(seconds: float, args):
+    """A thread that ends the process 10 s after the time limit: SIGALRM waits
+    for a long call into compiled code (a large SVD) to return, this does not."""
+    import os
+    import threading
+
+    if not seconds:
+        return None
+
+    def stop():
+        print(f"mobility: error: {_where(None, args)[1]}: stopped after {seconds:g} s, the time "
+              "limit (raise it with --time-limit SECONDS, 0 for none)", file=sys.stderr, flush=True)
+        os._exit(EXIT_REFUSED)
+
+    timer = threading.Timer(seconds + 10.0, stop)
+    timer.daemon = True
+    timer.start()
+    return timer
 
 
 def _start_alarm(seconds: float):

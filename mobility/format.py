@@ -68,6 +68,9 @@ MAX_INT_DIGITS = 400
 #: a dependency per freedom) grow past seconds and gigabytes.
 MAX_BODIES = 2_000
 MAX_ITEMS = 4_000
+#: Contacts as written: a grasp's analysis (internal forces, closure LPs,
+#: their sentences) grows with the cube of their number (100: ~10 s).
+MAX_CONTACTS = 100
 
 
 if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~8x faster
@@ -459,7 +462,7 @@ class _Validator:
         for key in ("name", "description", "source"):
             if key in doc and not isinstance(doc[key], str):
                 self.fail(key, "a string", _found(doc[key]))
-        for key, limit in (("bodies", MAX_BODIES), ("joints", MAX_ITEMS), ("contacts", MAX_ITEMS)):
+        for key, limit in (("bodies", MAX_BODIES), ("joints", MAX_ITEMS), ("contacts", MAX_CONTACTS)):
             if isinstance(doc.get(key), list) and len(doc[key]) > limit:
                 self.fail(key, f"at most {limit:,} {key} (the model budget of docs/format.md)",
                           f"{len(doc[key]):,}")

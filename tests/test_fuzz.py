@@ -304,6 +304,25 @@ def test_model_budget_is_a_clear_refusal(tmp_path):
     f.write_text(json.dumps({"bodies": ["ground"] + [f"b{i}" for i in range(5000)]}))
     rc, _, err, seconds = run(["analyze", str(f)])
     assert rc == 2 and "at most 2,000 bodies" in err and seconds < 5, err
+    f = tmp_path / "contacts.json"
+    contact = {"bodies": ["ground", "a"], "point": [1, 0, 0], "normal": [-1, 0, 0]}
+    f.write_text(json.dumps({"bodies": ["ground", "a"], "contacts": [contact] * 2000, "object": "a"}))
+    rc, _, err, seconds = run(["grasp", str(f)])
+    assert rc == 2 and "at most 100 contacts" in err and seconds < 5, err
+
+
+def test_time_limit_stops_with_one_line(tmp_path):
+    # A loop of 1,500 bodies: the dense analysis is stopped by the time limit, not left to hang.
+    n = 1500
+    bodies = ["ground"] + [f"b{i}" for i in range(1, n)]
+    joints = [{"type": "S", "bodies": [bodies[i], bodies[(i + 1) % n]], "point": [float(i), 0.0, 0.0]}
+              for i in range(n)]
+    f = tmp_path / "loop.json"
+    f.write_text(json.dumps({"bodies": bodies, "joints": joints}))
+    p = subprocess.run([sys.executable, "-m", "mobility", "--time-limit", "1", "analyze", str(f)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "stopped after 1 s, the time limit" in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
 
 
 # -- invariance -------------------------------------------------------------------
