@@ -13,6 +13,7 @@ from mobility.errors import InputError
 
 EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED, EXIT_INTERNAL = 0, 1, 2, 3
 TIME_LIMIT = 60.0  # seconds a command may run (--time-limit), docs/cli.md
+_FOREVER = 1e6  # a longer limit (inf included) is no limit
 
 
 class _TimeLimit(BaseException):
@@ -25,8 +26,7 @@ def _on_alarm(signum, frame):
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # usage errors: one line, exit 2
-        self.print_usage(sys.stderr)
-        print(f"mobility: error: {message}", file=sys.stderr)
+        print(f"mobility: error: {message} (see: {self.prog} --help)", file=sys.stderr)
         raise SystemExit(EXIT_REFUSED)
 
 
@@ -271,9 +271,10 @@ def main(argv=None) -> int:
     saved = fmt.MAX_BYTES
     if max_bytes is not None:
         fmt.MAX_BYTES = max_bytes
-    alarm = _start_alarm(time_limit)
-    watchdog = _start_watchdog(time_limit, args) if argv is None else None  # the process only
+    alarm = watchdog = None
     try:
+        alarm = _start_alarm(time_limit)  # inside: a tiny limit may fire at once
+        watchdog = _start_watchdog(time_limit, args) if argv is None else None  # the process only
         if debug:  # numpy's floating-point warnings shown: they point at a cause to fix
             return COMMANDS[args.command](args)
         with np.errstate(all="ignore"):
@@ -313,7 +314,7 @@ def _start_watchdog(seconds: float, args):
     import os
     import threading
 
-    if not seconds:
+    if not 0 < seconds <= _FOREVER:
         return None
 
     def stop():
@@ -333,7 +334,8 @@ def _start_alarm(seconds: float):
     import signal
     import threading
 
-    if not seconds or not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread():
+    if (not 0 < seconds <= _FOREVER or not hasattr(signal, "setitimer")
+            or threading.current_thread() is not threading.main_thread()):
         return None
     previous = signal.signal(signal.SIGALRM, _on_alarm)
     signal.setitimer(signal.ITIMER_REAL, seconds)

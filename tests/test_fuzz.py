@@ -21,6 +21,7 @@ sums them).
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import io
 import json
 import os
@@ -66,11 +67,12 @@ def run(argv: list[str]) -> tuple[int, str, str, float]:
     return rc, out.getvalue(), err.getvalue(), seconds
 
 
-def check_contract(argv, rc, out, err, seconds):
-    """The contract of every run, whatever the input."""
+def check_contract(argv, rc, out, err, seconds, may_stop=False):
+    """The contract of every run, whatever the input (``may_stop``: the
+    command line set its own time limit)."""
     assert rc in (0, 1, 2), (rc, err)
     assert "Traceback" not in err and "internal error" not in err, err
-    assert "stopped after" not in err, f"hang: {err}"
+    assert may_stop or "stopped after" not in err, f"hang: {err}"
     assert seconds < TIME_BOUND, f"{seconds:.1f} s"
     assert "Warning" not in err, err
     if rc == 2:
@@ -124,7 +126,8 @@ def _record(case, argv, rc, seconds, error=None):
     path = os.environ.get("FUZZ_STATS")
     if path:
         with open(path, "a") as fh:
-            fh.write(json.dumps({"base": case.base, "kind": case.kind, "where": case.where,
+            digest = hashlib.sha1(case.text.encode("utf-8", "surrogatepass")).hexdigest()[:12]
+            fh.write(json.dumps({"input": digest, "base": case.base, "kind": case.kind, "where": case.where,
                                  "command": argv[0], "rc": rc, "seconds": round(seconds, 3),
                                  "error": error}) + "\n")
 
@@ -365,3 +368,29 @@ def test_invariance(base, seed, transform, tmp_path_factory):
     commands = ["analyze"] + (["grasp"] if base in fuzzgen.GRASPS + fuzzgen.GEOMETRY else [])
     for command in commands:
         assert _answers(other, tmp, command) == _answers(doc, tmp, command), (command, transform)
+
+
+# -- hostile command lines ----------------------------------------------------------
+
+_TOKENS = st.sampled_from(["--", "-", "", "nan", "inf", "-inf", "1e308", "1e-320", "0", "-0", "1,2",
+                           "1,,2", ",", "1e100,0,0,0,0,1e100", "0.01,-0.02,0,0,0,0.1", "x" * 300,
+                           "--json", "--exact", "--debug", "--qdot", "--twist", "\x00", "é", "10**9"])
+
+
+@settings(max_examples=30 if FAST else 500)
+@given(command=st.sampled_from(["analyze", "velocity", "grasp", "check", "contacts"]),
+       option=st.sampled_from(["--twist", "--qdot", "--rtol", "--max-bytes", "--time-limit", "--write"]),
+       values=st.lists(_TOKENS, min_size=0, max_size=3))
+def test_hostile_command_lines(command, option, values, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("argv")
+    f = str(fuzzgen.CATALOG / "grasp_three_finger_sphere.yaml")
+    if option == "--write":
+        values = [str(tmp / v.replace("\x00", "").replace("/", "_")) if v and v[0] != "-" else v
+                  for v in values]
+    argv = [command, f, option] + values
+    try:
+        rc, out, err, seconds = run(argv)
+    except ValueError as exc:  # an embedded NUL never reaches main through a real shell
+        assert "\x00" in "".join(argv), exc
+        return
+    check_contract(argv, rc, out, err, seconds, may_stop=option == "--time-limit")

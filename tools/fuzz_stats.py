@@ -12,11 +12,17 @@ import sys
 
 def main(path: str) -> None:
     rows = [json.loads(line) for line in open(path) if line.strip()]
-    inputs = {(r["base"], r["kind"], r["where"]) for r in rows}
+    inputs = {r.get("input", (r["base"], r["kind"], r["where"])) for r in rows}
     by_rc = collections.Counter(r["rc"] for r in rows)
+    per_input = collections.defaultdict(set)
+    for r in rows:
+        per_input[r.get("input")].add(r["rc"])
+    refused_everywhere = sum(1 for v in per_input.values() if v == {2})
+    accepted_somewhere = sum(1 for v in per_input.values() if v & {0, 1})
     errors = [r for r in rows if r["error"] and "hang" not in r["error"]]
     hangs = [r for r in rows if r["error"] and "hang" in r["error"]]
-    print(f"runs {len(rows)} (distinct mutation sites {len(inputs)})")
+    print(f"distinct inputs {len(inputs)}: refused by every command {refused_everywhere}, "
+          f"accepted by at least one {accepted_somewhere}; command runs {len(rows)}")
     print(f"refused (exit 2) {by_rc[2]}, accepted (exit 0) {by_rc[0]}, check mismatch (exit 1) {by_rc[1]}")
     print(f"internal errors {len(errors)}, hangs {len(hangs)}")
     print("by mutation:", dict(collections.Counter(r["kind"] for r in rows)))
