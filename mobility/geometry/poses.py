@@ -44,6 +44,13 @@ __all__ = [
 #: Tolerance on orthonormality and determinant of a given rotation matrix.
 ORTHO_TOL = 1e-6
 
+#: The scale range of geometry (docs/format.md): shape sizes in
+#: [GEOMETRY_MIN, GEOMETRY_MAX] and pose positions within GEOMETRY_MAX. Contact
+#: detection (python-fcl) works with absolute tolerances: the catalog's geometry
+#: files give the same answers ×1e±6, but not all of them ×1e-10 or ×1e20.
+GEOMETRY_MIN = 1e-6
+GEOMETRY_MAX = 1e6
+
 _POSE_KEYS = ("position", "rotation", "rpy", "quat")
 _ROTATION_KEYS = ("rotation", "rpy", "quat")
 
@@ -228,6 +235,10 @@ def parse_pose(value: Any, *, file: str, place: str, planar: bool = False, numbe
         if pos is None:
             what = "a list of 2 or 3 finite numbers" if planar else "a list of three finite numbers [x, y, z]"
             raise InputError(file, f"{place}.position", what, repr(value["position"]))
+        if max(abs(v) for v in pos) > GEOMETRY_MAX:
+            raise InputError(file, f"{place}.position",
+                             f"coordinates within {GEOMETRY_MAX:g} (the geometry scale of docs/format.md)",
+                             repr(value["position"]))
         p[: len(pos)] = pos
 
     R = np.eye(3)

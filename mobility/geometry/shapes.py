@@ -29,9 +29,8 @@ from typing import Any
 import numpy as np
 
 from mobility.errors import InputError
-from mobility.literals import MAGNITUDE_LIMIT
 
-from .poses import Pose, _finite_number
+from .poses import GEOMETRY_MAX, GEOMETRY_MIN, Pose, _finite_number
 
 __all__ = [
     "Shape",
@@ -144,8 +143,9 @@ class Shape:
 # --------------------------------------------------------------------------- parsing
 
 def _positive(x: Any, number=None, place: str = "") -> float | None:
+    """A size: finite, within the geometry scale [GEOMETRY_MIN, GEOMETRY_MAX], else None."""
     f = _finite_number(x, number, place)
-    return f if f is not None and f > 0 else None
+    return f if f is not None and GEOMETRY_MIN <= f <= GEOMETRY_MAX else None
 
 
 #: The mesh budget (docs/format.md): a mesh file's size and its triangle count,
@@ -192,8 +192,11 @@ def load_mesh(path: pathlib.Path, *, scale: float = 1.0) -> Shape:
         raise ValueError("no triangles in the file")
     if len(F) > MESH_MAX_TRIANGLES:
         raise ValueError(f"{len(F):,} triangles, above the mesh limit of {MESH_MAX_TRIANGLES:,}")
-    if not np.all(np.isfinite(V)) or np.abs(V).max() > MAGNITUDE_LIMIT:
-        raise ValueError(f"vertex coordinates not finite or above {MAGNITUDE_LIMIT:g} in magnitude")
+    if not np.all(np.isfinite(V)) or np.abs(V).max() > GEOMETRY_MAX:
+        raise ValueError(f"vertex coordinates not finite or above {GEOMETRY_MAX:g} in magnitude "
+                         "(the geometry scale of docs/format.md)")
+    if float((V.max(axis=0) - V.min(axis=0)).max()) < GEOMETRY_MIN:
+        raise ValueError(f"a mesh smaller than {GEOMETRY_MIN:g} (the geometry scale of docs/format.md)")
     return Shape.mesh(V, F, path=path)
 
 
@@ -206,7 +209,8 @@ def _parse_mesh(value: Any, *, file: str, place: str, base_dir: pathlib.Path, nu
             if key not in ("path", "scale"):
                 raise InputError(file, f"{where}.{key}", "one of the mesh keys path, scale", repr(key))
         if "scale" in value:
-            s = _positive(value["scale"], number, f"{where}.scale")
+            s = _finite_number(value["scale"], number, f"{where}.scale")
+            s = s if s is not None and s > 0 else None
             if s is None:
                 raise InputError(file, f"{where}.scale", "a positive finite number", repr(value["scale"]))
             scale = s
