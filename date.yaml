@@ -1,2 +1,0 @@
-bodies: [ground, a]
-name: 2001-13-45

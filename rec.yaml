@@ -1,1 +1,0 @@
-bodies: &x [ground, *x]

@@ -1,3 +1,0 @@
-? [a, b]
-: 1
-bodies: [ground]
