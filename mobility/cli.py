@@ -15,6 +15,7 @@ __all__ = ["main"]
 
 EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED, EXIT_INTERNAL = 0, 1, 2, 3
 TIME_LIMIT = 60.0  # seconds a command may run (--time-limit), docs/cli.md
+_FOREVER = 1e6  # a longer limit (inf included) is no limit
 
 
 class _TimeLimit(BaseException):
@@ -27,8 +28,7 @@ def _on_alarm(signum, frame):
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # usage errors: one line, exit 2
-        self.print_usage(sys.stderr)
-        print(f"mobility: error: {message}", file=sys.stderr)
+        print(f"mobility: error: {message} (see: {self.prog} --help)", file=sys.stderr)
         raise SystemExit(EXIT_REFUSED)
 
 
@@ -38,7 +38,7 @@ def _global_options() -> argparse.ArgumentParser:
     g.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                    help="show the traceback of an internal error (and numpy's warnings)")
     g.add_argument("--max-bytes", type=int, metavar="N", default=argparse.SUPPRESS,
-                   help="largest mechanism file read, in bytes (default 8 MiB)")
+                   help="largest mechanism file read, in bytes (default 4 MiB)")
     g.add_argument("--time-limit", type=float, metavar="SECONDS", default=argparse.SUPPRESS,
                    help=f"stop a command running longer (default {TIME_LIMIT:g} s; 0: no limit)")
     return g
@@ -432,8 +432,10 @@ def main(argv=None) -> int:
     saved = fmt.MAX_BYTES
     if max_bytes is not None:
         fmt.MAX_BYTES = max_bytes
-    alarm = _start_alarm(time_limit)
+    alarm = watchdog = None
     try:
+        alarm = _start_alarm(time_limit)  # inside: a tiny limit may fire at once
+        watchdog = _start_watchdog(time_limit, args) if argv is None else None  # the process only
         if debug:  # numpy's floating-point warnings shown: they point at a cause to fix
             return COMMANDS[args.command](args)
         with np.errstate(all="ignore"):
@@ -462,7 +464,29 @@ def main(argv=None) -> int:
         return EXIT_INTERNAL
     finally:
         _stop_alarm(alarm)
+        if watchdog is not None:
+            watchdog.cancel()
         fmt.MAX_BYTES = saved
+
+
+def _start_watchdog(seconds: float, args):
+    """A thread that ends the process 10 s after the time limit: SIGALRM waits
+    for a long call into compiled code (a large SVD) to return, this does not."""
+    import os
+    import threading
+
+    if not 0 < seconds <= _FOREVER:
+        return None
+
+    def stop():
+        print(f"mobility: error: {_where(None, args)[1]}: stopped after {seconds:g} s, the time "
+              "limit (raise it with --time-limit SECONDS, 0 for none)", file=sys.stderr, flush=True)
+        os._exit(EXIT_REFUSED)
+
+    timer = threading.Timer(seconds + 10.0, stop)
+    timer.daemon = True
+    timer.start()
+    return timer
 
 
 def _start_alarm(seconds: float):
@@ -471,7 +495,8 @@ def _start_alarm(seconds: float):
     import signal
     import threading
 
-    if not seconds or not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread():
+    if (not 0 < seconds <= _FOREVER or not hasattr(signal, "setitimer")
+            or threading.current_thread() is not threading.main_thread()):
         return None
     previous = signal.signal(signal.SIGALRM, _on_alarm)
     signal.setitimer(signal.ITIMER_REAL, seconds)
