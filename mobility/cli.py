@@ -99,7 +99,7 @@ def cmd_analyze(args) -> int:
     if not (0 < rtol < 1):
         raise InputError("<command line>", "--rtol", "a tolerance between 0 and 1", repr(args.rtol))
     models = [load_model(f) for f in args.files]  # refuse before computing anything
-    results = [analyze(m, exact=args.exact, rtol=rtol) for m in models]
+    results = [analyze(m, exact=args.exact, rtol=rtol, progress=True) for m in models]
     if args.json:
         _emit_json([r.to_dict(detail=args.detail) for r in results], len(results) > 1)
     else:

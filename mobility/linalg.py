@@ -17,6 +17,8 @@ References
 """
 from __future__ import annotations
 
+import os
+from contextlib import contextmanager
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -24,11 +26,58 @@ import numpy as np
 
 __all__ = ["RTOL", "RankInfo", "numeric_rank", "null_space", "independent_rows",
            "exact_rank", "exact_independent_rows", "orthonormal_complement", "canonical_basis",
-           "RowFactorization", "factor_rows"]
+           "RowFactorization", "factor_rows", "blas_threads", "BIG_MATRIX"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
 SMALL_KEPT = 1e-6
+BIG_MATRIX = 400_000  # entries (≈ 630 × 630): from here a factorisation gains from BLAS threads
+
+
+@contextmanager
+def blas_threads(entries: int = 0):
+    """Limit the BLAS threads (threadpoolctl) for the factorisations inside:
+    one thread for matrices below :data:`BIG_MATRIX` entries, where threads
+    only add synchronisation (many small SVDs with the default thread pool ran
+    5–24× slower than with one thread on a loaded 2-core machine), and every
+    idle core for a bigger one (:func:`big_matrix_threads`). Without
+    threadpoolctl, nothing changes.
+
+    >>> with blas_threads(10):
+    ...     float(np.linalg.svd(np.eye(3), compute_uv=False).sum())
+    3.0
+    """
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl is a dependency
+        yield
+        return
+    n = 1 if entries < BIG_MATRIX else big_matrix_threads()
+    with threadpool_limits(limits=n, user_api="blas"):
+        yield
+
+
+def big_matrix_threads() -> int:
+    """BLAS threads for one big factorisation: ``MOBILITY_THREADS`` if set, else
+    the cores left idle (usable cores minus the 1-minute load average, at least
+    one). On a busy machine a second BLAS thread that has to wait for a core
+    makes a big SVD several times slower (measured: comb of 400 cranks, 2-core
+    machine at load 15, 9.7 s with one thread, 68 s with two)."""
+    env = os.environ.get("MOBILITY_THREADS", "").strip()
+    if env:
+        try:
+            return max(1, int(env))
+        except ValueError:
+            pass
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # pragma: no cover - no load average
+        load = 0.0
+    return max(1, min(cores, int(cores - load + 0.5)))
 
 
 @dataclass(frozen=True)

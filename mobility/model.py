@@ -30,8 +30,12 @@ from functools import cached_property
 from fractions import Fraction
 from typing import Any
 
-import networkx as nx
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["Body", "Joint", "Contact", "Model", "QVec"]
 
@@ -157,10 +161,12 @@ class Model:
         """Name → :class:`Contact`."""
         return {c.name: c for c in self.contacts}
 
-    def graph(self) -> nx.MultiGraph:
+    def graph(self) -> "nx.MultiGraph":
         """The body–joint–contact graph: nodes are body names (attribute
         ``body``), edges are joints and contacts keyed by name (attributes
         ``kind`` = ``"joint"`` or ``"contact"`` and ``item``)."""
+        import networkx as nx  # imported here: the mechanism analysis does not need it
+
         g = nx.MultiGraph()
         for b in self.bodies:
             g.add_node(b.name, body=b)

@@ -30,7 +30,9 @@ References
 from __future__ import annotations
 
 import re
+import sys
 from collections import Counter
+from contextlib import nullcontext
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -40,8 +42,8 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, exact_independent_rows, exact_rank, factor_rows,
-                             null_space, numeric_rank)
+from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, exact_independent_rows,
+                             exact_rank, factor_rows, null_space, numeric_rank)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
 from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
@@ -322,7 +324,7 @@ def _point_names(model: Model) -> NamedPoints:
     return NamedPoints(names)
 
 
-def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityResult:
+def analyze(model: Model, exact: bool = False, rtol: float = RTOL, progress: bool = False) -> MobilityResult:
     """Count, rank, dependent constraints, motions and idle freedoms of a model.
 
     Parameters
@@ -335,6 +337,9 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     rtol : float
         Relative tolerance of the floating-point rank (``σ > rtol·σ_max``), on
         the dimensionless Jacobian.
+    progress : bool
+        Show a progress bar on stderr (tqdm) when the analysis takes more than
+        two seconds.
 
     Examples
     --------
@@ -366,40 +371,28 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     point_names = _point_names(model)
-    for block in blocks:
-        A = system.block_matrix(block)
-        info = numeric_rank(A, rtol)
-        r = info.rank
-        float_total += r
-        if exact:
-            Aq = system.block_matrix(block, exact=True)
-            r = exact_rank(Aq)
-            info = numeric_rank(A, rtol, rank=r, svd=info.singular_values)
-            fac = factor_rows(A, info.tol, keep=exact_independent_rows(Aq))
-        else:
-            # One factorisation of the block gives the kept rows, every dependent
-            # row's coefficients, the self-stresses and the null space.
-            fac = factor_rows(A, info.tol)
-            if len(fac.keep) != r:  # greedy and SVD disagree: the rank decision is marginal
-                fac = factor_rows(A, info.tol, keep=_match_rank(A, fac.keep, r))
-                notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
-                             f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
-        keep = fac.keep
-        rank += r
-        block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
-                                     info.smallest_kept, info.largest_dropped, info.gap, info.clear))
-        for j, i in enumerate(fac.dependent):
-            dependent_rows.append(block.rows[i])
-            dependencies.append(_self_stress(system, block, keep, i, fac.coefficients[j], point_names))
-        block_motions.append((block, canonical_basis(fac.null)))
-        second.append(block_second_order(system, block, A, r, null=fac.null, stresses=fac.stresses))
-
+    with blas_threads(0):  # one BLAS thread for the many small blocks
+        for block in _progress(blocks, progress, "blocks"):
+            A = system.block_matrix(block)
+            with _threads_for(A):
+                r, fac, info, float_rank = _factor_block(system, block, A, exact, rtol, notes)
+            float_total += float_rank
+            rank += r
+            block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
+                                         info.smallest_kept, info.largest_dropped, info.gap, info.clear))
+            for j, i in enumerate(fac.dependent):
+                dependent_rows.append(block.rows[i])
+                dependencies.append(_self_stress(system, block, fac.keep, i, fac.coefficients[j], point_names))
+            block_motions.append((block, canonical_basis(fac.null)))
+            with _threads_for(A):
+                second.append(block_second_order(system, block, A, r, null=fac.null, stresses=fac.stresses))
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
     dependencies.sort(key=lambda dep: order[dep.row.index])
     mobility = freedoms - rank
     second_order = _second_order_summary(second, mobility)
-    motions, idle = _motions(system, model, blocks, anchor, floating, block_motions, point_names, rtol)
+    with blas_threads(0):
+        motions, idle = _motions(system, model, blocks, anchor, floating, block_motions, point_names, rtol)
     exact_info = None
     if exact:
         exact_info = {"rank": rank, "float_rank": float_total, "agrees": rank == float_total,
@@ -419,6 +412,44 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL) -> MobilityRe
         _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]
                                + [c.name for c in model.contacts]),
     )
+
+
+def _threads_for(A):
+    """All cores for a big block's factorisation (:func:`mobility.linalg.blas_threads`)."""
+    return blas_threads(A.size) if A.size >= BIG_MATRIX else nullcontext()
+
+
+def _progress(items, show: bool, what: str):
+    """``items``, with a tqdm bar on stderr when ``show``, stderr is a terminal,
+    there is more than one item and the loop lasts over two seconds."""
+    if not show or len(items) < 2 or not sys.stderr.isatty():
+        return items
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is a dependency
+        return items
+    return tqdm(items, desc=f"mobility: {what}", unit="", delay=2.0, leave=False, file=sys.stderr)
+
+
+def _factor_block(system, block, A, exact, rtol, notes):
+    """(rank, factorisation, rank evidence, floating rank) of one block: the
+    singular values for the rank and its evidence, then one factorisation for
+    the kept rows, the dependent rows' coefficients, the self-stresses and the
+    null space (:func:`mobility.linalg.factor_rows`)."""
+    info = numeric_rank(A, rtol)
+    r = float_rank = info.rank
+    if exact:
+        Aq = system.block_matrix(block, exact=True)
+        r = exact_rank(Aq)
+        info = numeric_rank(A, rtol, rank=r, svd=info.singular_values)
+        fac = factor_rows(A, info.tol, keep=exact_independent_rows(Aq))
+    else:
+        fac = factor_rows(A, info.tol)
+        if len(fac.keep) != r:  # greedy and SVD disagree: the rank decision is marginal
+            fac = factor_rows(A, info.tol, keep=_match_rank(A, fac.keep, r))
+            notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
+                         f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
+    return r, fac, info, float_rank
 
 
 def _second_order_summary(blocks, mobility) -> dict:
@@ -654,7 +685,7 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     distinct neighbours, in a block with a cycle through three or more bodies,
     that can move while every other body stays still."""
     d = system.d
-    g = system.body_graph()
+    g = system.adjacency()
     in_loop = set()
     for b in blocks:
         if len(b.bodies) + 1 >= 3:
@@ -666,7 +697,7 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
         touching_rows.setdefault(row.first, []).append(row.index)
         touching_rows.setdefault(row.second, []).append(row.index)
     for body in system.columns:
-        if body not in in_loop or g.degree(body) < 2:
+        if body not in in_loop or len(g[body]) < 2:
             continue
         touching = touching_rows[body]
         Wb = system.W[touching]

@@ -24,9 +24,13 @@ from collections import deque
 from dataclasses import dataclass
 from fractions import Fraction
 
-import networkx as nx
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.sparse as sp
+
+if TYPE_CHECKING:  # networkx and scipy.sparse are imported where used: the CLI starts faster
+    import networkx as nx
+    import scipy.sparse as sp
 
 from mobility import contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, unit_float
@@ -159,6 +163,8 @@ class ConstraintSystem:
     def jacobian(self) -> sp.csr_matrix:
         """The constraint Jacobian (m x d·n_moving), sparse: row i has +wᵢ in
         its second body's columns and −wᵢ in its first body's (none for ground)."""
+        import scipy.sparse as sp
+
         d = self.d
         ri, ci, vals = [], [], []
         for row, w in zip(self.rows, self.W):
@@ -195,12 +201,26 @@ class ConstraintSystem:
         return out
 
     # -- structure ----------------------------------------------------------
-    def body_graph(self) -> nx.Graph:
+    def body_graph(self) -> "nx.Graph":
+        """The body graph as a networkx ``Graph`` (one edge per pair of bodies
+        with equations between them)."""
+        import networkx as nx
+
         g = nx.Graph()
         g.add_nodes_from(b.name for b in self.model.bodies)
         for row in self.rows:
             g.add_edge(row.first, row.second)
         return g
+
+    def adjacency(self) -> dict:
+        """The body graph as ``{body: {neighbour: None}}``, bodies in file order and
+        neighbours in order of their first equation (the order networkx keeps)."""
+        adj: dict = {b.name: {} for b in self.model.bodies}
+        for row in self.rows:
+            if row.first != row.second:
+                adj.setdefault(row.first, {})[row.second] = None
+                adj.setdefault(row.second, {})[row.first] = None
+        return adj
 
     def blocks(self) -> tuple[list[Block], dict, list]:
         """The biconnected blocks, each with its root (the body nearer ground);
@@ -211,12 +231,12 @@ class ConstraintSystem:
         Returns ``(blocks, anchor, floating)`` with ``anchor[body] = (block index,
         root)`` for every moving body that lies in some block.
         """
-        g = self.body_graph()
+        g = self.adjacency()
         order = {b.name: b.index for b in self.model.bodies}
         edge_rows: dict = {}
         for row in self.rows:
             edge_rows.setdefault(frozenset((row.first, row.second)), []).append(row.index)
-        comps = [set(c) for c in nx.biconnected_components(g)]
+        comps = biconnected_components(g)
         # Only components with edges: isolated vertices have no block.
         comps = [c for c in comps if len(c) >= 2]
         vertex_blocks: dict = {}
@@ -235,7 +255,7 @@ class ConstraintSystem:
         anchor: dict = {}
         floating = []
         seen_vertices = set()
-        for comp in sorted(nx.connected_components(g), key=lambda c: min(order[v] for v in c)):
+        for comp in sorted(connected_components(g), key=lambda c: min(order[v] for v in c)):
             if self.model.ground in comp:
                 root = self.model.ground
             else:
@@ -287,6 +307,79 @@ class ConstraintSystem:
             f, m = w[:3], w[3:] * self.L
         at = np.zeros(3) if at is None else np.asarray(at, dtype=float)
         return np.concatenate([f, m + np.cross(self.c0 - at, f)])
+
+
+def connected_components(adj: dict) -> list:
+    """The connected components (sets of vertices) of a graph ``{v: {u: ...}}``."""
+    seen: set = set()
+    out = []
+    for start in adj:
+        if start in seen:
+            continue
+        comp, queue = {start}, deque([start])
+        seen.add(start)
+        while queue:
+            v = queue.popleft()
+            for u in adj[v]:
+                if u not in seen:
+                    seen.add(u)
+                    comp.add(u)
+                    queue.append(u)
+        out.append(comp)
+    return out
+
+
+def biconnected_components(adj: dict) -> list:
+    """The biconnected components (vertex sets of two or more vertices) of a
+    simple graph ``{v: {u: ...}}``, in the order networkx's
+    ``biconnected_components`` gives them: Hopcroft–Tarjan's depth-first search
+    with an edge stack, iterative (no recursion limit) and linear in the size
+    of the graph [J. Hopcroft, R. Tarjan, "Algorithm 447", CACM 16 (1973)].
+
+    >>> g = {"a": {"b": 0, "c": 0}, "b": {"a": 0, "c": 0}, "c": {"a": 0, "b": 0, "d": 0}, "d": {"c": 0}}
+    >>> [sorted(c) for c in biconnected_components(g)]
+    [['c', 'd'], ['a', 'b', 'c']]
+    """
+    visited: set = set()
+    out = []
+    for start in adj:
+        if start in visited:
+            continue
+        discovery = {start: 0}
+        low = {start: 0}
+        visited.add(start)
+        edge_stack: list = []
+        where: dict = {}  # tree edge -> its position on the edge stack
+        stack = [(start, start, iter(adj[start]))]
+        while stack:
+            grandparent, parent, children = stack[-1]
+            try:
+                child = next(children)
+                if grandparent == child:
+                    continue
+                if child in visited:
+                    if discovery[child] <= discovery[parent]:  # back edge
+                        low[parent] = min(low[parent], discovery[child])
+                        edge_stack.append((parent, child))
+                else:
+                    low[child] = discovery[child] = len(discovery)
+                    visited.add(child)
+                    stack.append((parent, child, iter(adj[child])))
+                    where[(parent, child)] = len(edge_stack)
+                    edge_stack.append((parent, child))
+            except StopIteration:
+                stack.pop()
+                if len(stack) > 1:
+                    if low[parent] >= discovery[grandparent]:
+                        ind = where[(grandparent, parent)]
+                        out.append({v for e in edge_stack[ind:] for v in e})
+                        del edge_stack[ind:]
+                    low[grandparent] = min(low[parent], low[grandparent])
+                elif stack:  # the root: each child subtree is a component
+                    ind = where[(grandparent, parent)]
+                    out.append({v for e in edge_stack[ind:] for v in e})
+                    del edge_stack[ind:]
+    return out
 
 
 def build_system(model: Model) -> ConstraintSystem:
