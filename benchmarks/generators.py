@@ -11,10 +11,11 @@ measured apart from the analysis.
   its own base body, the bases joined in series by revolutes with axes along x
   (across the four-bars'). Mobility 2N, dependent 3N, 2N blocks (N four-bars,
   N single revolutes): 25 N rows × 24 N columns.
-- :func:`ladder` — planar: N cells stacked, each a rung carried on ``uprights``
-  parallel uprights of equal length (2 uprights: a parallelogram, 3: a double
-  parallelogram with one dependent equation). One biconnected block of
-  2·uprights·2·N rows; mobility N, dependent (uprights − 2)·N.
+- :func:`ladder` — planar: N cells stacked, each a rung carried on the rung
+  below by ``uprights`` parallel uprights of equal length (2 uprights: a
+  parallelogram, 3: a double parallelogram with one dependent equation). Each
+  rung is a cut vertex, so N planar blocks in series (4·uprights rows each);
+  mobility N, dependent (uprights − 2)·N.
 
 Examples
 --------

@@ -1,0 +1,149 @@
+"""The numeric machinery at scale (issue 11): one factorisation per block
+checked against independent computations (numpy's least squares and ranks,
+networkx's blocks), motions of big chains against the Jacobian, the compact
+output, and what `mobility analyze` imports. Timing targets are in
+benchmarks/bench_scale.py, not here."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.generators import chain, chain_model, comb_model, ladder_model, tree_model  # noqa: E402
+from mobility.linalg import factor_rows  # noqa: E402
+from mobility.mechanism.analysis import analyze  # noqa: E402
+from mobility.mechanism.constraints import biconnected_components, build_system, connected_components  # noqa: E402
+
+
+def _greedy_by_rank(A, tol):
+    """Independent reference for the kept rows: row i is kept when it raises
+    the rank of the rows before it (numpy's SVD rank)."""
+    keep, r = [], 0
+    for i in range(A.shape[0]):
+        ri = np.linalg.matrix_rank(A[keep + [i]], tol=tol)
+        if ri > r:
+            keep.append(i)
+            r = ri
+    return keep
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 10), st.integers(0, 8), st.integers(0, 2**31 - 1))
+def test_factor_rows_against_lstsq(rank, ncols, extra, seed):
+    rng = np.random.default_rng(seed)
+    rank = min(rank, ncols)
+    base = rng.standard_normal((rank, ncols))
+    mix = rng.standard_normal((rank + extra, rank))
+    mix[rng.random(mix.shape) < 0.3] = 0.0  # some rows depend on few others, some are zero
+    A = mix @ base
+    f = factor_rows(A, 1e-9 * max(1.0, np.linalg.norm(A, 2)))
+    assert f.keep == _greedy_by_rank(A, 1e-9 * max(1.0, np.linalg.norm(A, 2)))
+    assert sorted(f.keep + f.dependent) == list(range(A.shape[0]))
+    for j, i in enumerate(f.dependent):
+        x = np.linalg.lstsq(A[f.keep].T, A[i], rcond=None)[0]
+        assert np.allclose(f.coefficients[j], x, atol=1e-7 * max(1, np.abs(x).max(initial=0)))
+    assert np.allclose(f.stresses.T @ A, 0, atol=1e-8 * max(1, np.abs(A).max()))
+    assert f.null.shape == (ncols, ncols - len(f.keep))
+    assert np.allclose(A @ f.null, 0, atol=1e-8 * max(1, np.abs(A).max()))
+    assert np.allclose(f.null.T @ f.null, np.eye(f.null.shape[1]), atol=1e-10)
+
+
+def test_blocks_match_networkx():
+    nx = pytest.importorskip("networkx")
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        n = int(rng.integers(1, 25))
+        g = nx.Graph()
+        g.add_nodes_from(range(n))
+        adj = {v: {} for v in range(n)}
+        for _ in range(int(rng.integers(0, 45))):
+            a, b = (int(x) for x in rng.integers(0, n, 2))
+            if a != b:
+                g.add_edge(a, b)
+                adj[a][b] = adj[b][a] = None
+        assert biconnected_components(adj) == [set(c) for c in nx.biconnected_components(g)]
+        assert sorted(map(sorted, connected_components(adj))) == sorted(map(sorted, nx.connected_components(g)))
+
+
+def _check_motions(m, r):
+    """Every motion (carried bodies included) satisfies J t = 0."""
+    s = build_system(m)
+    J = s.jacobian()
+    d = s.d
+    for mot in r.motions:
+        vec = np.zeros(J.shape[1])
+        for k, b in enumerate(s.columns):
+            if b in mot.twists:
+                t = mot.twists[b]
+                if d == 3:
+                    t = np.r_[t[:2], 0, 0, 0, t[5]]
+                v0 = t[:3] - np.cross(t[3:], m.body(b).origin)
+                v_c0 = (v0 + np.cross(t[3:], s.c0)) / s.L
+                vec[d * k:d * k + d] = np.r_[v_c0[:2], t[5]] if d == 3 else np.r_[v_c0, t[3:]]
+        assert np.linalg.norm(J @ vec) < 1e-9 * max(1, np.linalg.norm(vec))
+    # and the motions span the null space: mobility = number of motions
+    assert len(r.motions) == r.mobility
+
+
+def test_generators_closed_forms_and_motions():
+    for n in (3, 12):
+        m = comb_model(n)
+        r = analyze(m)
+        assert (r.count, r.mobility, r.dependent, len(r.blocks)) == (2 - n, 1, n - 1, 1)
+        _check_motions(m, r)
+        m = chain_model(n)
+        r = analyze(m)
+        assert (r.mobility, r.dependent, len(r.blocks), r.constraints) == (2 * n, 3 * n, 2 * n, 25 * n)
+        _check_motions(m, r)
+    m = ladder_model(4)
+    r = analyze(m)
+    assert (r.mobility, r.dependent, len(r.blocks)) == (4, 4, 4)
+    _check_motions(m, r)
+
+
+def test_trees():
+    for shape, n, mob in (("serial", 60, 60), ("star", 80, 80), ("floating", 40, 240)):
+        m = tree_model(n, shape)
+        r = analyze(m)
+        assert (r.mobility, r.dependent) == (mob, 0)
+        _check_motions(m, r)
+
+
+def test_repeated_patterns_once_in_text_and_json(tmp_path):
+    f = tmp_path / "chain5.yaml"
+    f.write_text(chain(5))
+    run = [sys.executable, "-m", "mobility", "analyze"]
+    out = json.loads(subprocess.run(run + ["--json", str(f)], capture_output=True, text=True, check=True).stdout)
+    assert len(out["dependent_constraints"]) == out["dependent"] == 15
+    assert [(d["component"], d["count"]) for d in out["dependencies"]] == [
+        ("force along z", 5), ("moment about x", 5), ("moment about y", 5)]
+    assert [w["source"] for w in out["dependencies"][0]["where"]] == [f"J{k}_3" for k in range(5)]
+    where = sorted((w["source"], w["component"]) for d in out["dependencies"] for w in d["where"])
+    assert where == sorted((d["source"], d["component"]) for d in out["dependent_constraints"])
+    carried = [c for mot in out["motions"] for c in mot.get("carried", [])]
+    assert sorted(c["bodies"] for c in carried) == [3, 7, 11, 15, 19]
+    full = json.loads(subprocess.run(run + ["--json", "--detail", str(f)], capture_output=True, text=True,
+                                     check=True).stdout)
+    assert len(full["dependencies"]) == 15 and "count" not in full["dependencies"][0]
+    assert sum(len(mot["bodies"]) for mot in full["motions"]) == 5 * 3 + 4 + 8 + 12 + 16 + 20
+    text = subprocess.run(run + [str(f)], capture_output=True, text=True, check=True).stdout
+    assert text.count("the same in each of 5 places") == 3
+    assert "and 19 bodies hanging from base0 move rigidly with it" in text
+
+
+def test_analyze_does_not_import_heavy_modules():
+    f = ROOT / "mechanisms" / "four_bar_planar.yaml"
+    code = ("import sys, io, contextlib\n"
+            "from mobility.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    assert main(['analyze', {str(f)!r}]) == 0\n"
+            "heavy = ['sympy', 'fcl', 'trimesh', 'scipy.optimize', 'networkx', 'scipy.sparse', 'clarabel']\n"
+            "print([m for m in heavy if m in sys.modules])\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
+    assert out.stdout.strip() == "[]"
