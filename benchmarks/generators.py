@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import yaml
 
-__all__ = ["comb", "comb_model", "chain", "chain_model", "ladder", "ladder_model", "to_model"]
+__all__ = ["comb", "comb_model", "chain", "chain_model", "ladder", "ladder_model", "to_model",
+           "tree_model", "sphere_grasp", "sphere_grasp_model"]
 
 
 def _R(name, a, b, point, axis=None):
@@ -139,3 +140,27 @@ def tree_dict(n: int, shape: str = "serial") -> dict:
 
 def tree_model(n: int, shape: str = "serial"):
     return to_model(tree_dict(n, shape))
+
+
+def sphere_grasp_dict(n: int, friction: float = 0.5) -> dict:
+    """A unit sphere held by ``n`` hard-finger contacts from ground, at points
+    spread by the Fibonacci lattice, normals into the sphere."""
+    import math
+    contacts = []
+    golden = math.pi * (3 - math.sqrt(5))
+    for i in range(n):
+        z = 1 - 2 * (i + 0.5) / n
+        rho = math.sqrt(max(0.0, 1 - z * z))
+        p = [round(rho * math.cos(golden * i), 6), round(rho * math.sin(golden * i), 6), round(z, 6)]
+        contacts.append({"name": f"c{i}", "model": "hard_finger", "bodies": ["ground", "ball"],
+                         "point": p, "normal": [-x for x in p], "friction": friction})
+    return {"name": f"sphere held by {n} hard fingers", "bodies": ["ground", {"name": "ball", "origin": [0, 0, 0]}],
+            "object": "ball", "contacts": contacts}
+
+
+def sphere_grasp(n: int, friction: float = 0.5) -> str:
+    return to_yaml(sphere_grasp_dict(n, friction))
+
+
+def sphere_grasp_model(n: int, friction: float = 0.5):
+    return to_model(sphere_grasp_dict(n, friction))

@@ -54,6 +54,8 @@ def analyze_grasp(model: Model, rtol: float = RTOL) -> GraspResult:
     :func:`mobility.grasp.matrices.check_grasp`).
     """
     from mobility.grasp.security import grasp_security
+    from mobility.linalg import blas_threads
 
-    gm = grasp_matrices(model)
-    return GraspResult(gm, grasp_classes(gm, rtol), grasp_security(gm, model))
+    with blas_threads(0):  # many small factorisations and LPs: one BLAS thread
+        gm = grasp_matrices(model)
+        return GraspResult(gm, grasp_classes(gm, rtol), grasp_security(gm, model))

@@ -165,14 +165,22 @@ def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
     return tuple(out)
 
 
+def _contact_columns(gm: GraspMatrices) -> list:
+    """Per contact, the indices of its columns of G (``component_of`` is
+    recomputed from H on every access: read it once)."""
+    comp = gm.component_of
+    return [np.flatnonzero(comp == i) for i in range(gm.n_c)]
+
+
 def _words_graspable(gm: GraspMatrices, B) -> tuple:
     out = []
+    columns = _contact_columns(gm)
     for k in range(B.shape[1]):
         lam = B[:, k]
         parts = []
         for i in range(gm.n_c):
-            sl = gm.component_of == i
-            if not np.any(np.abs(lam[sl]) > 1e-9 * np.abs(lam).max()):
+            sl = columns[i]
+            if not len(sl) or not np.any(np.abs(lam[sl]) > 1e-9 * np.abs(lam).max()):
                 continue
             wrench = gm.G[:, sl] @ lam[sl]   # this contact's wrench on the object, at its origin
             parts.append(f"{gm.contacts[i]}: {describe_wrench(embed_planar(wrench), at=gm.origin, point_names=gm.point_names)}")
@@ -192,9 +200,10 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
                    f"{'them' if len(on) > 1 else 'it'} at all "
                    f"({', '.join(np.array(gm.component_labels)[fixed])}), and contact forces there "
                    "load no joint")
+    columns = _contact_columns(gm)
     for k in range(n_fixed, B.shape[1]):
         mu = B[:, k]
-        on = [c for c in gm.contacts if np.any(np.abs(mu[gm.component_of == gm.contacts.index(c)]) > 1e-9)]
+        on = [c for c, sl in zip(gm.contacts, columns) if np.any(np.abs(mu[sl]) > 1e-9)]
         out.append(f"the hand cannot move {', '.join(on)} along {terms(mu, gm.component_labels)}: "
                    "contact forces along it load no joint, the hand's structure bears them")
     return tuple(out)
@@ -207,7 +216,8 @@ def _left_null_J(gm: GraspMatrices, Js: np.ndarray, rank: int, dc: np.ndarray):
     Those rows of J are zero by construction, so N(Jᵀ) = span(their unit
     vectors) ⊕ (its part on the other components); the split needs no
     further rank decision (the dimensions are known)."""
-    fixed = np.array([gm.immobile[i] for i in gm.component_of], dtype=bool)
+    immobile = gm.immobile  # a property that recomputes: read it once
+    fixed = np.array([immobile[i] for i in gm.component_of], dtype=bool)
     N = null_space(Js.T, rank)
     k_fixed = int(fixed.sum())
     rest = N[~fixed]
