@@ -1,0 +1,249 @@
+"""Scale benchmark of issue 11: every table with its baseline measured in the
+same run (CPU seconds of this process, medians of ``--repeat`` runs).
+
+    python benchmarks/bench_scale.py            # everything (several minutes)
+    python benchmarks/bench_scale.py --quick    # smaller sizes, for a look
+    python benchmarks/bench_scale.py chain comb # some tables only
+
+Tables: ``chain`` (N parallelograms in series: analyze against one dense SVD of
+the whole Jacobian, growth exponents), ``comb`` (one big block: analyze against
+one dense SVD and one pivoted QR of that block), ``threads`` (the default BLAS
+threads against one thread and all cores), ``trees``, ``exact`` (``--exact``
+against the float analysis), ``output`` (JSON size), ``startup`` (wall time of
+``mobility analyze`` on a small file) and ``grasp`` (form closure, frictional
+form closure, force closure and quality at 64 and 256 hard fingers).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.generators import (chain_model, comb_model, sphere_grasp_model,  # noqa: E402
+                                   tree_model)
+from mobility.mechanism.analysis import analyze  # noqa: E402
+from mobility.mechanism.constraints import build_system  # noqa: E402
+
+
+def cpu(f, repeat=1):
+    """Median CPU seconds of f() and its last result."""
+    times, out = [], None
+    for _ in range(repeat):
+        t = time.process_time()
+        out = f()
+        times.append(time.process_time() - t)
+    return statistics.median(times), out
+
+
+def one_thread():
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def exponent(sizes, times):
+    return [math.log(times[i + 1] / times[i]) / math.log(sizes[i + 1] / sizes[i]) if times[i] > 0 else float("nan")
+            for i in range(len(sizes) - 1)]
+
+
+def table(title, head, rows):
+    print(f"\n## {title}\n")
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for r in rows:
+        print("| " + " | ".join(str(x) for x in r) + " |")
+    sys.stdout.flush()
+
+
+def bench_chain(sizes, dense_upto, repeat):
+    rows, ts = [], []
+    for n in sizes:
+        m = chain_model(n)
+        t, r = cpu(lambda: analyze(m), repeat)
+        ts.append(t)
+        J = build_system(m).jacobian()
+        dense = ""
+        ratio = ""
+        if n <= dense_upto:
+            with one_thread():
+                td, s = cpu(lambda: np.linalg.svd(J.toarray(), compute_uv=False))
+            rank = int(np.sum(s > 1e-9 * s[0]))
+            assert rank == r.rank, (rank, r.rank)
+            dense, ratio = f"{td:.2f}", f"{td / t:.0f}× faster"
+        rows.append([n, f"{J.shape[0]} × {J.shape[1]}", len(r.blocks), f"{t:.2f}", dense, ratio])
+    ex = exponent(sizes, ts)
+    for i, e in enumerate(ex):
+        rows[i + 1].append(f"{e:.2f}")
+    rows[0].append("")
+    table("chain of N parallelograms (one-thread dense SVD of the whole Jacobian as baseline)",
+          ["N", "rows × cols", "blocks", "analyze (s)", "dense SVD (s)", "ratio", "growth exponent"], rows)
+
+
+def bench_comb(sizes, repeat):
+    import scipy.linalg
+
+    rows = []
+    for n in sizes:
+        m = comb_model(n)
+        s = build_system(m)
+        (block,), _, _ = s.blocks()
+        A = s.block_matrix(block)
+        with one_thread():
+            t_svd, sv = cpu(lambda: np.linalg.svd(A, compute_uv=False), repeat)
+            t_qr, _ = cpu(lambda: scipy.linalg.qr(A, pivoting=True, mode="r"), repeat)
+            t, r = cpu(lambda: analyze(m), repeat)
+        assert r.dependent == n - 1 and r.mobility == 1 and len(r.dependencies) == n - 1
+        rows.append([n, f"{A.shape[0]} × {A.shape[1]}", r.dependent, f"{t:.2f}", f"{t_svd:.2f}", f"{t_qr:.2f}",
+                     f"{t / t_svd:.2f}×", f"{t / t_qr:.2f}×"])
+    table("comb of N + 1 cranks: one block (one BLAS thread); analyze names every dependent and its self-stress",
+          ["N", "block", "dependent", "analyze (s)", "SVD of block (s)", "pivoted QR (s)", "analyze / SVD",
+           "analyze / QR"], rows)
+
+
+def bench_threads(n, repeat):
+    from threadpoolctl import threadpool_limits
+
+    from mobility.linalg import big_matrix_threads
+    m = comb_model(n)
+    c = chain_model(n // 2)
+    out = []
+    for label, env in (("default (chooses)", None), ("one thread", "1"), ("all cores", str(os.cpu_count()))):
+        if env is None:
+            os.environ.pop("MOBILITY_THREADS", None)
+        else:
+            os.environ["MOBILITY_THREADS"] = env
+        with threadpool_limits(limits=os.cpu_count(), user_api="blas"):
+            t1 = time.perf_counter()
+            analyze(m)
+            w1 = time.perf_counter() - t1
+            t2 = time.perf_counter()
+            analyze(c)
+            w2 = time.perf_counter() - t2
+        out.append([label, big_matrix_threads(), f"{w1:.2f}", f"{w2:.2f}"])
+    os.environ.pop("MOBILITY_THREADS", None)
+    table(f"BLAS threads (wall seconds; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)",
+          ["setting", "threads for a big block", f"comb {n}", f"chain {n // 2}"], out)
+
+
+def bench_trees(repeat):
+    rows = []
+    for shape, n in (("serial", 1000), ("star", 5000), ("floating", 5000)):
+        m = tree_model(n, shape)
+        t, r = cpu(lambda: analyze(m), repeat)
+        rows.append([f"{shape} {n}", r.mobility, len(r.blocks), f"{t:.2f}", f"{1e3 * t / n:.2f}"])
+    table("trees", ["tree", "mobility", "blocks", "analyze (s)", "ms per body"], rows)
+
+
+def bench_exact(sizes, repeat):
+    analyze(comb_model(2), exact=True)  # sympy's import out of the timing
+    rows = []
+    for name, gen, n in [("comb", comb_model, k) for k in sizes] + [("chain", chain_model, k) for k in sizes]:
+        m = gen(n)
+        tf, rf = cpu(lambda: analyze(m), repeat)
+        te, re_ = cpu(lambda: analyze(m, exact=True), 1)
+        assert re_.rank == rf.rank and re_.exact["agrees"]
+        rows.append([f"{name} {n}", f"{tf:.2f}", f"{te:.2f}", f"{te / tf:.1f}×"])
+    table("--exact against the float analysis", ["model", "float (s)", "exact (s)", "ratio"], rows)
+
+
+def bench_output(n):
+    m = chain_model(n)
+    r = analyze(m)
+    t0 = time.process_time()
+    default = json.dumps(r.to_dict(), indent=2)
+    t_default = time.process_time() - t0
+    small = chain_model(50)
+    rs = analyze(small)
+    d50 = len(json.dumps(rs.to_dict(detail=True), indent=2))
+    c50 = len(json.dumps(rs.to_dict(), indent=2))
+    table("output size (JSON, indent 2)",
+          ["model", "default", "--detail", "encode default (s)"],
+          [[f"chain {n}", f"{len(default) / 1e6:.2f} MB", "(not built: grows as N²)", f"{t_default:.2f}"],
+           ["chain 50", f"{c50 / 1e3:.0f} kB", f"{d50 / 1e3:.0f} kB", ""]])
+
+
+def bench_startup(repeat):
+    f = ROOT / "mechanisms" / "four_bar_planar.yaml"
+    walls = []
+    for _ in range(max(3, repeat)):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "mobility", "analyze", str(f)], check=True, capture_output=True)
+        walls.append(time.perf_counter() - t)
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import numpy"], check=True)
+    numpy_only = time.perf_counter() - t
+    table("startup (wall seconds)", ["command", "median", "python -c 'import numpy' alone"],
+          [["mobility analyze four_bar_planar.yaml", f"{statistics.median(walls):.2f}", f"{numpy_only:.2f}"]])
+
+
+def bench_grasp(sizes):
+    from mobility.grasp import closure as cl
+    from mobility.grasp import quality as ql
+    from mobility.grasp import security as se
+    from mobility.grasp.classes import grasp_classes
+    from mobility.grasp.matrices import grasp_matrices
+    from mobility.linalg import blas_threads
+
+    rows = []
+    for n in sizes:
+        m = sphere_grasp_model(n)
+        with blas_threads(0):
+            t_m, gm = cpu(lambda: grasp_matrices(m))
+            t_c, _ = cpu(lambda: grasp_classes(gm))
+            Gs, Js = gm.dimensionless()
+            bs, _ = se._blocks(gm, m, scaled=True)
+            bw, _ = se._blocks(gm, m, scaled=False)
+            t_f, _ = cpu(lambda: cl.form_closure(cl.normal_columns(Gs, bs)))
+            t_ffc, _ = cpu(lambda: cl.frictional_form_closure(Gs, bs, method="exact"))
+            t_fc, _ = cpu(lambda: cl.force_closure(Gs, Js, bs))
+            t_q, _ = cpu(lambda: ql.epsilon(gm.G, bw, norm="L1", edges=8, torque_scale=1.0))
+            t_all, _ = cpu(lambda: se.grasp_security(gm, m))
+        rows.append([n, f"{t_m + t_c:.2f}", f"{t_f:.3f}", f"{t_ffc:.3f}", f"{t_fc:.3f}", f"{t_q:.2f}",
+                     f"{t_all:.2f}"])
+    table("grasps: a sphere held by N hard fingers (CPU s, one BLAS thread)",
+          ["contacts", "matrices + classes", "form closure", "frictional form closure", "force closure",
+           "quality ε (L1, hull)", "security in all"], rows)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("tables", nargs="*", default=["chain", "comb", "threads", "trees", "exact", "output",
+                                                  "startup", "grasp"])
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--repeat", type=int, default=3)
+    a = p.parse_args(argv)
+    q = a.quick
+    print(f"# bench_scale ({os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f})")
+    for name in a.tables:
+        if name == "chain":
+            bench_chain([50, 100, 200] if q else [100, 200, 400, 800], 100 if q else 200, a.repeat)
+        elif name == "comb":
+            bench_comb([100, 200] if q else [200, 400, 800, 1600], 1 if q else a.repeat)
+        elif name == "threads":
+            bench_threads(200 if q else 400, a.repeat)
+        elif name == "trees":
+            bench_trees(1)
+        elif name == "exact":
+            bench_exact([10, 20] if q else [25, 50], 1)
+        elif name == "output":
+            bench_output(100 if q else 400)
+        elif name == "startup":
+            bench_startup(a.repeat)
+        elif name == "grasp":
+            bench_grasp([16, 64] if q else [64, 256])
+        else:
+            p.error(f"unknown table {name}")
+
+
+if __name__ == "__main__":
+    main()
