@@ -85,7 +85,9 @@ def bench_chain(sizes, dense_upto, repeat):
     for i, e in enumerate(ex):
         rows[i + 1].append(f"{e:.2f}")
     rows[0].append("")
-    table("chain of N parallelograms (one-thread dense SVD of the whole Jacobian as baseline)",
+    fit = float(np.polyfit(np.log(sizes), np.log(ts), 1)[0]) if len(sizes) > 1 else float("nan")
+    table(f"chain of N parallelograms (one-thread dense SVD of the whole Jacobian as baseline); "
+          f"least-squares growth exponent over all N: {fit:.2f}",
           ["N", "rows × cols", "blocks", "analyze (s)", "dense SVD (s)", "ratio", "growth exponent"], rows)
 
 
@@ -105,6 +107,7 @@ def bench_comb(sizes, repeat):
         assert r.dependent == n - 1 and r.mobility == 1 and len(r.dependencies) == n - 1
         rows.append([n, f"{A.shape[0]} × {A.shape[1]}", r.dependent, f"{t:.2f}", f"{t_svd:.2f}", f"{t_qr:.2f}",
                      f"{t / t_svd:.2f}×", f"{t / t_qr:.2f}×"])
+        print("  comb", " | ".join(str(x) for x in rows[-1]), file=sys.stderr, flush=True)
     table("comb of N + 1 cranks: one block (one BLAS thread); analyze names every dependent and its self-stress",
           ["N", "block", "dependent", "analyze (s)", "SVD of block (s)", "pivoted QR (s)", "analyze / SVD",
            "analyze / QR"], rows)
@@ -221,6 +224,7 @@ def main(argv=None):
                                                   "startup", "grasp"])
     p.add_argument("--quick", action="store_true")
     p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--comb", type=int, nargs="*", help="comb sizes (default 200 400 800 1600)")
     a = p.parse_args(argv)
     q = a.quick
     print(f"# bench_scale ({os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f})")
@@ -228,7 +232,7 @@ def main(argv=None):
         if name == "chain":
             bench_chain([50, 100, 200] if q else [100, 200, 400, 800], 100 if q else 200, a.repeat)
         elif name == "comb":
-            bench_comb([100, 200] if q else [200, 400, 800, 1600], 1 if q else a.repeat)
+            bench_comb(a.comb or ([100, 200] if q else [200, 400, 800, 1600]), 1 if q else a.repeat)
         elif name == "threads":
             bench_threads(200 if q else 400, a.repeat)
         elif name == "trees":

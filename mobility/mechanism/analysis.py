@@ -43,7 +43,7 @@ from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, buil
 from mobility.mechanism.causes import causes_of
 from mobility.joints import JOINT_TYPES
 from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, exact_independent_rows,
-                             exact_rank, factor_rows, null_space, numeric_rank)
+                             factor_rows, null_space, numeric_rank)
 from mobility.model import Model
 from mobility.mechanism.second_order import block_second_order
 from mobility.screws import NamedPoints, describe_twist, describe_wrench, wrench_screw
@@ -440,9 +440,10 @@ def _factor_block(system, block, A, exact, rtol, notes):
     r = float_rank = info.rank
     if exact:
         Aq = system.block_matrix(block, exact=True)
-        r = exact_rank(Aq)
+        keep = exact_independent_rows(Aq)  # one exact elimination: the pivots give the rank too
+        r = len(keep)
         info = numeric_rank(A, rtol, rank=r, svd=info.singular_values)
-        fac = factor_rows(A, info.tol, keep=exact_independent_rows(Aq))
+        fac = factor_rows(A, info.tol, keep=keep)
     else:
         fac = factor_rows(A, info.tol)
         if len(fac.keep) != r:  # greedy and SVD disagree: the rank decision is marginal
