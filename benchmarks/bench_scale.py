@@ -119,6 +119,7 @@ def bench_threads(n, repeat):
     from mobility.linalg import big_matrix_threads
     m = comb_model(n)
     c = chain_model(n // 2)
+    analyze(m)  # warm up (imports, thread pools)
     out = []
     for label, env in (("default (chooses)", None), ("one thread", "1"), ("all cores", str(os.cpu_count()))):
         if env is None:
