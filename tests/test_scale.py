@@ -143,7 +143,8 @@ def test_analyze_does_not_import_heavy_modules():
             "from mobility.cli import main\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
             f"    assert main(['analyze', {str(f)!r}]) == 0\n"
-            "heavy = ['sympy', 'fcl', 'trimesh', 'scipy.optimize', 'networkx', 'scipy.sparse', 'clarabel']\n"
+            "heavy = ['sympy', 'fcl', 'trimesh', 'scipy.optimize', 'networkx', 'scipy.sparse', 'clarabel',\n"
+            "         'tqdm', 'threadpoolctl']\n"
             "print([m for m in heavy if m in sys.modules])\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"

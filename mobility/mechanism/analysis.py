@@ -371,7 +371,7 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL, progress: boo
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     point_names = _point_names(model)
-    with blas_threads(0):  # one BLAS thread for the many small blocks
+    with _one_thread(system, blocks):  # one BLAS thread for the many small blocks
         for block in _progress(blocks, progress, "blocks"):
             A = system.block_matrix(block)
             with _threads_for(A):
@@ -391,7 +391,7 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL, progress: boo
     dependencies.sort(key=lambda dep: order[dep.row.index])
     mobility = freedoms - rank
     second_order = _second_order_summary(second, mobility)
-    with blas_threads(0):
+    with _one_thread(system, blocks):
         motions, idle = _motions(system, model, blocks, anchor, floating, block_motions, point_names, rtol)
     exact_info = None
     if exact:
@@ -412,6 +412,16 @@ def analyze(model: Model, exact: bool = False, rtol: float = RTOL, progress: boo
         _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]
                                + [c.name for c in model.contacts]),
     )
+
+
+def _one_thread(system, blocks):
+    """One BLAS thread (:func:`mobility.linalg.blas_threads`) unless the model is
+    so small that nothing is worth limiting (threadpoolctl costs 0.07 s to
+    import, a quarter of a small file's whole run; BLAS does not thread tiny
+    matrices anyway)."""
+    if len(blocks) <= 16 and len(system.rows) * system.d * len(system.columns) <= 40_000:
+        return nullcontext()
+    return blas_threads(0)
 
 
 def _threads_for(A):
