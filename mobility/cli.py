@@ -227,7 +227,7 @@ def cmd_analyze(args) -> int:
             print(f"mobility: error: {m}", file=sys.stderr)
             out.append({"file": str(f), "error": str(m)} if args.json else None)
             continue
-        r = analyze(m, exact=args.exact, rtol=rtol, finite=args.finite)
+        r = analyze(m, exact=args.exact, rtol=rtol, finite=args.finite, progress=True)
         out.append(r.to_dict(detail=args.detail) if args.json else mobility_text(r, m.file, detail=args.detail))
     if args.json:
         _emit_json(out, len(out) > 1)

@@ -69,8 +69,10 @@ def analyze_grasp(model: Model | str | os.PathLike, rtol: float = RTOL) -> Grasp
     :func:`mobility.grasp.matrices.check_grasp`).
     """
     from mobility.grasp.security import grasp_security
+    from mobility.linalg import blas_threads
     from mobility.mechanism.analysis import as_model
 
     model = as_model(model)
-    gm = grasp_matrices(model)
-    return GraspResult(gm, grasp_classes(gm, rtol), grasp_security(gm, model))
+    with blas_threads(0):  # many small factorisations and LPs: one BLAS thread
+        gm = grasp_matrices(model)
+        return GraspResult(gm, grasp_classes(gm, rtol), grasp_security(gm, model))

@@ -209,19 +209,26 @@ def _pairwise_squeezes(gm: GraspMatrices, B) -> np.ndarray:
     return B
 
 
+def _contact_columns(gm: GraspMatrices) -> list:
+    """Per contact, the indices of its columns of G (``component_of`` is
+    recomputed from H on every access: read it once)."""
+    comp = gm.component_of
+    return [np.flatnonzero(comp == i) for i in range(gm.n_c)]
+
+
 def _words_graspable(gm: GraspMatrices, B) -> tuple:
     """Each internal force in words, contact by contact: whether the contact
     pushes or pulls (the sign of its normal component), the line of its force,
     and a soft finger's torsion as a torsion about its normal."""
     out = []
-    component_of = gm.component_of  # computed once (a property over H)
+    columns = _contact_columns(gm)
     for k in range(B.shape[1]):
         lam = B[:, k]
         big = float(np.abs(lam).max())
         parts = []
         for i in range(gm.n_c):
-            sl = np.flatnonzero(component_of == i)
-            if not np.any(np.abs(lam[sl]) > 1e-9 * big):
+            sl = columns[i]
+            if not len(sl) or not np.any(np.abs(lam[sl]) > 1e-9 * big):
                 continue
             names = [gm.component_labels[m].split(".")[-1] for m in sl]
             force = [m for m, nm in zip(sl, names) if nm in ("n", "t", "o")]
@@ -254,10 +261,10 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
                    f"{'them' if len(on) > 1 else 'it'} at all "
                    f"({', '.join(np.array(gm.component_labels)[fixed])}), and contact forces there "
                    "load no joint")
-    component_of = gm.component_of  # computed once (a property over H)
+    columns = _contact_columns(gm)
     for k in range(n_fixed, B.shape[1]):
         mu = B[:, k]
-        on = [c for i, c in enumerate(gm.contacts) if np.any(np.abs(mu[component_of == i]) > 1e-9)]
+        on = [c for c, sl in zip(gm.contacts, columns) if np.any(np.abs(mu[sl]) > 1e-9)]
         out.append(f"the hand cannot move {', '.join(on)} along {terms(mu, gm.component_labels)}: "
                    "contact forces along it load no joint, the hand's structure bears them")
     return tuple(out)
@@ -270,7 +277,8 @@ def _left_null_J(gm: GraspMatrices, Js: np.ndarray, rank: int, dc: np.ndarray):
     Those rows of J are zero by construction, so N(Jᵀ) = span(their unit
     vectors) ⊕ (its part on the other components); the split needs no
     further rank decision (the dimensions are known)."""
-    fixed = np.array([gm.immobile[i] for i in gm.component_of], dtype=bool)
+    immobile = gm.immobile  # a property that recomputes: read it once
+    fixed = np.array([immobile[i] for i in gm.component_of], dtype=bool)
     N = null_space(Js.T, rank)
     k_fixed = int(fixed.sum())
     rest = N[~fixed]

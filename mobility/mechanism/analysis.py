@@ -31,7 +31,9 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 from collections import Counter
+from contextlib import nullcontext
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -42,8 +44,8 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (RTOL, canonical_basis, doubt_threshold, exact_field, exact_independent_rows,
-                             exact_rank, factor_rows, null_space, numeric_rank, written_step)
+from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, doubt_threshold, exact_field,
+                             exact_independent_rows, factor_rows, null_space, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.screws import wrench_screw
@@ -411,7 +413,7 @@ def as_model(model: Model | str | os.PathLike) -> Model:
 
 
 def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float = RTOL,
-            finite: bool = False) -> MobilityResult:
+            finite: bool = False, progress: bool = False) -> MobilityResult:
     """Count, rank, dependent constraints, motions and idle freedoms of a model.
 
     Parameters
@@ -428,6 +430,9 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     finite : bool
         Also bracket the finite mobility (:func:`mobility.mechanism.finite.finite_mobility`):
         the result's ``finite`` (JSON key ``finite``).
+    progress : bool
+        Show a progress bar on stderr (tqdm) when the analysis takes more than
+        two seconds.
 
     Examples
     --------
@@ -464,62 +469,50 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     step = written_step(written)
     algebraic = any(not isinstance(v, (int, Fraction)) for v in written)
     fields: set | None = set() if exact else None
-    for block in blocks:
-        A = system.block_matrix(block)
-        doubt = doubt_threshold(A.shape, step, system.L)
-        info = numeric_rank(A, rtol, small_kept=doubt)
-        r = info.rank
-        float_total += r
-        float_info = info
-        if exact:
-            Aq = system.block_matrix(block, exact=True)
-            r = exact_rank(Aq)
-            if fields is not None and algebraic:
-                fields.add(exact_field(Aq))
-            info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
-            fac = factor_rows(A, info.tol, keep=exact_independent_rows(Aq))
-        else:
-            # One factorisation of the block gives the kept rows, every dependent
-            # row's coefficients, the self-stresses and the null space.
-            fac = factor_rows(A, info.tol)
-            if len(fac.keep) != r:  # greedy and SVD disagree: the rank decision is marginal
-                fac = factor_rows(A, info.tol, keep=_match_rank(A, fac.keep, r))
-                notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
-                             f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
-        keep = fac.keep
-        rank += r
-        near = None
-        if not info.clear or r != float_info.rank:
-            near = near_pattern(model, [system.rows[k].source for k in block.rows], point_names.scale,
-                                doubt)
-        block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
-                                     info.smallest_kept, info.largest_dropped, info.gap, info.clear,
-                                     float_info.rank, float_info.gap, float_info.clear,
-                                     info.doubtful_kept, info.doubtful_dropped, doubt, near))
-        dep_local = list(fac.dependent)
-        counted = count_cause(len(block.rows), d * len(block.bodies), len(dep_local),
-                              dict.fromkeys(system.rows[k].source for k in block.rows))
-        beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
-        for j, i in enumerate(dep_local):
-            dependent_rows.append(block.rows[i])
-            dependencies.append(_self_stress(system, block, keep, i, fac.coefficients[j], point_names,
-                                             counted, beyond, doubt))
-        block_motions.append((block, canonical_basis(fac.null)))
-        if info.doubtful_dropped and len(block.rows) > r:
-            # the first-order space itself is in doubt: a second-order verdict on it would
-            # decide what the rank could not
-            second.append(SecondOrder(A.shape[1] - r, None, False,
-                                      "the rank is not clear-cut, so the second-order test is not run; "
-                                      "decide the rank first with --exact or exact geometry"))
-        else:
-            second.append(block_second_order(system, block, A, r, null=fac.null, stresses=fac.stresses))
-
+    with _one_thread(system, blocks):  # one BLAS thread for the many small blocks
+        for block in _progress(blocks, progress, "blocks"):
+            A = system.block_matrix(block)
+            doubt = doubt_threshold(A.shape, step, system.L)
+            with _threads_for(A):
+                r, fac, info, float_info = _factor_block(system, block, A, exact, rtol, notes, doubt,
+                                                         fields if algebraic else None)
+            float_total += float_info.rank
+            keep = fac.keep
+            rank += r
+            near = None
+            if not info.clear or r != float_info.rank:
+                near = near_pattern(model, [system.rows[k].source for k in block.rows], point_names.scale,
+                                    doubt)
+            block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
+                                         info.smallest_kept, info.largest_dropped, info.gap, info.clear,
+                                         float_info.rank, float_info.gap, float_info.clear,
+                                         info.doubtful_kept, info.doubtful_dropped, doubt, near))
+            dep_local = list(fac.dependent)
+            counted = count_cause(len(block.rows), d * len(block.bodies), len(dep_local),
+                                  dict.fromkeys(system.rows[k].source for k in block.rows))
+            beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
+            for j, i in enumerate(dep_local):
+                dependent_rows.append(block.rows[i])
+                dependencies.append(_self_stress(system, block, keep, i, fac.coefficients[j], point_names,
+                                                 counted, beyond, doubt))
+            block_motions.append((block, canonical_basis(fac.null)))
+            if info.doubtful_dropped and len(block.rows) > r:
+                # the first-order space itself is in doubt: a second-order verdict on it would
+                # decide what the rank could not
+                second.append(SecondOrder(A.shape[1] - r, None, False,
+                                          "the rank is not clear-cut, so the second-order test is not run; "
+                                          "decide the rank first with --exact or exact geometry"))
+            else:
+                with _threads_for(A):
+                    second.append(block_second_order(system, block, A, r, null=fac.null,
+                                                     stresses=fac.stresses))
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
     dependencies.sort(key=lambda dep: order[dep.row.index])
     mobility = freedoms - rank
     second_order = _second_order_summary(second, mobility)
-    motions, idle = _motions(system, model, blocks, anchor, floating, block_motions, point_names, rtol)
+    with _one_thread(system, blocks):
+        motions, idle = _motions(system, model, blocks, anchor, floating, block_motions, point_names, rtol)
     exact_info = None
     if exact:
         exact_info = {"rank": rank, "float_rank": float_total, "agrees": rank == float_total,
@@ -547,6 +540,59 @@ def _finite(model, rtol) -> dict:
     from mobility.mechanism.finite import finite_mobility
 
     return finite_mobility(model, rtol=rtol).to_dict()
+
+
+def _one_thread(system, blocks):
+    """One BLAS thread (:func:`mobility.linalg.blas_threads`) unless the model is
+    so small that nothing is worth limiting (threadpoolctl costs 0.07 s to
+    import, a quarter of a small file's whole run; BLAS does not thread tiny
+    matrices anyway)."""
+    if len(blocks) <= 16 and len(system.rows) * system.d * len(system.columns) <= 40_000:
+        return nullcontext()
+    return blas_threads(0)
+
+
+def _threads_for(A):
+    """All cores for a big block's factorisation (:func:`mobility.linalg.blas_threads`)."""
+    return blas_threads(A.size) if A.size >= BIG_MATRIX else nullcontext()
+
+
+def _progress(items, show: bool, what: str):
+    """``items``, with a tqdm bar on stderr when ``show``, stderr is a terminal,
+    there is more than one item and the loop lasts over two seconds."""
+    if not show or len(items) < 2 or not sys.stderr.isatty():
+        return items
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is a dependency
+        return items
+    return tqdm(items, desc=f"mobility: {what}", unit="", delay=2.0, leave=False, file=sys.stderr)
+
+
+def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None):
+    """(rank, factorisation, rank evidence, floating-point rank evidence) of one
+    block: the singular values for the rank and its evidence (``doubt`` the
+    block's doubt threshold, :func:`mobility.linalg.doubt_threshold`), then one
+    factorisation for the kept rows, the dependent rows' coefficients, the
+    self-stresses and the null space (:func:`mobility.linalg.factor_rows`).
+    Under ``exact``, the field of the exact rank is added to ``fields``."""
+    info = float_info = numeric_rank(A, rtol, small_kept=doubt)
+    r = info.rank
+    if exact:
+        Aq = system.block_matrix(block, exact=True)
+        keep = exact_independent_rows(Aq)  # one exact elimination: the pivots give the rank too
+        r = len(keep)
+        if fields is not None:
+            fields.add(exact_field(Aq))
+        info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
+        fac = factor_rows(A, info.tol, keep=keep)
+    else:
+        fac = factor_rows(A, info.tol)
+        if len(fac.keep) != r:  # greedy and SVD disagree: the rank decision is marginal
+            fac = factor_rows(A, info.tol, keep=_match_rank(A, fac.keep, r))
+            notes.append(f"block {block.root}–{','.join(block.bodies)}: the greedy choice of "
+                         f"independent equations disagreed with the SVD rank {r}; the rank is marginal")
+    return r, fac, info, float_info
 
 
 def _second_order_summary(blocks, mobility) -> dict:
@@ -828,7 +874,7 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     indeterminate motion of the grasped object), so the rule does not depend
     on whether the fingers are modelled as ground or as locked bodies."""
     d = system.d
-    g = system.body_graph()
+    g = system.adjacency()
     in_loop = set()
     for b in blocks:
         if len(b.bodies) + 1 >= 3:
@@ -840,7 +886,7 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
         for b in (system.row_bodies(row.index) if system.terms else (row.first, row.second)):
             touching_rows.setdefault(b, []).append(row.index)
     for body in system.columns:
-        if body not in in_loop or g.degree(body) < 2:
+        if body not in in_loop or len(g[body]) < 2:
             continue
         touching = touching_rows[body]
         if any(system.rows[k].kind == "contact" for k in touching):
