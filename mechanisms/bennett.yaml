@@ -20,4 +20,4 @@ joints:
   - {name: J2, type: revolute, bodies: [link1, link2], point: [-0.6, 0.8, 0], axis: [0.64, 0.48, 0.6]}
   - {name: J3, type: revolute, bodies: [link2, link3], point: ["-3/116", "16/29", "-12/29"], axis: [16, -3, 24]}
   - {name: J4, type: revolute, bodies: [link3, ground], point: [-0.75, 0, 0], axis: [0, 0.6, 0.8]}
-expect: {freedoms: 18, constraints: 20, count: -2, rank: 17, dependent: 3, mobility: 1, idle: 0}
+expect: {freedoms: 18, constraints: 20, count: -2, rank: 17, dependent: 3, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -12,4 +12,4 @@ source: >-
 bodies: [ground, body]
 joints:
   - {name: pin, type: revolute, bodies: [ground, body], point: [1, 0]}
-expect: {freedoms: 3, constraints: 2, count: 1, rank: 2, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 3, constraints: 2, count: 1, rank: 2, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

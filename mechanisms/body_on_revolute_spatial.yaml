@@ -13,4 +13,4 @@ source: >-
 bodies: [ground, body]
 joints:
   - {name: hinge, type: revolute, bodies: [ground, body], point: [1, 0, 0], axis: [0, 0, 1]}
-expect: {freedoms: 6, constraints: 5, count: 1, rank: 5, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 6, constraints: 5, count: 1, rank: 5, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -20,4 +20,4 @@ joints:
   - {name: J4, type: revolute, bodies: [link3, link4], point: [-1, 0, 0], axis: [0, -1, 2]}
   - {name: J5, type: revolute, bodies: [link4, link5], point: [-2, -1, 1], axis: [-1, 0, 1]}
   - {name: J6, type: revolute, bodies: [link5, ground], point: [0, -2, 1], axis: [-1, -1, 0]}
-expect: {freedoms: 30, constraints: 30, count: 0, rank: 29, dependent: 1, mobility: 1, idle: 0}
+expect: {freedoms: 30, constraints: 30, count: 0, rank: 29, dependent: 1, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -34,4 +34,4 @@ joints:
   - {name: S3a_platform, type: spherical, bodies: [rod3a, platform], point: ["-1/40 + sqrt(3)/40", "-1/40 - sqrt(3)/40", -0.99]}
   - {name: S3b_arm, type: spherical, bodies: [arm3, rod3b], point: ["-1/5 - sqrt(3)/40", "1/40 - sqrt(3)/5", -0.15]}
   - {name: S3b_platform, type: spherical, bodies: [rod3b, platform], point: ["-1/40 - sqrt(3)/40", "1/40 - sqrt(3)/40", -0.99]}
-expect: {freedoms: 60, constraints: 51, count: 9, rank: 51, dependent: 0, mobility: 9, idle: 6}
+expect: {freedoms: 60, constraints: 51, count: 9, rank: 51, dependent: 0, mobility: 9, idle: 6, finite_mobility: 9, branches: 1}

@@ -16,4 +16,4 @@ bodies: [ground, door]
 joints:
   - {name: lower, type: revolute, bodies: [ground, door], point: [0, 0, 0], axis: [0, 0, 1]}
   - {name: upper, type: revolute, bodies: [ground, door], point: [0, 0, 2], axis: [0, 0, 1]}
-expect: {freedoms: 6, constraints: 10, count: -4, rank: 5, dependent: 5, mobility: 1, idle: 0}
+expect: {freedoms: 6, constraints: 10, count: -4, rank: 5, dependent: 5, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -20,4 +20,4 @@ joints:
   - {name: B2, type: revolute, bodies: [crank2, coupler], point: [3.2, 1.6]}
   - {name: A3, type: revolute, bodies: [ground, crank3], point: [5, 0]}
   - {name: B3, type: revolute, bodies: [crank3, coupler], point: [6.2, 1.6]}
-expect: {freedoms: 12, constraints: 12, count: 0, rank: 11, dependent: 1, mobility: 1, idle: 0}
+expect: {freedoms: 12, constraints: 12, count: 0, rank: 11, dependent: 1, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

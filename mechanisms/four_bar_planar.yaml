@@ -17,4 +17,4 @@ joints:
   - {name: B, type: revolute, bodies: [crank, coupler], point: [0.6, 0.8]}
   - {name: C, type: revolute, bodies: [coupler, rocker], point: [2.2, 2.4]}
   - {name: D, type: revolute, bodies: [rocker, ground], point: [4, 0]}
-expect: {freedoms: 9, constraints: 8, count: 1, rank: 8, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 9, constraints: 8, count: 1, rank: 8, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -19,4 +19,4 @@ joints:
   - {name: B, type: revolute, bodies: [crank, coupler], point: [0.6, 0.8, 0], axis: [0, 0, 1]}
   - {name: C, type: revolute, bodies: [coupler, rocker], point: [2.2, 2.4, 0], axis: [0, 0, 1]}
   - {name: D, type: revolute, bodies: [rocker, ground], point: [4, 0, 0], axis: [0, 0, 1]}
-expect: {freedoms: 18, constraints: 20, count: -2, rank: 17, dependent: 3, mobility: 1, idle: 0}
+expect: {freedoms: 18, constraints: 20, count: -2, rank: 17, dependent: 3, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

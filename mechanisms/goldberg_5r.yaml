@@ -23,4 +23,4 @@ joints:
   - {name: J4, type: revolute, bodies: [link34, link45], point: [-0.75, 0, 0], axis: [0, 0.6, 0.8]}
   - {name: J5, type: revolute, bodies: [link45, link56], point: ["-679/1972", "168/493", "-126/493"], axis: [168, 133, 444]}
   - {name: J6, type: revolute, bodies: [link56, ground], point: ["-8/17", "-6/17", 0], axis: [-24, 32, 75]}
-expect: {freedoms: 24, constraints: 25, count: -1, rank: 23, dependent: 2, mobility: 1, idle: 0}
+expect: {freedoms: 24, constraints: 25, count: -1, rank: 23, dependent: 2, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -28,4 +28,4 @@ contacts:
   - {name: c2, model: frictionless, bodies: [ground, object], point: [0, 0.5], normal: [1, 0]}
   - {name: c3, model: frictionless, bodies: [finger, object], point: [2, 1.5], normal: [-1, 0]}
 object: object
-expect: {freedoms: 6, constraints: 6, count: 0, rank: 6, dependent: 0, mobility: 0, idle: 0}
+expect: {freedoms: 6, constraints: 6, count: 0, rank: 6, dependent: 0, mobility: 0, idle: 0, finite_mobility: 0, branches: 0}

@@ -17,4 +17,4 @@ joints:
   - {name: B, type: revolute, bodies: [crank, coupler], point: [2, 0]}
   - {name: C, type: revolute, bodies: [coupler, rocker], point: [6, 0]}
   - {name: D, type: revolute, bodies: [rocker, ground], point: [4, 0]}
-expect: {freedoms: 9, constraints: 8, count: 1, rank: 7, dependent: 1, mobility: 2, idle: 0, second_order_mobility: 1}
+expect: {freedoms: 9, constraints: 8, count: 1, rank: 7, dependent: 1, mobility: 2, idle: 0, second_order_mobility: 1, finite_mobility: 1, branches: 2}

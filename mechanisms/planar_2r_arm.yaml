@@ -12,4 +12,4 @@ bodies: [ground, link1, link2]
 joints:
   - {name: shoulder, type: revolute, bodies: [ground, link1], point: [0, 0]}
   - {name: elbow, type: revolute, bodies: [link1, link2], point: [0.6, 0.8]}
-expect: {freedoms: 6, constraints: 4, count: 2, rank: 4, dependent: 0, mobility: 2, idle: 0}
+expect: {freedoms: 6, constraints: 4, count: 2, rank: 4, dependent: 0, mobility: 2, idle: 0, finite_mobility: 2, branches: 1}

@@ -22,4 +22,4 @@ joints:
   - {name: R3, type: revolute, bodies: [ground, cylinder3], point: [1, 4]}
   - {name: P3, type: prismatic, bodies: [cylinder3, piston3], point: [1.5, 3], axis: [1, -2]}
   - {name: r3, type: revolute, bodies: [piston3, platform], point: [2, 2]}
-expect: {freedoms: 21, constraints: 18, count: 3, rank: 18, dependent: 0, mobility: 3, idle: 0}
+expect: {freedoms: 21, constraints: 18, count: 3, rank: 18, dependent: 0, mobility: 3, idle: 0, finite_mobility: 3, branches: 1}

@@ -15,4 +15,4 @@ joints:
   - {name: C, type: revolute, bodies: [link2, link3], point: [1.5, 3]}
   - {name: D, type: revolute, bodies: [link3, link4], point: [3.5, 2]}
   - {name: E, type: revolute, bodies: [link4, ground], point: [3, 0]}
-expect: {freedoms: 12, constraints: 10, count: 2, rank: 10, dependent: 0, mobility: 2, idle: 0}
+expect: {freedoms: 12, constraints: 10, count: 2, rank: 10, dependent: 0, mobility: 2, idle: 0, finite_mobility: 2, branches: 1}

@@ -28,4 +28,4 @@ joints:
   - {name: J5, type: revolute, bodies: [link4, link5], point: ["2237519/8500000", "41929/4250000", "83537/425000"], axis: [1944, -667, 540]}
   - {name: J6, type: revolute, bodies: [link5, link6], point: ["2237519/8500000", "41929/4250000", "83537/425000"], axis: [-144, -108, 385]}
   - {name: held, type: fixed, bodies: [link6, ground]}
-expect: {freedoms: 36, constraints: 36, count: 0, rank: 35, dependent: 1, mobility: 1, idle: 0}
+expect: {freedoms: 36, constraints: 36, count: 0, rank: 35, dependent: 1, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -21,4 +21,4 @@ joints:
   - {name: R3, type: revolute, bodies: [ground, cylinder3], point: ["sqrt(3)/2", -0.5, 0], axis: [1, "sqrt(3)", 0]}
   - {name: P3, type: prismatic, bodies: [cylinder3, piston3], point: ["3*sqrt(3)/8", -0.375, 0.5], axis: ["-sqrt(3)", 1, 4]}
   - {name: S3, type: spherical, bodies: [piston3, platform], point: ["sqrt(3)/4", -0.25, 1]}
-expect: {freedoms: 42, constraints: 39, count: 3, rank: 39, dependent: 0, mobility: 3, idle: 0}
+expect: {freedoms: 42, constraints: 39, count: 3, rank: 39, dependent: 0, mobility: 3, idle: 0, finite_mobility: 3, branches: 1}

@@ -16,4 +16,4 @@ joints:
   - {name: S1, type: spherical, bodies: [crank, coupler], point: [1, 0, 0.5]}
   - {name: S2, type: spherical, bodies: [coupler, rocker], point: [2, 3, 1]}
   - {name: R2, type: revolute, bodies: [rocker, ground], point: [3, 3, 0], axis: [1, 0, 0]}
-expect: {freedoms: 18, constraints: 16, count: 2, rank: 16, dependent: 0, mobility: 2, idle: 1}
+expect: {freedoms: 18, constraints: 16, count: 2, rank: 16, dependent: 0, mobility: 2, idle: 1, finite_mobility: 2, branches: 1}

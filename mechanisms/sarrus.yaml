@@ -20,4 +20,4 @@ joints:
   - {name: B3, type: revolute, bodies: [top, legB2], point: [1, 0, 1], axis: [0, 1, 0]}
   - {name: B2, type: revolute, bodies: [legB2, legB1], point: [1.5, 0, 0.5], axis: [0, 1, 0]}
   - {name: B1, type: revolute, bodies: [legB1, ground], point: [1, 0, 0], axis: [0, 1, 0]}
-expect: {freedoms: 30, constraints: 30, count: 0, rank: 29, dependent: 1, mobility: 1, idle: 0}
+expect: {freedoms: 30, constraints: 30, count: 0, rank: 29, dependent: 1, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -16,4 +16,4 @@ joints:
   - {name: A, type: revolute, bodies: [crank, rod], point: [0.6, 0.8]}
   - {name: B, type: revolute, bodies: [rod, slider], point: [2.1, 0]}
   - {name: guide, type: prismatic, bodies: [slider, ground], point: [2.1, 0], axis: [1, 0]}
-expect: {freedoms: 9, constraints: 8, count: 1, rank: 8, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 9, constraints: 8, count: 1, rank: 8, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -17,4 +17,4 @@ joints:
   - {name: J2, type: revolute, bodies: [link1, link2], point: [1, 0, 0], axis: [0, 1, 1]}
   - {name: J3, type: revolute, bodies: [link2, link3], point: [1, 2, 1], axis: [1, 0, 2]}
   - {name: J4, type: revolute, bodies: [link3, ground], point: [0, 2, -1], axis: [1, 1, 0]}
-expect: {freedoms: 18, constraints: 20, count: -2, rank: 18, dependent: 2, mobility: 0, idle: 0}
+expect: {freedoms: 18, constraints: 20, count: -2, rank: 18, dependent: 2, mobility: 0, idle: 0, finite_mobility: 0, branches: 0}

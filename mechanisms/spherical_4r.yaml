@@ -15,4 +15,4 @@ joints:
   - {name: J2, type: revolute, bodies: [link1, link2], point: [0, 0, 0], axis: [1, 0, 2]}
   - {name: J3, type: revolute, bodies: [link2, link3], point: [0, 0, 0], axis: [1, 2, 2]}
   - {name: J4, type: revolute, bodies: [link3, ground], point: [0, 0, 0], axis: [0, 1, 2]}
-expect: {freedoms: 18, constraints: 20, count: -2, rank: 17, dependent: 3, mobility: 1, idle: 0}
+expect: {freedoms: 18, constraints: 20, count: -2, rank: 17, dependent: 3, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -20,4 +20,4 @@ joints:
   - {name: G3, type: revolute, bodies: [ground, link3], point: [8, 1]}
   - {name: K, type: revolute, bodies: [link3, link4], point: [9, 4]}
   - {name: H3, type: revolute, bodies: [link4, ternary], point: [6, 3]}
-expect: {freedoms: 15, constraints: 14, count: 1, rank: 14, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 15, constraints: 14, count: 1, rank: 14, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -35,4 +35,4 @@ joints:
   - {name: U6, type: universal, bodies: [ground, cylinder6], point: ["12/13", "-5/13", 0], axes: [[5, 12, 0], ["-42060 + 3600*sqrt(3)", "17525 - 1500*sqrt(3)", "-30334 + 7500*sqrt(3)"]]}
   - {name: P6, type: prismatic, bodies: [cylinder6, piston6], axis: ["-2002 + 325*sqrt(3)", "1262 - 720*sqrt(3)", "3505 - 300*sqrt(3)"]}
   - {name: S6, type: spherical, bodies: [piston6, platform], point: ["43/130 + 5*sqrt(3)/52", "-19/1690 - 36*sqrt(3)/169", "701/676 - 15*sqrt(3)/169"]}
-expect: {freedoms: 78, constraints: 72, count: 6, rank: 72, dependent: 0, mobility: 6, idle: 0}
+expect: {freedoms: 78, constraints: 72, count: 6, rank: 72, dependent: 0, mobility: 6, idle: 0, finite_mobility: 6, branches: 1}

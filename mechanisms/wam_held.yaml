@@ -28,4 +28,4 @@ joints:
   - {name: J6, type: revolute, bodies: [link5, link6], point: [0.491968, 0.134976, 0.04392], axis: [2992, 9369, -4020]}
   - {name: J7, type: revolute, bodies: [link6, link7], point: [0.491968, 0.134976, 0.04392], axis: [46512, -21116, -14595]}
   - {name: held, type: fixed, bodies: [link7, ground]}
-expect: {freedoms: 42, constraints: 41, count: 1, rank: 41, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 42, constraints: 41, count: 1, rank: 41, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

@@ -21,4 +21,4 @@ joints:
   - {name: B2, type: revolute, bodies: [ternary, link4], point: [-1, 2]}
   - {name: C1, type: revolute, bodies: [link3, link1], point: [4, 3]}
   - {name: C2, type: revolute, bodies: [link4, link2], point: [-3, 3]}
-expect: {freedoms: 15, constraints: 14, count: 1, rank: 14, dependent: 0, mobility: 1, idle: 0}
+expect: {freedoms: 15, constraints: 14, count: 1, rank: 14, dependent: 0, mobility: 1, idle: 0, finite_mobility: 1, branches: 1}

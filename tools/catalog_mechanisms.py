@@ -301,7 +301,7 @@ FOUR_BAR_CHANGE_POINT = mechanism(
     bodies=["ground", "crank", "coupler", "rocker"],
     joints=[R("A", "ground", "crank", p2(0, 0)), R("B", "crank", "coupler", p2(-2, 0)),
             R("C", "coupler", "rocker", p2(2, 0)), R("D", "rocker", "ground", p2(5, 0))],
-    mobility=2, count=1, second_order=1,
+    mobility=2, count=1, second_order=1, finite=1, branches=2,
     params=["A = (0, 0), B = (-2, 0), C = (2, 0), D = (5, 0): all pivots on the x axis"])
 
 PARALLELOGRAM_FLAT = mechanism(
@@ -318,7 +318,7 @@ PARALLELOGRAM_FLAT = mechanism(
     bodies=["ground", "crank", "coupler", "rocker"],
     joints=[R("A", "ground", "crank", p2(0, 0)), R("B", "crank", "coupler", p2(2, 0)),
             R("C", "coupler", "rocker", p2(6, 0)), R("D", "rocker", "ground", p2(4, 0))],
-    mobility=2, count=1, second_order=1,
+    mobility=2, count=1, second_order=1, finite=1, branches=2,
     params=["A = (0, 0), B = (2, 0), C = (6, 0), D = (4, 0)"])
 
 PLANAR_5R = mechanism(

@@ -94,10 +94,15 @@ class Mechanism:
 
 
 def mechanism(file, *, name, space="spatial", description, source, cite, why, bodies, joints=(),
-              contacts=(), obj=None, mobility, idle=0, count=None, params=(), second_order=None) -> Mechanism:
+              contacts=(), obj=None, mobility, idle=0, count=None, params=(), second_order=None,
+              finite=None, branches=None) -> Mechanism:
     """One catalog record. ``mobility`` and ``idle`` come from the source; the rest follows.
     ``second_order``: the dimension of the second-order cone where the source gives it (two motion
-    branches crossing: the cone is their two tangent lines, dimension 1)."""
+    branches crossing: the cone is their two tangent lines, dimension 1). ``finite`` and
+    ``branches``: the finite (local) mobility and the number of motion branches through the
+    configuration as the source gives them; a record that gives ``second_order`` (instantaneous
+    and finite differ there) must give both, and otherwise the source's degrees of freedom are
+    the finite mobility, on one branch (none when rigid)."""
     joints, contacts = list(joints), list(contacts)
     freedoms, constraints = tally(space, bodies, joints, contacts)
     rank = freedoms - mobility
@@ -105,6 +110,10 @@ def mechanism(file, *, name, space="spatial", description, source, cite, why, bo
               "rank": rank, "dependent": constraints - rank, "mobility": mobility, "idle": idle}
     if second_order is not None:
         expect["second_order_mobility"] = second_order
+        assert finite is not None and branches is not None, (file, "give finite and branches")
+    if not (contacts and expect["dependent"] > 0):  # contact loops in doubt need curvature: not assessed
+        expect["finite_mobility"] = mobility if finite is None else finite
+        expect["branches"] = (1 if expect["finite_mobility"] > 0 else 0) if branches is None else branches
     if count is not None:
         assert expect["count"] == count, (file, expect["count"], count)
     assert expect["dependent"] >= 0 and 0 <= idle <= mobility, (file, expect)
