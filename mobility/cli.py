@@ -55,6 +55,30 @@ def _parser() -> argparse.ArgumentParser:
     k.add_argument("--write", metavar="OUT", help="write the file with explicit contacts to OUT")
 
     sub.add_parser("catalog", help="list the bundled catalog")
+
+    # -- batch and sweep (issue 15): mobility.batch, mobility.sweep --
+    b = sub.add_parser("batch", help="many files in parallel (Dask): one JSON record a file")
+    b.add_argument("paths", nargs="+", metavar="PATH", help="files, or folders (walked)")
+    b.add_argument("--command", dest="batch_command", choices=("analyze", "grasp", "check"),
+                   default="analyze", help="what to run on each file (default analyze)")
+    b.add_argument("--exact", action="store_true", help="exact rank (analyze, check)")
+    b.add_argument("--finite", action="store_true", help="finite mobility (analyze --finite)")
+    b.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="processes of the local Dask cluster (default: the CPU count)")
+    b.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="an existing Dask scheduler, e.g. tcp://host:8786 (or DASK_SCHEDULER_ADDRESS)")
+    b.add_argument("--out", metavar="F.jsonl|F.parquet", default=None,
+                   help="write the records there (default: JSON lines on stdout)")
+    s = sub.add_parser("sweep", help="one file with its params varied over a grid")
+    s.add_argument("file", metavar="FILE")
+    s.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                   help="a parameter of the file's params and its grid (repeat for a product grid)")
+    s.add_argument("--along-motion", type=int, default=None, metavar="STEPS",
+                   help="sample along the traced motion instead (needs mobility move)")
+    s.add_argument("--finite", action="store_true", help="finite mobility of each sample")
+    s.add_argument("--workers", type=int, default=None, metavar="N")
+    s.add_argument("--scheduler", metavar="ADDRESS", default=None)
+    s.add_argument("--json", action="store_true")
     return p
 
 
@@ -74,6 +98,9 @@ def _json_default(x):
     if isinstance(x, (np.floating, np.integer, np.bool_)):
         return x.item()
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+json_default = _json_default  # public: mobility.batch renders records as --json does
 
 
 def _floats(text: str, what: str) -> np.ndarray:
@@ -197,7 +224,41 @@ def cmd_catalog(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
+def cmd_batch(args) -> int:
+    from mobility.batch import batch, check_out, write_records
+
+    check_out(args.out)
+    if args.workers is not None and args.workers < 1:
+        raise InputError("<command line>", "--workers", "a number of processes >= 1", repr(args.workers))
+    records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite,
+                    workers=args.workers, scheduler=args.scheduler)
+    if args.out:
+        write_records(records, args.out)
+    else:
+        for r in records:
+            print(json.dumps(r, default=_json_default))
+    refused = [r for r in records if r["error"]]
+    bad = [r for r in records if not r["ok"] and not r["error"]]
+    if args.out or refused:
+        print(f"{len(records)} files: {len(records) - len(refused)} done, {len(refused)} refused"
+              + (f", {len(bad)} failed the check" if args.batch_command == "check" else "")
+              + (f"; wrote {args.out}" if args.out else ""), file=sys.stderr)
+    return EXIT_REFUSED if refused else EXIT_MISMATCH if bad else EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    from mobility.sweep import parse_vary, sweep, sweep_text
+
+    result = sweep(args.file, [parse_vary(v) for v in args.vary], along_motion=args.along_motion,
+                   finite=args.finite, workers=args.workers, scheduler=args.scheduler)
+    if args.json:
+        _emit_json([result.to_dict()], False)
+    else:
+        print(sweep_text(result))
+    return EXIT_OK
+
+
+COMMANDS = {"batch": cmd_batch, "sweep": cmd_sweep, "analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
             "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
 
 

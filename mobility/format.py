@@ -40,14 +40,14 @@ import yaml
 from mobility import contact_models
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, canonical_type
-from mobility.literals import NumberError, parse_number
+from mobility.literals import RESERVED_NAMES, NumberError, parse_number
 from mobility.model import Body, Contact, Joint, Model
 from mobility.screws import complete_frame, complete_frame_q, cross
 
 __all__ = ["load_model", "loads_model", "read_document"]
 
 TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object", "expect",
-            "description", "source"}
+            "description", "source", "params"}
 BODY_KEYS = {"name", "origin", "shape", "pose"}
 JOINT_COMMON = {"name", "type", "bodies", "locked"}
 CONTACT_KEYS = {"name", "model", "bodies", "point", "normal", "frame", "friction", "torsion"}
@@ -109,10 +109,15 @@ def load_model(path) -> Model:
     return loads_model(text, file=str(path), base_dir=p.parent)
 
 
-def loads_model(text: str, file: str = "<string>", base_dir=None) -> Model:
-    """Validate a mechanism given as YAML/JSON text (see :func:`load_model`)."""
+def loads_model(text: str, file: str = "<string>", base_dir=None, params: dict | None = None) -> Model:
+    """Validate a mechanism given as YAML/JSON text (see :func:`load_model`).
+
+    ``params`` overrides values of the file's ``params`` by name (``mobility sweep``).
+    """
     doc = read_document(text, file)
-    return _Validator(file, Path(base_dir) if base_dir else Path.cwd()).model(doc)
+    v = _Validator(file, Path(base_dir) if base_dir else Path.cwd())
+    v.overrides = dict(params or {})
+    return v.model(doc)
 
 
 def _found(x) -> str:
@@ -128,6 +133,8 @@ class _Validator:
         self.base_dir = base_dir
         self.inexact: list[str] = []
         self.dim = 3
+        self.params: dict = {}  # name -> Number, from the top-level `params`
+        self.overrides: dict = {}
 
     def fail(self, place, expected, found):
         raise InputError(self.file, place, expected, found)
@@ -136,7 +143,7 @@ class _Validator:
 
     def number(self, x, place):
         try:
-            n = parse_number(x)
+            n = parse_number(x, self.params)
         except NumberError as exc:
             self.fail(place, "a finite number", str(exc))
         if not n.exact:
@@ -217,6 +224,7 @@ class _Validator:
         for key in ("name", "description", "source"):
             if key in doc and not isinstance(doc[key], str):
                 self.fail(key, "a string", _found(doc[key]))
+        self.parameters(doc.get("params"))
         bodies = self.bodies(doc["bodies"], ground)
         names = {b.name for b in bodies}
         joints = self.joints(doc.get("joints") or [], names)
@@ -245,6 +253,23 @@ class _Validator:
             object=obj, expect=expect, description=doc.get("description", ""),
             source=doc.get("source", ""), inexact=tuple(self.inexact),
         )
+
+    def parameters(self, raw):
+        """``params: {L: 2, h: L/2}``: names bound in order, each a number or an
+        expression of the names before it; ``self.overrides`` replaces values."""
+        raw = {} if raw is None else raw
+        if not isinstance(raw, dict):
+            self.fail("params", "a mapping of parameter names to numbers", _found(raw))
+        for k in self.overrides:
+            if k not in raw:
+                self.fail(f"params.{k}", "a parameter named in the file's params: "
+                          + (", ".join(map(str, raw)) or "(none)"), f"the name {k!r}")
+        for k, value in raw.items():
+            if not isinstance(k, str) or not k.isidentifier() or k in RESERVED_NAMES or k.startswith("_"):
+                self.fail(f"params.{k}", "a parameter name (letters, digits, _; not "
+                          + ", ".join(sorted(RESERVED_NAMES)) + ")", _found(k))
+            value = self.overrides.get(k, value)
+            self.params[k] = self.number(value, f"params.{k}")
 
     def bodies(self, raw, ground):
         if not isinstance(raw, list) or not raw:

@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-__all__ = ["Number", "parse_number", "NumberError"]
+__all__ = ["Number", "parse_number", "NumberError", "RESERVED_NAMES"]
 
 
 class NumberError(ValueError):
@@ -56,6 +56,7 @@ _FUNCS = {
     "deg": math.radians,
 }
 _CONSTS = {"pi": math.pi}
+RESERVED_NAMES = frozenset(_FUNCS) | frozenset(_CONSTS)  # no parameter may take these names
 
 
 def _float_to_q(x: float) -> Fraction:
@@ -63,10 +64,11 @@ def _float_to_q(x: float) -> Fraction:
     return Fraction(repr(float(x)))
 
 
-def _eval(node):
-    """Evaluate an expression node to a Fraction (exact) or a float (rounded)."""
+def _eval(node, names=None):
+    """Evaluate an expression node to a Fraction (exact) or a float (rounded);
+    ``names`` binds parameter names (a file's ``params``) to Numbers."""
     if isinstance(node, ast.Expression):
-        return _eval(node.body)
+        return _eval(node.body, names)
     if isinstance(node, ast.Constant):
         if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
             raise NumberError(f"the constant {node.value!r}")
@@ -74,12 +76,12 @@ def _eval(node):
             return Fraction(node.value)
         return _float_to_q(node.value)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
-        v = _eval(node.operand)
+        v = _eval(node.operand, names)
         return -v if isinstance(node.op, ast.USub) else v
     if isinstance(node, ast.BinOp) and isinstance(
         node.op, (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow)
     ):
-        a, b = _eval(node.left), _eval(node.right)
+        a, b = _eval(node.left, names), _eval(node.right, names)
         if isinstance(node.op, ast.Add):
             return a + b
         if isinstance(node.op, ast.Sub):
@@ -97,28 +99,35 @@ def _eval(node):
         return float(a) ** float(b)
     if isinstance(node, ast.Name) and node.id in _CONSTS:
         return _CONSTS[node.id]
+    if isinstance(node, ast.Name) and names and node.id in names:  # params: (docs/format.md)
+        n = names[node.id]
+        return n.q if n.exact else n.value
     if (
         isinstance(node, ast.Call)
         and isinstance(node.func, ast.Name)
         and node.func.id in _FUNCS
         and not node.keywords
     ):
-        args = [float(_eval(a)) for a in node.args]
+        args = [float(_eval(a, names)) for a in node.args]
         try:
             return float(_FUNCS[node.func.id](*args))
         except (TypeError, ValueError) as exc:
             raise NumberError(f"{node.func.id}() of {args}: {exc}") from None
     raise NumberError("an expression with something other than numbers, + - * / **, "
-                      "pi, sqrt, sin, cos, tan, atan, atan2, deg")
+                      "pi, sqrt, sin, cos, tan, atan, atan2, deg"
+                      + (", " + ", ".join(names) if names else ""))
 
 
-def parse_number(x) -> Number:
+def parse_number(x, names: dict | None = None) -> Number:
     """Read one number from a file value.
 
     Parameters
     ----------
     x : int, float or str
         A YAML number, a rational ``"p/q"`` or an expression string.
+    names : dict of str to Number, optional
+        Parameter names an expression may use (a file's ``params``), e.g.
+        ``parse_number("L/2", {"L": parse_number(3)}).q == Fraction(3, 2)``.
 
     Returns
     -------
@@ -147,7 +156,7 @@ def parse_number(x) -> Number:
         except SyntaxError:
             raise NumberError(repr(x)) from None
         try:
-            v = _eval(tree)
+            v = _eval(tree, names)
         except (OverflowError, ZeroDivisionError):
             raise NumberError(f"{x!r} (overflow)") from None
         except NumberError as exc:

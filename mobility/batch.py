@@ -1,0 +1,330 @@
+"""Many files at once: one record a file, computed in parallel on Dask.
+
+:func:`batch` runs ``analyze``, ``grasp`` or ``check`` on every file named
+(folders walked) and returns one record a file, in input order whatever order
+they finish in: the keys of that command's ``--json`` (built by the same
+functions, :func:`command_json`) plus ``file``, ``ok``, ``error`` (the one-line
+message of a refused file; a bad file never stops the others) and ``seconds``.
+
+The engine is :mod:`dask.distributed`, nothing home-made: by default a
+``LocalCluster`` of worker processes on this machine (``workers`` of them, one
+thread each, quiet, no dashboard); with ``scheduler="tcp://host:8786"`` (or the
+``DASK_SCHEDULER_ADDRESS`` environment variable) the same job runs on an existing
+cluster. Workers receive file paths (or text) and build everything themselves:
+python-fcl objects cannot be pickled. Workers must see the files at the same
+paths (a shared file system on a cluster).
+
+Tasks are chunks of files, not one task a file: a Dask task costs a few
+milliseconds of scheduling and transfer (``benchmarks/bench_batch.py`` measures
+it), as much as a small mechanism file takes to analyse. The first task on each
+worker holds one item; from their measured seconds each later chunk is sized to
+about :data:`TARGET_SECONDS` of work, but small enough that every worker gets
+several chunks (load balance), and two chunks a worker are kept in flight.
+
+Examples
+--------
+>>> from mobility.check import catalog_path
+>>> recs = batch([catalog_path("four_bar_planar"), "no/such/file.yaml"], client="inline")
+>>> [(r["ok"], r.get("mobility")) for r in recs]
+[(True, 1), (False, None)]
+>>> recs[1]["error"].startswith("no/such/file.yaml:")
+True
+"""
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import sys
+import time
+from collections import deque
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
+
+from mobility.errors import InputError
+
+__all__ = ["COMMANDS", "TARGET_SECONDS", "batch", "command_json", "file_record", "finite_supported",
+           "input_files", "run_tasks", "to_plain", "write_records", "records_frame", "check_out"]
+
+COMMANDS = ("analyze", "grasp", "check")
+TARGET_SECONDS = 0.2    # work per task (≥ 50 ms: per-task overhead is a few ms)
+BATCH_KEYS = ("file", "ok", "error", "seconds")
+
+
+# -- one file -------------------------------------------------------------
+
+def finite_supported() -> bool:
+    """Whether this version's ``analyze`` takes ``finite=`` (issue 12)."""
+    import inspect
+
+    from mobility.mechanism.analysis import analyze
+    return "finite" in inspect.signature(analyze).parameters
+
+
+def command_json(command: str, model, *, exact: bool = False, rtol: float | None = None,
+                 finite: bool = False) -> dict:
+    """The ``--json`` object of ``mobility COMMAND`` for one model (plain JSON types).
+
+    ``command`` is ``"analyze"``, ``"grasp"`` or ``"check"``. Raises InputError
+    as the command does.
+    """
+    if command == "analyze":
+        from mobility.linalg import RTOL
+        from mobility.mechanism.analysis import analyze
+
+        kw = {"finite": True} if finite else {}
+        d = analyze(model, exact=exact, rtol=RTOL if rtol is None else rtol, **kw).to_dict()
+    elif command == "grasp":
+        from mobility.grasp import analyze_grasp
+        d = analyze_grasp(model).to_dict()
+    elif command == "check":
+        from mobility.check import check_model
+        d = check_model(model, exact=exact).to_dict()
+    else:
+        raise InputError("<command line>", "--command", "one of " + ", ".join(COMMANDS), repr(command))
+    return to_plain(d)
+
+
+def to_plain(d):
+    """A result dict with numpy arrays and scalars turned into JSON types, as
+    ``--json`` prints it (``json.loads(json.dumps(d))``)."""
+    from mobility.cli import json_default
+    return json.loads(json.dumps(d, default=json_default))
+
+
+def file_record(path, command: str = "analyze", options: dict | None = None) -> dict:
+    """One file's record: ``file``, ``ok``, ``error``, the command's JSON keys, ``seconds``.
+
+    Never raises for a bad file: a refused file (InputError) gets its one-line
+    message in ``error``; an internal failure gets ``"internal error: ..."``.
+    For ``check``, ``ok`` is the check's verdict (false on a mismatch, ``error`` null).
+    """
+    from mobility.format import load_model
+
+    t0 = time.perf_counter()
+    rec: dict = {"file": str(path), "ok": True, "error": None}
+    try:
+        rec.update(command_json(command, load_model(path), **(options or {})))
+    except InputError as exc:
+        rec.update(ok=False, error=str(exc))
+    except Exception as exc:  # noqa: BLE001 - one bad file never aborts the others
+        rec.update(ok=False, error=f"internal error: {type(exc).__name__}: {exc}".splitlines()[0])
+    rec["file"] = str(path)
+    rec["seconds"] = time.perf_counter() - t0
+    return rec
+
+
+def input_files(paths: Iterable) -> list[Path]:
+    """The files named, and the model files inside folders (walked, sorted),
+    in order. Suffixes: :data:`mobility.check.SUFFIXES`."""
+    from mobility.check import collect_files
+    return collect_files(paths, recursive=True)
+
+
+# -- the engine -----------------------------------------------------------
+
+def _run_chunk(fn: Callable, items: list) -> list:
+    """A Dask task: ``fn`` on each ``(index, item)``; returns ``(index, record)``."""
+    return [(i, fn(item)) for i, item in items]
+
+
+def _client(workers: int | None, scheduler: str | None):
+    """An existing cluster's Client (``scheduler`` or DASK_SCHEDULER_ADDRESS), or a
+    LocalCluster of processes; returns (client, cluster or None)."""
+    from distributed import Client, LocalCluster
+
+    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+    if address:
+        try:
+            return Client(address, timeout="20s"), None
+        except (OSError, TimeoutError) as exc:
+            raise InputError("<command line>", "--scheduler", "the address of a running Dask scheduler",
+                             f"{address!r} ({type(exc).__name__}: {exc})".splitlines()[0]) from None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def run_tasks(fn: Callable, items: Sequence, *, workers: int | None = None, scheduler: str | None = None,
+              client=None, progress: bool | None = None, desc: str = "files",
+              target_seconds: float = TARGET_SECONDS) -> list:
+    """``[fn(x) for x in items]`` on Dask, in chunks, results in input order.
+
+    ``fn`` must be a module-level function returning a dict with ``seconds``
+    and never raising for bad input. ``client``: a ``distributed.Client`` to
+    use, or ``"inline"`` (no Dask, this process: doctests, debugging).
+    ``progress``: a tqdm bar on stderr; ``None`` means only on a terminal.
+    """
+    items = list(items)
+    n = len(items)
+    out: list = [None] * n
+    if progress is None:
+        progress = sys.stderr.isatty()
+    bar = None
+    if progress and n:
+        from tqdm import tqdm
+        bar = tqdm(total=n, unit=desc.rstrip("s") or "item", desc=desc, file=sys.stderr, leave=False)
+    try:
+        if client == "inline":
+            for i, x in enumerate(items):
+                out[i] = fn(x)
+                if bar:
+                    bar.update(1)
+            return out
+        own = None
+        if client is None:
+            client, own = _client(workers, scheduler)
+            own = (client, own)
+        try:
+            _dask_loop(client, fn, items, out, bar, target_seconds)
+        finally:
+            if own:
+                own[0].close()
+                if own[1] is not None:
+                    own[1].close()
+        return out
+    finally:
+        if bar:
+            bar.close()
+
+
+def _dask_loop(client, fn, items, out, bar, target_seconds):
+    from distributed import as_completed
+
+    n = len(items)
+    nw = max(1, len(client.scheduler_info().get("workers", {})))
+    # At least ~4 chunks a worker for load balance, at most target_seconds of work each.
+    cap = max(1, math.ceil(n / (4 * nw)))
+    queue = deque(enumerate(items))
+    done_items, done_seconds = 0, 0.0
+    ac = as_completed()
+
+    def submit(size):
+        chunk = [queue.popleft() for _ in range(min(size, len(queue)))]
+        ac.add(client.submit(_run_chunk, fn, chunk, pure=False))
+
+    for _ in range(min(nw, n)):  # first round: one item each, to measure
+        submit(1)
+    for fut in ac:
+        results = fut.result()
+        for i, rec in results:
+            out[i] = rec
+            done_seconds += rec.get("seconds", 0.0) if isinstance(rec, dict) else 0.0
+        done_items += len(results)
+        if bar:
+            bar.update(len(results))
+        per_item = max(done_seconds / max(done_items, 1), 1e-4)
+        size = max(1, min(cap, round(target_seconds / per_item)))
+        # keep two chunks a worker in flight
+        while queue and ac.count() < 2 * nw:
+            submit(size)
+
+
+# -- the batch ------------------------------------------------------------
+
+def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool = False,
+          workers: int | None = None, scheduler: str | None = None, client=None,
+          progress: bool | None = None, as_frame: bool = False):
+    """One record a file for ``mobility COMMAND --json``, computed on Dask.
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+        Files and folders (walked for model files).
+    command : ``"analyze"``, ``"grasp"`` or ``"check"``
+    exact, finite : bool
+        Passed to ``analyze``/``check`` as their flags. ``finite`` needs issue 12.
+    workers : int, optional
+        Processes of the local cluster (default: the CPU count).
+    scheduler : str, optional
+        Address of an existing Dask scheduler (default ``DASK_SCHEDULER_ADDRESS``).
+    client : distributed.Client or ``"inline"``, optional
+        Use this client (its cluster stays up), or run in this process.
+    progress : bool, optional
+        Progress bar on stderr (default: when stderr is a terminal).
+    as_frame : bool
+        Return a pandas DataFrame (needs pandas) instead of the list of records.
+
+    Returns
+    -------
+    list of dict, or pandas.DataFrame
+        In input order; keys as the command's JSON plus ``file``, ``ok``,
+        ``error``, ``seconds``.
+    """
+    if command not in COMMANDS:
+        raise InputError("<arguments>", "command", "one of " + ", ".join(COMMANDS), repr(command))
+    if finite and not finite_supported():
+        raise InputError("<arguments>", "finite", "a version with finite mobility (issue 12)",
+                         "finite mobility is not available in this version")
+    if as_frame:
+        _need("pandas", "as_frame=True")
+    options = {"exact": exact} if command != "grasp" else {}
+    if finite and command == "analyze":
+        options["finite"] = True
+    files = input_files(paths)
+    records = run_tasks(_FileTask(command, options), files, workers=workers, scheduler=scheduler,
+                        client=client, progress=progress)
+    return records_frame(records) if as_frame else records
+
+
+class _FileTask:
+    """``file_record`` with fixed command and options (picklable by value)."""
+
+    def __init__(self, command, options):
+        self.command, self.options = command, options
+
+    def __call__(self, path):
+        return file_record(path, self.command, self.options)
+
+
+def _need(module: str, what: str):
+    import importlib.util
+    if importlib.util.find_spec(module) is None:
+        raise InputError("<command line>", what, f"the package {module} installed "
+                         f"(pip install 'mobility[frame]')", f"no module named {module!r}")
+
+
+def records_frame(records: list):
+    """The records as a pandas DataFrame, one row a file."""
+    import pandas as pd
+    return pd.DataFrame.from_records(records)
+
+
+def write_records(records: list, out) -> None:
+    """Write records as JSON lines (``.jsonl``) or Parquet (``.parquet``, needs
+    pyarrow; nested values, e.g. matrices, as JSON text columns)."""
+    out = Path(out)
+    if out.suffix == ".parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        keys: list = []
+        for r in records:
+            keys += [k for k in r if k not in keys]
+        cols = {}
+        for k in keys:
+            vals = [r.get(k) for r in records]
+            if any(isinstance(v, (dict, list)) for v in vals):
+                vals = [None if v is None else json.dumps(v) for v in vals]
+            try:
+                cols[k] = pa.array(vals)
+            except (pa.ArrowInvalid, pa.ArrowTypeError):  # mixed types: as JSON text
+                cols[k] = pa.array([None if v is None else json.dumps(v) for v in vals])
+        pq.write_table(pa.table(cols), out)
+    else:
+        with out.open("w", encoding="utf-8") as fh:
+            for r in records:
+                fh.write(json.dumps(r) + "\n")
+
+
+def check_out(out) -> None:
+    """Refuse an output file name the batch cannot write, before computing."""
+    if out is None:
+        return
+    suffix = Path(out).suffix
+    if suffix not in (".jsonl", ".parquet"):
+        raise InputError("<command line>", "--out", "a file name ending in .jsonl or .parquet", repr(str(out)))
+    if suffix == ".parquet":
+        _need("pyarrow", "--out .parquet")
