@@ -20,6 +20,8 @@ _LAZY = {
     "analyze": ("mobility.mechanism.analysis", "analyze"),
     "catalog_path": ("mobility.check", "catalog_path"),
     "catalog_files": ("mobility.check", "catalog_files"),
+    "batch": ("mobility.parallel", "batch"),
+    "sweep": ("mobility.sweeps", "sweep"),
 }
 
 __all__ = sorted(_LAZY)

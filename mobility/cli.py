@@ -56,7 +56,7 @@ def _parser() -> argparse.ArgumentParser:
 
     sub.add_parser("catalog", help="list the bundled catalog")
 
-    # -- batch and sweep (issue 15): mobility.batch, mobility.sweep --
+    # -- batch and sweep (issue 15): mobility.parallel, mobility.sweeps --
     b = sub.add_parser("batch", help="many files in parallel (Dask): one JSON record a file")
     b.add_argument("paths", nargs="+", metavar="PATH", help="files, or folders (walked)")
     b.add_argument("--command", dest="batch_command", choices=("analyze", "grasp", "check"),
@@ -100,7 +100,7 @@ def _json_default(x):
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
-json_default = _json_default  # public: mobility.batch renders records as --json does
+json_default = _json_default  # public: mobility.parallel renders records as --json does
 
 
 def _floats(text: str, what: str) -> np.ndarray:
@@ -225,7 +225,7 @@ def cmd_catalog(args) -> int:
 
 
 def cmd_batch(args) -> int:
-    from mobility.batch import batch, check_out, write_records
+    from mobility.parallel import batch, check_out, write_records
 
     check_out(args.out)
     if args.workers is not None and args.workers < 1:
@@ -247,7 +247,7 @@ def cmd_batch(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from mobility.sweep import parse_vary, sweep, sweep_text
+    from mobility.sweeps import parse_vary, sweep, sweep_text
 
     result = sweep(args.file, [parse_vary(v) for v in args.vary], along_motion=args.along_motion,
                    finite=args.finite, workers=args.workers, scheduler=args.scheduler)

@@ -16,11 +16,11 @@ from pathlib import Path
 import pytest
 
 from mobility import cli
-from mobility.batch import BATCH_KEYS, batch, check_out, write_records
+from mobility.parallel import BATCH_KEYS, batch, check_out, write_records
 from mobility.check import catalog_files
 from mobility.errors import InputError
 from mobility.format import loads_model
-from mobility.sweep import parse_vary, sweep
+from mobility.sweeps import parse_vary, sweep
 
 GRASHOF = Path(__file__).parent / "data" / "four_bar_grashof.yaml"
 
@@ -135,7 +135,7 @@ def test_outputs_and_refusals(tmp_path):
     with pytest.raises(InputError, match=r"\.jsonl or \.parquet"):
         check_out(tmp_path / "r.csv")
     with pytest.raises(InputError, match="not available in this version"):
-        from mobility.batch import finite_supported
+        from mobility.parallel import finite_supported
         if finite_supported():
             pytest.skip("finite mobility is here: wire its test instead")
         batch([GRASHOF], finite=True, client="inline")
@@ -143,7 +143,8 @@ def test_outputs_and_refusals(tmp_path):
 
 def test_as_frame():
     pd = pytest.importorskip("pandas")
-    df = batch([GRASHOF, GRASHOF], as_frame=True, client="inline")
+    import mobility
+    df = mobility.batch([GRASHOF, GRASHOF], as_frame=True, client="inline")  # the lazy table
     assert isinstance(df, pd.DataFrame) and list(df["mobility"]) == [1, 1]
 
 

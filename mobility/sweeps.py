@@ -4,7 +4,7 @@ A file names parameters at its top level (``params: {L: 2, g: 3.5}``) and uses
 them in its numbers (``point: [g, 0]``, ``"sqrt(b**2 - (g - a)**2)"``; see
 ``docs/format.md``). :func:`sweep` evaluates the file at every point of a grid
 of those parameters (each ``--vary NAME=START:STOP:COUNT``, a product grid for
-several), on the Dask engine of :mod:`mobility.batch`, and reports per sample
+several), on the Dask engine of :mod:`mobility.parallel`, and reports per sample
 the mobility, rank, smallest kept singular value, dependent count, count and,
 for grasp files, the closures; then the places between neighbouring samples
 where any of these changes (:func:`change_points`). A sample whose values do
@@ -142,12 +142,12 @@ def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite
           progress: bool | None = None) -> SweepResult:
     """Evaluate a file over the product grid of ``vary`` (see the module doc).
 
-    ``client``, ``workers``, ``scheduler``, ``progress``: as :func:`mobility.batch.batch`.
+    ``client``, ``workers``, ``scheduler``, ``progress``: as :func:`mobility.parallel.batch`.
     Raises InputError for a bad file, an unknown parameter, or what this
     version cannot do (``along_motion`` needs ``mobility move``, ``finite``
     issue 12's finite mobility).
     """
-    from mobility.batch import finite_supported, run_tasks
+    from mobility.parallel import finite_supported, run_tasks
     from mobility.format import loads_model, read_document
 
     if along_motion is not None:

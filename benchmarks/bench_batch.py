@@ -1,0 +1,120 @@
+"""mobility batch on Dask against a plain loop, in the same run.
+
+Writes N_GRASP grasp files (a disk held in the plane by 2-4 hard fingers at random points,
+`mobility grasp`) and N_MECH mechanism files (random planar and spatial
+four-bars, `mobility analyze`) to a temporary folder, then times
+
+- the plain loop: ``[file_record(f, cmd) for f in files]`` in this process;
+- ``mobility.parallel`` on a LocalCluster of 1 and 2 worker processes, with the
+  cluster started beforehand and its workers warmed (imports done): the run
+  alone; and the cluster start + warm-up + stop separately;
+- the bare per-task overhead of Dask here: 300 tasks that do nothing.
+
+Prints throughput (files/s) and the ratio ``batch time / (loop time / workers)``
+(target: at most 1.3); checks every record equals the loop's, apart from ``seconds``.
+
+    python benchmarks/bench_batch.py [N_GRASP N_MECH]     # default 2000 500
+"""
+import logging
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from mobility.parallel import BATCH_KEYS, batch, file_record
+
+
+def grasp_doc(rng) -> dict:
+    k = int(rng.integers(2, 5))
+    angles = rng.uniform(0, 2 * np.pi, size=k)
+    pts = np.column_stack([np.cos(angles), np.sin(angles)])
+    return {"name": "disk grasp", "space": "planar",
+            "bodies": ["ground", "disk"], "object": "disk",
+            "contacts": [{"name": f"c{i}", "model": "hard_finger", "bodies": ["ground", "disk"],
+                          "point": [round(float(x), 6) for x in p],
+                          "normal": [round(float(-x), 6) for x in p], "friction": 0.5}
+                         for i, p in enumerate(pts)]}
+
+
+def four_bar_doc(rng) -> dict:
+    A, B, C, D = (rng.uniform(-2, 2, size=2).round(4).tolist() for _ in range(4))
+    planar = bool(rng.integers(2))
+    pt = (lambda p: p) if planar else (lambda p: p + [0.0])
+    joints = [{"name": n, "type": "R", "bodies": bs, "point": pt(p)}
+              for n, bs, p in (("A", ["ground", "crank"], A), ("B", ["crank", "coupler"], B),
+                               ("C", ["coupler", "rocker"], C), ("D", ["rocker", "ground"], D))]
+    if not planar:
+        for j in joints:
+            j["axis"] = [0, 0, 1]
+    return {"name": "four-bar", "space": "planar" if planar else "spatial",
+            "bodies": ["ground", "crank", "coupler", "rocker"], "joints": joints}
+
+
+def write_files(folder: Path, n_grasp: int, n_mech: int, seed: int = 1):
+    rng = np.random.default_rng(seed)
+    grasps, mechs = [], []
+    for i in range(n_grasp):
+        f = folder / f"g{i:05d}.yaml"
+        f.write_text(yaml.safe_dump(grasp_doc(rng)))
+        grasps.append(f)
+    for i in range(n_mech):
+        f = folder / f"m{i:05d}.yaml"
+        f.write_text(yaml.safe_dump(four_bar_doc(rng)))
+        mechs.append(f)
+    return grasps, mechs
+
+
+def strip(recs):
+    return [{k: v for k, v in r.items() if k != "seconds"} for r in recs]
+
+
+def main(n_grasp: int = 2000, n_mech: int = 500):
+    from distributed import Client, LocalCluster
+
+    with tempfile.TemporaryDirectory() as tmp:
+        grasps, mechs = write_files(Path(tmp), n_grasp, n_mech)
+        jobs = [("grasp", grasps), ("analyze", mechs)]
+        file_record(grasps[0], "grasp"), file_record(mechs[0], "analyze")  # imports, in the loop too
+        loop, loop_recs = {}, {}
+        for cmd, files in jobs:
+            t = time.perf_counter()
+            loop_recs[cmd] = [file_record(f, cmd) for f in files]
+            loop[cmd] = time.perf_counter() - t
+            print(f"plain loop  {cmd:8s} {len(files):5d} files  {loop[cmd]:7.2f} s  "
+                  f"{len(files) / loop[cmd]:7.1f} files/s", flush=True)
+        ok = {cmd: sum(r["ok"] for r in recs) for cmd, recs in loop_recs.items()}
+        print(f"records ok: {ok}")
+        for workers in (1, 2):
+            t = time.perf_counter()
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+            client = Client(cluster)
+            batch([grasps[0], mechs[0]], client=client)  # warm: import mobility in the workers
+            start = time.perf_counter() - t
+            t = time.perf_counter()
+            client.gather(client.map(lambda x: None, range(300), pure=False))
+            overhead = (time.perf_counter() - t) / 300
+            for cmd, files in jobs:
+                t = time.perf_counter()
+                recs = batch(files, cmd, client=client)
+                dt = time.perf_counter() - t
+                assert strip(recs) == strip(loop_recs[cmd]), "batch records differ from the loop's"
+                ideal = loop[cmd] / workers
+                print(f"batch w={workers} {cmd:8s} {len(files):5d} files  {dt:7.2f} s  "
+                      f"{len(files) / dt:7.1f} files/s  ratio to loop/workers {dt / ideal:5.2f}"
+                      f"  (target <= 1.3)", flush=True)
+            t = time.perf_counter()
+            client.close()
+            cluster.close()
+            stop = time.perf_counter() - t
+            print(f"  cluster of {workers}: start + warm-up {start:.2f} s, stop {stop:.2f} s, "
+                  f"per-task overhead {overhead * 1e3:.1f} ms (no-op tasks)", flush=True)
+
+
+if __name__ == "__main__":
+    args = [int(a) for a in sys.argv[1:3]]
+    main(*args)
