@@ -54,14 +54,12 @@ def catalog_path(name: str) -> Path:
     raise KeyError(f"no catalog file named {name!r}")
 
 
-def collect_files(paths, recursive: bool = False) -> list[Path]:
-    """Files named, and the mechanism files inside folders named (and their
-    subfolders when ``recursive``), in order."""
+def collect_files(paths) -> list[Path]:
+    """Files named, and the mechanism files inside folders named, in order."""
     out = []
     for p in map(Path, paths):
         if p.is_dir():
-            found = p.rglob("*") if recursive else p.iterdir()
-            out += sorted(q for q in found if q.suffix in SUFFIXES and q.is_file())
+            out += sorted(q for q in p.iterdir() if q.suffix in SUFFIXES)
         else:
             out.append(p)
     return out

@@ -224,6 +224,25 @@ def cmd_catalog(args) -> int:
     return EXIT_OK
 
 
+COMMANDS = {"analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
+            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
+
+
+def _join_vector_options(argv: list) -> list:
+    """``--qdot -0.1,0.2`` would read -0.1,0.2 as an option: join such a value
+    to its option (``--qdot=-0.1,0.2``) before argparse sees it."""
+    out, i = [], 0
+    while i < len(argv):
+        tok = argv[i]
+        if tok in ("--qdot", "--twist") and i + 1 < len(argv) and argv[i + 1].startswith("-"):
+            out.append(f"{tok}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
 def cmd_batch(args) -> int:
     from mobility.parallel import batch, check_out, write_records
 
@@ -258,23 +277,7 @@ def cmd_sweep(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"batch": cmd_batch, "sweep": cmd_sweep, "analyze": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
-            "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog}
-
-
-def _join_vector_options(argv: list) -> list:
-    """``--qdot -0.1,0.2`` would read -0.1,0.2 as an option: join such a value
-    to its option (``--qdot=-0.1,0.2``) before argparse sees it."""
-    out, i = [], 0
-    while i < len(argv):
-        tok = argv[i]
-        if tok in ("--qdot", "--twist") and i + 1 < len(argv) and argv[i + 1].startswith("-"):
-            out.append(f"{tok}={argv[i + 1]}")
-            i += 2
-            continue
-        out.append(tok)
-        i += 1
-    return out
+COMMANDS.update(batch=cmd_batch, sweep=cmd_sweep)
 
 
 def main(argv=None) -> int:

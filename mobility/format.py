@@ -40,7 +40,7 @@ import yaml
 from mobility import contact_models
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, canonical_type
-from mobility.literals import RESERVED_NAMES, NumberError, parse_number
+from mobility.literals import NumberError, parse_number
 from mobility.model import Body, Contact, Joint, Model
 from mobility.screws import complete_frame, complete_frame_q, cross
 
@@ -109,15 +109,10 @@ def load_model(path) -> Model:
     return loads_model(text, file=str(path), base_dir=p.parent)
 
 
-def loads_model(text: str, file: str = "<string>", base_dir=None, params: dict | None = None) -> Model:
-    """Validate a mechanism given as YAML/JSON text (see :func:`load_model`).
-
-    ``params`` overrides values of the file's ``params`` by name (``mobility sweep``).
-    """
+def loads_model(text: str, file: str = "<string>", base_dir=None) -> Model:
+    """Validate a mechanism given as YAML/JSON text (see :func:`load_model`)."""
     doc = read_document(text, file)
-    v = _Validator(file, Path(base_dir) if base_dir else Path.cwd())
-    v.overrides = dict(params or {})
-    return v.model(doc)
+    return _Validator(file, Path(base_dir) if base_dir else Path.cwd()).model(doc)
 
 
 def _found(x) -> str:
@@ -134,7 +129,6 @@ class _Validator:
         self.inexact: list[str] = []
         self.dim = 3
         self.params: dict = {}  # name -> Number, from the top-level `params`
-        self.overrides: dict = {}
 
     def fail(self, place, expected, found):
         raise InputError(self.file, place, expected, found)
@@ -256,19 +250,16 @@ class _Validator:
 
     def parameters(self, raw):
         """``params: {L: 2, h: L/2}``: names bound in order, each a number or an
-        expression of the names before it; ``self.overrides`` replaces values."""
+        expression of the names before it (docs/format.md)."""
+        from mobility.literals import RESERVED_NAMES
+
         raw = {} if raw is None else raw
         if not isinstance(raw, dict):
             self.fail("params", "a mapping of parameter names to numbers", _found(raw))
-        for k in self.overrides:
-            if k not in raw:
-                self.fail(f"params.{k}", "a parameter named in the file's params: "
-                          + (", ".join(map(str, raw)) or "(none)"), f"the name {k!r}")
         for k, value in raw.items():
             if not isinstance(k, str) or not k.isidentifier() or k in RESERVED_NAMES or k.startswith("_"):
                 self.fail(f"params.{k}", "a parameter name (letters, digits, _; not "
                           + ", ".join(sorted(RESERVED_NAMES)) + ")", _found(k))
-            value = self.overrides.get(k, value)
             self.params[k] = self.number(value, f"params.{k}")
 
     def bodies(self, raw, ground):

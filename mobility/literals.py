@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-__all__ = ["Number", "parse_number", "NumberError", "RESERVED_NAMES"]
+__all__ = ["Number", "parse_number", "NumberError"]
 
 
 class NumberError(ValueError):
@@ -57,6 +57,7 @@ _FUNCS = {
 }
 _CONSTS = {"pi": math.pi}
 RESERVED_NAMES = frozenset(_FUNCS) | frozenset(_CONSTS)  # no parameter may take these names
+__all__ += ["RESERVED_NAMES"]
 
 
 def _float_to_q(x: float) -> Fraction:

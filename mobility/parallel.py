@@ -116,10 +116,18 @@ def file_record(path, command: str = "analyze", options: dict | None = None) -> 
 
 
 def input_files(paths: Iterable) -> list[Path]:
-    """The files named, and the model files inside folders (walked, sorted),
-    in order. Suffixes: :data:`mobility.check.SUFFIXES`."""
+    """The files named, and the model files inside folders and their subfolders
+    (:func:`mobility.check.collect_files` on each), in order."""
     from mobility.check import collect_files
-    return collect_files(paths, recursive=True)
+
+    out: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():  # the folder's files, then each subfolder's, in sorted order
+            folders = [p] + sorted(d for d in p.rglob("*") if d.is_dir())
+            out += collect_files(folders)
+        else:
+            out.append(p)
+    return out
 
 
 # -- the engine -----------------------------------------------------------
@@ -255,6 +263,10 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
     """
     if command not in COMMANDS:
         raise InputError("<arguments>", "command", "one of " + ", ".join(COMMANDS), repr(command))
+    if finite and command != "analyze":
+        raise InputError("<arguments>", "finite", "finite mobility with the analyze command", command)
+    if exact and command == "grasp":
+        raise InputError("<arguments>", "exact", "exact rank with the analyze or check command", command)
     if finite and not finite_supported():
         raise InputError("<arguments>", "finite", "a version with finite mobility (issue 12)",
                          "finite mobility is not available in this version")

@@ -43,7 +43,7 @@ import numpy as np
 
 from mobility.errors import InputError
 
-__all__ = ["Vary", "SweepResult", "parse_vary", "sample_record", "sweep", "change_points",
+__all__ = ["Vary", "SweepResult", "parse_vary", "sample_record", "sweep", "change_points", "with_params",
            "sweep_text", "WATCHED"]
 
 WATCHED = ("ok", "count", "mobility", "rank", "dependent", "finite_mobility",
@@ -112,13 +112,12 @@ def sample_record(text: str, file: str, base_dir, values: dict, finite: bool = F
     """The file with ``values`` for its params: count, rank, mobility,
     dependent, smallest kept singular value (over the Jacobian's blocks), the
     closures of a grasp file; ``ok``/``error`` as in a batch record."""
-    from mobility.format import loads_model
     from mobility.mechanism.analysis import analyze
 
     t0 = time.perf_counter()
     rec: dict = {"params": dict(values), "ok": True, "error": None}
     try:
-        model = loads_model(text, file=file, base_dir=base_dir, params=values)
+        model = with_params(text, file, base_dir, values)
         r = analyze(model, **({"finite": True} if finite else {}))
         kept = [b.smallest_kept for b in r.blocks if b.rank > 0]
         rec.update(count=r.count, rank=r.rank, dependent=r.dependent, mobility=r.mobility,
@@ -137,6 +136,31 @@ def sample_record(text: str, file: str, base_dir, values: dict, finite: bool = F
     return rec
 
 
+def with_params(text: str, file: str, base_dir, values: dict):
+    """The model of a file's text with the values of some of its ``params``
+    replaced (the parameters after them are recomputed from them).
+
+    >>> m = with_params("params: {L: 1, h: L/2}\\nspace: planar\\nbodies: [ground, a]\\n"
+    ...                 "joints: [{type: R, bodies: [ground, a], point: [h, 0]}]", "<s>", None, {"L": 3})
+    >>> float(m.joints[0].point[0])
+    1.5
+    """
+    import json
+
+    from mobility.format import loads_model, read_document
+
+    doc = read_document(text, file)
+    declared = doc.get("params") if isinstance(doc, dict) else None
+    for k in values:
+        if not isinstance(declared, dict) or k not in declared:
+            raise InputError(file, f"params.{k}", "a parameter the file declares under params: "
+                             + (", ".join(map(str, declared)) if isinstance(declared, dict) else "(none)"),
+                             f"the name {k!r}")
+    doc["params"] = {**declared, **values}  # keeps the file's order
+    # JSON is YAML: the safe reader and every check of the file run on the new document
+    return loads_model(json.dumps(doc), file=file, base_dir=base_dir)
+
+
 def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite: bool = False,
           workers: int | None = None, scheduler: str | None = None, client=None,
           progress: bool | None = None) -> SweepResult:
@@ -148,7 +172,7 @@ def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite
     issue 12's finite mobility).
     """
     from mobility.parallel import finite_supported, run_tasks
-    from mobility.format import loads_model, read_document
+    from mobility.format import loads_model
 
     if along_motion is not None:
         raise InputError("<command line>", "--along-motion", "a version with mobility move (issue 12)",
@@ -166,20 +190,15 @@ def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite
     vary = list(vary)
     if not vary:
         raise InputError("<command line>", "--vary", "at least one NAME=START:STOP:COUNT", "none")
-    doc = read_document(text, str(path))
-    declared = doc.get("params") if isinstance(doc, dict) else None
     names = [v.name for v in vary]
-    for v in vary:
-        if not isinstance(declared, dict) or v.name not in declared:
-            raise InputError(str(path), f"params.{v.name}", "a parameter the file declares under params: "
-                             + (", ".join(map(str, declared)) if isinstance(declared, dict) else "(none)"),
-                             f"--vary {v.name}")
     if len(set(names)) != len(names):
         raise InputError("<command line>", "--vary", "each parameter once", ", ".join(names))
     if int(np.prod([len(v.values) for v in vary])) > MAX_SAMPLES:
         raise InputError("<command line>", "--vary", f"at most {MAX_SAMPLES} samples in all",
                          " × ".join(str(len(v.values)) for v in vary))
-    loads_model(text, file=str(path), base_dir=p.parent)  # refuse a bad file before the sweep
+    # refuse a bad file, or a parameter it does not declare, before the sweep
+    loads_model(text, file=str(path), base_dir=p.parent)
+    with_params(text, str(path), p.parent, {v.name: v.values[0] for v in vary})
     grid = [dict(zip(names, combo)) for combo in itertools.product(*(v.values for v in vary))]
     task = _SampleTask(text, str(path), str(p.parent), finite)
     samples = run_tasks(task, grid, workers=workers, scheduler=scheduler, client=client,

@@ -11,6 +11,7 @@ import socket
 import subprocess
 import sys
 import time
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -20,7 +21,7 @@ from mobility.parallel import BATCH_KEYS, batch, check_out, write_records
 from mobility.check import catalog_files
 from mobility.errors import InputError
 from mobility.format import loads_model
-from mobility.sweeps import parse_vary, sweep
+from mobility.sweeps import parse_vary, sweep, with_params
 
 GRASHOF = Path(__file__).parent / "data" / "four_bar_grashof.yaml"
 
@@ -102,7 +103,7 @@ def test_folder_with_one_bad_file_gives_one_error_and_all_the_others(client, tmp
     (tmp_path / "broken.yaml").write_text("bodies: [ground, a]\njoints: [{type: R, bodies: [a, a]}]\n")
     (tmp_path / "notes.txt").write_text("not a model file")
     records = batch([tmp_path], client=client)
-    names = sorted([f.name for f in picked] + ["broken.yaml", "more/" + GRASHOF.name])
+    names = sorted([f.name for f in picked] + ["broken.yaml"]) + ["more/" + GRASHOF.name]
     assert [Path(r["file"]).relative_to(tmp_path).as_posix() for r in records] == names
     bad = [r for r in records if not r["ok"]]
     assert len(bad) == 1 and bad[0]["file"].endswith("broken.yaml")
@@ -169,10 +170,10 @@ joints: [{type: R, bodies: [ground, a], point: [h, "L*sqrt(3)/2"]}]
 def test_params_bind_names_in_order_and_are_overridden():
     m = loads_model(PARAMS)
     assert m.joints[0].point_q[0] == 1 and m.joints[0].point[1] == pytest.approx(3 ** 0.5)
-    m = loads_model(PARAMS, params={"L": 5})
-    assert m.joints[0].point[0] == 2.5
-    with pytest.raises(InputError, match=r"params\.x: expected a parameter named"):
-        loads_model(PARAMS, params={"x": 1})
+    m = with_params(PARAMS, "<s>", None, {"L": 5})
+    assert m.joints[0].point[0] == 2.5 and m.joints[0].point_q[0] == Fraction(5, 2)
+    with pytest.raises(InputError, match=r"params\.x: expected a parameter the file declares"):
+        with_params(PARAMS, "<s>", None, {"x": 1})
     with pytest.raises(InputError, match=r"params\.h: expected a finite number"):
         loads_model(PARAMS.replace("{L: 2, h: L/2}", "{h: L/2, L: 2}"))  # used before bound
     with pytest.raises(InputError, match=r"params\.pi: expected a parameter name"):
@@ -298,3 +299,38 @@ def test_batch_on_a_separate_scheduler_and_worker(tmp_path):
                 pr.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 pr.kill()
+
+
+PINCH = """
+name: disk pinched by two jaws, contacts at ±beta from the top, friction mu
+params: {beta: 0.5, mu: 0.3}
+space: planar
+bodies: [ground, jaw1, jaw2, {name: disk, origin: [0, 0]}]
+joints:
+  - {name: slide1, type: prismatic, bodies: [ground, jaw1], axis: [1, 0]}
+  - {name: slide2, type: prismatic, bodies: [ground, jaw2], axis: [1, 0]}
+contacts:
+  - {name: c1, model: hard_finger, bodies: [jaw1, disk], point: [cos(beta), sin(beta)],
+     normal: [-cos(beta), -sin(beta)], friction: mu}
+  - {name: c2, model: hard_finger, bodies: [jaw2, disk], point: [-cos(beta), sin(beta)],
+     normal: [cos(beta), -sin(beta)], friction: mu}
+object: disk
+"""
+
+
+def test_friction_sweep_finds_the_two_finger_closure_threshold(tmp_path):
+    # Nguyen: two point contacts close the grasp iff the segment joining them lies strictly
+    # inside both friction cones; here the chord is horizontal, at angle beta to each normal,
+    # so force closure iff mu > tan(beta).
+    import math
+    f = tmp_path / "pinch.yaml"
+    f.write_text(PINCH)
+    r = sweep(f, [parse_vary("beta=0.3:0.7:3"), parse_vary("mu=0.2:0.9:15")], client="inline")
+    for s in r.samples:
+        assert s["ok"] and s["force_closure"] == (s["params"]["mu"] > math.tan(s["params"]["beta"]))
+    fc = [c for c in r.changes if c["param"] == "mu" and "force_closure" in c["changes"]]
+    assert len(fc) == 3
+    for c in fc:
+        lo, hi = c["between"]
+        assert lo < math.tan(c["fixed"]["beta"]) < hi and hi - lo == pytest.approx(0.05)
+        assert c["changes"]["force_closure"] == [False, True]
