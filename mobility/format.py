@@ -214,11 +214,11 @@ class _Validator:
         if space not in ("spatial", "planar"):
             self.fail("space", "'spatial' or 'planar'", _found(space))
         self.dim = 2 if space == "planar" else 3
+        self.parameters(doc.get("params"))
         ground = self.name(doc.get("ground", "ground"), "ground")
         for key in ("name", "description", "source"):
             if key in doc and not isinstance(doc[key], str):
                 self.fail(key, "a string", _found(doc[key]))
-        self.parameters(doc.get("params"))
         bodies = self.bodies(doc["bodies"], ground)
         names = {b.name for b in bodies}
         joints = self.joints(doc.get("joints") or [], names)
