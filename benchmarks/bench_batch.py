@@ -4,14 +4,17 @@ Writes N_GRASP grasp files (a disk held in the plane by 2-4 hard fingers at rand
 `mobility grasp`) and N_MECH mechanism files (random planar and spatial
 four-bars, `mobility analyze`) to a temporary folder, then times
 
-- the plain loop: ``[file_record(f, cmd) for f in files]`` in this process;
+- the plain loop: ``[file_record(f, cmd) for f in files]`` in this process,
+  again right before each batch run (the load of a shared machine drifts);
 - ``mobility.parallel`` on a LocalCluster of 1 and 2 worker processes, with the
   cluster started beforehand and its workers warmed (imports done): the run
   alone; and the cluster start + warm-up + stop separately;
 - the bare per-task overhead of Dask here: 300 tasks that do nothing.
 
 Prints throughput (files/s) and the ratio ``batch time / (loop time / workers)``
-(target: at most 1.3); checks every record equals the loop's, apart from ``seconds``.
+(target: at most 1.3), and the seconds spent inside the files' work (the
+records' ``seconds``) to tell Dask's overhead from slower work on a busy
+machine; checks every record equals the loop's, apart from ``seconds``.
 
     python benchmarks/bench_batch.py [N_GRASP N_MECH]     # default 2000 500
 """
@@ -79,15 +82,12 @@ def main(n_grasp: int = 2000, n_mech: int = 500):
         grasps, mechs = write_files(Path(tmp), n_grasp, n_mech)
         jobs = [("grasp", grasps), ("analyze", mechs)]
         file_record(grasps[0], "grasp"), file_record(mechs[0], "analyze")  # imports, in the loop too
-        loop, loop_recs = {}, {}
-        for cmd, files in jobs:
+
+        def plain_loop(cmd, files):
             t = time.perf_counter()
-            loop_recs[cmd] = [file_record(f, cmd) for f in files]
-            loop[cmd] = time.perf_counter() - t
-            print(f"plain loop  {cmd:8s} {len(files):5d} files  {loop[cmd]:7.2f} s  "
-                  f"{len(files) / loop[cmd]:7.1f} files/s", flush=True)
-        ok = {cmd: sum(r["ok"] for r in recs) for cmd, recs in loop_recs.items()}
-        print(f"records ok: {ok}")
+            recs = [file_record(f, cmd) for f in files]
+            return time.perf_counter() - t, recs
+
         for workers in (1, 2):
             t = time.perf_counter()
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
@@ -99,14 +99,22 @@ def main(n_grasp: int = 2000, n_mech: int = 500):
             client.gather(client.map(lambda x: None, range(300), pure=False))
             overhead = (time.perf_counter() - t) / 300
             for cmd, files in jobs:
+                # the loop again just before each batch: this machine's load drifts by minutes
+                loop_dt, loop_recs = plain_loop(cmd, files)
+                loop_work = sum(r["seconds"] for r in loop_recs)
+                print(f"plain loop  {cmd:8s} {len(files):5d} files  {loop_dt:7.2f} s  "
+                      f"{len(files) / loop_dt:7.1f} files/s", flush=True)
                 t = time.perf_counter()
                 recs = batch(files, cmd, client=client)
                 dt = time.perf_counter() - t
-                assert strip(recs) == strip(loop_recs[cmd]), "batch records differ from the loop's"
-                ideal = loop[cmd] / workers
+                assert strip(recs) == strip(loop_recs), "batch records differ from the loop's"
+                assert all(r["ok"] for r in recs)
+                ideal = loop_dt / workers
+                work = sum(r["seconds"] for r in recs)
                 print(f"batch w={workers} {cmd:8s} {len(files):5d} files  {dt:7.2f} s  "
                       f"{len(files) / dt:7.1f} files/s  ratio to loop/workers {dt / ideal:5.2f}"
-                      f"  (target <= 1.3)", flush=True)
+                      f"  (target <= 1.3); in-task work {work:.2f} s (loop's {loop_work:.2f} s),"
+                      f" wall - work/workers {dt - work / workers:.2f} s", flush=True)
             t = time.perf_counter()
             client.close()
             cluster.close()
