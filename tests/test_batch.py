@@ -334,3 +334,11 @@ def test_friction_sweep_finds_the_two_finger_closure_threshold(tmp_path):
         lo, hi = c["between"]
         assert lo < math.tan(c["fixed"]["beta"]) < hi and hi - lo == pytest.approx(0.05)
         assert c["changes"]["force_closure"] == [False, True]
+
+
+def test_progress_bar_only_when_asked_or_on_a_terminal(capsys):
+    batch([GRASHOF], client="inline")  # stderr is not a terminal under pytest: no bar
+    assert capsys.readouterr().err == ""
+    batch([GRASHOF, GRASHOF], client="inline", progress=True)
+    err = capsys.readouterr().err
+    assert "files:" in err and "0/2" in err  # tqdm's bar (cleared when done)
