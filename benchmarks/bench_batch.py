@@ -17,6 +17,13 @@ records' ``seconds``) to tell Dask's overhead from slower work on a busy
 machine; checks every record equals the loop's, apart from ``seconds``.
 
     python benchmarks/bench_batch.py [N_GRASP N_MECH]     # default 2000 500
+
+Measured here (2 cores shared with seven other jobs, load average ≈ 8):
+one worker 0.91 (grasps) and 0.92 (mechanisms) of the loop's time, Dask's own
+share (wall − in-task work) 7 %; two workers 2.30 and 2.65 of loop/2, with the
+in-task work doubled (220 s against the loop's 108 s: the two workers shared
+about one core), Dask's share 11 % and 10 %. Per no-op task 5–14 ms; cluster
+start with warm-up 3–6 s, stop 2–3 s.
 """
 import logging
 import math

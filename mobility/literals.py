@@ -102,7 +102,9 @@ def _eval(node, names=None):
         return _CONSTS[node.id]
     if isinstance(node, ast.Name) and names and node.id in names:  # params: (docs/format.md)
         n = names[node.id]
-        return n.q if n.exact else n.value
+        # exact only while small: a chain of params squaring each other cannot grow without bound
+        small = max(n.q.numerator.bit_length(), n.q.denominator.bit_length()) <= 4096
+        return n.q if n.exact and small else n.value
     if (
         isinstance(node, ast.Call)
         and isinstance(node.func, ast.Name)
@@ -116,7 +118,8 @@ def _eval(node, names=None):
             raise NumberError(f"{node.func.id}() of {args}: {exc}") from None
     raise NumberError("an expression with something other than numbers, + - * / **, "
                       "pi, sqrt, sin, cos, tan, atan, atan2, deg"
-                      + (", " + ", ".join(names) if names else ""))
+                      + (", " + ", ".join(list(names)[:12]) + (", …" if len(names) > 12 else "")
+                         if names else ""))
 
 
 def parse_number(x, names: dict | None = None) -> Number:

@@ -158,7 +158,7 @@ def with_params(text: str, file: str, base_dir, values: dict):
                              f"the name {k!r}")
     doc["params"] = {**declared, **values}  # keeps the file's order
     # JSON is YAML: the safe reader and every check of the file run on the new document
-    return loads_model(json.dumps(doc), file=file, base_dir=base_dir)
+    return loads_model(json.dumps(doc, default=str), file=file, base_dir=base_dir)
 
 
 def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite: bool = False,

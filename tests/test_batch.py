@@ -178,6 +178,10 @@ def test_params_bind_names_in_order_and_are_overridden():
         loads_model(PARAMS.replace("{L: 2, h: L/2}", "{h: L/2, L: 2}"))  # used before bound
     with pytest.raises(InputError, match=r"params\.pi: expected a parameter name"):
         loads_model(PARAMS.replace("{L: 2,", "{pi: 3, L: 2,"))
+    # a chain of params squaring each other stays bounded (rounded to floats once large)
+    chain = "{L: 2, p0: 3/7, " + ", ".join(f"p{k + 1}: p{k}*p{k}" for k in range(40)) + "}"
+    m = loads_model(PARAMS.replace("{L: 2, h: L/2}", chain).replace("[h, ", "[p40, "))
+    assert m.joints[0].point[0] == 0.0 and "joints[0].point[0]" in m.inexact
     with pytest.raises(InputError, match=r"params: expected a mapping"):
         loads_model(PARAMS.replace("{L: 2, h: L/2}", "[1, 2]"))
 
