@@ -9,7 +9,9 @@ four-bars, `mobility analyze`) to a temporary folder, then times
 - ``mobility.parallel`` on a LocalCluster of 1 and 2 worker processes, with the
   cluster started beforehand and its workers warmed (imports done): the run
   alone; and the cluster start + warm-up + stop separately;
-- the bare per-task overhead of Dask here: 300 tasks that do nothing.
+- the bare per-task overhead of Dask here: 300 tasks that do nothing;
+- as a yardstick of the cores this job really gets, two plain loops side by side
+  (each over half the mechanism files) against one alone.
 
 Prints throughput (files/s) and the ratio ``batch time / (loop time / workers)``
 (target: at most 1.3), and the seconds spent inside the files' work (the
@@ -82,6 +84,28 @@ def strip(recs):
     return [{k: v for k, v in r.items() if k != "seconds"} for r in recs]
 
 
+def _timed_loop(args):
+    cmd, files = args
+    t = time.perf_counter()
+    for f in files:
+        file_record(f, cmd)
+    return time.perf_counter() - t
+
+
+def capacity(cmd, files) -> float:
+    """How much slower each of two plain loops runs side by side than one alone
+    (1.0: two free cores; 2.0: the two share one). Not the engine: a yardstick."""
+    import multiprocessing as mp
+
+    half = files[: len(files) // 2]
+    _timed_loop((cmd, half[:2]))
+    alone = _timed_loop((cmd, half))
+    with mp.get_context("spawn").Pool(2) as pool:
+        pool.map(_timed_loop, [(cmd, half[:2])] * 2)  # imports
+        both = pool.map(_timed_loop, [(cmd, half)] * 2)
+    return sum(both) / 2 / alone
+
+
 def main(n_grasp: int = 2000, n_mech: int = 500):
     from distributed import Client, LocalCluster
 
@@ -95,12 +119,15 @@ def main(n_grasp: int = 2000, n_mech: int = 500):
             recs = [file_record(f, cmd) for f in files]
             return time.perf_counter() - t, recs
 
+        print(f"this machine: each of two plain loops side by side takes "
+              f"{capacity('analyze', mechs):.2f}× one alone (1.0 = two free cores)", flush=True)
         for workers in (1, 2):
             t = time.perf_counter()
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    dashboard_address=None, silence_logs=logging.ERROR)
             client = Client(cluster)
-            batch([grasps[0], mechs[0]], client=client)  # warm: import mobility in the workers
+            for cmd, files in jobs:  # warm: imports done on every worker
+                client.run(file_record, str(files[0]), cmd)
             start = time.perf_counter() - t
             t = time.perf_counter()
             client.gather(client.map(lambda x: None, range(300), pure=False))
