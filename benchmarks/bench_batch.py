@@ -20,12 +20,16 @@ machine; checks every record equals the loop's, apart from ``seconds``.
 
     python benchmarks/bench_batch.py [N_GRASP N_MECH]     # default 2000 500
 
-Measured here (2 cores shared with seven other jobs, load average ≈ 8):
-one worker 0.91 (grasps) and 0.92 (mechanisms) of the loop's time, Dask's own
-share (wall − in-task work) 7 %; two workers 2.30 and 2.65 of loop/2, with the
-in-task work doubled (220 s against the loop's 108 s: the two workers shared
-about one core), Dask's share 11 % and 10 %. Per no-op task 5–14 ms; cluster
-start with warm-up 3–6 s, stop 2–3 s.
+Measured here, 2026-12-15 (2 cores shared with seven other jobs; two plain
+loops side by side took 2.20× one alone, i.e. this job got about one core):
+one worker 1.26 (2,000 grasps, 43.7 files/s) and 1.18 (500 mechanisms) of the
+loop's time, Dask's own share (wall − in-task work) 5 %; two workers 32.97 s
+(60.7 files/s) and 2.71 s against loops of 26.81 s and 3.10 s: 2.46 and 1.75
+of loop/2, the in-task work grown to 2.3× and 1.6× the loop's (the workers
+shared a core), Dask's share 6 % and 10 %. Per no-op task 2–4 ms; cluster start
+with warm-up 1–2 s. On a busier minute (load ≈ 8) one worker took 0.91 of the
+loop's time. The 1.3 target holds for the engine's overhead; the two-worker
+ratio measures the cores this machine had to spare.
 """
 import logging
 import math
