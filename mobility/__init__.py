@@ -32,6 +32,8 @@ _LAZY = {
     "ArgumentError": ("mobility.errors", "ArgumentError"),
     "catalog_path": ("mobility.check", "catalog_path"),
     "catalog_files": ("mobility.check", "catalog_files"),
+    "batch": ("mobility.parallel", "batch"),
+    "sweep": ("mobility.sweeps", "sweep"),
 }
 
 __all__ = sorted(_LAZY)

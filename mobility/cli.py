@@ -121,6 +121,30 @@ def _parser() -> argparse.ArgumentParser:
         sp.add_argument("--q", action="append", default=[], metavar="NAME=VALUE",
                         help="a joint value of a model file (repeatable)")
         sp.add_argument("--keyframe", metavar="NAME", help="an MJCF keyframe")
+
+    # -- batch and sweep (issue 15): mobility.parallel, mobility.sweeps --
+    b = sub.add_parser("batch", help="many files in parallel (Dask): one JSON record a file")
+    b.add_argument("paths", nargs="+", metavar="PATH", help="files, or folders (walked)")
+    b.add_argument("--command", dest="batch_command", choices=("analyze", "grasp", "check"),
+                   default="analyze", help="what to run on each file (default analyze)")
+    b.add_argument("--exact", action="store_true", help="exact rank (analyze, check)")
+    b.add_argument("--finite", action="store_true", help="finite mobility (analyze --finite)")
+    b.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="processes of the local Dask cluster (default: the CPU count)")
+    b.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="an existing Dask scheduler, e.g. tcp://host:8786 (or DASK_SCHEDULER_ADDRESS)")
+    b.add_argument("--out", metavar="F.jsonl|F.parquet", default=None,
+                   help="write the records there (default: JSON lines on stdout)")
+    s = sub.add_parser("sweep", help="one file with its params varied over a grid")
+    s.add_argument("file", metavar="FILE")
+    s.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                   help="a parameter of the file's params and its grid (repeat for a product grid)")
+    s.add_argument("--along-motion", type=int, default=None, metavar="STEPS",
+                   help="sample along the traced motion instead (needs mobility move)")
+    s.add_argument("--finite", action="store_true", help="finite mobility of each sample")
+    s.add_argument("--workers", type=int, default=None, metavar="N")
+    s.add_argument("--scheduler", metavar="ADDRESS", default=None)
+    s.add_argument("--json", action="store_true")
     return p
 
 
@@ -162,12 +186,9 @@ def _emit_json(items, many: bool):
 
 
 def _json_default(x):
-    from mobility.plain import to_plain
+    from mobility.plain import json_default
 
-    plain = to_plain(x)
-    if plain is x:
-        raise TypeError(f"not JSON serialisable: {type(x).__name__}")
-    return plain
+    return json_default(x)
 
 
 class _flags:
@@ -183,6 +204,8 @@ class _flags:
         if isinstance(exc, ArgumentError) and exc.parameter in self.flags:
             raise exc.as_flag(self.flags[exc.parameter]) from None
         return False
+
+
 
 
 def _floats(text: str, what: str) -> np.ndarray:
@@ -406,6 +429,43 @@ def _join_vector_options(argv: list) -> list:
         out.append(tok)
         i += 1
     return out
+
+
+def cmd_batch(args) -> int:
+    from mobility.parallel import batch, check_out, write_records
+
+    check_out(args.out)
+    if args.workers is not None and args.workers < 1:
+        raise InputError("<command line>", "--workers", "a number of processes >= 1", repr(args.workers))
+    records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite,
+                    workers=args.workers, scheduler=args.scheduler)
+    if args.out:
+        write_records(records, args.out)
+    else:
+        for r in records:
+            print(json.dumps(r, default=_json_default))
+    refused = [r for r in records if r["error"]]
+    bad = [r for r in records if not r["ok"] and not r["error"]]
+    if args.out or refused:
+        print(f"{len(records)} files: {len(records) - len(refused)} done, {len(refused)} refused"
+              + (f", {len(bad)} failed the check" if args.batch_command == "check" else "")
+              + (f"; wrote {args.out}" if args.out else ""), file=sys.stderr)
+    return EXIT_REFUSED if refused else EXIT_MISMATCH if bad else EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    from mobility.sweeps import parse_vary, sweep, sweep_text
+
+    result = sweep(args.file, [parse_vary(v) for v in args.vary], along_motion=args.along_motion,
+                   finite=args.finite, workers=args.workers, scheduler=args.scheduler)
+    if args.json:
+        _emit_json([result.to_dict()], False)
+    else:
+        print(sweep_text(result))
+    return EXIT_OK
+
+
+COMMANDS.update(batch=cmd_batch, sweep=cmd_sweep)
 
 
 def main(argv=None) -> int:

@@ -50,7 +50,7 @@ from mobility.screws import cross, direction_scaled, frame_from_normal
 __all__ = ["load_model", "loads_model", "read_document", "world_document"]
 
 TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object", "expect",
-            "description", "source", "couplings"}
+            "description", "source", "couplings", "params"}
 BODY_KEYS = {"name", "origin", "shape", "pose"}
 JOINT_COMMON = {"name", "type", "bodies", "locked"}
 CONTACT_KEYS = {"name", "model", "bodies", "point", "normal", "frame", "friction", "torsion"}
@@ -369,6 +369,7 @@ class _Validator:
         self.base_dir = base_dir
         self.inexact: list[str] = []
         self.dim = 3
+        self.params: dict = {}  # name -> Number, from the top-level `params`
 
     def fail(self, place, expected, found):
         raise InputError(self.file, place, expected, found)
@@ -379,7 +380,7 @@ class _Validator:
         """One number; ``bounded`` numbers (lengths, coefficients) must also lie
         within :data:`mobility.literals.MAGNITUDE_LIMIT` in magnitude."""
         try:
-            n = parse_number(x)
+            n = parse_number(x, self.params)
             if bounded:
                 check_magnitude(n.value)
         except NumberError as exc:
@@ -487,6 +488,7 @@ class _Validator:
         if space not in ("spatial", "planar"):
             self.fail("space", "'spatial' or 'planar'", _found(space))
         self.dim = 2 if space == "planar" else 3
+        self.parameters(doc.get("params"))
         ground = self.name(doc.get("ground", "ground"), "ground")
         for key in ("name", "description", "source"):
             if key in doc and not isinstance(doc[key], str):
@@ -532,6 +534,20 @@ class _Validator:
             source=doc.get("source", ""), inexact=tuple(self.inexact),
             extra={"couplings": couplings} if couplings else {},
         )
+
+    def parameters(self, raw):
+        """``params: {L: 2, h: L/2}``: names bound in order, each a number or an
+        expression of the names before it (docs/format.md)."""
+        from mobility.literals import RESERVED_NAMES
+
+        raw = {} if raw is None else raw
+        if not isinstance(raw, dict):
+            self.fail("params", "a mapping of parameter names to numbers", _found(raw))
+        for k, value in raw.items():
+            if not isinstance(k, str) or not k.isidentifier() or k in RESERVED_NAMES or k.startswith("_"):
+                self.fail(f"params.{k}", "a parameter name (letters, digits, _; not "
+                          + ", ".join(sorted(RESERVED_NAMES)) + ")", _found(k))
+            self.params[k] = self.number(value, f"params.{k}")
 
     def bodies(self, raw, ground):
         if not isinstance(raw, list) or not raw:

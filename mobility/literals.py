@@ -78,6 +78,8 @@ _FUNCS = {
     "deg": math.radians,
 }
 _CONSTS = {"pi": math.pi}
+RESERVED_NAMES = frozenset(_FUNCS) | frozenset(_CONSTS)  # no parameter may take these names
+__all__ += ["RESERVED_NAMES"]
 
 
 def _float_to_q(x: float) -> Fraction:
@@ -109,10 +111,11 @@ def check_magnitude(value: float, limit: float = MAGNITUDE_LIMIT) -> float:
     return value
 
 
-def _eval(node):
-    """Evaluate an expression node to a Fraction (exact) or a float (rounded)."""
+def _eval(node, names=None):
+    """Evaluate an expression node to a Fraction (exact) or a float (rounded);
+    ``names`` binds parameter names (a file's ``params``) to Numbers."""
     if isinstance(node, ast.Expression):
-        return _eval(node.body)
+        return _eval(node.body, names)
     if isinstance(node, ast.Constant):
         if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
             raise NumberError(f"the constant {node.value!r}")
@@ -120,12 +123,12 @@ def _eval(node):
             return Fraction(node.value)
         return _float_to_q(node.value)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
-        v = _eval(node.operand)
+        v = _eval(node.operand, names)
         return -v if isinstance(node.op, ast.USub) else v
     if isinstance(node, ast.BinOp) and isinstance(
         node.op, (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow)
     ):
-        a, b = _eval(node.left), _eval(node.right)
+        a, b = _eval(node.left, names), _eval(node.right, names)
         if isinstance(node.op, ast.Add):
             return a + b
         if isinstance(node.op, ast.Sub):
@@ -147,25 +150,32 @@ def _eval(node):
         return v
     if isinstance(node, ast.Name) and node.id in _CONSTS:
         return _CONSTS[node.id]
+    if isinstance(node, ast.Name) and names and node.id in names:  # params: (docs/format.md)
+        n = names[node.id]
+        # exact only while small: a chain of params squaring each other cannot grow without bound
+        small = max(n.q.numerator.bit_length(), n.q.denominator.bit_length()) <= 4096
+        return n.q if n.exact and small else n.value
     if (
         isinstance(node, ast.Call)
         and isinstance(node.func, ast.Name)
         and node.func.id in _FUNCS
         and not node.keywords
     ):
-        args = [float(_eval(a)) for a in node.args]
+        args = [float(_eval(a, names)) for a in node.args]
         try:
             return float(_FUNCS[node.func.id](*args))
         except (TypeError, ValueError) as exc:
             raise NumberError(f"{node.func.id}() of {args}: {exc}") from None
     raise NumberError("an expression with something other than numbers, + - * / **, "
-                      "pi, sqrt, sin, cos, tan, atan, atan2, deg")
+                      "pi, sqrt, sin, cos, tan, atan, atan2, deg"
+                      + (", " + ", ".join(list(names)[:12]) + (", …" if len(names) > 12 else "")
+                         if names else ""))
 
 
 _SYM_FUNCS = ("sqrt", "sin", "cos", "tan")
 
 
-def _algebraic(tree):
+def _algebraic(tree, names=None):
     """The exact value of an (already float-evaluated) expression as a sympy
     number, when it is algebraic; None otherwise (``atan``, ``sin(1)``, …)."""
     import sympy
@@ -181,11 +191,20 @@ def _algebraic(tree):
             return -v if isinstance(node.op, ast.USub) else v
         if isinstance(node, ast.BinOp):
             a, b = ev(node.left), ev(node.right)
+            if isinstance(node.op, ast.Pow) and not (b.is_Rational and abs(b.p) <= 64 and b.q <= 64):
+                raise ValueError("power")  # exact powers stay small (the rational path's bound)
             ops = {ast.Add: lambda: a + b, ast.Sub: lambda: a - b, ast.Mult: lambda: a * b,
                    ast.Div: lambda: a / b, ast.Pow: lambda: a ** b}
             return ops[type(node.op)]()
-        if isinstance(node, ast.Name):  # pi (the only constant)
-            return sympy.pi
+        if isinstance(node, ast.Name):
+            if names and node.id in names:  # a parameter (docs/format.md): its exact value
+                n = names[node.id]
+                if n.sym is not None and not isinstance(n.sym, Fraction):
+                    return n.sym  # algebraic irrational
+                if not n.exact:  # rounded (also a rational past the bit bound): not exact
+                    raise ValueError(node.id)
+                return sympy.Rational(n.q.numerator, n.q.denominator)
+            return sympy.pi  # pi (the only constant)
         name = node.func.id
         args = [ev(a) for a in node.args]
         if name == "deg":
@@ -205,17 +224,22 @@ def _algebraic(tree):
     if v.is_algebraic is not True or v.is_real is not True:
         return None
     if v.is_Rational:
+        if max(abs(int(v.p)).bit_length(), int(v.q).bit_length()) > _MAX_BITS:
+            return None  # the exact-value bound of the rational path holds here too
         return Fraction(int(v.p), int(v.q))
     return v
 
 
-def parse_number(x) -> Number:
+def parse_number(x, names: dict | None = None) -> Number:
     """Read one number from a file value.
 
     Parameters
     ----------
     x : int, float or str
         A YAML number, a rational ``"p/q"`` or an expression string.
+    names : dict of str to Number, optional
+        Parameter names an expression may use (a file's ``params``), e.g.
+        ``parse_number("L/2", {"L": parse_number(3)}).q == Fraction(3, 2)``.
 
     Returns
     -------
@@ -247,7 +271,7 @@ def parse_number(x) -> Number:
         except SyntaxError:
             raise NumberError(repr(x)) from None
         try:
-            v = _eval(tree)
+            v = _eval(tree, names)
             if isinstance(v, Fraction):
                 f = float(v)  # OverflowError when too large for a float
                 if not math.isfinite(f):
@@ -255,7 +279,7 @@ def parse_number(x) -> Number:
                 return Number(f, v, True)
             if isinstance(v, complex) or not math.isfinite(v):
                 raise NumberError(f"the value {v!r}")
-            return Number(v, _float_to_q(v), False, _algebraic(tree))
+            return Number(v, _float_to_q(v), False, _algebraic(tree, names))
         except (OverflowError, ZeroDivisionError):
             raise NumberError(f"{x!r} (overflow)") from None
         except (RecursionError, MemoryError):

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["to_plain", "PlainFields", "json_vector"]
+__all__ = ["to_plain", "PlainFields", "json_vector", "json_default"]
 
 
 def to_plain(x: Any) -> Any:
@@ -62,3 +62,17 @@ def json_vector(v) -> list:
     v = [float(x) for x in v]
     big = max((abs(x) for x in v), default=0.0)
     return [0.0 if is_negligible(x, big) else x for x in v]
+
+
+def json_default(x: Any) -> Any:
+    """The ``default=`` of ``json.dumps`` for results (what ``--json`` prints):
+    :func:`to_plain` of what JSON cannot write; TypeError for anything else.
+
+    >>> import json
+    >>> json.dumps({"q": np.array([1.5, 2.0])}, default=json_default)
+    '{"q": [1.5, 2.0]}'
+    """
+    plain = to_plain(x)
+    if plain is x:
+        raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+    return plain
