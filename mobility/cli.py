@@ -44,14 +44,19 @@ def _global_options() -> argparse.ArgumentParser:
     return g
 
 
+class _CommandParser(_Parser):
+    """A command's parser: the global options are accepted after the command too."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, parents=[_global_options()], **kwargs)
+
+
 def _parser() -> argparse.ArgumentParser:
     common = _global_options()
     p = _Parser(prog="mobility", description="How a mechanism or a grasp can move, and why.",
                 parents=[common])
     p.add_argument("--version", action="version", version="mobility " + _version())
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    _add_parser = sub.add_parser
-    sub.add_parser = lambda *a, **k: _add_parser(*a, parents=[common], **k)
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_CommandParser)
 
     a = sub.add_parser("analyze", aliases=["analyse"],
                        help="count against rank, dependent constraints, motions")
@@ -220,7 +225,8 @@ def cmd_analyze(args) -> int:
                                          "no such file")))
         else:
             loaded.append((f, _load(path, args)))
-    out, failed = [], False
+    out: list = []  # JSON objects (--json) or texts
+    failed = False
     for f, m in loaded:
         if isinstance(m, InputError):
             failed = True

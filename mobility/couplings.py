@@ -94,7 +94,7 @@ def parse_couplings(raw, joints, file: str, number) -> tuple:
         if not isinstance(name, str) or not name:
             raise InputError(file, f"{place}.name", "a non-empty name", repr(name))
         out.append(Coupling(name, pair[0], pair[1], float(k.value), Fraction(k.q), place))
-    followers = {}
+    followers: dict[str, str] = {}  # follower -> the place of its coupling
     for c in out:
         if c.follower in followers:
             raise InputError(file, f"{c.place}.joints[0]", "a joint that follows one leader only",

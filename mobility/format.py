@@ -87,7 +87,9 @@ if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~
             yaml.constructor.SafeConstructor.__init__(self)
             yaml.resolver.Resolver.__init__(self)
 else:  # pragma: no cover - PyYAML built without libyaml
-    _SafeBase = yaml.SafeLoader
+    # (mypy cannot type a class chosen by a run-time condition: the two definitions clash)
+    class _SafeBase(yaml.SafeLoader):  # type: ignore[no-redef]
+        """PyYAML's pure-Python safe loader."""
 
 
 class _UniqueKeyLoader(_SafeBase):
@@ -207,7 +209,13 @@ def read_document(text: str, file: str = "<string>"):
     if doc is not _NOT_JSON:
         return doc
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a safe loader
+        # yaml.load's own steps, with the safe loader above (types-PyYAML's
+        # yaml.load accepts only PyYAML's named loader classes)
+        loader = _UniqueKeyLoader(text)
+        try:
+            return loader.get_single_data()
+        finally:
+            loader.dispose()
     except yaml.reader.ReaderError as exc:  # a character YAML refuses (NUL, control codes)
         line = text.count("\n", 0, exc.position) + 1
         column = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1

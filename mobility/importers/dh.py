@@ -109,7 +109,7 @@ def dh_tree(doc: dict, file: str) -> Tree:
     if not isinstance(chains, list) or not chains:
         r.fail("chains", "a non-empty list of chains", repr(chains)[:80])
     tools = {}
-    dh_frame = {}  # link -> its DH frame in the link body's frame (where a branch starts)
+    dh_frame: dict[str, np.ndarray] = {}  # link -> its DH frame in the link body's frame (where a branch starts)
     for ci, ch in enumerate(chains):
         place = f"chains[{ci}]"
         r.keys(ch, place, CHAIN_KEYS)
@@ -133,9 +133,9 @@ def dh_tree(doc: dict, file: str) -> Tree:
             if jtype not in ("R", "P", "revolute", "prismatic"):
                 r.fail(f"{rp}.type", "R (revolute) or P (prismatic)", repr(jtype))
             revolute = jtype in ("R", "revolute")
-            for k in ("a", "alpha", "d"):
-                if k not in row:
-                    r.fail(f"{rp}.{k}", f"the DH parameter {k} (required in every row)", "nothing")
+            for key in ("a", "alpha", "d"):
+                if key not in row:
+                    r.fail(f"{rp}.{key}", f"the DH parameter {key} (required in every row)", "nothing")
             a = r.number(row["a"], f"{rp}.a")
             alpha = r.number(row["alpha"], f"{rp}.alpha")
             d = r.number(row["d"], f"{rp}.d")

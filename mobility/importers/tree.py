@@ -205,7 +205,7 @@ def forward_kinematics(tree: Tree) -> dict:
     Raises InputError for a body that is the child of two tree joints or is
     not reached from ground.
     """
-    by_child = {}
+    by_child: dict[str, TreeJoint] = {}
     for j in tree.joints:
         if j.child in by_child:
             raise InputError(tree.file, j.place or f"joint {j.name!r}",
@@ -341,7 +341,7 @@ def world_document(tree: Tree) -> dict:
     for lj in tree.loops:
         Tj = poses[lj.body_a] @ lj.frame_a
         joints.append(_world_joint(lj.name, lj.type, lj.body_a, lj.body_b, Tj, lj.axis))
-    ground = tree.ground
+    ground: str | dict = tree.ground  # a name, or the ground body's entry with its shape
     if ground in tree.shapes:  # e.g. a palm: contacts with it are found too
         shape, local = tree.shapes[ground]
         ground = {"name": ground, "shape": shape,

@@ -57,8 +57,9 @@ def _parse(path: Path):
         raise InputError(file, f"line {exc.lineno}" if exc.lineno else "", "well-formed XML",
                          str(exc.msg)) from None
     root = tree.getroot()
-    if root.tag != "robot":
-        raise InputError(file, f"<{root.tag}>", "a URDF <robot> root element", f"<{root.tag}>")
+    tag = str(root.tag)  # a parsed document's tags are str (the stubs also allow bytes)
+    if tag != "robot":
+        raise InputError(file, f"<{tag}>", "a URDF <robot> root element", f"<{tag}>")
     for el in root.iter("joint"):
         if el.getparent() is not root:
             continue  # <joint> inside <transmission> is a reference, not a joint

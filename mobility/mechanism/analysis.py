@@ -92,8 +92,8 @@ class Motion:
     ``origin``; bodies that do not move are left out); ``words`` per body."""
 
     kind: str
-    twists: dict
-    words: dict
+    twists: Mapping
+    words: Mapping
 
     def own(self) -> list:
         """The bodies that move by themselves (not carried rigidly by another)."""
@@ -103,7 +103,9 @@ class Motion:
     def carried_counts(self) -> list:
         """``[(body, n)]``: each body of :meth:`own` that carries n others rigidly."""
         tw = self.twists
-        return [(c, tw._tree.below(c)) for c in getattr(tw, "_carriers", ())]
+        if not isinstance(tw, _MotionTwists):  # a plain mapping: every body moves by itself
+            return []
+        return [(c, tw._tree.below(c)) for c in tw._carriers]
 
     def to_dict(self, detail: bool = False) -> dict:
         """JSON: every moving body with ``detail``; by default the bodies that
@@ -455,7 +457,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     freedoms = d * len(model.moving_bodies)
     constraints = len(system.rows)
     blocks, anchor, floating = system.blocks()
-    notes = []
+    notes: list[str] = []
 
     rank = 0
     float_total = 0
@@ -729,7 +731,7 @@ class _MotionTwists(Mapping):
     def __init__(self, own: dict, world: dict, carriers: list, tree, origin_of):
         self._own, self._world, self._carriers, self._tree = own, world, carriers, tree
         self._origin = origin_of
-        self._carrier_of = None
+        self._carrier_of: dict | None = None  # carried body -> its carrier, built when first asked
 
     def _index(self) -> dict:
         if self._carrier_of is None:

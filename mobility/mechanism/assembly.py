@@ -39,6 +39,7 @@ import numpy as np
 
 from mobility.errors import InputError
 from mobility.mechanism.position import Poses, PositionSystem
+from mobility.model import Model
 
 __all__ = ["Configuration", "Assembly", "assemble", "project", "configured_model", "TOL"]
 
@@ -53,7 +54,7 @@ class Configuration:
     when not given; give ``child_ends`` there for loop closures whose child end
     differs from the parent end)."""
 
-    model: object
+    model: Model
     system: PositionSystem | None = None
     poses: Poses | None = None
 
@@ -91,7 +92,7 @@ class Assembly:
     residual_world: float
     iterations: int
     moved: float
-    model: object = field(default=None, compare=False)
+    model: Model | None = field(default=None, compare=False)  # the configured model (world_model=True)
 
 
 def project(ps: PositionSystem, x: Poses, tol: float = TOL, max_iter: int = 100,

@@ -249,7 +249,7 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
 
 def _axis_causes(free, wrench_of, L, point_names, have) -> list:
     """Coaxial pairs, classes of parallel hinges, concurrent axes, each checked."""
-    out = []
+    out: list[Cause] = []
     ax = [j for j in free if j.type in _AXIAL and j.axis is not None and j.point is not None]
     if len(ax) < 2:
         return out
@@ -372,7 +372,7 @@ def _span(cs, row_wrenches, L) -> int | None:
 def _contact_causes(cs, wrench_of, L, point_names, planar, row_wrenches, already=()) -> list:
     """Parallel, collinear or concurrent normals carrying forces along them;
     normals that all meet one line."""
-    out = []
+    out: list[Cause] = []
     if len(cs) < 2:
         return out
     names = join_names(c.name for c in cs)

@@ -230,7 +230,9 @@ class ConstraintSystem:
         import scipy.sparse as sp
 
         d = self.d
-        ri, ci, vals = [], [], []
+        ri: list[int] = []
+        ci: list[int] = []
+        vals: list[float] = []
         for row in self.rows:
             for first, second, w in self.row_terms(row.index):
                 for body, sign in ((second, 1.0), (first, -1.0)):

@@ -85,6 +85,7 @@ import numpy as np
 
 from mobility.linalg import RTOL, null_space, numeric_rank
 from mobility.mechanism.assembly import project
+from mobility.mechanism.constraints import ConstraintSystem
 from mobility.mechanism.second_order import cone_dimension, cone_points
 
 __all__ = ["VectorSystem", "Branch", "Bracket", "bracket", "second_order_forms",
@@ -281,7 +282,7 @@ def bracket(system, x0, *, second_order: int | None = None, rtol: float = RTOL,
             for sign in (1.0, -1.0):
                 t = sign * (K @ c)
                 g = rng.normal(size=n)  # a little noise, to leave symmetric positions
-                g *= 0.15 / max(np.linalg.norm(g), 1e-300)
+                g *= 0.15 / max(float(np.linalg.norm(g)), 1e-300)
                 d = t + g
                 d *= eps / np.linalg.norm(d)
                 tried += 1
@@ -467,7 +468,7 @@ class FiniteResult:
     blocks: tuple   # ((root, bodies, Bracket), ...)
     instantaneous: int
     tangent_bodies: tuple = field(default=())
-    system: object = field(default=None, compare=False)
+    system: ConstraintSystem | None = field(default=None, compare=False)
 
     @property
     def decided(self) -> bool:

@@ -14,6 +14,7 @@ import gzip
 import html
 import json
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -73,7 +74,7 @@ def _trace(it: Item, planar: bool, hull=None, digits: int = 4) -> dict:
 def _layout(scene: Scene, lo, hi, title: str, height: int = 560) -> dict:
     pad = 0.08 * scene.L
     lo, hi = np.asarray(lo) - pad, np.asarray(hi) + pad
-    lay = {"title": {"text": html.escape(title), "font": {"size": 14}}, "height": height,
+    lay: dict[str, Any] = {"title": {"text": html.escape(title), "font": {"size": 14}}, "height": height,
            "margin": {"l": 10, "r": 10, "t": 40, "b": 10}, "paper_bgcolor": "white", "hovermode": "closest",
            "legend": {"orientation": "h", "x": 0, "y": -0.02, "yanchor": "top", "font": {"size": 11}}}
     if scene.planar:

@@ -320,8 +320,8 @@ def _bounds(model: Model) -> tuple:
         if b.shape is not None:
             V, _ = _shape_mesh(b.shape, b.pose)
             P.append(V)
-    P = np.vstack(P) if P else np.zeros((1, 3))
-    return P.min(axis=0), P.max(axis=0)
+    allp = np.vstack(P) if P else np.zeros((1, 3))
+    return allp.min(axis=0), allp.max(axis=0)
 
 
 def _shape_mesh(shape, pose) -> tuple:
@@ -442,7 +442,7 @@ def _sticks(model: Model, L: float) -> list:
         if b.shape is not None:
             continue
         P = [p for _, p in pts[b.name]]
-        uniq = []
+        uniq: list[np.ndarray] = []
         for q in P:
             if all(np.linalg.norm(q - u) > 1e-9 * L for u in uniq):
                 uniq.append(q)
@@ -708,7 +708,7 @@ def grasp_items(model: Model, grasp, L: float) -> list:
         lam = np.asarray(sec.frictional.internal_force, float)
         labels = list(gm.component_labels)
         by_name = {c.name: c for c in model.contacts}
-        forces = {}
+        forces: dict[str, np.ndarray] = {}  # contact -> its internal force
         for x, lab in zip(lam, labels):
             name, comp = lab.rsplit(".", 1)
             k = {"n": 0, "t": 1, "o": 2}.get(comp)

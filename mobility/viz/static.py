@@ -10,6 +10,7 @@ drawn on each moving body to where its largest animation frame puts them
 from __future__ import annotations
 
 import pathlib
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,7 @@ def motion_arrows(scene: Scene) -> list:
     k = int(np.argmax(np.abs(anim.parameter))) if anim.parameter else 1
     poses = anim.poses[k]
     out = []
-    seen = []
+    seen: list[np.ndarray] = []
     for it in scene.items:
         if it.body not in poses or it.kind == "mesh" or it.group not in ("body", "contact", "joint"):
             continue
@@ -79,7 +80,8 @@ def figure(scene: Scene, size=(6.4, 5.2)):
 
     fig = Figure(figsize=size, dpi=100)
     planar = scene.planar
-    ax = fig.add_subplot(111) if planar else fig.add_subplot(111, projection="3d")
+    # a 2-D Axes, or mplot3d's Axes3D (add_subplot's stubs say Axes for both)
+    ax: Any = fig.add_subplot(111) if planar else fig.add_subplot(111, projection="3d")
     drawn_deps = set()
     for it in scene.items:
         if it.group == "highlight":
