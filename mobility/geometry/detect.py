@@ -71,7 +71,20 @@ _MERGE_ANGLE = 1e-4
 # --------------------------------------------------------------------------- results
 
 @dataclass(frozen=True, eq=False)
-class DetectedContact:
+class _Found:
+    """The fields of a detected contact, spatial or planar."""
+
+    point: np.ndarray
+    normal: np.ndarray
+    depth: float
+    frame: np.ndarray
+    bodies: tuple[Hashable, Hashable] | None = None
+    region: int = 0
+    kind: str = "point"
+
+
+@dataclass(frozen=True, eq=False)
+class DetectedContact(_Found):
     """One detected contact point.
 
     point : (3,) on the mid-plane between the two surfaces.
@@ -85,26 +98,11 @@ class DetectedContact:
         ``patch`` (≥ 3: a polygon's corners, counter-clockwise about n).
     """
 
-    point: np.ndarray
-    normal: np.ndarray
-    depth: float
-    frame: np.ndarray
-    bodies: tuple[Hashable, Hashable] | None = None
-    region: int = 0
-    kind: str = "point"
-
 
 @dataclass(frozen=True, eq=False)
-class PlanarContact:
-    """A detected contact of a planar scene: 2-D point, normal and frame ``[n t]``."""
-
-    point: np.ndarray
-    normal: np.ndarray
-    depth: float
-    frame: np.ndarray
-    bodies: tuple[Hashable, Hashable] | None = None
-    region: int = 0
-    kind: str = "point"
+class PlanarContact(_Found):
+    """A detected contact of a planar scene: 2-D point, normal and frame ``[n t]``
+    (the fields of :class:`DetectedContact`, in the plane)."""
 
 
 @dataclass

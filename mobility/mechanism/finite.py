@@ -160,8 +160,23 @@ class Branch:
         return self.nullity > self.dimension
 
 
+class _Bounds:
+    """``decided`` and ``mobility`` of a bracket ``lower`` ≤ finite mobility ≤ ``upper``."""
+
+    lower: int
+    upper: int
+
+    @property
+    def decided(self) -> bool:
+        return self.lower == self.upper
+
+    @property
+    def mobility(self) -> int | None:
+        return self.lower if self.decided else None
+
+
 @dataclass(frozen=True)
-class Bracket:
+class Bracket(_Bounds):
     """The bracket at one point: ``instantaneous`` ≥ ``second_order`` (dim C₂,
     None when not assessed) ≥ finite ≥ ``lower``; ``upper`` the best upper bound;
     ``decided`` when they meet; ``basis`` says what decided it."""
@@ -174,14 +189,6 @@ class Bracket:
     basis: str
     self_stresses: int = 0
     samples: int = 0
-
-    @property
-    def decided(self) -> bool:
-        return self.lower == self.upper
-
-    @property
-    def mobility(self) -> int | None:
-        return self.lower if self.decided else None
 
     @property
     def shaky(self) -> bool:
@@ -458,7 +465,7 @@ def _branches(system, found, inst, rng, n_shells, cone=()):
 # -- mechanisms ----------------------------------------------------------------
 
 @dataclass(frozen=True)
-class FiniteResult:
+class FiniteResult(_Bounds):
     """Finite mobility of a mechanism: the bracket of each block that has
     self-stresses, and the totals. ``to_dict()`` is the JSON key ``finite``
     (CLI.md)."""
@@ -469,14 +476,6 @@ class FiniteResult:
     instantaneous: int
     tangent_bodies: tuple = field(default=())
     system: ConstraintSystem | None = field(default=None, compare=False)
-
-    @property
-    def decided(self) -> bool:
-        return self.lower == self.upper
-
-    @property
-    def mobility(self) -> int | None:
-        return self.lower if self.decided else None
 
     @property
     def shaky(self) -> bool:

@@ -29,8 +29,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from mobility.mechanism.position import exp_twists
 from mobility.model import Model
-from mobility.screws import perpendiculars, wrench_screw
+from mobility.screws import perpendiculars, skew, wrench_screw
 
 __all__ = ["hull_order", "Item", "Scene", "Animation", "screw_pose", "screw_frames", "frames_from_poses",
            "cone_half_angle", "friction_cone", "build_scene", "characteristic_length",
@@ -119,10 +120,10 @@ class Scene:
 # --------------------------------------------------------------------------- motion
 
 def _hat(twist) -> np.ndarray:
-    v, w = np.asarray(twist[:3], float), np.asarray(twist[3:], float)
+    """The 4 x 4 matrix [ξ] = [[S(ω), v], [0, 0]] of a twist ξ = [v; ω]."""
     M = np.zeros((4, 4))
-    M[:3, :3] = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]
-    M[:3, 3] = v
+    M[:3, :3] = skew(twist[3:6])
+    M[:3, 3] = np.asarray(twist[:3], float)
     return M
 
 
@@ -132,25 +133,16 @@ def screw_pose(twist_at_origin, theta: float) -> np.ndarray:
     [Lynch & Park, *Modern Robotics*, eq. 3.88; Rodrigues' formula for R]:
     with φ = |ω| θ, ŵ = ω/|ω|, R = I + sin φ [ŵ] + (1 − cos φ)[ŵ]² and
     p = (I φ + (1 − cos φ)[ŵ] + (φ − sin φ)[ŵ]²) v/|ω|; for ω = 0, R = I and
-    p = v θ.
+    p = v θ. Computed by :func:`mobility.mechanism.position.exp_twists`, the
+    one exponential of the package (a series near ω θ = 0).
 
     >>> T = screw_pose([0, -1, 0, 0, 0, 1], np.pi)   # half turn about z through (1, 0, 0)
     >>> (T[:3, :3] @ [0, 0, 0] + T[:3, 3]).round(12).tolist()
     [2.0, 0.0, 0.0]
     """
-    t = np.asarray(twist_at_origin, float)
-    v, w = t[:3], t[3:]
+    R, p = exp_twists(float(theta) * np.asarray(twist_at_origin, float).reshape(1, 6))
     T = np.eye(4)
-    nw = float(np.linalg.norm(w))
-    if nw * abs(theta) < 1e-15:
-        T[:3, 3] = v * theta
-        return T
-    phi = nw * float(theta)
-    K = _hat(np.r_[np.zeros(3), w / nw])[:3, :3]
-    K2 = K @ K
-    s, c = np.sin(phi), np.cos(phi)
-    T[:3, :3] = np.eye(3) + s * K + (1 - c) * K2
-    T[:3, 3] = (np.eye(3) * phi + (1 - c) * K + (phi - s) * K2) @ (v / nw)
+    T[:3, :3], T[:3, 3] = R[0], p[0]
     return T
 
 
