@@ -119,7 +119,7 @@ def test_real_world_urdf_loads_with_absent_meshes(capsys):
 def test_mimic_coupling_counted_and_explained_when_dependent():
     # a parallelogram: the loop already makes the rocker turn with the crank, so a
     # coupling saying so is a dependent equation, and the analysis names it
-    m = loads_model("""
+    parallelogram = """
 ground: g
 bodies: [g, crank, coupler, rocker]
 joints:
@@ -127,8 +127,8 @@ joints:
   - {name: B, type: R, bodies: [crank, coupler], point: [0, 1, 0], axis: [0, 0, 1]}
   - {name: C, type: R, bodies: [coupler, rocker], point: [2, 1, 0], axis: [0, 0, 1]}
   - {name: D, type: R, bodies: [g, rocker], point: [2, 0, 0], axis: [0, 0, 1]}
-couplings: [{name: tie, joints: [D, A], ratio: 1}]
-""")
+couplings: [{name: tie, joints: [D, A], ratio: """
+    m = loads_model(parallelogram + "1}]\n")
     r = analyze(m)
     assert ("1 joint coupling × 1", -1) in r.tally
     assert r.mobility == 1  # the parallelogram's own freedom survives (ratio 1 is consistent)
@@ -136,16 +136,7 @@ couplings: [{name: tie, joints: [D, A], ratio: 1}]
     tie = [d for d in r.dependencies if d.row.source == "tie"]
     assert tie and {"A", "D"} <= {s for g in tie[0].carried for s in g[0]}
     # a coupling the loop forbids (ratio 2) removes the motion
-    m2 = loads_model("""
-ground: g
-bodies: [g, crank, coupler, rocker]
-joints:
-  - {name: A, type: R, bodies: [g, crank], point: [0, 0, 0], axis: [0, 0, 1]}
-  - {name: B, type: R, bodies: [crank, coupler], point: [0, 1, 0], axis: [0, 0, 1]}
-  - {name: C, type: R, bodies: [coupler, rocker], point: [2, 1, 0], axis: [0, 0, 1]}
-  - {name: D, type: R, bodies: [g, rocker], point: [2, 0, 0], axis: [0, 0, 1]}
-couplings: [{name: tie, joints: [D, A], ratio: 2}]
-""")
+    m2 = loads_model(parallelogram + "2}]\n")
     assert analyze(m2).mobility == 0
 
 

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.screws import skew
 
 __all__ = ["Tree", "TreeJoint", "LoopJoint", "Coupling", "forward_kinematics", "world_document",
            "close_loops", "translation", "rotation", "transform", "rpy_matrix", "POSITION_TOL",
@@ -77,7 +78,7 @@ def rotation(axis, angle: float) -> np.ndarray:
     """
     a = np.asarray(axis, dtype=float)
     a = a / np.linalg.norm(a)
-    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    K = skew(a)
     return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * (K @ K)
 
 

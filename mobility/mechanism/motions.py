@@ -1,0 +1,323 @@
+"""The free motions of a mechanism: a basis of the null space of its constraint
+Jacobian as :class:`Motion` records (body → twist, in words too), effective
+motions block by block, idle freedoms first, floating bodies last.
+
+Built from the factorised blocks of :func:`mobility.mechanism.analysis.analyze`;
+a block's bodies are moved by its null vectors and the bodies hanging from them
+move rigidly with them, listed lazily (a chain of N loops carries O(N²)
+body–motion pairs), so the cost is linear in the number of bodies.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from mobility.linalg import canonical_basis, null_space, numeric_rank
+from mobility.mechanism.constraints import ConstraintSystem
+from mobility.plain import json_vector
+from mobility.words import describe_twist
+
+__all__ = ["Motion", "free_motions"]
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A basis motion: ``kind`` is ``"effective"``, ``"idle"`` or ``"floating"``;
+    ``twists`` maps each moving body to its twist (world units, at its
+    ``origin``; bodies that do not move are left out); ``words`` per body."""
+
+    kind: str
+    twists: Mapping
+    words: Mapping
+
+    def own(self) -> list:
+        """The bodies that move by themselves (not carried rigidly by another)."""
+        own = getattr(self.twists, "_own", None)
+        return list(self.twists) if own is None else list(own)
+
+    def carried_counts(self) -> list:
+        """``[(body, n)]``: each body of :meth:`own` that carries n others rigidly."""
+        tw = self.twists
+        if not isinstance(tw, _MotionTwists):  # a plain mapping: every body moves by itself
+            return []
+        return [(c, tw._tree.below(c)) for c in tw._carriers]
+
+    def to_dict(self, detail: bool = False) -> dict:
+        """JSON: every moving body with ``detail``; by default the bodies that
+        move by themselves, and under ``carried`` how many bodies each of them
+        carries rigidly (``[{"with": body, "bodies": n}]``)."""
+        if detail:
+            names = list(self.twists)
+            carried = []
+        else:
+            names = self.own()
+            carried = [{"with": c, "bodies": n} for c, n in self.carried_counts()]
+        out = {"kind": self.kind,
+               "bodies": {b: {"twist": json_vector(self.twists[b]), "description": self.words[b]}
+                          for b in names}}
+        if carried:
+            out["carried"] = carried
+        return out
+
+
+class _BlockTree:
+    """The blocks as a tree: the blocks hanging from each body (``children``),
+    and for a block, the bodies carried rigidly by each of its members (the
+    bodies of the blocks hanging from the member, recursively). Built once, in
+    time linear in the number of bodies; a block's carried bodies are listed
+    on demand only (a chain of N loops carries O(N²) body–motion pairs)."""
+
+    def __init__(self, blocks):
+        self.blocks = blocks
+        self.children: dict = {}
+        for k, b in enumerate(blocks):
+            self.children.setdefault(b.root, []).append(k)
+        self._below: dict = {}
+
+    def below(self, body) -> int:
+        """How many bodies hang (through other blocks) from ``body``."""
+        if body in self._below:
+            return self._below[body]
+        # iterative post-order over the blocks hanging from body
+        order, stack = [], [body]
+        while stack:
+            v = stack.pop()
+            order.append(v)
+            for k in self.children.get(v, ()):
+                stack.extend(self.blocks[k].bodies)
+        for v in reversed(order):
+            if v not in self._below:
+                self._below[v] = sum(len(self.blocks[k].bodies) + sum(self._below[u] for u in self.blocks[k].bodies)
+                                     for k in self.children.get(v, ()))
+        return self._below[body]
+
+    def carried(self, carrier):
+        """The bodies hanging from ``carrier``, depth first in block order."""
+        stack = [carrier]
+        while stack:
+            v = stack.pop()
+            for k in reversed(self.children.get(v, ())):
+                members = self.blocks[k].bodies
+                yield from members
+                stack.extend(reversed(members))
+
+
+class _MotionTwists(Mapping):
+    """Body → twist of one motion: the bodies that move themselves, and (lazily)
+    the bodies they carry rigidly, whose twist is the carrier's moved to their
+    origin."""
+
+    def __init__(self, own: dict, world: dict, carriers: list, tree, origin_of):
+        self._own, self._world, self._carriers, self._tree = own, world, carriers, tree
+        self._origin = origin_of
+        self._carrier_of: dict | None = None  # carried body -> its carrier, built when first asked
+
+    def _index(self) -> dict:
+        if self._carrier_of is None:
+            self._carrier_of = {b: c for c in self._carriers for b in self._tree.carried(c)}
+        return self._carrier_of
+
+    def carrier(self, body):
+        """The body of the motion that carries ``body`` (itself if it moves itself)."""
+        return body if body in self._own else self._index().get(body)
+
+    def __getitem__(self, body):
+        if body in self._own:
+            return self._own[body]
+        c = self._index()[body]
+        V, W = self._world[c]
+        return np.concatenate([V + np.cross(W, self._origin[body]), W])
+
+    def __iter__(self):
+        yield from self._own
+        for c in self._carriers:
+            yield from self._tree.carried(c)
+
+    def __len__(self):
+        return len(self._own) + sum(self._tree.below(c) for c in self._carriers)
+
+
+class _MotionWords(Mapping):
+    def __init__(self, own: dict, twists: _MotionTwists):
+        self._own, self._twists = own, twists
+
+    def __getitem__(self, body):
+        if body in self._own:
+            return self._own[body]
+        return f"moves rigidly with {self._twists._index()[body]}"
+
+    def __iter__(self):
+        return iter(self._twists)
+
+    def __len__(self):
+        return len(self._twists)
+
+
+def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, block_motions,
+                 point_names, rtol):
+    """Basis of the free motions (global twists), idle ones first, and the idle count.
+
+    Each block's null vectors move the block's bodies (relative to its root);
+    the bodies hanging from them through other blocks move rigidly with them.
+    A motion is assembled from the block's bodies only, and its carried bodies
+    are listed lazily (:class:`_MotionTwists`), so the cost is linear in the
+    number of bodies. Idle motions need the effective ones as global vectors
+    (to project them off), so a model with idle freedoms takes the dense route.
+    """
+    d = system.d
+    tree = _BlockTree(blocks)
+    origin_of = {b.name: np.asarray(b.origin, dtype=float) for b in model.bodies}
+    idle_vecs = _idle_motions(system, blocks, rtol)
+    idle = len(idle_vecs)
+    motions = [_as_motion(system, "idle", list(system.columns), np.array(v).reshape(-1, d),
+                          origin_of, point_names) for v in idle_vecs]
+    effective = []
+    for block, N in block_motions:
+        for m in range(N.shape[1]):
+            effective.append((block, N[:, m].reshape(len(block.bodies), d)))
+    if idle and effective:
+        eff_vecs = [_dense(system, tree, block, T) for block, T in effective]
+        E = _without_idle(system, eff_vecs, idle_vecs, len(eff_vecs) - idle)
+        for i in range(E.shape[1]):
+            motions.append(_as_motion(system, "effective", list(system.columns),
+                                      E[:, i].reshape(-1, d), origin_of, point_names))
+    else:
+        for block, T in effective:
+            motions.append(_as_motion(system, "effective", list(block.bodies), T, origin_of,
+                                      point_names, tree))
+    for comp in floating:
+        moving = [b for b in comp if b in system.col_of]
+        for e in range(d):
+            T = np.zeros((len(moving), d))
+            T[:, e] = 1.0
+            motions.append(_as_motion(system, "floating", moving, T, origin_of, point_names))
+    return motions, idle
+
+
+def _dense(system, tree, block, T) -> np.ndarray:
+    """A block's motion as a global vector: its bodies' rows of T, and each
+    carried body the row of its carrier."""
+    d = system.d
+    col = system.col_of
+    vec = np.zeros(len(system.columns) * d)
+    for b, t in zip(block.bodies, T):
+        vec[d * col[b]:d * col[b] + d] = t
+        for u in tree.carried(b):
+            vec[d * col[u]:d * col[u] + d] = t
+    return vec
+
+
+def _without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.ndarray:
+    """A basis of the effective motions with the idle freedoms projected out.
+
+    Each idle motion moves one body alone (a rod spinning about its own axis);
+    from every motion, remove the multiple of it that cancels that body's spin
+    about the idle axis (or its slide along it), so no effective motion carries
+    an idle spin. Of the ``keep`` independent motions left, the basis is then
+    made clean for the output body (the moving body whose twists span the most,
+    the last in file order on a tie): its twists become the readable basis of
+    :func:`mobility.linalg.canonical_basis` (translations along x, y, z for a
+    Delta's platform)."""
+    d = system.d
+    ang = slice(d - 1, d) if system.planar else slice(3, 6)
+    lin = slice(0, d - 1) if system.planar else slice(0, 3)
+    out = [np.array(v, dtype=float) for v in vecs]
+    for iv in idle_vecs:
+        body = int(np.argmax([np.linalg.norm(iv[d * k:d * k + d]) for k in range(len(system.columns))]))
+        t = iv[d * body:d * body + d]
+        part = ang if np.linalg.norm(t[ang]) > 1e-9 * np.linalg.norm(t) else lin
+        axis = t[part] / np.linalg.norm(t[part])
+        for v in out:
+            tb = v[d * body:d * body + d]
+            v -= (float(tb[part] @ axis) / float(t[part] @ axis)) * iv
+    u, sv, _ = np.linalg.svd(np.array(out).T, full_matrices=False)
+    E = u[:, :max(keep, 0)]
+    if E.shape[1] == 0:
+        return E
+    ranks = []
+    for k in range(len(system.columns)):
+        P = E[d * k:d * k + d]
+        ranks.append(numeric_rank(P).rank if np.abs(P).max() > 1e-12 else 0)
+    best = max(range(len(ranks)), key=lambda k: (ranks[k], k))
+    if ranks[best] == E.shape[1]:
+        P = E[d * best:d * best + d]
+        B = canonical_basis(P)
+        C, *_ = np.linalg.lstsq(P, B, rcond=None)
+        E = E @ C
+    return E
+
+
+def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
+    """Motions of one body alone inside a loop: a body with at least two
+    distinct neighbours, in a block with a cycle through three or more bodies,
+    held by joints only, that can move while every other body stays still. A
+    body touched by a contact is never idle (its lone motion is a real,
+    indeterminate motion of the grasped object), so the rule does not depend
+    on whether the fingers are modelled as ground or as locked bodies."""
+    d = system.d
+    g = system.adjacency()
+    in_loop = set()
+    for b in blocks:
+        if len(b.bodies) + 1 >= 3:
+            in_loop.update(b.bodies)
+            in_loop.add(b.root)
+    out = []
+    touching_rows: dict = {}
+    for row in system.rows:
+        for b in (system.row_bodies(row.index) if system.terms else (row.first, row.second)):
+            touching_rows.setdefault(b, []).append(row.index)
+    for body in system.columns:
+        if body not in in_loop or len(g[body]) < 2:
+            continue
+        touching = touching_rows[body]
+        if any(system.rows[k].kind == "contact" for k in touching):
+            # A body held by contacts that moves alone (an object spinning between two
+            # fingertips) is the grasp's indeterminate motion, not an idle freedom: the same
+            # answer whether the fingers are ground or bodies on locked joints.
+            continue
+        Wb = system.W[touching] if not system.terms else np.array(
+            [system.body_wrench(r, body) for r in touching])
+        info = numeric_rank(Wb, rtol)
+        if info.rank >= d:
+            continue
+        N = null_space(Wb, info.rank)
+        k = system.col_of[body]
+        for m in range(N.shape[1]):
+            vec = np.zeros(len(system.columns) * d)
+            vec[d * k:d * k + d] = N[:, m]
+            out.append(vec)
+    return out
+
+
+def _as_motion(system: ConstraintSystem, kind, bodies, T, origin_of, point_names, tree=None) -> Motion:
+    """A motion given on some moving bodies (``T``: one scaled twist row per body
+    of ``bodies``) as world twists at each body's origin, with words. With the
+    block ``tree``, the bodies hanging from these are carried rigidly (listed
+    lazily, said to move with their carrier)."""
+    T = np.asarray(T, dtype=float).reshape(len(bodies), system.d)
+    if system.planar:
+        V = np.column_stack([T[:, 0], T[:, 1], np.zeros(len(T))]) * system.L
+        W = np.column_stack([np.zeros(len(T)), np.zeros(len(T)), T[:, 2]])
+    else:
+        V, W = T[:, :3] * system.L, T[:, 3:].copy()
+    V = V + np.cross(W, -system.c0)  # at the world origin
+    size = np.maximum(np.linalg.norm(W, axis=1), np.linalg.norm(V, axis=1) / system.L)
+    scale = float(size.max()) if len(size) else 1.0
+    if scale <= 0:
+        scale = 1.0
+    V, W, size = V / scale, W / scale, size / scale
+    origins = np.array([origin_of[b] for b in bodies]).reshape(-1, 3)
+    Vo = V + np.cross(W, origins)
+    own, words, world = {}, {}, {}
+    for k, b in enumerate(bodies):
+        if size[k] < 1e-9:
+            continue
+        own[b] = np.concatenate([Vo[k], W[k]])
+        world[b] = (V[k], W[k])
+        words[b] = describe_twist(np.concatenate([V[k], W[k]]), point_names=point_names,
+                                  planar=system.planar)
+    carriers = [b for b in own if tree is not None and tree.children.get(b)]
+    twists = _MotionTwists(own, world, carriers, tree, origin_of)
+    return Motion(kind, twists, _MotionWords(words, twists))
