@@ -63,7 +63,7 @@ import numpy as np
 __all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
            "exact_rank", "exact_field", "exact_independent_rows", "orthonormal_complement", "canonical_basis",
-           "RowFactorization", "factor_rows", "blas_threads", "BIG_MATRIX"]
+           "RowFactorization", "factor_rows", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12

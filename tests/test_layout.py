@@ -128,18 +128,28 @@ def test_names_crossing_modules_are_public_and_in_all():
     # submodule), and nothing underscored crosses a module boundary.
     import importlib
 
+    # Relative imports (`from .poses import x`) count too.
     files = {_module_name(p): p for p in PKG.rglob("*.py")}
     bad = []
+    seen = 0
     for name, path in files.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if not (isinstance(node, ast.ImportFrom) and node.module and not node.level
-                    and node.module.startswith("mobility") and node.module in files):
+            if not isinstance(node, ast.ImportFrom):
                 continue
-            target = importlib.import_module(node.module)
+            module = node.module or ""
+            if node.level:
+                up = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(up + ([module] if module else []))
+            if not (module.startswith("mobility") and module in files):
+                continue
+            seen += bool(node.level)
+            target = importlib.import_module(module)
             public = set(getattr(target, "__all__", ()))
             for a in node.names:
-                if f"{node.module}.{a.name}" in files or a.name == "__version__":
+                if f"{module}.{a.name}" in files or a.name == "__version__":
                     continue  # a submodule, or the package's version
                 if a.name.startswith("_") or a.name not in public:
-                    bad.append(f"{name} imports {node.module}.{a.name}")
+                    bad.append(f"{name} imports {module}.{a.name}")
+    assert seen > 0  # the relative imports of mobility.geometry were resolved
     assert not bad, bad

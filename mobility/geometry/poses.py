@@ -39,6 +39,9 @@ __all__ = [
     "rotation_from_rpy",
     "rotation_from_quat",
     "ORTHO_TOL",
+    "GEOMETRY_MIN",
+    "GEOMETRY_MAX",
+    "finite_number",
 ]
 
 #: Tolerance on orthonormality and determinant of a given rotation matrix.
@@ -157,7 +160,7 @@ def _is_number(x: Any) -> bool:
     return isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
 
 
-def _finite_number(x: Any, number=None, place: str = "") -> float | None:
+def finite_number(x: Any, number=None, place: str = "") -> float | None:
     """A finite float of magnitude at most :data:`mobility.literals.MAGNITUDE_LIMIT`
     from a plain number, or from a string through ``number`` (the loader's
     converter for ``"1/3"``, ``"deg(30)"``), else None."""
@@ -183,7 +186,7 @@ def _number_list(value: Any, lengths: tuple[int, ...], number=None, place: str =
         return None
     out = []
     for i, v in enumerate(value):
-        f = _finite_number(v, number, f"{place}[{i}]")
+        f = finite_number(v, number, f"{place}[{i}]")
         if f is None:
             return None
         out.append(f)

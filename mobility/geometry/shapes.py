@@ -30,7 +30,7 @@ import numpy as np
 
 from mobility.errors import InputError
 
-from .poses import GEOMETRY_MAX, GEOMETRY_MIN, Pose, _finite_number
+from .poses import GEOMETRY_MAX, GEOMETRY_MIN, Pose, finite_number
 
 __all__ = [
     "Shape",
@@ -40,6 +40,9 @@ __all__ = [
     "MESH_SUFFIXES",
     "world_piece",
     "world_aabb",
+    "MeshBody",
+    "Piece",
+    "SpherePiece",
 ]
 
 SHAPE_KINDS = ("box", "sphere", "cylinder", "capsule", "mesh")
@@ -144,7 +147,7 @@ class Shape:
 
 def _positive(x: Any, number=None, place: str = "") -> float | None:
     """A size: finite, within the geometry scale [GEOMETRY_MIN, GEOMETRY_MAX], else None."""
-    f = _finite_number(x, number, place)
+    f = finite_number(x, number, place)
     return f if f is not None and GEOMETRY_MIN <= f <= GEOMETRY_MAX else None
 
 
@@ -209,7 +212,7 @@ def _parse_mesh(value: Any, *, file: str, place: str, base_dir: pathlib.Path, nu
             if key not in ("path", "scale"):
                 raise InputError(file, f"{where}.{key}", "one of the mesh keys path, scale", repr(key))
         if "scale" in value:
-            s = _finite_number(value["scale"], number, f"{where}.scale")
+            s = finite_number(value["scale"], number, f"{where}.scale")
             s = s if s is not None and s > 0 else None
             if s is None:
                 raise InputError(file, f"{where}.scale", "a positive finite number", repr(value["scale"]))

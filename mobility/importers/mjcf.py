@@ -37,7 +37,7 @@ from mobility.errors import InputError
 from mobility.importers.tree import (Coupling, LoopJoint, Tree, TreeJoint, transform, translation,
                                      world_document)
 
-__all__ = ["mjcf_document", "compile_mjcf", "mujoco_mobility"]
+__all__ = ["mjcf_document", "compile_mjcf", "mujoco_mobility", "mjcf_tree"]
 
 def compile_mjcf(path, keyframe=None, q=None):
     """(model, data) compiled from an MJCF file at its configuration, with

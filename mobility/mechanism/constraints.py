@@ -37,7 +37,8 @@ from mobility import contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, project_planar, unit_float
 from mobility.model import Model
 
-__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry"]
+__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry",
+           "connected_components", "biconnected_components"]
 
 
 @dataclass(frozen=True)

@@ -88,7 +88,7 @@ from mobility.mechanism.assembly import project
 from mobility.mechanism.constraints import ConstraintSystem
 from mobility.mechanism.second_order import cone_dimension, cone_points
 
-__all__ = ["VectorSystem", "Branch", "Bracket", "bracket", "second_order_forms",
+__all__ = ["VectorSystem", "SubSystem", "Branch", "Bracket", "bracket", "second_order_forms",
            "finite_mobility", "FiniteResult", "SHELLS"]
 
 SHELLS = (0.08, 0.03, 0.012)   # shell radii (dimensionless: the Jacobian's scaled units)
