@@ -64,10 +64,11 @@ MAX_DEPTH = 100
 MAX_NODES = 200_000
 MAX_INT_DIGITS = 400
 #: The model budget (docs/format.md): bodies, and joints and contacts together.
-#: Beyond it the analyses' dense linear algebra and their reports (a motion or
-#: a dependency per freedom) grow past seconds and gigabytes.
-MAX_BODIES = 2_000
-MAX_ITEMS = 4_000
+#: Tree-like parts cost linear time (a star or a chain of 5,000 bodies, or 5,000
+#: floating bodies, take seconds: docs/performance.md); beyond the budget the
+#: reports (a motion or a dependency per freedom) grow past tens of megabytes.
+MAX_BODIES = 10_000
+MAX_ITEMS = 20_000
 #: Contacts as written: a grasp's analysis (internal forces, closure LPs,
 #: their sentences) grows with the cube of their number (100: ~10 s).
 MAX_CONTACTS = 100
@@ -87,7 +88,9 @@ if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~
             yaml.constructor.SafeConstructor.__init__(self)
             yaml.resolver.Resolver.__init__(self)
 else:  # pragma: no cover - PyYAML built without libyaml
-    _SafeBase = yaml.SafeLoader
+    # (mypy cannot type a class chosen by a run-time condition: the two definitions clash)
+    class _SafeBase(yaml.SafeLoader):  # type: ignore[no-redef]
+        """PyYAML's pure-Python safe loader."""
 
 
 class _UniqueKeyLoader(_SafeBase):
@@ -207,7 +210,13 @@ def read_document(text: str, file: str = "<string>"):
     if doc is not _NOT_JSON:
         return doc
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a safe loader
+        # yaml.load's own steps, with the safe loader above (types-PyYAML's
+        # yaml.load accepts only PyYAML's named loader classes)
+        loader = _UniqueKeyLoader(text)
+        try:
+            return loader.get_single_data()
+        finally:
+            loader.dispose()
     except yaml.reader.ReaderError as exc:  # a character YAML refuses (NUL, control codes)
         line = text.count("\n", 0, exc.position) + 1
         column = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1

@@ -304,9 +304,14 @@ def test_subprocess_real_path(tmp_path):
 
 def test_model_budget_is_a_clear_refusal(tmp_path):
     f = tmp_path / "floating.json"
-    f.write_text(json.dumps({"bodies": ["ground"] + [f"b{i}" for i in range(5000)]}))
+    f.write_text(json.dumps({"bodies": ["ground"] + [f"b{i}" for i in range(12000)]}))
     rc, _, err, seconds = run(["analyze", str(f)])
-    assert rc == 2 and "at most 2,000 bodies" in err and seconds < 5, err
+    assert rc == 2 and "at most 10,000 bodies" in err and seconds < 5, err
+    # within the budget, 5,000 floating bodies are analysed (tree-like parts cost linear time)
+    f.write_text(json.dumps({"bodies": ["ground"] + [f"b{i}" for i in range(5000)]}))
+    rc, out, err, _ = run(["analyze", "--json", str(f)])
+    d = json.loads(out)
+    assert rc == 0 and (d["freedoms"], d["rank"], d["mobility"]) == (30000, 0, 30000), err
     f = tmp_path / "contacts.json"
     contact = {"bodies": ["ground", "a"], "point": [1, 0, 0], "normal": [-1, 0, 0]}
     f.write_text(json.dumps({"bodies": ["ground", "a"], "contacts": [contact] * 2000, "object": "a"}))

@@ -37,7 +37,8 @@ from mobility import contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, project_planar, unit_float
 from mobility.model import Model
 
-__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry"]
+__all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry",
+           "connected_components", "biconnected_components"]
 
 
 @dataclass(frozen=True)
@@ -230,7 +231,9 @@ class ConstraintSystem:
         import scipy.sparse as sp
 
         d = self.d
-        ri, ci, vals = [], [], []
+        ri: list[int] = []
+        ci: list[int] = []
+        vals: list[float] = []
         for row in self.rows:
             for first, second, w in self.row_terms(row.index):
                 for body, sign in ((second, 1.0), (first, -1.0)):

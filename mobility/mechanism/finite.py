@@ -85,9 +85,10 @@ import numpy as np
 
 from mobility.linalg import RTOL, null_space, numeric_rank
 from mobility.mechanism.assembly import project
+from mobility.mechanism.constraints import ConstraintSystem
 from mobility.mechanism.second_order import cone_dimension, cone_points
 
-__all__ = ["VectorSystem", "Branch", "Bracket", "bracket", "second_order_forms",
+__all__ = ["VectorSystem", "SubSystem", "Branch", "Bracket", "bracket", "second_order_forms",
            "finite_mobility", "FiniteResult", "SHELLS"]
 
 SHELLS = (0.08, 0.03, 0.012)   # shell radii (dimensionless: the Jacobian's scaled units)
@@ -159,8 +160,23 @@ class Branch:
         return self.nullity > self.dimension
 
 
+class _Bounds:
+    """``decided`` and ``mobility`` of a bracket ``lower`` ≤ finite mobility ≤ ``upper``."""
+
+    lower: int
+    upper: int
+
+    @property
+    def decided(self) -> bool:
+        return self.lower == self.upper
+
+    @property
+    def mobility(self) -> int | None:
+        return self.lower if self.decided else None
+
+
 @dataclass(frozen=True)
-class Bracket:
+class Bracket(_Bounds):
     """The bracket at one point: ``instantaneous`` ≥ ``second_order`` (dim C₂,
     None when not assessed) ≥ finite ≥ ``lower``; ``upper`` the best upper bound;
     ``decided`` when they meet; ``basis`` says what decided it."""
@@ -173,14 +189,6 @@ class Bracket:
     basis: str
     self_stresses: int = 0
     samples: int = 0
-
-    @property
-    def decided(self) -> bool:
-        return self.lower == self.upper
-
-    @property
-    def mobility(self) -> int | None:
-        return self.lower if self.decided else None
 
     @property
     def shaky(self) -> bool:
@@ -281,7 +289,7 @@ def bracket(system, x0, *, second_order: int | None = None, rtol: float = RTOL,
             for sign in (1.0, -1.0):
                 t = sign * (K @ c)
                 g = rng.normal(size=n)  # a little noise, to leave symmetric positions
-                g *= 0.15 / max(np.linalg.norm(g), 1e-300)
+                g *= 0.15 / max(float(np.linalg.norm(g)), 1e-300)
                 d = t + g
                 d *= eps / np.linalg.norm(d)
                 tried += 1
@@ -457,7 +465,7 @@ def _branches(system, found, inst, rng, n_shells, cone=()):
 # -- mechanisms ----------------------------------------------------------------
 
 @dataclass(frozen=True)
-class FiniteResult:
+class FiniteResult(_Bounds):
     """Finite mobility of a mechanism: the bracket of each block that has
     self-stresses, and the totals. ``to_dict()`` is the JSON key ``finite``
     (CLI.md)."""
@@ -467,15 +475,7 @@ class FiniteResult:
     blocks: tuple   # ((root, bodies, Bracket), ...)
     instantaneous: int
     tangent_bodies: tuple = field(default=())
-    system: object = field(default=None, compare=False)
-
-    @property
-    def decided(self) -> bool:
-        return self.lower == self.upper
-
-    @property
-    def mobility(self) -> int | None:
-        return self.lower if self.decided else None
+    system: ConstraintSystem | None = field(default=None, compare=False)
 
     @property
     def shaky(self) -> bool:
