@@ -135,11 +135,22 @@ def test_outputs_and_refusals(tmp_path):
     assert json.loads(table[0]["dependent_constraints"]) == recs[0]["dependent_constraints"]
     with pytest.raises(InputError, match=r"\.jsonl or \.parquet"):
         check_out(tmp_path / "r.csv")
-    with pytest.raises(InputError, match="not available in this version"):
-        from mobility.parallel import finite_supported
-        if finite_supported():
-            pytest.skip("finite mobility is here: wire its test instead")
-        batch([GRASHOF], finite=True, client="inline")
+
+
+def test_batch_finite_equals_analyze_finite():
+    # batch --finite gives each file's `analyze --finite --json` (here the change-point
+    # four-bar: finite 1 on two branches, closed form; the Bennett linkage: finite 1)
+    from mobility.check import catalog_path
+    files = [catalog_path("four_bar_change_point"), catalog_path("bennett")]
+    recs = batch(files, finite=True, client="inline")
+    p = subprocess.run([sys.executable, "-m", "mobility", "analyze", *map(str, files), "--json", "--finite"],
+                       capture_output=True, text=True, timeout=300)
+    want = json.loads(p.stdout)
+    for rec, w in zip(recs, want):
+        assert rec["ok"] and rec["finite"] == w["finite"]
+    assert [(r["finite"]["mobility"], r["finite"]["branch_count"]) for r in recs] == [(1, 2), (1, 1)]
+    samples = sweep(GRASHOF, [parse_vary("g=3:3.5:2")], finite=True, client="inline").samples
+    assert [s["finite_mobility"] for s in samples] == [1, 1]  # crank-rocker; change point: 1 (two branches)
 
 
 def test_as_frame():
