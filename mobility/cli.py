@@ -4,6 +4,7 @@ error (a bug: one line asking for a report; the traceback with ``--debug``)."""
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import sys
 
@@ -136,8 +137,9 @@ def _load(path, args):
 def cmd_convert(args) -> int:
     from mobility.format import world_document
     from mobility.importers import parse_q_options
+    from mobility.format import document_model
     doc = world_document(args.file, parse_q_options(args.q), args.keyframe)
-    _load(args.file, args)  # validate what is written: refuse before writing
+    document_model(copy.deepcopy(doc), args.file)  # validate what is written: refuse before writing
     if args.to == "json":
         text = json.dumps(doc, indent=2)
     else:

@@ -47,7 +47,7 @@ from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, par
 from mobility.model import Body, Contact, Joint, Model, PendingContact
 from mobility.screws import cross, direction_scaled, frame_from_normal
 
-__all__ = ["load_model", "loads_model", "read_document", "world_document"]
+__all__ = ["load_model", "loads_model", "read_document", "world_document", "document_model"]
 
 TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object", "expect",
             "description", "source", "couplings"}
@@ -300,6 +300,13 @@ def world_document(path, q=None, keyframe=None, max_bytes: int | None = None) ->
         from mobility.importers import model_document
         return model_document(p, q, keyframe)
     return _document_of_text(read_text(p, str(path), max_bytes=max_bytes), str(path), p.parent, q, keyframe)
+
+
+def document_model(doc: dict, file: str, base_dir=None) -> Model:
+    """Validate a world-coordinate document already read (a mapping, FORMAT.md)
+    into a Model: what :func:`load_model` does after reading (relative mesh
+    paths against ``base_dir``, default the file's folder)."""
+    return _Validator(file, Path(base_dir) if base_dir is not None else Path(file).parent).model(doc)
 
 
 def _document_of_text(text: str, file: str, base_dir: Path, q=None, keyframe=None):

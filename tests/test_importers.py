@@ -336,3 +336,96 @@ chains:
     assert np.allclose(np.cross(j["arm_J2"].point - [0, 1, 0], [0, 0, 1]), 0, atol=1e-12)
     assert j["branch_J1"].parent == "arm_link1" and np.allclose(j["branch_J1"].point, [0, 1, 0], atol=1e-12)
     assert analyze(m).mobility == 3
+
+
+# --- assembly of open loops (issue 12 item 2, issue 13 item 1) ---------------------------------
+
+def _circles(B, D, b, c):
+    """C on the circles |C − B| = b, |C − D| = c, left of B→D (closed-form four-bar position)."""
+    B, D = np.asarray(B, float), np.asarray(D, float)
+    d = float(np.linalg.norm(D - B))
+    l = (b * b - c * c + d * d) / (2 * d)
+    e = (D - B) / d
+    return B + l * e + np.sqrt(b * b - l * l) * np.array([-e[1], e[0]])
+
+
+def _four_bar_points(m, names):
+    pts = {j.name: np.asarray(j.point, float) for j in m.joints}
+    return [pts[n] for n in names]
+
+
+def test_mjcf_keyframe_assembles_to_the_closed_four_bar(capsys):
+    """A keyframe with the crank 0.01 rad off (loop open by 0.017) assembles: the
+    joints satisfy the closure equations and sit where the closed-form four-bar
+    puts the coupler and rocker for the assembled crank angle."""
+    from mobility.importers.mjcf import mujoco_mobility
+
+    path = DATA / "crank_rocker_keyframe.xml"
+    closed = load_model(path, keyframe="closed")
+    assert capsys.readouterr().err == ""          # a closed keyframe assembles silently
+    A, B, C, D = _four_bar_points(closed, ["A", "B", "C_front", "D"])
+    assert np.allclose(B[:2], 0.5 * np.array([np.cos(0.6), np.sin(0.6)]), atol=1e-12)
+    assert np.allclose(C[:2], _circles(B[:2], D[:2], 1.2, 0.8), atol=1e-9)
+
+    m = load_model(path, keyframe="recorded")
+    err = capsys.readouterr().err
+    assert "assembled: loop joint 'C_front' was off by 0.0168 (position)" in err
+    assert "joints moved B " in err and "largest loop residual now" in err
+    A, B, C, Cb, D = _four_bar_points(m, ["A", "B", "C_front", "C_back", "D"])
+    assert np.allclose(A, 0) and np.allclose(D, [1, 0, 0])
+    assert np.allclose([C[2], Cb[2]], [0.1, -0.1], atol=1e-9) and np.allclose(C[:2], Cb[:2], atol=1e-9)
+    for P, Q, length in ((A, B, 0.5), (B, C, 1.2), (D, C, 0.8)):   # the closure equations
+        assert abs(np.linalg.norm((Q - P)[:2]) - length) < 1e-9
+    theta = float(np.arctan2(B[1], B[0]))
+    assert 0.6 < theta < 0.61                       # between the recorded joints' two angles
+    C_closed = _circles(0.5 * np.array([np.cos(theta), np.sin(theta)]), [1, 0], 1.2, 0.8)
+    assert np.allclose(C[:2], C_closed, atol=1e-9)  # coupler and rocker angles of the closed form
+    assert all(np.allclose(j.axis, [0, 0, 1]) for j in m.joints if j.type == "revolute")
+    r = analyze(m)
+    assert (r.count, r.mobility) == (-3, 1)
+    nv, rank = mujoco_mobility(path, keyframe="closed")
+    assert nv - rank == r.mobility == 1
+
+
+def test_mjcf_keyframe_too_far_refused(capsys):
+    assert main(["analyze", str(DATA / "crank_rocker_keyframe.xml"), "--keyframe", "wrong"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "equality 'C_front'" in err and "residual of 0.666 in position" in err
+    assert "closing it would move B" in err and "not imprecise" in err
+
+
+def test_dh_q_assembles_or_refuses(capsys):
+    path = DATA / "four_bar_dh.yaml"
+    m = load_model(path, q={"a_J1": "0.03"})
+    err = capsys.readouterr().err
+    assert "assembled: loop joint 'meet' was off by" in err and "a_J1 " in err
+    A, B, D = _four_bar_points(m, ["a_J1", "a_J2", "b_J1"])
+    C = _four_bar_points(m, ["meet"])[0]
+    for P, Q, length in ((A, B, 0.5), (B, C, 1.2), (D, C, 0.6)):
+        assert abs(np.linalg.norm(Q - P) - length) < 1e-9
+    theta = float(np.arctan2(B[1], B[0]))
+    assert 0 < theta < 0.03
+    assert np.allclose(C[:2], _circles(B[:2], D[:2], 1.2, 0.6), atol=1e-9)
+    assert analyze(m).mobility == 1
+    # crank at pi: coupler + rocker (1.8) cannot reach across ground + crank (2.5)
+    assert main(["analyze", str(path), "--q", "a_J1=pi"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "closures[0]" in err and "residual of 3.35 in position" in err and "assembly cannot close it" in err
+
+
+def test_held_arm_q_off_assembles_back(capsys):
+    """The held PUMA is rigid at a regular pose: its closure has one solution
+    nearby, so a joint set 0.01 rad off by --q opens the fixed hold in position
+    and rotation and assembles back to the file's configuration exactly."""
+    path = DATA / "puma560_held_craig.yaml"
+    ref = load_model(path)
+    m = load_model(path, q={"puma_J1": "2*atan(1/3) + 0.01"})
+    err = capsys.readouterr().err
+    assert "loop joint 'puma_held' was off by" in err and "and 0.01 rad (angle)" in err
+    assert "joints moved puma_J1 -0.01 rad;" in err
+    for j, k in zip(m.joints, ref.joints):
+        assert np.allclose(j.point, k.point, atol=1e-9)
+        assert (j.axis is None) == (k.axis is None)
+        assert j.axis is None or np.allclose(j.axis, k.axis, atol=1e-9)

@@ -23,9 +23,10 @@ world anchor and axis (``xanchor``, ``xaxis``) and every body's pose.
 Equalities that are inactive (``active="false"``) are left out; ``tendon``
 and flex equalities are refused. The model becomes a joint-coordinate tree
 (:func:`mjcf_tree`, MuJoCo's own kinematic rules) with the equalities as loop
-joints, so a loop that does not close at the configuration is refused by
-:func:`mobility.importers.tree.close_loops`, naming the equality and its
-residual — the one place where an assembly would go.
+joints, so a loop that does not close at the configuration (a keyframe
+recorded from a simulation, whose equalities are soft) is assembled, or
+refused naming the equality and its residual, by
+:func:`mobility.importers.tree.close_loops`.
 """
 from __future__ import annotations
 

@@ -14,11 +14,14 @@ does the rest, once:
   ``R · a`` of the world joint frame ``T_parent · T_origin``;
 - **loop-closing joints** carry a frame on each of their two bodies; they must
   coincide in the assembled configuration. :func:`close_loops` is the one place
-  where the configuration is made to close: today it measures each loop
-  joint's residual and refuses (:class:`~mobility.errors.InputError` naming
-  the joint and its residual) when it exceeds :data:`POSITION_TOL` × L or
-  :data:`ANGLE_TOL`; an assembly solver (Levenberg–Marquardt projection onto
-  the closure manifold) is to be called there.
+  where the configuration is made to close: it measures each loop joint's
+  residual; above :data:`POSITION_TOL` × L or :data:`ANGLE_TOL` it assembles
+  (:func:`mobility.mechanism.assembly.assemble`, Levenberg–Marquardt
+  projection onto the closure manifold), warns with the residual before and
+  after and the joints moved, and refuses
+  (:class:`~mobility.errors.InputError` naming the loop joint and its
+  residual) when the loops do not close or closing them would move a joint by
+  more than :data:`ASSEMBLY_MAX_MOVE` (the input is then wrong, not imprecise).
 - **couplings** (URDF ``mimic``, MJCF equality ``joint``) are kept as linear
   equations between two joints' rates, the document's ``couplings`` key.
 
@@ -48,7 +51,7 @@ from mobility.errors import InputError
 
 __all__ = ["Tree", "TreeJoint", "LoopJoint", "Coupling", "forward_kinematics", "world_document",
            "close_loops", "translation", "rotation", "transform", "rpy_matrix", "POSITION_TOL",
-           "ANGLE_TOL", "TREE_TYPES"]
+           "ANGLE_TOL", "ASSEMBLY_MAX_MOVE", "TREE_TYPES"]
 
 #: A loop joint closes when its frames' origins differ by at most this times
 #: the characteristic length L of the model (the largest distance of a body
@@ -56,6 +59,12 @@ __all__ = ["Tree", "TreeJoint", "LoopJoint", "Coupling", "forward_kinematics", "
 POSITION_TOL = 1e-6
 #: ... and their axes (fixed joints: their frames) by at most this angle, radians.
 ANGLE_TOL = 1e-6
+#: A loop that is open is assembled when that moves no joint by more than this:
+#: radians for a rotation, times L for a slide (docs/format.md "Model files").
+#: A keyframe recorded from a soft-constraint simulation or joint values rounded
+#: from a drawing are off by far less; a joint that would have to move more was
+#: given wrong (another assembly branch, a wrong sign or unit), not imprecisely.
+ASSEMBLY_MAX_MOVE = 0.1
 
 #: Tree joint types: freedoms of the child relative to the parent.
 TREE_TYPES = {"revolute": 1, "prismatic": 1, "fixed": 0, "planar": 3, "spherical": 3,
@@ -255,12 +264,18 @@ def loop_residual(lj: LoopJoint, poses: dict) -> tuple[float, float]:
     if lj.type in ("revolute", "prismatic"):
         ax = np.asarray(lj.axis, dtype=float)
         ang = _angle(Ta[:3, :3] @ ax, Tb[:3, :3] @ ax)
+        if lj.type == "prismatic":
+            ang = max(ang, _rotation_angle(Ta[:3, :3].T @ Tb[:3, :3]))
     elif lj.type == "fixed":
-        Rr = Ta[:3, :3].T @ Tb[:3, :3]
-        ang = float(math.acos(max(-1.0, min(1.0, (np.trace(Rr) - 1) / 2))))
+        ang = _rotation_angle(Ta[:3, :3].T @ Tb[:3, :3])
     else:
         ang = 0.0
     return pos, ang
+
+
+def _rotation_angle(R) -> float:
+    """The angle of a rotation matrix, acos((tr R − 1)/2)."""
+    return float(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
 
 
 def _length(poses: dict) -> float:
@@ -272,24 +287,140 @@ def _length(poses: dict) -> float:
 def close_loops(tree: Tree, poses: dict) -> dict:
     """Make the configuration close every loop joint; return the body poses.
 
-    The one place where assembly belongs: an assembly solver would project
-    the tree's joint values onto the closure manifold here and return the
-    assembled poses. Today the configuration must already close: each loop
-    joint's residual (:func:`loop_residual`) must be within
-    :data:`POSITION_TOL` · L and :data:`ANGLE_TOL`, else InputError naming the
-    loop joint and its residual.
+    Each loop joint's residual (:func:`loop_residual`) within
+    :data:`POSITION_TOL` · L and :data:`ANGLE_TOL`: the poses as they are.
+    Otherwise the configuration is assembled (:func:`_assemble`): projected
+    onto the closure equations by :func:`mobility.mechanism.assembly.assemble`
+    with every tree joint kept, a warning on stderr gives each open loop
+    joint's residual before, the residual after and the joints moved; refused
+    (InputError naming the loop joint and its residual) when the loops do not
+    close or a joint would move by more than :data:`ASSEMBLY_MAX_MOVE`.
     """
     L = _length(poses)
-    for lj in tree.loops:
-        pos, ang = loop_residual(lj, poses)
-        if pos > POSITION_TOL * L or ang > ANGLE_TOL:
-            raise InputError(
-                tree.file, lj.place or f"loop joint {lj.name!r}",
-                f"a loop joint whose two frames coincide at the given joint values (within "
-                f"{POSITION_TOL:g}·L = {POSITION_TOL * L:.3g} in position, {ANGLE_TOL:g} rad in angle)",
-                f"a residual of {pos:.3g} in position and {ang:.3g} rad in angle between "
-                f"{lj.body_a!r} and {lj.body_b!r}")
-    return poses
+    gaps = [(lj, *loop_residual(lj, poses)) for lj in tree.loops]
+    open_ = [(lj, pos, ang) for lj, pos, ang in gaps if pos > POSITION_TOL * L or ang > ANGLE_TOL]
+    if not open_:
+        return poses
+    return _assemble(tree, poses, open_, L)
+
+
+def _gap_words(lj: LoopJoint, pos: float, ang: float) -> str:
+    return (f"a residual of {pos:.3g} in position and {ang:.3g} rad in angle between "
+            f"{lj.body_a!r} and {lj.body_b!r}")
+
+
+def _refuse(tree: Tree, worst, L: float, why: str):
+    lj, pos, ang = worst
+    raise InputError(
+        tree.file, lj.place or f"loop joint {lj.name!r}",
+        f"a loop joint whose two frames coincide at the given joint values (within "
+        f"{POSITION_TOL:g}·L = {POSITION_TOL * L:.3g} in position, {ANGLE_TOL:g} rad in angle), "
+        f"or that assembly closes moving no joint more than {ASSEMBLY_MAX_MOVE:g} rad "
+        f"(slides {ASSEMBLY_MAX_MOVE:g}·L = {ASSEMBLY_MAX_MOVE * L:.3g})",
+        f"{_gap_words(lj, pos, ang)}; {why}")
+
+
+def _child_end(lj: LoopJoint, poses: dict) -> dict:
+    """Where a loop joint sits on its second body (``child_ends`` of
+    :class:`~mobility.mechanism.position.PositionSystem`; the world document
+    puts the joint where it sits on its first body)."""
+    Ta = poses[lj.body_a] @ lj.frame_a
+    Tb = poses[lj.body_b] @ lj.frame_b
+    end: dict = {"point": Tb[:3, 3].tolist()}
+    if lj.axis is not None:
+        end["axis"] = (Tb[:3, :3] @ np.asarray(lj.axis, dtype=float)).tolist()
+    if lj.type in ("fixed", "prismatic"):
+        end["rotation"] = Tb[:3, :3] @ Ta[:3, :3].T
+    return end
+
+
+def _joint_moves(tree: Tree, old: dict, new: dict, L: float) -> list:
+    """(joint name, signed change, unit, change over its bound) of every tree
+    joint that moved: revolute angle about its axis, prismatic slide along it,
+    the rotation angle (and slide) of spherical and planar joints; from the
+    relative pose D = M_old⁻¹ M_new of child to joint frame."""
+    out = []
+    for j in tree.joints:
+        if j.type in ("fixed", "floating"):
+            continue
+        M = [np.linalg.inv(P[j.parent] @ j.origin) @ P[j.child] for P in (old, new)]
+        D = np.linalg.inv(M[0]) @ M[1]
+        R, t = D[:3, :3], D[:3, 3]
+        if j.type == "revolute":
+            a = np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis)
+            s = 0.5 * float(a @ [R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+            v = math.atan2(s, (np.trace(R) - 1) / 2)
+            out.append((j.name, v, "rad", abs(v) / ASSEMBLY_MAX_MOVE))
+        elif j.type == "prismatic":
+            a = np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis)
+            v = float(a @ t)
+            out.append((j.name, v, "", abs(v) / (ASSEMBLY_MAX_MOVE * L)))
+        else:
+            v = _rotation_angle(R)
+            out.append((j.name, v, "rad", max(v / ASSEMBLY_MAX_MOVE,
+                                             float(np.linalg.norm(t)) / (ASSEMBLY_MAX_MOVE * L))))
+    return out
+
+
+def _kinematic_model(tree: Tree, poses: dict):
+    """The Model of the tree's bodies and joints at ``poses`` (loop joints
+    where they sit on their first body), built directly: the document of
+    :func:`_document` with ``kinematics_only``, whose values need no validation
+    (importers never import the file reader, :mod:`mobility.format`)."""
+    from fractions import Fraction
+
+    from mobility.model import Body, Joint, Model
+
+    def q(v):
+        return None if v is None else tuple(Fraction(float(x)) for x in v)
+
+    doc = _document(tree, poses, kinematics_only=True)
+    zero = (Fraction(0),) * 3
+    bodies = tuple(Body(b if isinstance(b, str) else b["name"], i, np.zeros(3), zero)
+                   for i, b in enumerate(doc["bodies"]))
+    joints = []
+    for i, d in enumerate(doc["joints"]):
+        P = np.asarray(d["point"], dtype=float)
+        a = np.asarray(d["axis"], dtype=float) if "axis" in d else None
+        joints.append(Joint(d["name"], i, d["type"], d["bodies"][0], d["bodies"][1], P, a, None, 0.0,
+                            bool(d.get("locked", False)), q(P), q(a), None, Fraction(0), f"joints[{i}]"))
+    return Model(file=tree.file, name=doc["name"], space="spatial", ground=tree.ground, bodies=bodies,
+                 joints=tuple(joints), contacts=())
+
+
+def _assemble(tree: Tree, poses: dict, open_: list, L: float) -> dict:
+    """Close the open loops by :func:`mobility.mechanism.assembly.assemble` on
+    the kinematic model (every joint, no shapes, no couplings: a mimic is a
+    rate equation here, kept by the analysis, not by the assembly); see
+    :func:`close_loops`."""
+    from mobility.importers import warn
+    from mobility.mechanism.assembly import assemble
+
+    worst = max(open_, key=lambda g: max(g[1] / L, g[2]))
+    ends = {lj.name: _child_end(lj, poses) for lj in tree.loops}
+    try:
+        a = assemble(_kinematic_model(tree, poses), child_ends=ends, world_model=False)
+    except InputError as exc:
+        _refuse(tree, worst, L, f"assembly cannot close it ({exc.found})")
+    T = a.configuration.system.world_poses(a.configuration.poses)
+    new = {b: T[b] @ P if b in T else P for b, P in poses.items()}
+    moves = sorted(_joint_moves(tree, poses, new, L), key=lambda m: -m[3])
+    moved = [m for m in moves if abs(m[1]) > 1e-9]
+
+    def words(ms):
+        return ", ".join(f"{n} {v:+.3g}{' ' + u if u else ''}" for n, v, u, _ in ms[:8]) + (
+            f" and {len(ms) - 8} more" if len(ms) > 8 else "")
+
+    if moves and moves[0][3] > 1.0:
+        far = [m for m in moves if m[3] > 1.0]
+        _refuse(tree, worst, L, f"closing it would move {words(far)} (more than the "
+                f"{ASSEMBLY_MAX_MOVE:g} allowed: the joint values are wrong, not imprecise)")
+    after = max(max(loop_residual(lj, new)[0] for lj in tree.loops), 0.0)
+    gaps = "; ".join(f"loop joint {lj.name!r} was off by {pos:.3g} (position) and {ang:.3g} rad (angle)"
+                     for lj, pos, ang in open_)
+    warn(f"{tree.file}: assembled: {gaps}; joints moved {words(moved) or 'none'}; "
+         f"largest loop residual now {after:.2g} ({a.iterations} Gauss–Newton steps)")
+    return new
 
 
 def _vec(v) -> list:
@@ -320,18 +451,24 @@ def world_document(tree: Tree) -> dict:
     Floating joints give no joint (the child is a free body); a body welded
     by a tree ``fixed`` joint keeps its own name and a fixed joint.
     """
-    poses = close_loops(tree, forward_kinematics(tree))
+    return _document(tree, close_loops(tree, forward_kinematics(tree)))
+
+
+def _document(tree: Tree, poses: dict, kinematics_only: bool = False) -> dict:
+    """The world document at the body ``poses``; ``kinematics_only``: bodies,
+    joints and loop joints alone (no shapes, objects, couplings)."""
     bodies = []
     for b in tree.bodies:
         entry: dict = {"name": b}
-        if b in tree.shapes:
+        if b in tree.shapes and not kinematics_only:
             shape, local = tree.shapes[b]
             Tw = poses[b] @ local
             entry["shape"] = shape
             entry["pose"] = {"position": _clean(Tw[:3, 3]),
                              "rotation": [_clean(r) for r in Tw[:3, :3]]}
         bodies.append(entry)
-    bodies += tree.extra_bodies
+    if not kinematics_only:
+        bodies += tree.extra_bodies
     joints = []
     for j in tree.joints:
         if j.type == "floating":
@@ -342,6 +479,9 @@ def world_document(tree: Tree) -> dict:
         Tj = poses[lj.body_a] @ lj.frame_a
         joints.append(_world_joint(lj.name, lj.type, lj.body_a, lj.body_b, Tj, lj.axis))
     ground = tree.ground
+    if kinematics_only:
+        return {"name": tree.name or tree.file, "ground": ground, "bodies": [ground] + bodies,
+                "joints": joints}
     if ground in tree.shapes:  # e.g. a palm: contacts with it are found too
         shape, local = tree.shapes[ground]
         ground = {"name": ground, "shape": shape,

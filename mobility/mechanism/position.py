@@ -175,6 +175,11 @@ class PositionSystem:
         closure read from a robot model at given joint values). The file's
         ``point``/``axis`` then describe the joint on its parent. Only what is
         given is overridden (for ``axes`` only the child's axis a₂ is used).
+        ``"rotation"`` (3 x 3) C is the child end's frame orientation against the
+        parent end's, ``C = Q₂ Q₁ᵀ`` with Qᵢ the world orientations of the
+        joint's frame on each body at the file's configuration: the joint's
+        *turn* rows (prismatic, fixed) then hold R₂ C R₁ᵀ = I instead of
+        R₂ R₁ᵀ = I (dS = ω̂₂S − Sω̂₁ still holds, so the Jacobian is unchanged in form).
 
     Attributes
     ----------
@@ -212,6 +217,7 @@ class PositionSystem:
         self.scale = np.ones(m)   # s0 of the cross rows
         self.h = np.zeros(m)
         self.is_length = np.zeros(m, dtype=bool)  # residual in lengths (× L for world units)
+        self.C = None   # (m, 3, 3) child-end rotations of the turn rows, when any is given
         geo = {}
         for r, row in enumerate(sy.rows):
             self.first[r] = sy.col_of.get(row.first, ground)
@@ -249,6 +255,10 @@ class PositionSystem:
                 self.const[r], self.scale[r] = float(a1 @ a2), s0
             else:
                 self.kind[r], self.e0[r] = TURN, mom / np.linalg.norm(mom)
+                if row.kind == "joint" and "rotation" in ends.get(row.source, {}):
+                    if self.C is None:
+                        self.C = np.tile(np.eye(3), (m, 1, 1))
+                    self.C[r] = np.asarray(ends[row.source]["rotation"], float).reshape(3, 3)
         self._rows = {k: np.nonzero(self.kind == k)[0] for k in range(5)}
 
     @staticmethod
@@ -350,7 +360,8 @@ class PositionSystem:
         if len(i):
             R1, R2 = R[self.first[i]], R[self.second[i]]
             e = np.einsum("nij,nj->ni", R1, self.e0[i])
-            S = R2 @ np.transpose(R1, (0, 2, 1))
+            S = R2 @ np.transpose(R1, (0, 2, 1)) if self.C is None else \
+                R2 @ self.C[i] @ np.transpose(R1, (0, 2, 1))
             v = 0.5 * _vee_asym(S)
             phi[i] = np.einsum("ni,ni->n", e, v)
             if jacobian:
