@@ -102,6 +102,9 @@ def _parser() -> argparse.ArgumentParser:
     out = mv.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="path and events as JSON")
     out.add_argument("--csv", action="store_true", help="one row a step")
+    mv.add_argument("--html", metavar="OUT.html",
+                    help="also write a self-contained page: the motion animated, rank and smallest "
+                         "singular values along the path, the events")
 
     sub.add_parser("catalog", help="list the bundled catalog")
 
@@ -352,8 +355,21 @@ def cmd_move(args) -> int:
             raise InputError("<command line>", "--range", "LO,HI with LO < HI, and --drive", args.range)
     if args.along < 1:
         raise InputError("<command line>", "--along", "a motion number ≥ 1", str(args.along))
+    if args.html is not None:
+        import pathlib
+
+        from mobility.viz import require
+        require("plotly")
+        if not pathlib.Path(args.html).resolve().parent.is_dir():
+            raise InputError("<command line>", "--html", "a path in an existing folder", repr(args.html))
     result = move(model, drive=args.drive, along=args.along, steps=args.steps, step=args.step,
                   joint_range=rng)
+    if args.html is not None:
+        from mobility.viz.html import path_html
+
+        with open(args.html, "w", encoding="utf-8") as fh:
+            fh.write(path_html(model, result, path_text(result)))
+        print(f"wrote {args.html}", file=sys.stderr)
     if args.json:
         _emit_json([result.to_dict()], False)
     elif args.csv:

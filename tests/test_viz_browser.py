@@ -135,3 +135,35 @@ def test_report_in_chromium(browser, tmp_path, name):
         assert not errors, errors
     finally:
         page.close()
+
+
+def test_move_page_in_chromium(browser, tmp_path):
+    """``mobility move --html``: loads offline without errors, the path's chart
+    is drawn, and moving the slider moves the mechanism."""
+    from mobility.cli import main
+
+    out = tmp_path / "move.html"
+    assert main(["move", str(catalog_path("four_bar_planar")), "--steps", "30", "--html", str(out)]) == 0
+    page = browser.new_page()
+    errors = []
+    page.on("console", lambda msg: errors.append(msg.text) if msg.type == "error" else None)
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    try:
+        page.goto(out.as_uri())
+        page.wait_for_function("document.body.dataset.ready", timeout=90_000)
+        assert page.evaluate("document.body.dataset.ready") == "1", errors
+        chart = _pixels(page.locator("#fig-path").screenshot())
+        assert chart.std() > 10
+        anim = page.locator("#fig-anim")
+        before = _pixels(anim.screenshot())
+        page.evaluate("""() => { const gd = document.getElementById('fig-anim');
+            const k = gd.layout.sliders[0].steps.length - 1;
+            return Plotly.animate(gd, [String(k)], {frame: {duration: 0, redraw: true}, mode: 'immediate',
+                                                    transition: {duration: 0}}); }""")
+        page.wait_for_timeout(600)
+        shot = anim.screenshot()
+        _keep("move-motion.png", shot)
+        assert _changed(before, _pixels(shot)) > 0.001
+        assert not errors, errors
+    finally:
+        page.close()

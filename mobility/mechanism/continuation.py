@@ -149,8 +149,9 @@ def _correct(curve, x, tol=TOL, max_iter=8):
     return x, r, max_iter, JF, J, moved
 
 
-def _choose_held(ps, x, J, drive, along, rtol):
-    """Joints to hold so that one motion is left, and the start tangent."""
+def _choose_held(ps, x, J, drive, along, rtol, tangent=None):
+    """Joints to hold so that one motion is left, and the start tangent
+    (``tangent``: the given direction projected on the instantaneous motions)."""
     r = numeric_rank(J, rtol).rank if J.size else 0
     K = null_space(J, r) if J.size else np.eye(ps.n)
     k = K.shape[1]
@@ -163,8 +164,15 @@ def _choose_held(ps, x, J, drive, along, rtol):
         chosen = [drive]
         base = [rates[drive.name]]
     else:
-        N = canonical_basis(K) if k > 1 else K
-        t = N[:, min(along, k) - 1]
+        if tangent is not None:
+            t = K @ (K.T @ np.asarray(tangent, float))
+            if float(np.linalg.norm(t)) < 1e-9 * max(float(np.linalg.norm(tangent)), 1e-300):
+                raise InputError(model.file, "tangent", "a direction with a component along the "
+                                 "instantaneous motions", "one orthogonal to all of them")
+            t = t / np.linalg.norm(t)
+        else:
+            N = canonical_basis(K) if k > 1 else K
+            t = N[:, min(along, k) - 1]
         chosen, base = [], []
         # hold joints that do not move along the chosen motion first
         order = sorted(drivable, key=lambda j: abs(float(ps.joint_value(x, j)[1] @ t)))
@@ -193,7 +201,7 @@ def _choose_held(ps, x, J, drive, along, rtol):
 
 def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
          step: float = 0.05, joint_range: tuple | None = None, rtol: float = RTOL,
-         max_step: float | None = None) -> Path:
+         max_step: float | None = None, tangent=None, time_limit: float | None = None) -> Path:
     """Trace the motion of ``model`` from its file's configuration.
 
     Parameters
@@ -213,6 +221,13 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
         length, i.e. radians for a rotation).
     joint_range : (lo, hi), optional
         Stop when the driving joint leaves this range (event ``range_end``).
+    tangent : array (n,), optional
+        Instead of ``along``: start along this direction of the configuration's
+        tangent space (:class:`~mobility.mechanism.position.PositionSystem`
+        coordinates), projected on the instantaneous motions; the joints held
+        (when several motions are free) are those that move least along it.
+    time_limit : float, optional
+        Stop after this many seconds (the path so far is returned).
 
     BLAS is held to one thread while it runs.
 
@@ -225,10 +240,12 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
 
     with one_blas_thread():
         return _move(model, drive=drive, along=along, steps=steps, step=step,
-                     joint_range=joint_range, rtol=rtol, max_step=max_step)
+                     joint_range=joint_range, rtol=rtol, max_step=max_step, tangent=tangent,
+                     time_limit=time_limit)
 
 
-def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> Path:
+def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tangent=None,
+          time_limit=None) -> Path:
     """The body of :func:`move`."""
     import time
 
@@ -245,11 +262,11 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
         if dj is None or dj.type not in DRIVABLE or dj.locked:
             raise InputError(model.file, "--drive", "the name of an unlocked revolute, prismatic, "
                              "helical or cylindrical joint", repr(drive))
-    branch_tau, events = _start_branch(ps, model, J, along, dj, rtol)
+    branch_tau, events = _start_branch(ps, model, J, along, dj, rtol, tangent)
     if branch_tau is not None:
         held, t_along, K = [], branch_tau, null_space(J, numeric_rank(J, rtol).rank)
     else:
-        held, t_along, K = _choose_held(ps, x, J, dj, along, rtol)
+        held, t_along, K = _choose_held(ps, x, J, dj, along, rtol, tangent)
     if K.shape[1] == 0:
         raise InputError(model.file, "", "a mechanism that moves (instantaneous mobility ≥ 1)",
                          "no instantaneous motion")
@@ -271,6 +288,8 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
     sig_hist = [_sigma_kept(J, rtol)]
     k = 0
     while k < steps:
+        if time_limit is not None and time.perf_counter() - t0 > time_limit:
+            break
         ok = False
         while h >= 1e-7:
             xp = ps.retract(x, h * tau)
@@ -326,7 +345,7 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step) -> P
                 time.perf_counter() - t0)
 
 
-def _start_branch(ps, model, J, along, drive, rtol):
+def _start_branch(ps, model, J, along, drive, rtol, tangent=None):
     """At a start with self-stress where branches cross (a change point), the
     tangent of the ``along``-th branch found by the finite-mobility bracket
     (branch switching on request), and a ``branch_point`` event at step 0;
@@ -352,9 +371,14 @@ def _start_branch(ps, model, J, along, drive, rtol):
         tangents.append(t / np.linalg.norm(t))
     if len(tangents) < 2:
         return None, []
-    pick = tangents[(along - 1) % len(tangents)]
+    i = (along - 1) % len(tangents)
+    if tangent is not None:  # the branch nearest the given direction, oriented along it
+        dots = [float(t @ tangent) for t in tangents]
+        i = int(np.argmax(np.abs(dots)))
+        tangents[i] = tangents[i] * (1.0 if dots[i] >= 0 else -1.0)
+    pick = tangents[i]
     ev = Event(0.0, "branch_point", r, f"{len(tangents)} branches cross at the start; following "
-               f"branch {(along - 1) % len(tangents) + 1} (choose with --along K)")
+               f"branch {i + 1} (choose with --along K)")
     return pick, [ev]
 
 

@@ -14,7 +14,7 @@ import pathlib
 
 from mobility.model import Model
 
-__all__ = ["analyse_for_pictures", "write_report"]
+__all__ = ["analyse_for_pictures", "write_report", "require"]
 
 
 def analyse_for_pictures(model: Model):
@@ -36,7 +36,7 @@ def analyse_for_pictures(model: Model):
     return result, grasp, text
 
 
-def _require(*modules) -> None:
+def require(*modules) -> None:
     """Refuse, with one message, when a plotting library is missing."""
     import importlib.util
 
@@ -53,9 +53,11 @@ def write_report(model: Model, html_out=None, png=None, svg=None) -> list:
     paths written."""
     from mobility.viz.scene import build_scene
 
-    _require("plotly" if html_out is not None else None, "matplotlib" if (png or svg) else None)
+    require("plotly" if html_out is not None else None, "matplotlib" if (png or svg) else None)
     result, grasp, text = analyse_for_pictures(model)
-    scene = build_scene(model, result, grasp)
+    from mobility.viz.traced import traced_animations
+
+    scene = build_scene(model, result, grasp, traced=traced_animations(model, result))
     written = []
     if html_out is not None:
         from mobility.viz.html import report_html

@@ -20,7 +20,7 @@ import numpy as np
 from mobility.model import Model
 from mobility.viz.scene import Animation, Item, Scene, build_scene, hull_order
 
-__all__ = ["report_html", "scene_figure", "animation_figure"]
+__all__ = ["report_html", "scene_figure", "animation_figure", "path_html", "path_figure"]
 
 
 def _num(a, digits: int = 4) -> list:
@@ -195,7 +195,7 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
                                "transition": {"duration": 0}}]}]}]
     lay["sliders"] = [{
         "active": 0, "x": 0.05, "len": 0.9, "y": 0, "yanchor": "top", "pad": {"t": 10},
-        "currentvalue": {"prefix": "θ = ", "font": {"size": 12}},
+        "currentvalue": {"prefix": f"{anim.parameter_name} = ", "font": {"size": 12}},
         "steps": [{"label": f"{th + 0.0:.2f}" if abs(th) >= 5e-3 else "0", "method": "animate",
                    "args": [[str(k)], {"frame": {"duration": 0, "redraw": redraw}, "mode": "immediate",
                                        "transition": {"duration": 0}}]}
@@ -317,6 +317,99 @@ def _dependency_panel(scene: Scene) -> str:
     return "\n".join(out)
 
 
+def _event_s(path, at: float) -> float:
+    """The arclength at a fractional step ``at`` (linear between the steps)."""
+    pts = path.path
+    k = min(max(int(np.floor(at)), 0), len(pts) - 1)
+    if k + 1 >= len(pts):
+        return float(pts[-1].s)
+    f = at - k
+    return float((1 - f) * pts[k].s + f * pts[k + 1].s)
+
+
+def path_figure(path) -> dict:
+    """The rank and the smallest singular values of the constraint Jacobian
+    along a traced path (:class:`~mobility.mechanism.continuation.Path`)
+    against the arclength s, the events marked (a dashed line and their kind)."""
+    s = [float(p.s) for p in path.path]
+    n_sv = max((len(p.singular_values) for p in path.path), default=0)
+    names = ["σ_r (smallest kept)"] + [f"σ_r+{i} (dropped)" for i in range(1, n_sv)]
+    data = []
+    for i in range(n_sv):
+        y = [float(p.singular_values[i]) if len(p.singular_values) > i and p.singular_values[i] > 0 else None
+             for p in path.path]
+        data.append({"type": "scatter", "mode": "lines+markers", "x": s, "y": y, "name": names[i],
+                     "marker": {"size": 4}, "meta": {"group": "sigma", "index": i}})
+    data.append({"type": "scatter", "mode": "lines", "x": s, "y": [p.rank for p in path.path],
+                 "name": "rank", "yaxis": "y2", "line": {"shape": "hv", "color": "#555", "dash": "dot"},
+                 "meta": {"group": "rank"}})
+    shapes, notes = [], []
+    for e in path.events:
+        x = _event_s(path, e.at)
+        shapes.append({"type": "line", "xref": "x", "yref": "paper", "x0": x, "x1": x, "y0": 0, "y1": 1,
+                       "line": {"color": "#d62728", "dash": "dash", "width": 1.5}})
+        notes.append({"x": x, "y": 1, "xref": "x", "yref": "paper", "yanchor": "bottom", "showarrow": False,
+                      "text": html.escape(e.kind.replace("_", " ")), "font": {"size": 11, "color": "#d62728"},
+                      "hovertext": html.escape(f"step {e.at:.3f}: {e.detail}")})
+    lay = {"title": {"text": "rank and smallest singular values along the path", "font": {"size": 14}},
+           "height": 360, "margin": {"l": 60, "r": 50, "t": 50, "b": 50},
+           "xaxis": {"title": {"text": "arclength s"}},
+           "yaxis": {"type": "log", "title": {"text": "singular value (dimensionless)"}, "exponentformat": "e"},
+           "yaxis2": {"overlaying": "y", "side": "right", "title": {"text": "rank"}, "dtick": 1,
+                      "showgrid": False},
+           "legend": {"orientation": "h", "y": -0.25}, "shapes": shapes, "annotations": notes}
+    return {"data": data, "layout": lay}
+
+
+def path_html(model: Model, path, text: str = "", max_frames: int = 120) -> str:
+    """The page of ``mobility move --html``: the traced motion animated (every
+    path point up to ``max_frames``, evenly chosen), the rank and smallest
+    singular values along it with the events marked (:func:`path_figure`),
+    and the text of ``mobility move``; self-contained like the report."""
+    from mobility.viz.scene import frames_from_poses
+
+    scene = build_scene(model)
+    pts = list(path.path)
+    idx = sorted(set(np.linspace(0, len(pts) - 1, min(len(pts), max_frames)).round().astype(int).tolist()))
+    how = f"driven by {path.drive}" if path.drive else "along its free motion"
+    held = f"; {', '.join(path.held)} held" if path.held else ""
+    anim = frames_from_poses([pts[i].poses for i in idx], f"finite motion (traced), {how}{held}",
+                             [pts[i].s for i in idx])
+    anim.parameter_name = "s"
+    figs = [{"div": "fig-path", "fig": path_figure(path)}]
+    anims = [{"label": anim.label, "fig": animation_figure(scene, anim), "words": ""}]
+    figures_json = json.dumps({"figures": figs, "animations": anims},
+                              separators=(",", ":")).replace("</", "<\\/")
+    events = "".join(f"<li>step {e.at:.3f} (s = {_event_s(path, e.at):.4g}): {html.escape(e.kind.replace('_', ' '))}"
+                     f" (rank {e.rank}): {html.escape(e.detail)}</li>" for e in path.events) or "<li>none</li>"
+    last = pts[-1]
+    head = [f"<h1>{html.escape(model.name)}: traced motion</h1>",
+            f"<div class='verdict'>{len(pts) - 1} steps {html.escape(how + held)}; arclength {last.s:.4g}; "
+            f"largest residual {max(p.residual for p in pts):.2g}; rank along the path "
+            f"{', '.join(map(str, sorted({p.rank for p in pts})))}</div>"]
+    return "\n".join([
+        "<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
+        f"<title>{html.escape(model.name)} — mobility move</title>",
+        "<meta name='viewport' content='width=device-width, initial-scale=1'>",
+        f"<style>{_CSS}</style></head><body>",
+        "<header>" + "\n".join(head) + "</header>",
+        "<div class='row'><div class='fig'><label>Motion: <select id='motion-select'>"
+        f"<option value='0'>{html.escape(anim.label)}</option></select></label><div id='fig-anim'></div>"
+        "<div id='motion-words'></div></div>",
+        "<div class='side'><div id='fig-path'></div><h2>Events</h2><ul>" + events + "</ul></div></div>",
+        "<div style='padding:0 16px'><p class='note'>Every frame is a configuration on the path traced by "
+        "pseudo-arclength continuation (Φ = 0 to the corrector's tolerance); s is the dimensionless "
+        "arclength. The singular values are those of the constraint Jacobian at each step: σ_r the smallest "
+        "kept one (a dip towards 0 marks a change of rank), the next ones dropped (zero).</p>",
+        "<h2>The text of mobility move</h2>",
+        f"<pre>{html.escape(text)}</pre></div>",
+        f"<script type='application/json' id='figures'>{figures_json}</script>",
+        f"<script type='application/octet-stream' id='plotly-gz'>{_plotly_js_packed()}</script>",
+        f"<script>{_JS}</script>",
+        "</body></html>",
+    ])
+
+
 def _words(anim: Animation) -> str:
     if not anim.words:
         return ""
@@ -355,9 +448,11 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
                     f"{'yes' if s.force_closure else 'no'}</div>")
     if model.description:
         head.append(f"<div class='note'>{html.escape(model.description)}</div>")
-    motions = ("<h2>Motions</h2><p class='note'>Each free motion animated as the instantaneous screw "
-               "displacement: every body moved by exp(θ ξ) of its twist ξ. It is exact to first order "
-               "only (joints open by O(θ²)); a traced finite motion would replace these frames.</p>"
+    motions = ("<h2>Motions</h2><p class='note'>Each free motion is animated along its finite motion "
+               "where continuation traces it (<i>finite motion (traced)</i>, as <code>mobility move</code>: "
+               "a few dozen steps each way from the file's configuration, every frame assembled, s the "
+               "arclength); otherwise as the <i>instantaneous screw displacement</i>, every body moved by "
+               "exp(θ ξ) of its twist ξ, exact to first order only (joints open by O(θ²)).</p>"
                + "<div class='row'>" + "".join(anim_html) + "</div>") if anim_html else (
         "<h2>Motions</h2><p>No free motion: the system is rigid at this configuration.</p>")
     figures_json = json.dumps({"figures": figs, "animations": anims},

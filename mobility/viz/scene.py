@@ -86,6 +86,7 @@ class Animation:
     poses: list
     words: dict = field(default_factory=dict)
     parameter: list = field(default_factory=list)  # the value of θ (or the path step) of each frame
+    parameter_name: str = "θ"  # what the slider shows: θ of a screw, s (arclength) of a traced path
 
 
 @dataclass
@@ -620,7 +621,7 @@ def dependency_items(k: int, dep, model: Model, L: float, centre) -> tuple:
 
 
 def build_scene(model: Model, result=None, grasp=None, n_frames: int = 16, max_motions: int = 6,
-                animations: list | None = None) -> Scene:
+                animations: list | None = None, traced: dict | None = None) -> Scene:
     """The scene of a model: bodies, joints, contacts, the self-stresses of
     ``result`` (a :class:`~mobility.mechanism.analysis.MobilityResult`) and
     its motions as animations, and for ``grasp`` (a
@@ -628,7 +629,10 @@ def build_scene(model: Model, result=None, grasp=None, n_frames: int = 16, max_m
     the escape motion.
 
     ``animations`` (e.g. a traced finite motion, :func:`frames_from_poses`)
-    are shown first, before the instantaneous screw displacements."""
+    are shown first, before the motions of ``result``; ``traced`` maps the
+    index of a motion of ``result`` to its traced finite motion
+    (:func:`mobility.viz.traced.traced_animations`), drawn instead of its
+    instantaneous screw displacement."""
     L = characteristic_length(model)
     items = _shapes(model) + _sticks(model, L) + _ground_marks(model, L)
     for j in model.joints:
@@ -648,7 +652,7 @@ def build_scene(model: Model, result=None, grasp=None, n_frames: int = 16, max_m
                          "carried": [(list(s), words) for s, _, words in dep.carried],
                          "repeats": [f"{r.source} {r.component}" for r, _ in dep.repeats],
                          "causes": [str(c) for c in dep.causes]})
-        animations += motion_animations(model, result, L, n_frames, max_motions)
+        animations += motion_animations(model, result, L, n_frames, max_motions, traced)
     if grasp is not None:
         items += grasp_items(model, grasp, L)
         esc = escape_animation(model, grasp, L, n_frames)
@@ -668,14 +672,19 @@ def _points_by_body(model: Model) -> dict:
     return out
 
 
-def motion_animations(model: Model, result, L: float, n_frames: int = 24, max_motions: int = 6) -> list:
-    """Each free motion of ``result`` (up to ``max_motions``) as an
+def motion_animations(model: Model, result, L: float, n_frames: int = 24, max_motions: int = 6,
+                      traced: dict | None = None) -> list:
+    """Each free motion of ``result`` (up to ``max_motions``) as its traced
+    finite motion where ``traced`` has it (by index), else as an
     instantaneous screw displacement."""
     out = []
     origins = {b.name: b.origin for b in model.bodies}
     pts = _points_by_body(model)
     kinds = {"effective": "free motion", "idle": "idle motion", "floating": "floating motion"}
     for k, m in enumerate(result.motions[:max_motions], 1):
+        if traced and k - 1 in traced:
+            out.append(traced[k - 1])
+            continue
         if not m.twists:
             continue
         label = f"{kinds.get(m.kind, m.kind)} {k}: instantaneous screw displacement"
