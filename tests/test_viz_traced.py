@@ -92,3 +92,40 @@ def test_move_html_is_offline_and_carries_the_singular_values(tmp_path, capsys):
     frames = figs["animations"][0]["fig"]["frames"]
     assert len(frames) == len(ref.path)
     assert main(["move", str(path), "--html", str(tmp_path / "no" / "x.html")]) == 2
+
+
+DATA = __import__("pathlib").Path(__file__).parent / "data" / "models"
+
+
+@pytest.mark.parametrize("name", ["gripper_mimic.urdf", "three_finger_sphere.yaml"])
+def test_coupling_rows_at_position_level(name):
+    """Couplings (URDF mimic) have position-level equations: dΦ is the
+    constraint Jacobian's coupling row at the file's configuration and matches
+    central differences elsewhere; so the report can trace coupled models."""
+    from mobility.mechanism.position import PositionSystem
+
+    m = load_model(DATA / name)
+    assert m.extra.get("couplings")
+    ps = PositionSystem(m)
+    x0 = ps.identity()
+    phi, J = ps.evaluate(x0)
+    assert np.abs(phi).max() < 1e-12
+    assert np.allclose(J, ps.system.jacobian().toarray(), atol=1e-12)
+    x = ps.retract(x0, 0.3 * np.random.default_rng(3).normal(size=ps.n))
+    _, J = ps.evaluate(x)
+    h = 1e-6
+    for k in range(ps.n):
+        dx = np.zeros(ps.n)
+        dx[k] = h
+        fd = (ps.residual(ps.retract(x, dx)) - ps.residual(ps.retract(x, -dx))) / (2 * h)
+        assert np.allclose(J[:, k], fd, atol=1e-7)
+
+
+def test_mimic_gripper_moves_with_its_multiplier():
+    m = load_model(DATA / "gripper_mimic.urdf")      # right mimics left, multiplier -1
+    p = move(m, steps=20)
+    assert p.path[-1].s > 0.5 and max(q.residual for q in p.path) < 1e-9
+    left = np.array([q.joints["left"] for q in p.path])
+    right = np.array([q.joints["right"] for q in p.path])
+    assert np.abs(left).max() > 0.5 and np.allclose(right, -left, atol=1e-9)
+    assert f"free motion 1: {TRACE_LABEL}" in traced_animations(m, analyze(m))[0].label

@@ -24,6 +24,10 @@ turn      e₁ · ½ vee(S − Sᵀ),  S = R₂R₁ᵀ     see :meth:`PositionSy
 helical   a₁·(P₂ − P₁) − h θ                [a₁; P₂ × a₁]ᵀ(t₂ − t₁) − h dθ
 ========  ================================  ==========================================
 
+A *coupling* row (``q̇_f = k q̇_l``, :mod:`mobility.couplings`) is
+Φ = q_f − k q_l between the two joints' values relative to the file's (slides
+over L), whose derivative is the coupling row of the Jacobian.
+
 *force* rows (a force through a point) hold a point of the second body on a
 line or plane of the first; *align* rows keep an axis parallel (revolute,
 cylindrical, helical, planar joints); *cross* is the universal joint's
@@ -219,7 +223,14 @@ class PositionSystem:
         self.is_length = np.zeros(m, dtype=bool)  # residual in lengths (× L for world units)
         self.C = None   # (m, 3, 3) child-end rotations of the turn rows, when any is given
         geo = {}
+        couplings = {cp.name: cp for cp in model.extra.get("couplings", ())}
+        self.couplings = []   # (row, follower, leader, ratio): see evaluate()
         for r, row in enumerate(sy.rows):
+            if row.kind == "coupling":
+                cp = couplings[row.source]
+                self.couplings.append((r, joints[cp.follower], joints[cp.leader], float(cp.ratio)))
+                self.kind[r] = -1
+                continue
             self.first[r] = sy.col_of.get(row.first, ground)
             self.second[r] = sy.col_of.get(row.second, ground)
             w = np.asarray(sy.W[r], dtype=float)
@@ -383,9 +394,19 @@ class PositionSystem:
                 W2[i, :3] = a
                 W2[i, 3:] = _cross(P2, a) - self.h[i][:, None] * g
                 W1[i] = W2[i]
-        if not jacobian:
-            return phi, None
-        return phi, self._assemble(W2, W1)
+        J = self._assemble(W2, W1) if jacobian else None
+        for r, jf, jl, k in self.couplings:
+            # Φ = q_f/s_f − k q_l/s_l (values from the file's, s = L for a slide, 1 for an
+            # angle): its derivative is the Jacobian's coupling row, the rate functionals
+            # λ/(λ·ξ) of the two joints (mobility.couplings; exact for a URDF mimic, the
+            # linearisation of an MJCF polynomial)
+            (qf, rf), (ql, rl) = self.joint_value(x, jf), self.joint_value(x, jl)
+            sf = self.system.L if jf.type == "prismatic" else 1.0
+            sl = self.system.L if jl.type == "prismatic" else 1.0
+            phi[r] = qf / sf - k * ql / sl
+            if jacobian:
+                J[r] = rf / sf - k * rl / sl
+        return phi, J
 
     def _assemble(self, W2, W1) -> np.ndarray:
         m, nb = self.m, self.nb

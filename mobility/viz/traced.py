@@ -11,8 +11,7 @@ opposite. Every frame is an assembled configuration (Φ = 0 to the corrector's
 tolerance), unlike the instantaneous screw displacement exp(θξ), whose joints
 open by O(θ²). Where tracing fails (a rigid start, a lock-up at once or a
 path much shorter than asked, as at a shaky configuration; several motions
-that holding joints does not separate; a model with couplings, which have no
-position-level equations) or runs out of time,
+that holding joints does not separate) or runs out of time,
 the motion is left to the screw displacement (:func:`frames_from_poses`
 callers fall back to :func:`mobility.viz.scene.screw_frames`).
 
@@ -88,7 +87,7 @@ def traced_animations(model, result, *, steps: int = 24, step: float = 0.025, ma
 
     out: dict = {}
     motions = [m for m in result.motions[:max_motions]]
-    if not motions or model.extra.get("couplings"):
+    if not motions:
         return out
     t_end = time.perf_counter() + time_budget
     try:
