@@ -429,3 +429,20 @@ def test_held_arm_q_off_assembles_back(capsys):
         assert np.allclose(j.point, k.point, atol=1e-9)
         assert (j.axis is None) == (k.axis is None)
         assert j.axis is None or np.allclose(j.axis, k.axis, atol=1e-9)
+
+
+def test_assembly_keeps_couplings(capsys):
+    """The MJCF gripper's drivers are tied (right = −left, equality joint): given
+    off-tie and open, the assembly keeps the tie's ratio (the sum of the two
+    crank angles stays what was given) while it closes both loops."""
+    m = load_model(DATA / "gripper_linkage.xml", q={"l_drive": "0.02", "r_drive": "-0.01"})
+    err = capsys.readouterr().err
+    assert "assembled:" in err and "l_drive" in err and "r_drive" in err
+    pts = {j.name: np.asarray(j.point, float) for j in m.joints}
+    A_l, A_r = np.zeros(3), np.array([1.0, 0, 0])
+    # a hinge about y turns the crank tip (0, 0, 1) to (sin φ, 0, cos φ)
+    phi_l = np.arctan2(*(pts["l_B"] - A_l)[[0, 2]])
+    phi_r = np.arctan2(*(pts["r_B"] - A_r)[[0, 2]])
+    assert abs(phi_l - 0.02) > 1e-4 and abs(phi_r + 0.01) > 1e-4      # both cranks moved
+    assert abs((phi_l + phi_r) - 0.01) < 1e-9                           # by opposite amounts
+    assert analyze(m).mobility == 1

@@ -366,7 +366,8 @@ def _kinematic_model(tree: Tree, poses: dict):
     """The Model of the tree's bodies and joints at ``poses`` (loop joints
     where they sit on their first body), built directly: the document of
     :func:`_document` with ``kinematics_only``, whose values need no validation
-    (importers never import the file reader, :mod:`mobility.format`)."""
+    (importers never import the file reader, :mod:`mobility.format`), with
+    the couplings between its joints."""
     from fractions import Fraction
 
     from mobility.model import Body, Joint, Model
@@ -384,15 +385,20 @@ def _kinematic_model(tree: Tree, poses: dict):
         a = np.asarray(d["axis"], dtype=float) if "axis" in d else None
         joints.append(Joint(d["name"], i, d["type"], d["bodies"][0], d["bodies"][1], P, a, None, 0.0,
                             bool(d.get("locked", False)), q(P), q(a), None, Fraction(0), f"joints[{i}]"))
+    from mobility.couplings import Coupling as RateCoupling
+
+    names = {j.name for j in joints}
+    couplings = tuple(RateCoupling(c.name, c.follower, c.leader, float(c.ratio), Fraction(float(c.ratio)),
+                                   c.place) for c in tree.couplings if {c.follower, c.leader} <= names)
     return Model(file=tree.file, name=doc["name"], space="spatial", ground=tree.ground, bodies=bodies,
-                 joints=tuple(joints), contacts=())
+                 joints=tuple(joints), contacts=(), extra={"couplings": couplings} if couplings else {})
 
 
 def _assemble(tree: Tree, poses: dict, open_: list, L: float) -> dict:
     """Close the open loops by :func:`mobility.mechanism.assembly.assemble` on
-    the kinematic model (every joint, no shapes, no couplings: a mimic is a
-    rate equation here, kept by the analysis, not by the assembly); see
-    :func:`close_loops`."""
+    the kinematic model (every joint and coupling, no shapes: a coupling holds
+    its joints' changes in its ratio, exactly for a URDF mimic, to first order
+    for an MJCF polynomial); see :func:`close_loops`."""
     from mobility.importers import warn
     from mobility.mechanism.assembly import assemble
 
