@@ -143,7 +143,8 @@ def test_move_page_in_chromium(browser, tmp_path):
     from mobility.cli import main
 
     out = tmp_path / "move.html"
-    assert main(["move", str(catalog_path("four_bar_planar")), "--steps", "30", "--html", str(out)]) == 0
+    assert main(["move", str(catalog_path("four_bar_planar")), "--drive", "D", "--steps", "60", "--step", "0.1",
+                 "--html", str(out)]) == 0
     page = browser.new_page()
     errors = []
     page.on("console", lambda msg: errors.append(msg.text) if msg.type == "error" else None)
@@ -152,8 +153,9 @@ def test_move_page_in_chromium(browser, tmp_path):
         page.goto(out.as_uri())
         page.wait_for_function("document.body.dataset.ready", timeout=90_000)
         assert page.evaluate("document.body.dataset.ready") == "1", errors
-        chart = _pixels(page.locator("#fig-path").screenshot())
-        assert chart.std() > 10
+        shot = page.locator("#fig-path").screenshot()
+        _keep("move-chart.png", shot)
+        assert _pixels(shot).std() > 10
         anim = page.locator("#fig-anim")
         before = _pixels(anim.screenshot())
         page.evaluate("""() => { const gd = document.getElementById('fig-anim');

@@ -348,7 +348,8 @@ def path_figure(path) -> dict:
         x = _event_s(path, e.at)
         shapes.append({"type": "line", "xref": "x", "yref": "paper", "x0": x, "x1": x, "y0": 0, "y1": 1,
                        "line": {"color": "#d62728", "dash": "dash", "width": 1.5}})
-        notes.append({"x": x, "y": 1, "xref": "x", "yref": "paper", "yanchor": "bottom", "showarrow": False,
+        notes.append({"x": x, "y": 0.98, "xref": "x", "yref": "paper", "yanchor": "top", "xanchor": "right",
+                      "textangle": -90, "showarrow": False,
                       "text": html.escape(e.kind.replace("_", " ")), "font": {"size": 11, "color": "#d62728"},
                       "hovertext": html.escape(f"step {e.at:.3f}: {e.detail}")})
     lay = {"title": {"text": "rank and smallest singular values along the path", "font": {"size": 14}},
