@@ -446,3 +446,23 @@ def test_assembly_keeps_couplings(capsys):
     assert abs(phi_l - 0.02) > 1e-4 and abs(phi_r + 0.01) > 1e-4      # both cranks moved
     assert abs((phi_l + phi_r) - 0.01) < 1e-9                           # by opposite amounts
     assert analyze(m).mobility == 1
+
+
+def test_weld_of_a_free_body_assembles_within_the_bound(capsys):
+    """A weld left open in position and rotation by a keyframe (the fixed loop
+    joint's child-end rotation) closes, the free body and the hinge sharing the
+    0.05 rad (the minimum-norm correction: the hinge's and the box's turns add
+    up to the gap); too far open is refused naming the equality."""
+    import re as _re
+
+    m = load_model(DATA / "free_box_weld.xml", keyframe="drift")
+    err = capsys.readouterr().err
+    assert "loop joint 'hold' was off by" in err and "and 0.05 rad (angle)" in err
+    box = float(_re.search(r"box_free \+?(-?[0-9.e-]+) rad", err).group(1))
+    arm = float(_re.search(r" A (-?[+]?[0-9.e-]+) rad", err).group(1))
+    assert abs(box + abs(arm) - 0.05) < 2e-3 and box > 0.01 and abs(arm) > 0.01
+    assert float(_re.search(r"residual now ([0-9.e+-]+)", err).group(1)) < 1e-12
+    r = analyze(m)
+    assert r.mobility == 1 and r.dependent == 0
+    with pytest.raises(InputError, match="equality 'hold'.*closing it would move box_free"):
+        load_model(DATA / "free_box_weld.xml", keyframe="far")

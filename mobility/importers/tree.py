@@ -337,11 +337,12 @@ def _child_end(lj: LoopJoint, poses: dict) -> dict:
 def _joint_moves(tree: Tree, old: dict, new: dict, L: float) -> list:
     """(joint name, signed change, unit, change over its bound) of every tree
     joint that moved: revolute angle about its axis, prismatic slide along it,
-    the rotation angle (and slide) of spherical and planar joints; from the
+    the rotation angle (and slide) of spherical, planar and floating joints (a
+    free body is moved within the same bound); from the
     relative pose D = M_old⁻¹ M_new of child to joint frame."""
     out = []
     for j in tree.joints:
-        if j.type in ("fixed", "floating"):
+        if j.type == "fixed":
             continue
         M = [np.linalg.inv(P[j.parent] @ j.origin) @ P[j.child] for P in (old, new)]
         D = np.linalg.inv(M[0]) @ M[1]
