@@ -129,3 +129,10 @@ def test_mimic_gripper_moves_with_its_multiplier():
     right = np.array([q.joints["right"] for q in p.path])
     assert np.abs(left).max() > 0.5 and np.allclose(right, -left, atol=1e-9)
     assert f"free motion 1: {TRACE_LABEL}" in traced_animations(m, analyze(m))[0].label
+
+
+def test_traced_report_of_six_motions_stays_under_5_mb(tmp_path):
+    out = tmp_path / "stewart.html"
+    write_report(load_model(catalog_path("stewart_gough_6ups")), out)
+    page = out.read_text()
+    assert page.count(TRACE_LABEL) >= 6 and len(page.encode()) < 5_000_000

@@ -75,12 +75,14 @@ def _oscillation(back: list, fwd: list, max_frames: int) -> tuple:
 
 
 def traced_animations(model, result, *, steps: int = 24, step: float = 0.025, max_motions: int = 6,
-                      time_budget: float = 6.0, max_frames: int = 48) -> dict:
+                      time_budget: float = 6.0, max_frames: int = 48, frame_budget: int = 160) -> dict:
     """``{motion index: Animation}`` of the motions of ``result`` (a
     :class:`~mobility.mechanism.analysis.MobilityResult`) that could be traced
     ``steps`` steps of ``step`` (dimensionless arclength) each way within
     ``time_budget`` seconds in all; labelled "<kind> k: finite motion (traced)"
-    (and the joints held, when several motions are free)."""
+    (and the joints held, when several motions are free). Each has at most
+    ``max_frames`` frames, and all together about ``frame_budget`` (at least
+    16 each), which keeps a catalog report under 5 MB."""
     from mobility.errors import InputError
     from mobility.mechanism.continuation import move
     from mobility.mechanism.position import PositionSystem
@@ -90,6 +92,7 @@ def traced_animations(model, result, *, steps: int = 24, step: float = 0.025, ma
     if not motions:
         return out
     t_end = time.perf_counter() + time_budget
+    n_frames = max(16, min(max_frames, frame_budget // len(motions)))
     try:
         ps = PositionSystem(model)
     except (InputError, KeyError, ValueError, np.linalg.LinAlgError):
@@ -113,7 +116,7 @@ def traced_animations(model, result, *, steps: int = 24, step: float = 0.025, ma
         travel = fwd.path[-1].s + back.path[-1].s
         if len(fwd.path) < 3 or len(back.path) < 3 or travel < MIN_TRAVEL * 2 * steps * step:
             continue  # no finite motion found this way (rigid: shaky; not one-dof traceable)
-        poses, s = _oscillation(list(back.path), list(fwd.path), max_frames)
+        poses, s = _oscillation(list(back.path), list(fwd.path), n_frames)
         held = f"; {', '.join(fwd.held)} held" if fwd.held else ""
         label = f"{kinds.get(m.kind, m.kind)} {k + 1}: {TRACE_LABEL}{held}"
         anim: Animation = frames_from_poses(poses, label, s, m.words)
