@@ -24,6 +24,10 @@ turn      e₁ · ½ vee(S − Sᵀ),  S = R₂R₁ᵀ     see :meth:`PositionSy
 helical   a₁·(P₂ − P₁) − h θ                [a₁; P₂ × a₁]ᵀ(t₂ − t₁) − h dθ
 ========  ================================  ==========================================
 
+A *coupling* row (``q̇_f = k q̇_l``, :mod:`mobility.couplings`) is
+Φ = q_f − k q_l between the two joints' values relative to the file's (slides
+over L), whose derivative is the coupling row of the Jacobian.
+
 *force* rows (a force through a point) hold a point of the second body on a
 line or plane of the first; *align* rows keep an axis parallel (revolute,
 cylindrical, helical, planar joints); *cross* is the universal joint's
@@ -175,6 +179,11 @@ class PositionSystem:
         closure read from a robot model at given joint values). The file's
         ``point``/``axis`` then describe the joint on its parent. Only what is
         given is overridden (for ``axes`` only the child's axis a₂ is used).
+        ``"rotation"`` (3 x 3) C is the child end's frame orientation against the
+        parent end's, ``C = Q₂ Q₁ᵀ`` with Qᵢ the world orientations of the
+        joint's frame on each body at the file's configuration: the joint's
+        *turn* rows (prismatic, fixed) then hold R₂ C R₁ᵀ = I instead of
+        R₂ R₁ᵀ = I (dS = ω̂₂S − Sω̂₁ still holds, so the Jacobian is unchanged in form).
 
     Attributes
     ----------
@@ -212,8 +221,16 @@ class PositionSystem:
         self.scale = np.ones(m)   # s0 of the cross rows
         self.h = np.zeros(m)
         self.is_length = np.zeros(m, dtype=bool)  # residual in lengths (× L for world units)
+        self.C = None   # (m, 3, 3) child-end rotations of the turn rows, when any is given
         geo = {}
+        couplings = {cp.name: cp for cp in model.extra.get("couplings", ())}
+        self.couplings = []   # (row, follower, leader, ratio): see evaluate()
         for r, row in enumerate(sy.rows):
+            if row.kind == "coupling":
+                cp = couplings[row.source]
+                self.couplings.append((r, joints[cp.follower], joints[cp.leader], float(cp.ratio)))
+                self.kind[r] = -1
+                continue
             self.first[r] = sy.col_of.get(row.first, ground)
             self.second[r] = sy.col_of.get(row.second, ground)
             w = np.asarray(sy.W[r], dtype=float)
@@ -249,6 +266,10 @@ class PositionSystem:
                 self.const[r], self.scale[r] = float(a1 @ a2), s0
             else:
                 self.kind[r], self.e0[r] = TURN, mom / np.linalg.norm(mom)
+                if row.kind == "joint" and "rotation" in ends.get(row.source, {}):
+                    if self.C is None:
+                        self.C = np.tile(np.eye(3), (m, 1, 1))
+                    self.C[r] = np.asarray(ends[row.source]["rotation"], float).reshape(3, 3)
         self._rows = {k: np.nonzero(self.kind == k)[0] for k in range(5)}
 
     @staticmethod
@@ -350,7 +371,8 @@ class PositionSystem:
         if len(i):
             R1, R2 = R[self.first[i]], R[self.second[i]]
             e = np.einsum("nij,nj->ni", R1, self.e0[i])
-            S = R2 @ np.transpose(R1, (0, 2, 1))
+            S = R2 @ np.transpose(R1, (0, 2, 1)) if self.C is None else \
+                R2 @ self.C[i] @ np.transpose(R1, (0, 2, 1))
             v = 0.5 * _vee_asym(S)
             phi[i] = np.einsum("ni,ni->n", e, v)
             if jacobian:
@@ -372,9 +394,19 @@ class PositionSystem:
                 W2[i, :3] = a
                 W2[i, 3:] = _cross(P2, a) - self.h[i][:, None] * g
                 W1[i] = W2[i]
-        if not jacobian:
-            return phi, None
-        return phi, self._assemble(W2, W1)
+        J = self._assemble(W2, W1) if jacobian else None
+        for r, jf, jl, k in self.couplings:
+            # Φ = q_f/s_f − k q_l/s_l (values from the file's, s = L for a slide, 1 for an
+            # angle): its derivative is the Jacobian's coupling row, the rate functionals
+            # λ/(λ·ξ) of the two joints (mobility.couplings; exact for a URDF mimic, the
+            # linearisation of an MJCF polynomial)
+            (qf, rf), (ql, rl) = self.joint_value(x, jf), self.joint_value(x, jl)
+            sf = self.system.L if jf.type == "prismatic" else 1.0
+            sl = self.system.L if jl.type == "prismatic" else 1.0
+            phi[r] = qf / sf - k * ql / sl
+            if jacobian:
+                J[r] = rf / sf - k * rl / sl
+        return phi, J
 
     def _assemble(self, W2, W1) -> np.ndarray:
         m, nb = self.m, self.nb
