@@ -146,10 +146,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="write the records there (default: JSON lines on stdout)")
     s = sub.add_parser("sweep", help="one file with its params varied over a grid")
     s.add_argument("file", metavar="FILE")
-    s.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+    s.add_argument("--vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
                    help="a parameter of the file's params and its grid (repeat for a product grid)")
     s.add_argument("--along-motion", type=int, default=None, metavar="STEPS",
-                   help="sample along the traced motion instead (needs mobility move)")
+                   help="sample the file along its traced motion (mobility move) instead of a grid")
     s.add_argument("--finite", action="store_true", help="finite mobility of each sample")
     s.add_argument("--workers", type=int, default=None, metavar="N")
     s.add_argument("--scheduler", metavar="ADDRESS", default=None)

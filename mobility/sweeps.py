@@ -43,8 +43,8 @@ import numpy as np
 
 from mobility.errors import InputError
 
-__all__ = ["Vary", "SweepResult", "parse_vary", "sample_record", "sweep", "change_points", "with_params",
-           "sweep_text", "WATCHED"]
+__all__ = ["Vary", "SweepResult", "parse_vary", "sample_record", "model_record", "sweep",
+           "sweep_along_motion", "change_points", "with_params", "sweep_text", "WATCHED"]
 
 WATCHED = ("ok", "count", "mobility", "rank", "dependent", "finite_mobility",
            "form_closure", "frictional_form_closure", "force_closure")
@@ -92,10 +92,14 @@ class SweepResult:
     varies: tuple
     samples: list
     changes: list = field(default_factory=list)
+    events: list | None = None  # along a traced motion: the events of mobility move
 
     def to_dict(self) -> dict:
-        return {"file": self.file, "params": {v.name: list(v.values) for v in self.varies},
-                "samples": self.samples, "changes": self.changes}
+        d = {"file": self.file, "params": {v.name: list(v.values) for v in self.varies},
+             "samples": self.samples, "changes": self.changes}
+        if self.events is not None:
+            d["events"] = self.events
+        return d
 
 
 class _SampleTask:
@@ -109,31 +113,68 @@ class _SampleTask:
 
 
 def sample_record(text: str, file: str, base_dir, values: dict, finite: bool = False) -> dict:
-    """The file with ``values`` for its params: count, rank, mobility,
-    dependent, smallest kept singular value (over the Jacobian's blocks), the
-    closures of a grasp file; ``ok``/``error`` as in a batch record."""
-    from mobility.mechanism.analysis import analyze
-
+    """The file with ``values`` for its params: :func:`model_record` of it, with
+    ``params``; ``ok``/``error`` as in a batch record."""
     t0 = time.perf_counter()
     rec: dict = {"params": dict(values), "ok": True, "error": None}
     try:
-        model = with_params(text, file, base_dir, values)
-        r = analyze(model, **({"finite": True} if finite else {}))
-        kept = [b.smallest_kept for b in r.blocks if b.rank > 0]
-        rec.update(count=r.count, rank=r.rank, dependent=r.dependent, mobility=r.mobility,
-                   smallest_kept=float(min(kept)) if kept else None)
-        if finite:
-            rec["finite_mobility"] = (r.to_dict().get("finite") or {}).get("mobility")
-        if model.object is not None:
-            from mobility.grasp import analyze_grasp
-            g = analyze_grasp(model).to_dict()
-            rec.update({k: bool(g[k]) for k in CLOSURES})
+        rec.update(model_record(with_params(text, file, base_dir, values), finite))
     except InputError as exc:
         rec.update(ok=False, error=str(exc))
     except Exception as exc:  # noqa: BLE001 - one bad sample never aborts the sweep
         rec.update(ok=False, error=f"internal error: {type(exc).__name__}: {exc}".splitlines()[0])
     rec["seconds"] = time.perf_counter() - t0
     return rec
+
+
+def model_record(model, finite: bool = False) -> dict:
+    """Count, rank, mobility, dependent, smallest kept singular value (over the
+    Jacobian's blocks), with ``finite`` the finite mobility, and the closures of
+    a grasp file."""
+    from mobility.mechanism.analysis import analyze
+
+    r = analyze(model, **({"finite": True} if finite else {}))
+    kept = [b.smallest_kept for b in r.blocks if b.rank > 0]
+    rec: dict = dict(count=r.count, rank=r.rank, dependent=r.dependent, mobility=r.mobility,
+                     smallest_kept=float(min(kept)) if kept else None)
+    if finite:
+        rec["finite_mobility"] = (r.to_dict().get("finite") or {}).get("mobility")
+    if model.object is not None:
+        from mobility.grasp import analyze_grasp
+        g = analyze_grasp(model).to_dict()
+        rec.update({k: bool(g[k]) for k in CLOSURES})
+    return rec
+
+
+def sweep_along_motion(path, steps: int, *, finite: bool = False) -> SweepResult:
+    """The file sampled along its traced motion (:func:`mobility.mechanism.continuation.move`,
+    ``steps`` steps of the first free motion): per step the analysis of the model at that
+    configuration (:func:`mobility.mechanism.assembly.configured_model`), its arclength ``s``
+    as the swept parameter (``params: {s}``), the step and the joint values; the changes
+    between neighbouring steps as for a grid, and the events ``move`` found."""
+    from mobility.format import load_model
+    from mobility.mechanism.assembly import Configuration, configured_model
+    from mobility.mechanism.continuation import move
+
+    if steps < 1:
+        raise InputError("<command line>", "--along-motion", "a positive number of steps", str(steps))
+    model = load_model(path)
+    traced = move(model, steps=steps)
+    samples = []
+    for p in traced.path:
+        t0 = time.perf_counter()
+        rec: dict = {"params": {"s": p.s}, "step": p.step, "joints": dict(p.joints), "ok": True,
+                     "error": None}
+        try:
+            rec.update(model_record(configured_model(Configuration.from_world_poses(model, p.poses)),
+                                    finite))
+        except InputError as exc:
+            rec.update(ok=False, error=str(exc))
+        rec["seconds"] = time.perf_counter() - t0
+        samples.append(rec)
+    vary = (Vary("s", tuple(p.s for p in traced.path)),)
+    return SweepResult(str(path), vary, samples, change_points(samples, vary),
+                       events=[e.to_dict() for e in traced.events])
 
 
 def with_params(text: str, file: str, base_dir, values: dict):
@@ -167,16 +208,17 @@ def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite
     """Evaluate a file over the product grid of ``vary`` (see the module doc).
 
     ``client``, ``workers``, ``scheduler``, ``progress``: as :func:`mobility.parallel.batch`.
-    Raises InputError for a bad file, an unknown parameter, or what this
-    version cannot do (``along_motion`` needs ``mobility move``, ``finite``
-    issue 12's finite mobility).
+    ``along_motion``: sample along the traced motion instead (:func:`sweep_along_motion`).
+    Raises InputError for a bad file or an unknown parameter.
     """
     from mobility.parallel import finite_supported, run_tasks
     from mobility.format import loads_model
 
     if along_motion is not None:
-        raise InputError("<command line>", "--along-motion", "a version with mobility move (issue 12)",
-                         "sampling along the traced motion is not available in this version")
+        if vary:
+            raise InputError("<command line>", "--along-motion", "either --vary or --along-motion",
+                             "both")
+        return sweep_along_motion(path, along_motion, finite=finite)
     if finite and not finite_supported():
         raise InputError("<command line>", "--finite", "a version with finite mobility (issue 12)",
                          "finite mobility is not available in this version")

@@ -153,6 +153,22 @@ def test_batch_finite_equals_analyze_finite():
     assert [s["finite_mobility"] for s in samples] == [1, 1]  # crank-rocker; change point: 1 (two branches)
 
 
+def test_sweep_along_motion_finds_the_change_point():
+    # Traced from the change point of the 5-2-4-3 four-bar (all pivots collinear): there
+    # the instantaneous mobility is 2 (one dependent equation); any pose off the line has
+    # rank 8 and mobility 1 (no three pivots collinear: closed form of a planar 4R)
+    from mobility.check import catalog_path
+    r = sweep(catalog_path("four_bar_change_point"), [], along_motion=6)
+    assert [x["mobility"] for x in r.samples] == [2] + [1] * 6
+    assert [c["changes"]["mobility"] for c in r.changes] == [[2, 1]]
+    assert r.changes[0]["between"][0] == 0.0 and r.to_dict()["events"]
+    # a crank-rocker traced from a regular pose stays regular
+    r = sweep(catalog_path("four_bar_planar"), [], along_motion=8)
+    assert all(x["ok"] and x["mobility"] == 1 and x["rank"] == 8 for x in r.samples) and not r.changes
+    with pytest.raises(InputError, match="either --vary or --along-motion"):
+        sweep(GRASHOF, [parse_vary("g=3:4:2")], along_motion=3)
+
+
 def test_as_frame():
     pd = pytest.importorskip("pandas")
     import mobility
@@ -242,8 +258,6 @@ def test_sweep_product_grid_and_refusals(tmp_path):
     assert {(c["param"], tuple(c["between"])) for c in r.changes} == {("g", (3, 3.5)), ("c", (2, 2.5))}
     with pytest.raises(InputError, match=r"params\.zz: expected a parameter the file declares"):
         sweep(GRASHOF, [parse_vary("zz=0:1:3")], client="inline")
-    with pytest.raises(InputError, match="not available in this version"):
-        sweep(GRASHOF, [parse_vary("g=3:4:3")], along_motion=10, client="inline")
     for bad in ("g=1:2", "g=1:2:0", "g:1:2:3", "g=a:2:3", "g=1:2:1"):
         with pytest.raises(InputError, match="--vary"):
             parse_vary(bad)

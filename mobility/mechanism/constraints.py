@@ -252,13 +252,10 @@ class ConstraintSystem:
         Fractions."""
         d = self.d
         col = {b: k for k, b in enumerate(block.bodies)}
-        W: Any
         out: Any
         if exact:
-            W = self.exact_wrenches()
             out = [[Fraction(0)] * (d * len(block.bodies)) for _ in block.rows]
         else:
-            W = self.W
             out = np.zeros((len(block.rows), d * len(block.bodies)))
         for i, r in enumerate(block.rows):
             for first, second, w in self.row_terms(r, exact):

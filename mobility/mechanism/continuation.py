@@ -161,7 +161,6 @@ def _choose_held(ps, x, J, drive, along, rtol, tangent=None):
     if k == 0:
         return [], None, K
     if drive is not None:
-        chosen = [drive]
         base = [rates[drive.name]]
     else:
         if tangent is not None:
@@ -173,7 +172,7 @@ def _choose_held(ps, x, J, drive, along, rtol, tangent=None):
         else:
             N = canonical_basis(K) if k > 1 else K
             t = N[:, min(along, k) - 1]
-        chosen, base = [], []
+        base = []
         # hold joints that do not move along the chosen motion first
         order = sorted(drivable, key=lambda j: abs(float(ps.joint_value(x, j)[1] @ t)))
         held = []
@@ -284,7 +283,6 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
     path = [_point(ps, model, x, J, 0, 0.0, 0, rtol)]
     s_total = 0.0
     prev_rate = float(ps.joint_value(x, dj)[1] @ tau) if dj is not None else None
-    prev_sigma = path[0].singular_values
     sig_hist = [_sigma_kept(J, rtol)]
     k = 0
     while k < steps:
