@@ -58,3 +58,21 @@ def bennett_theta2(theta1, alpha, beta):
     """tan(θ₁/2) tan(θ₂/2) = sin((β+α)/2) / sin((β−α)/2) (FIELD.md, Bennett)."""
     k = np.sin((beta + alpha) / 2) / np.sin((beta - alpha) / 2)
     return 2 * np.arctan(k / np.tan(theta1 / 2))
+
+
+def assert_dphi_is_the_jacobian(ps, seed: int, spread: float = 0.3) -> None:
+    """At the file's configuration Φ = 0 and dΦ is the assembled constraint Jacobian row for
+    row; at a random (unassembled) configuration the analytic derivative matches central
+    differences along exp-map steps (an independent check of the derivative)."""
+    x0 = ps.identity()
+    phi, J = ps.evaluate(x0)
+    assert np.abs(phi).max(initial=0) < 1e-12
+    assert np.allclose(J, ps.system.jacobian().toarray(), atol=1e-12)
+    x = ps.retract(x0, spread * np.random.default_rng(seed).normal(size=ps.n))
+    _, J = ps.evaluate(x)
+    h = 1e-6
+    for k in range(ps.n):
+        dx = np.zeros(ps.n)
+        dx[k] = h
+        fd = (ps.residual(ps.retract(x, dx)) - ps.residual(ps.retract(x, -dx))) / (2 * h)
+        assert np.allclose(J[:, k], fd, atol=1e-7)

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from finitegen import bennett_theta2, dh_loop_doc, four_bar_doc, four_bar_points, model
+from finitegen import assert_dphi_is_the_jacobian, bennett_theta2, dh_loop_doc, four_bar_doc, four_bar_points, model
 from mobility.check import catalog_files, check_model, catalog_path
 from mobility.errors import InputError
 from mobility.format import load_model, loads_model
@@ -32,21 +32,7 @@ def test_dphi_is_the_constraint_jacobian(path):
     """At the file's configuration dΦ is today's Jacobian row for row, and at a
     random (unassembled) configuration the analytic derivative matches central
     differences along exp-map steps."""
-    m = load_model(path)
-    ps = PositionSystem(m)
-    x0 = ps.identity()
-    phi, J = ps.evaluate(x0)
-    assert np.abs(phi).max(initial=0) < 1e-12
-    assert np.allclose(J, ps.system.jacobian().toarray(), atol=1e-12)
-    rng = np.random.default_rng(7)
-    x = ps.retract(x0, 0.3 * rng.normal(size=ps.n))
-    _, J = ps.evaluate(x)
-    h = 1e-6
-    for k in range(ps.n):
-        dx = np.zeros(ps.n)
-        dx[k] = h
-        fd = (ps.residual(ps.retract(x, dx)) - ps.residual(ps.retract(x, -dx))) / (2 * h)
-        assert np.allclose(J[:, k], fd, atol=1e-7)
+    assert_dphi_is_the_jacobian(PositionSystem(load_model(path)), seed=7)
 
 
 def test_retract_is_the_group_exponential():

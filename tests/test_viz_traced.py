@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from finitegen import four_bar_doc, four_bar_points, model
+from finitegen import assert_dphi_is_the_jacobian, four_bar_doc, four_bar_points, model
 from mobility.check import catalog_path
 from mobility.cli import main
 from mobility.format import load_model
@@ -106,19 +106,7 @@ def test_coupling_rows_at_position_level(name):
 
     m = load_model(DATA / name)
     assert m.extra.get("couplings")
-    ps = PositionSystem(m)
-    x0 = ps.identity()
-    phi, J = ps.evaluate(x0)
-    assert np.abs(phi).max() < 1e-12
-    assert np.allclose(J, ps.system.jacobian().toarray(), atol=1e-12)
-    x = ps.retract(x0, 0.3 * np.random.default_rng(3).normal(size=ps.n))
-    _, J = ps.evaluate(x)
-    h = 1e-6
-    for k in range(ps.n):
-        dx = np.zeros(ps.n)
-        dx[k] = h
-        fd = (ps.residual(ps.retract(x, dx)) - ps.residual(ps.retract(x, -dx))) / (2 * h)
-        assert np.allclose(J[:, k], fd, atol=1e-7)
+    assert_dphi_is_the_jacobian(PositionSystem(m), seed=3)
 
 
 def test_mimic_gripper_moves_with_its_multiplier():
