@@ -30,6 +30,12 @@ shared a core), Dask's share 6 % and 10 %. Per no-op task 2–4 ms; cluster star
 with warm-up 1–2 s. On a busier minute (load ≈ 8) one worker took 0.91 of the
 loop's time. The 1.3 target holds for the engine's overhead; the two-worker
 ratio measures the cores this machine had to spare.
+
+Measured again at the end of that day on the idle machine (two plain loops side by
+side 1.05× one alone), default sizes: two workers 0.74 (2,000 grasps, 14.5 s, 138
+files/s, against a 39.1 s loop) and 1.07 (500 mechanisms, 1.37 s against 2.55 s);
+one worker 1.19 and 1.35 (the 500 four-bars take 5 ms each, so the per-task cost
+of 3.4 ms shows; 1.01 at 300 files in the run before).
 """
 import logging
 import math
