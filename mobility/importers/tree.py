@@ -51,7 +51,7 @@ from mobility.errors import InputError
 from mobility.screws import skew
 
 __all__ = ["Tree", "TreeJoint", "LoopJoint", "Coupling", "forward_kinematics", "world_document",
-           "close_loops", "translation", "rotation", "transform", "rpy_matrix", "POSITION_TOL",
+           "close_loops", "translation", "rotation", "transform", "POSITION_TOL",
            "ANGLE_TOL", "ASSEMBLY_MAX_MOVE", "TREE_TYPES"]
 
 #: A loop joint closes when its frames' origins differ by at most this times
@@ -89,11 +89,6 @@ def rotation(axis, angle: float) -> np.ndarray:
     a = a / np.linalg.norm(a)
     K = skew(a)
     return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * (K @ K)
-
-
-def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
-    """URDF fixed-axis roll–pitch–yaw: R = Rz(y) Ry(p) Rx(r)."""
-    return rotation((0, 0, 1), y) @ rotation((0, 1, 0), p) @ rotation((1, 0, 0), r)
 
 
 def transform(R=None, p=None) -> np.ndarray:

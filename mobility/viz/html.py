@@ -39,6 +39,16 @@ def _decimals(L: float) -> int:
     return max(0, int(4 - np.floor(np.log10(L))))
 
 
+def _page_start(name: str, command: str, head: list) -> list:
+    """The opening lines of a page (doctype, title, the embedded style, the header),
+    shared by ``mobility report`` and ``mobility move --html``."""
+    return ["<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
+            f"<title>{html.escape(name)} — mobility {command}</title>",
+            "<meta name='viewport' content='width=device-width, initial-scale=1'>",
+            f"<style>{_CSS}</style></head><body>",
+            "<header>" + "\n".join(head) + "</header>"]
+
+
 def _trace(it: Item, planar: bool, hull=None, digits: int = 4) -> dict:
     """A plotly trace (dict) of one item."""
     x, y, z = it.xyz[:, 0], it.xyz[:, 1], it.xyz[:, 2]
@@ -390,11 +400,7 @@ def path_html(model: Model, path, text: str = "", max_frames: int = 120) -> str:
             f"largest residual {max(p.residual for p in pts):.2g}; rank along the path "
             f"{', '.join(map(str, sorted({p.rank for p in pts})))}</div>"]
     return "\n".join([
-        "<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
-        f"<title>{html.escape(model.name)} — mobility move</title>",
-        "<meta name='viewport' content='width=device-width, initial-scale=1'>",
-        f"<style>{_CSS}</style></head><body>",
-        "<header>" + "\n".join(head) + "</header>",
+        *_page_start(model.name, "move", head),
         "<div class='row'><div class='fig'><label>Motion: <select id='motion-select'>"
         f"<option value='0'>{html.escape(anim.label)}</option></select></label><div id='fig-anim'></div>"
         "<div id='motion-words'></div></div>",
@@ -460,11 +466,7 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
     figures_json = json.dumps({"figures": figs, "animations": anims},
                               separators=(",", ":")).replace("</", "<\\/")
     return "\n".join([
-        "<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
-        f"<title>{html.escape(model.name)} — mobility report</title>",
-        "<meta name='viewport' content='width=device-width, initial-scale=1'>",
-        f"<style>{_CSS}</style></head><body>",
-        "<header>" + "\n".join(head) + "</header>",
+        *_page_start(model.name, "report", head),
         "<div class='row'><div class='fig'><div id='fig-main'></div></div>",
         f"<div class='side'>{_dependency_panel(scene)}</div></div>",
         f"<div style='padding:0 16px'>{motions}",
