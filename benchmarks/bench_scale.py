@@ -192,6 +192,7 @@ def bench_startup(repeat):
 
 def bench_grasp(sizes):
     from mobility.grasp import closure as cl
+    from mobility.grasp.blocks import normal_columns
     from mobility.grasp import quality as ql
     from mobility.grasp import security as se
     from mobility.grasp.classes import grasp_classes
@@ -207,7 +208,7 @@ def bench_grasp(sizes):
             Gs, Js = gm.dimensionless()
             bs, _ = se._blocks(gm, m, scaled=True)
             bw, _ = se._blocks(gm, m, scaled=False)
-            t_f, _ = cpu(lambda: cl.form_closure(cl.normal_columns(Gs, bs)))
+            t_f, _ = cpu(lambda: cl.form_closure(normal_columns(Gs, bs)))
             t_ffc, _ = cpu(lambda: cl.frictional_form_closure(Gs, bs, method="exact"))
             t_fc, _ = cpu(lambda: cl.force_closure(Gs, Js, bs))
             t_q, _ = cpu(lambda: ql.epsilon(gm.G, bw, norm="L1", edges=8, torque_scale=1.0))

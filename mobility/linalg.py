@@ -60,7 +60,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
+__all__ = ["cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
            "exact_rank", "exact_field", "exact_independent_rows", "orthonormal_complement", "canonical_basis",
            "RowFactorization", "factor_rows", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
@@ -119,6 +119,30 @@ def doubt_threshold(shape, step: float = 0.0, L: float = 1.0) -> float:
     return max(SMALL_KEPT, float(np.sqrt(m * n)) * step / max(L, 1e-300))
 
 
+def cross3(a, b) -> np.ndarray:
+    """a × b of float 3-vectors as an array, or row-wise of stacks (..., 3)
+    with broadcasting; the same numbers as ``np.cross``, which costs ~17 µs a
+    call on two 3-vectors against ~0.5 µs here (it sits in the inner loops of
+    the causes, the words and the second-order forms).
+
+    >>> cross3(np.array([1.0, 0, 0]), np.array([0.0, 1, 0])).tolist()
+    [0.0, 0.0, 1.0]
+    >>> cross3(np.eye(3), np.array([0.0, 0, 1])).tolist()
+    [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if a.shape == (3,) and b.shape == (3,):
+        a0, a1, a2 = a.tolist()
+        b0, b1, b2 = b.tolist()
+        return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
+    out = np.empty(np.broadcast(a, b).shape)
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
 def parallel(a, b, tol: float = GEOMETRY) -> bool:
     """Directions a and b (any length, nonzero) are parallel or antiparallel.
 
@@ -130,7 +154,7 @@ def parallel(a, b, tol: float = GEOMETRY) -> bool:
     na, nb = np.linalg.norm(a), np.linalg.norm(b)
     if na == 0 or nb == 0:
         return False
-    return bool(np.linalg.norm(np.cross(a / na, b / nb)) <= tol)
+    return bool(np.linalg.norm(cross3(a / na, b / nb)) <= tol)
 
 
 def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:
@@ -151,7 +175,7 @@ def on_line(x, point, direction, L: float = 1.0, tol: float = GEOMETRY) -> bool:
     d = np.asarray(direction, dtype=float)
     d = d / np.linalg.norm(d)
     r = np.asarray(x, dtype=float) - np.asarray(point, dtype=float)
-    return bool(np.linalg.norm(np.cross(r, d)) <= tol * L)
+    return bool(np.linalg.norm(cross3(r, d)) <= tol * L)
 
 
 def same_value(x: float, y: float, L: float = 1.0, tol: float = GEOMETRY) -> bool:

@@ -20,6 +20,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from mobility.linalg import cross3
+
 
 __all__ = [
     "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
@@ -161,7 +163,7 @@ def complete_frame(n) -> np.ndarray:
     _, t, o = complete_frame_q(list(n))
     t = np.array(t, dtype=float)
     t /= np.linalg.norm(t)
-    o = np.cross(n, t)
+    o = cross3(n, t)
     return np.column_stack([n, t, o])
 
 
@@ -246,7 +248,7 @@ def _screw(lin, ang, at, tol, names):
         return Screw(names[1], None, lin / nl, np.inf, nl)
     d = ang / na
     pitch = float(d @ lin) / na
-    point = at + np.cross(ang, lin) / na**2
+    point = at + cross3(ang, lin) / na**2
     kind = names[0] if abs(pitch) <= 1e-9 * max(1.0, np.linalg.norm(point)) else "screw"
     return Screw(kind, point, d, pitch if kind == "screw" else 0.0, na)
 

@@ -30,7 +30,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from mobility.linalg import GEOMETRY, coincident
+from mobility.linalg import GEOMETRY, coincident, cross3
 from mobility.screws import twist_screw, wrench_screw
 
 __all__ = [
@@ -201,7 +201,7 @@ class NamedPoints:
         r = self.P - np.asarray(point, dtype=float)
         d = np.asarray(direction, dtype=float)
         d = d / np.linalg.norm(d)
-        c = np.cross(r, d)
+        c = cross3(r, d)
         hit = np.einsum("ij,ij->i", c, c) <= (tol * self.scale) ** 2
         return [self.names[i] for i in np.nonzero(hit)[0]]
 

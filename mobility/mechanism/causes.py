@@ -51,7 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mobility.linalg import GEOMETRY, coincident, null_space, numeric_rank, on_line, parallel, same_value
+from mobility.linalg import GEOMETRY, coincident, cross3, null_space, numeric_rank, on_line, parallel, same_value
 from mobility.screws import twist_screw, wrench_screw
 from mobility.words import describe_direction, describe_line, describe_wrench, format_vector, join_names
 
@@ -117,7 +117,7 @@ def _force_through(w, x, L) -> bool:
     f, m = u[:3], u[3:]
     if np.linalg.norm(f) <= GEOMETRY:
         return False
-    return bool(np.linalg.norm(m - np.cross(np.asarray(x) / L, f)) <= GEOMETRY)
+    return bool(np.linalg.norm(m - cross3(np.asarray(x) / L, f)) <= GEOMETRY)
 
 
 def _force_along_moment_across(w, a, L) -> bool:
@@ -126,7 +126,7 @@ def _force_along_moment_across(w, a, L) -> bool:
     u = _unit(w, L)
     f, m = u[:3], u[3:]
     a = np.asarray(a, dtype=float) / np.linalg.norm(a)
-    return bool(np.linalg.norm(np.cross(f, a)) <= GEOMETRY and abs(m @ a) <= GEOMETRY)
+    return bool(np.linalg.norm(cross3(f, a)) <= GEOMETRY and abs(m @ a) <= GEOMETRY)
 
 
 def _lines_meet(points, dirs, L) -> np.ndarray | None:
@@ -457,7 +457,7 @@ def bennett_parameters(js, L):
     a, s = [], []
     for i in range(4):
         j, k = loop[i], loop[(i + 1) % 4]
-        n = np.cross(j.axis, k.axis)
+        n = cross3(j.axis, k.axis)
         sn = np.linalg.norm(n)
         if sn <= GEOMETRY:
             return None

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mobility.linalg import cross3
 if TYPE_CHECKING:  # networkx and scipy.sparse are imported where used: the CLI starts faster
     import networkx as nx
     import scipy.sparse as sp
@@ -364,7 +365,7 @@ class ConstraintSystem:
         else:
             v, w = t[:3] * self.L, t[3:]
         at = np.zeros(3) if at is None else np.asarray(at, dtype=float)
-        return np.concatenate([v + np.cross(w, at - self.c0), w])
+        return np.concatenate([v + cross3(w, at - self.c0), w])
 
     def unscale_wrench(self, w, at=None) -> np.ndarray:
         """A scaled wrench (reference c0, moments in units of L) in world units
@@ -376,7 +377,7 @@ class ConstraintSystem:
         else:
             f, m = w[:3], w[3:] * self.L
         at = np.zeros(3) if at is None else np.asarray(at, dtype=float)
-        return np.concatenate([f, m + np.cross(self.c0 - at, f)])
+        return np.concatenate([f, m + cross3(self.c0 - at, f)])
 
 
 def connected_components(adj: dict) -> list:

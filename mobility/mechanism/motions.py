@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mobility.linalg import canonical_basis, null_space, numeric_rank
+from mobility.linalg import canonical_basis, cross3, null_space, numeric_rank
 from mobility.mechanism.constraints import ConstraintSystem
 from mobility.plain import json_vector
 from mobility.words import describe_twist
@@ -128,7 +128,7 @@ class _MotionTwists(Mapping):
             return self._own[body]
         c = self._index()[body]
         V, W = self._world[c]
-        return np.concatenate([V + np.cross(W, self._origin[body]), W])
+        return np.concatenate([V + cross3(W, self._origin[body]), W])
 
     def __iter__(self):
         yield from self._own
@@ -302,14 +302,14 @@ def _as_motion(system: ConstraintSystem, kind, bodies, T, origin_of, point_names
         W = np.column_stack([np.zeros(len(T)), np.zeros(len(T)), T[:, 2]])
     else:
         V, W = T[:, :3] * system.L, T[:, 3:].copy()
-    V = V + np.cross(W, -system.c0)  # at the world origin
+    V = V + cross3(W, -system.c0)  # at the world origin
     size = np.maximum(np.linalg.norm(W, axis=1), np.linalg.norm(V, axis=1) / system.L)
     scale = float(size.max()) if len(size) else 1.0
     if scale <= 0:
         scale = 1.0
     V, W, size = V / scale, W / scale, size / scale
     origins = np.array([origin_of[b] for b in bodies]).reshape(-1, 3)
-    Vo = V + np.cross(W, origins)
+    Vo = V + cross3(W, origins)
     own, words, world = {}, {}, {}
     for k, b in enumerate(bodies):
         if size[k] < 1e-9:

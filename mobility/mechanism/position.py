@@ -71,6 +71,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mobility.linalg import cross3
 from mobility.mechanism.constraints import build_system, joint_geometry
 
 __all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "KINDS", "one_blas_thread"]
@@ -109,15 +110,6 @@ def _hat(w):
     W[..., 1, 0], W[..., 1, 2] = w[..., 2], -w[..., 0]
     W[..., 2, 0], W[..., 2, 1] = -w[..., 1], w[..., 0]
     return W
-
-
-def _cross(a, b):
-    """Row-wise a × b of (n, 3) arrays (np.cross is slow on small stacks)."""
-    out = np.empty(np.broadcast(a, b).shape)
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
 
 
 def _vee_asym(S):
@@ -259,9 +251,9 @@ class PositionSystem:
                   and not self.planar):
                 e = mom / np.linalg.norm(mom)
                 # a × b = e for b = e × a (a unit, e ⟂ a): Φ = b₁·a₂, dΦ = (a₂ × b₁)·Δω
-                self.kind[r], self.e0[r], self.a2[r] = ALIGN, np.cross(e, a), a2
+                self.kind[r], self.e0[r], self.a2[r] = ALIGN, cross3(e, a), a2
             elif not lock and jtype == "universal":
-                s0 = float(np.linalg.norm(np.cross(a1, a2)))
+                s0 = float(np.linalg.norm(cross3(a1, a2)))
                 self.kind[r], self.e0[r], self.a2[r] = CROSS, a1, a2
                 self.const[r], self.scale[r] = float(a1 @ a2), s0
             else:
@@ -348,7 +340,7 @@ class PositionSystem:
             phi[i] = np.einsum("ni,ni->n", e, P2 - P1)
             if jacobian:
                 W2[i, :3] = e
-                W2[i, 3:] = _cross(P2, e)
+                W2[i, 3:] = cross3(P2, e)
                 W1[i] = W2[i]
         i = rows[ALIGN]
         if len(i):
@@ -356,7 +348,7 @@ class PositionSystem:
             a2 = np.einsum("nij,nj->ni", R[self.second[i]], self.a2[i])
             phi[i] = np.einsum("ni,ni->n", b, a2)
             if jacobian:
-                W2[i, 3:] = _cross(a2, b)
+                W2[i, 3:] = cross3(a2, b)
                 W1[i] = W2[i]
         i = rows[CROSS]
         if len(i):
@@ -365,7 +357,7 @@ class PositionSystem:
             s0 = self.scale[i]
             phi[i] = (self.const[i] - np.einsum("ni,ni->n", a1, a2)) / s0
             if jacobian:
-                W2[i, 3:] = _cross(a1, a2) / s0[:, None]
+                W2[i, 3:] = cross3(a1, a2) / s0[:, None]
                 W1[i] = W2[i]
         i = rows[TURN]
         if len(i):
@@ -381,7 +373,7 @@ class PositionSystem:
                 M2 = trS[:, None, None] * np.eye(3) - S
                 M1 = trS[:, None, None] * np.eye(3) - np.transpose(S, (0, 2, 1))
                 W2[i, 3:] = 0.5 * np.einsum("nji,nj->ni", M2, e)
-                W1[i, 3:] = 0.5 * np.einsum("nji,nj->ni", M1, e) - _cross(e, v)
+                W1[i, 3:] = 0.5 * np.einsum("nji,nj->ni", M1, e) - cross3(e, v)
         i = rows[HELICAL]
         if len(i):
             R1, R2 = R[self.first[i]], R[self.second[i]]
@@ -392,7 +384,7 @@ class PositionSystem:
             phi[i] = np.einsum("ni,ni->n", a, P2 - P1) - self.h[i] * theta
             if jacobian:
                 W2[i, :3] = a
-                W2[i, 3:] = _cross(P2, a) - self.h[i][:, None] * g
+                W2[i, 3:] = cross3(P2, a) - self.h[i][:, None] * g
                 W1[i] = W2[i]
         J = self._assemble(W2, W1) if jacobian else None
         for r, jf, jl, k in self.couplings:
@@ -446,7 +438,7 @@ class PositionSystem:
             P1 = R[p] @ np.asarray(P) + t[p]
             P2 = R[c] @ np.asarray(P) + t[c]
             q = float(e @ (P2 - P1)) * sy.L
-            W2[0, :3], W2[0, 3:] = e, np.cross(P2, e)
+            W2[0, :3], W2[0, 3:] = e, cross3(P2, e)
             W2 *= sy.L
         else:
             th, g = _turn_angle(R[p][None], R[c][None], a[None], True)

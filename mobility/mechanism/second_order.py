@@ -46,8 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mobility.linalg import numeric_rank, null_space
-from mobility.screws import cross
+from mobility.linalg import cross3, null_space, numeric_rank
 
 __all__ = ["SecondOrder", "block_second_order", "quadratic_forms", "cone_dimension", "cone_points"]
 
@@ -76,12 +75,7 @@ def _wrench_rate(w, V):
     """ẇ of a wrench [f; m] carried by a body of twist V = [v; ω] (world origin)."""
     f, m = w[:3], w[3:]
     v, om = V[:3], V[3:]
-    return np.concatenate([_cross(om, f), _cross(v, f) + _cross(om, m)])
-
-
-def _cross(a, b) -> np.ndarray:
-    """a × b of two 3-vectors (np.cross costs ~20 µs a call in this inner loop)."""
-    return np.array(cross(a, b))
+    return np.concatenate([cross3(om, f), cross3(v, f) + cross3(om, m)])
 
 
 def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
@@ -112,8 +106,8 @@ def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
                     if (j is not None and j.type == "universal" and row.component.startswith("moment")):
                         a1, a2 = j.axes
                         om1, om2 = V1[3:], twist(xp, second)[3:]
-                        n_raw = np.cross(a1, a2)
-                        dn = np.cross(np.cross(om1, a1), a2) + np.cross(a1, np.cross(om2, a2))
+                        n_raw = cross3(a1, a2)
+                        dn = cross3(cross3(om1, a1), a2) + cross3(a1, cross3(om2, a2))
                         wd = np.concatenate([np.zeros(3), dn / np.linalg.norm(n_raw)])
                     else:
                         wd = _wrench_rate(w, V1)
