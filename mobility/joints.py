@@ -60,8 +60,9 @@ def unit_float(v):
     w = direction_scaled([float(x) for x in v])  # scale-free: the squares cannot overflow
     if w is None:
         raise ValueError(f"not a direction: {list(v)!r}")
-    n = sum(float(x) * float(x) for x in w) ** 0.5
-    return tuple(float(x) / n for x in w)
+    xs = w.tolist()
+    n = sum(x * x for x in xs) ** 0.5
+    return tuple(x / n for x in xs)
 
 
 def _force(d, P):

@@ -53,6 +53,7 @@ References
 """
 from __future__ import annotations
 
+import math
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -61,9 +62,9 @@ from fractions import Fraction
 import numpy as np
 
 __all__ = ["cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
-           "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
+           "same_value", "is_negligible", "RankInfo", "numeric_rank", "numeric_ranks", "null_space", "independent_rows",
            "exact_rank", "exact_field", "exact_independent_rows", "orthonormal_complement", "canonical_basis",
-           "RowFactorization", "factor_rows", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
+           "RowFactorization", "factor_rows", "norm_bounds", "certified_rank", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
@@ -143,18 +144,31 @@ def cross3(a, b) -> np.ndarray:
     return out
 
 
+def _floats3(v) -> tuple:
+    x, y, z = (float(c) for c in v)
+    return x, y, z
+
+
+def _norm3(x: float, y: float, z: float) -> float:
+    return math.sqrt(x * x + y * y + z * z)
+
+
 def parallel(a, b, tol: float = GEOMETRY) -> bool:
-    """Directions a and b (any length, nonzero) are parallel or antiparallel.
+    """Directions a and b (any length, nonzero) are parallel or antiparallel:
+    ``|â × b̂| ≤ tol``. (Plain floats: the causes test many pairs.)
 
     >>> parallel([0, 0, 1], [0, 0, -2]), parallel([0, 0, 1], [0, 1e-3, 1])
     (True, False)
     """
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    na, nb = np.linalg.norm(a), np.linalg.norm(b)
+    a0, a1, a2 = _floats3(a)
+    b0, b1, b2 = _floats3(b)
+    na, nb = _norm3(a0, a1, a2), _norm3(b0, b1, b2)
     if na == 0 or nb == 0:
         return False
-    return bool(np.linalg.norm(cross3(a / na, b / nb)) <= tol)
+    if not (1e-100 < na < 1e100 and 1e-100 < nb < 1e100):  # normalise first: no over/underflow
+        return bool(np.linalg.norm(cross3(np.array((a0, a1, a2)) / na, np.array((b0, b1, b2)) / nb)) <= tol)
+    c = (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
+    return _norm3(*c) <= tol * na * nb
 
 
 def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:
@@ -163,19 +177,25 @@ def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:
     >>> coincident([1, 0, 0], [1, 1e-9, 0]), coincident([1, 0, 0], [1, 1e-3, 0])
     (True, False)
     """
-    return bool(np.linalg.norm(np.asarray(p, dtype=float) - np.asarray(q, dtype=float)) <= tol * L)
+    p0, p1, p2 = _floats3(p)
+    q0, q1, q2 = _floats3(q)
+    return _norm3(p0 - q0, p1 - q1, p2 - q2) <= tol * L
 
 
 def on_line(x, point, direction, L: float = 1.0, tol: float = GEOMETRY) -> bool:
-    """Point x lies on the line through ``point`` along ``direction``.
+    """Point x lies on the line through ``point`` along ``direction``:
+    ``|(x − point) × d̂| ≤ tol·L``.
 
     >>> on_line([2, 0, 0], [0, 0, 0], [1, 0, 0]), on_line([2, 1, 0], [0, 0, 0], [1, 0, 0])
     (True, False)
     """
-    d = np.asarray(direction, dtype=float)
-    d = d / np.linalg.norm(d)
-    r = np.asarray(x, dtype=float) - np.asarray(point, dtype=float)
-    return bool(np.linalg.norm(cross3(r, d)) <= tol * L)
+    d0, d1, d2 = _floats3(direction)
+    n = _norm3(d0, d1, d2)
+    d0, d1, d2 = d0 / n, d1 / n, d2 / n
+    x0, x1, x2 = _floats3(x)
+    p0, p1, p2 = _floats3(point)
+    r0, r1, r2 = x0 - p0, x1 - p1, x2 - p2
+    return _norm3(r1 * d2 - r2 * d1, r2 * d0 - r0 * d2, r0 * d1 - r1 * d0) <= tol * L
 
 
 def same_value(x: float, y: float, L: float = 1.0, tol: float = GEOMETRY) -> bool:
@@ -250,6 +270,9 @@ class RankInfo:
     ``gap`` = σ_r / σ_{r+1} (``inf`` when nothing was dropped or σ_{r+1} = 0);
     ``clear`` False when the decision is in doubt; ``doubtful_kept`` /
     ``doubtful_dropped`` how many kept / dropped values are in doubt.
+    ``evidence``: ``"singular values"`` (an SVD), or ``"bounds"``
+    (:func:`certified_rank`: no singular values, ``kept_bound`` ≤ σ_r and
+    ``dropped_bound`` ≥ σ_{r+1}, and ``gap`` a lower bound).
     """
 
     rank: int
@@ -259,13 +282,22 @@ class RankInfo:
     clear: bool
     doubtful_kept: int = 0
     doubtful_dropped: int = 0
+    kept_bound: float | None = None
+    dropped_bound: float | None = None
+    evidence: str = "singular values"
 
     @property
     def smallest_kept(self) -> float:
+        """σ_r, or its lower bound (``evidence == "bounds"``)."""
+        if self.kept_bound is not None:
+            return float(self.kept_bound)
         return float(self.singular_values[self.rank - 1]) if self.rank else 0.0
 
     @property
     def largest_dropped(self) -> float:
+        """σ_{r+1}, or its upper bound (``evidence == "bounds"``)."""
+        if self.dropped_bound is not None:
+            return float(self.dropped_bound)
         s = self.singular_values
         return float(s[self.rank]) if self.rank < len(s) else 0.0
 
@@ -294,6 +326,27 @@ def numeric_rank(A, rtol: float = RTOL, rank: int | None = None, svd=None,
     dk = int(np.sum(s[:r] <= small_kept * smax)) if smax > 0 else 0
     dd = int(np.sum(s[r:] > ROUNDOFF * smax)) if smax > 0 else 0
     return RankInfo(r, s, tol, gap, dk == 0 and dd == 0, dk, dd)
+
+
+def numeric_ranks(mats, rtol: float = RTOL) -> list[int]:
+    """The :func:`numeric_rank` of each matrix of a list, with one batched SVD
+    per shape (many small matrices: one LAPACK call instead of one each).
+
+    >>> numeric_ranks([np.eye(3), np.ones((3, 3)), np.zeros((2, 3))])
+    [3, 1, 0]
+    """
+    out = [0] * len(mats)
+    by_shape: dict = {}
+    for i, M in enumerate(mats):
+        M = np.asarray(M, dtype=float)
+        if M.size:
+            by_shape.setdefault(M.shape, []).append((i, M))
+    for items in by_shape.values():
+        s = np.linalg.svd(np.stack([M for _, M in items]), compute_uv=False)
+        tol = rtol * np.maximum(s[:, 0], 1e-300)
+        for (i, _), r in zip(items, (s > tol[:, None]).sum(axis=1).tolist()):
+            out[i] = int(r)
+    return out
 
 
 def null_space(A, rank: int) -> np.ndarray:
@@ -364,40 +417,68 @@ def independent_rows(A, tol: float) -> list[int]:
 
 
 def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48):
-    """(kept rows, Q): the greedy choice of :func:`independent_rows` and an
-    orthonormal basis Q (n x r) of the kept rows' span, column j built from
-    kept row j (so ``A[keep] @ Q`` is lower triangular).
+    """(kept rows, Q, H, residuals): the greedy choice of
+    :func:`independent_rows`; an orthonormal basis Q (n x r) of the kept rows'
+    span, column j built from kept row j; the coefficients H (m x r) of every
+    row on Q as the orthogonalisation found them (``A ≈ H Qᵀ``: ``H[keep]`` is
+    lower triangular with the kept rows' residuals on its diagonal; a
+    dependent row lacks only its components on vectors added after it, which
+    are below its residual); and each row's residual norm when it was decided
+    (its distance to the span of the rows kept before it: the greedy's
+    evidence, :func:`certified_rank`).
 
     Blocked classical Gram–Schmidt, twice ("CGS2", numerically equivalent to
     modified Gram–Schmidt with re-orthogonalisation [GVL §5.2.9; Giraud et
     al., Numer. Math. 101 (2005)]): each chunk of rows is projected on the
     basis so far with two matrix products, then rows are taken one by one
-    against the chunk's own new vectors. Same decisions as the row-by-row
-    loop, at the cost of matrix products instead of m·r Python steps.
+    against the chunk's own new vectors, twice. A row within ``tol`` of the
+    basis after the first projection is dependent whatever the second finds
+    (a projection only shortens it), so it is not projected again. Same
+    decisions as the row-by-row loop, at the cost of matrix products instead
+    of m·r Python steps. (A selective second pass, DGKS's 1/√2 test, was
+    measured: it lost orthogonality to 3e-11 on the comb, whose rows shrink
+    again against their chunk's own vectors, so every row gets both passes.)
     """
     m, n = A.shape
     Q = np.zeros((n, min(m, n)))
+    H = np.zeros((m, min(m, n)))
     r = 0
     keep: list[int] = []
+    res = np.zeros(m)
+    tol2 = tol * tol
     for s0 in range(0, m, chunk):
         C = A[s0:s0 + chunk].copy()
+        Hc = H[s0:s0 + chunk]
         if r:
             Qr = Q[:, :r]
-            C -= (C @ Qr) @ Qr.T
-            C -= (C @ Qr) @ Qr.T
+            P = C @ Qr
+            C -= P @ Qr.T
+            Hc[:, :r] = P
+            again = np.flatnonzero(np.einsum("ij,ij->i", C, C) > tol2)
+            if len(again):
+                P2 = C[again] @ Qr
+                C[again] -= P2 @ Qr.T
+                Hc[again, :r] += P2
         start = r
         for t in range(C.shape[0]):
             v = C[t]
             if r > start:
                 Qc = Q[:, start:r]
-                v = v - Qc @ (v @ Qc)
-                v = v - Qc @ (v @ Qc)
-            nv = float(np.linalg.norm(v))
+                p = v @ Qc
+                v = v - Qc @ p
+                if float(v @ v) > tol2:
+                    p2 = v @ Qc
+                    v = v - Qc @ p2
+                    p = p + p2
+                Hc[t, start:r] = p
+            nv = math.sqrt(float(v @ v))
+            res[s0 + t] = nv
             if nv > tol and r < n:
                 Q[:, r] = v / nv
+                Hc[t, r] = nv
                 r += 1
                 keep.append(s0 + t)
-    return keep, Q[:, :r]
+    return keep, Q[:, :r], H[:, :r], res
 
 
 def _complement(Q: np.ndarray, n: int) -> np.ndarray:
@@ -431,7 +512,10 @@ class RowFactorization:
     coefficients @ A[keep]``; ``stresses`` (m x len(dependent)): a basis of
     the left null space, column j with 1 at ``dependent[j]``, ``−coefficients[j]``
     at ``keep`` and 0 elsewhere; ``null``: an orthonormal basis (n x (n − r))
-    of the right null space.
+    of the right null space. From the greedy choice (``keep`` not given):
+    ``residuals``, each row's distance to the span of the rows kept before it,
+    and ``kept_lower``, a lower bound on the smallest singular value of
+    ``A[keep]`` (:func:`certified_rank`); else None.
     """
 
     keep: list
@@ -439,6 +523,8 @@ class RowFactorization:
     coefficients: np.ndarray
     stresses: np.ndarray
     null: np.ndarray
+    residuals: np.ndarray | None = None
+    kept_lower: float | None = None
 
 
 def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
@@ -460,17 +546,20 @@ def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
     """
     A = np.asarray(A, dtype=float)
     m, n = A.shape
+    res = H = None
     if keep is None:
-        keep, Q = _greedy_rows(A, tol)
+        keep, Q, H, res = _greedy_rows(A, tol)
     else:
         keep = list(keep)
         Q, _ = np.linalg.qr(A[keep].T) if keep else (np.zeros((n, 0)), None)
     kept = set(keep)
     dependent = [i for i in range(m) if i not in kept]
     r = len(keep)
+    # T = A[keep] Q and B = A[dependent] Q: from the orthogonalisation's own coefficients
+    T = (H[keep] if H is not None else A[keep] @ Q) if r else np.zeros((0, 0))
+    lower = _triangular_sigma_min_lower(T) if res is not None else None
     if dependent and r:
-        T = A[keep] @ Q
-        B = A[dependent] @ Q
+        B = H[dependent] if H is not None else A[dependent] @ Q
         if r > 200:  # scipy.linalg costs 0.3 s to import: only where the triangular solve pays
             from scipy.linalg import solve_triangular
             C = solve_triangular(T, B.T, trans="T", lower=True).T
@@ -483,7 +572,108 @@ def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
         S[dependent, np.arange(len(dependent))] = 1.0
         if r:
             S[keep, :] = -C.T
-    return RowFactorization(keep, dependent, C, S, _complement(Q, n))
+    return RowFactorization(keep, dependent, C, S, _complement(Q, n), res, lower)
+
+
+def _triangular_sigma_min_lower(T: np.ndarray) -> float:
+    """A lower bound on the smallest singular value of the lower triangular T
+    (r x r): ``1/‖T⁻¹‖₂ ≥ 1/min(‖T⁻¹‖_F, √(‖T⁻¹‖₁‖T⁻¹‖_∞))`` [GVL §2.3.3] with
+    T⁻¹ from one triangular inversion (r³/3 flops, LAPACK ``trtri``);
+    0 when T is singular.
+
+    >>> _triangular_sigma_min_lower(np.array([[2.0, 0], [0, 0.5]]))
+    0.5
+    """
+    r = T.shape[0]
+    if r == 0:
+        return float("inf")
+    if not np.all(np.isfinite(T)) or np.any(np.diag(T) == 0):
+        return 0.0
+    if r > 64:
+        from scipy.linalg.lapack import dtrtri
+        Ti, info = dtrtri(T, lower=1)
+        if info != 0:
+            return 0.0
+    else:
+        Ti = np.linalg.inv(T)
+    Ti = np.tril(Ti)
+    a = np.abs(Ti)
+    bound = min(float(np.sqrt((a * a).sum())), float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
+    return 1.0 / bound if bound > 0 and np.isfinite(bound) else 0.0
+
+
+def norm_bounds(A: np.ndarray, steps: int = 3) -> tuple[float, float]:
+    """(lower, upper) bounds on the largest singular value σ₁ of A, without an
+    SVD: the lower from the largest row norm and a few power steps
+    (‖Aᵀ A x‖/‖A x‖ ≤ σ₁), the upper ``min(‖A‖_F, √(‖A‖₁‖A‖_∞))`` [GVL §2.3.2].
+
+    >>> lo, hi = norm_bounds(np.diag([3.0, 1.0]))
+    >>> bool(lo <= 3.0 <= hi), round(lo, 6)
+    (True, 3.0)
+    """
+    A = np.asarray(A, dtype=float)
+    if A.size == 0:
+        return 0.0, 0.0
+    a = np.abs(A)
+    hi = min(float(np.linalg.norm(A)), float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
+    rows = np.einsum("ij,ij->i", A, A)
+    lo = float(np.sqrt(rows.max()))
+    x = A[int(np.argmax(rows))].copy()
+    for _ in range(steps):
+        y = A @ x
+        ny = float(np.linalg.norm(y))
+        if ny == 0:
+            break
+        x = A.T @ y
+        nx = float(np.linalg.norm(x))
+        lo = max(lo, nx / ny)
+        x /= max(nx, 1e-300)
+    return min(lo, hi), hi
+
+
+def certified_rank(fac: RowFactorization, shape, rtol: float, lo: float, hi: float,
+                   small_kept: float = SMALL_KEPT) -> RankInfo | None:
+    """The rank :func:`numeric_rank` would give, with a clear decision,
+    certified from one greedy row factorisation instead of an SVD; None when
+    the bounds cannot certify it (then take the SVD).
+
+    With σ₁ ∈ [``lo``, ``hi``] (:func:`norm_bounds`), the kept rows' Q and
+    ``T = A[keep] Q``, and the residual rows ``R = A − A Q Qᵀ``:
+
+    - σ_r(A) ≥ σ_r(A Q) ≥ σ_min(T) ≥ ``fac.kept_lower`` (interlacing: rows
+      removed or columns projected away lower singular values);
+    - σ_{r+1}(A) ≤ ‖R‖₂ ≤ ρ = (Σ residual² of the dependent rows)^½ (Weyl:
+      A Q Qᵀ has rank r);
+    - every greedy decision lies outside the band [rtol·lo, rtol·hi], so the
+      greedy at the SVD's own threshold rtol·σ₁ keeps the same rows.
+
+    Clear-cut as :func:`numeric_rank` means: no kept σ at or below
+    ``small_kept``·σ₁ and no dropped σ above ROUNDOFF·σ₁; certified when
+    ``kept_lower > small_kept·hi`` and ``ρ ≤ ROUNDOFF·lo``. The RankInfo then
+    has no singular values: ``kept_bound`` and ``dropped_bound`` are the
+    bounds, ``gap`` their ratio (a lower bound on σ_r/σ_{r+1}).
+
+    >>> A = np.array([[1.0, 0, 0], [0, 1, 0], [1, 1, 0]])
+    >>> lo, hi = norm_bounds(A)
+    >>> info = certified_rank(factor_rows(A, 1e-9 * hi), A.shape, 1e-9, lo, hi)
+    >>> info.rank, info.clear, info.evidence
+    (2, True, 'bounds')
+    """
+    if fac.residuals is None or fac.kept_lower is None or hi <= 0 or lo <= 0:
+        return None
+    res = fac.residuals
+    if np.any((res >= rtol * lo) & (res <= rtol * hi)):
+        return None
+    rho = float(np.sqrt(np.sum(res[fac.dependent] ** 2))) if fac.dependent else 0.0
+    r = len(fac.keep)
+    kept = fac.kept_lower if r else 0.0
+    if r and not kept > small_kept * hi:
+        return None
+    if not rho <= ROUNDOFF * lo:
+        return None
+    gap = float("inf") if rho == 0.0 else (kept / rho if r else 0.0)
+    return RankInfo(r, np.zeros(0), rtol * hi, gap, True, kept_bound=kept, dropped_bound=rho,
+                    evidence="bounds")
 
 
 def _domain_matrix(rows):

@@ -51,6 +51,12 @@ def direction_scaled(v) -> np.ndarray | None:
     >>> direction_scaled([-0.0, 0.0, 0.0]) is None
     True
     """
+    if isinstance(v, (list, tuple)) and 0 < len(v) <= 6:  # the common case, in plain floats
+        xs = [float(x) for x in v]
+        if all(math.isfinite(x) for x in xs):
+            m = max(abs(x) for x in xs)
+            if 1e-100 <= m <= 1e100:
+                return np.array(xs)
     v = np.asarray(v, dtype=float)
     if not v.size or not np.all(np.isfinite(v)):
         return None
@@ -236,21 +242,23 @@ class Screw:
 
 
 def _screw(lin, ang, at, tol, names):
-    """Common part of twist/wrench screws: (lin, ang) = (v, ω) or (m, f)."""
-    lin = np.asarray(lin, dtype=float)
-    ang = np.asarray(ang, dtype=float)
-    at = np.zeros(3) if at is None else np.asarray(at, dtype=float)
-    na, nl = np.linalg.norm(ang), np.linalg.norm(lin)
+    """Common part of twist/wrench screws: (lin, ang) = (v, ω) or (m, f).
+    (Plain floats: it runs for every wrench and twist put in words.)"""
+    l0, l1, l2 = (float(x) for x in lin)
+    a0, a1, a2 = (float(x) for x in ang)
+    na, nl = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2), math.sqrt(l0 * l0 + l1 * l1 + l2 * l2)
     scale = max(na, nl, 1e-300)
     if na <= tol * scale or na < 1e-14:
         if nl < 1e-14:
             return Screw("zero", None, None, 0.0, 0.0)
-        return Screw(names[1], None, lin / nl, np.inf, nl)
-    d = ang / na
-    pitch = float(d @ lin) / na
-    point = at + cross3(ang, lin) / na**2
-    kind = names[0] if abs(pitch) <= 1e-9 * max(1.0, np.linalg.norm(point)) else "screw"
-    return Screw(kind, point, d, pitch if kind == "screw" else 0.0, na)
+        return Screw(names[1], None, np.array((l0 / nl, l1 / nl, l2 / nl)), np.inf, nl)
+    pitch = (a0 * l0 + a1 * l1 + a2 * l2) / na ** 2
+    t0, t1, t2 = (0.0, 0.0, 0.0) if at is None else (float(x) for x in at)
+    n2 = na ** 2
+    point = np.array((t0 + (a1 * l2 - a2 * l1) / n2, t1 + (a2 * l0 - a0 * l2) / n2,
+                      t2 + (a0 * l1 - a1 * l0) / n2))
+    kind = names[0] if abs(pitch) <= 1e-9 * max(1.0, math.sqrt(float(point @ point))) else "screw"
+    return Screw(kind, point, np.array((a0 / na, a1 / na, a2 / na)), pitch if kind == "screw" else 0.0, na)
 
 
 def twist_screw(twist, at=None, tol=1e-9) -> Screw:

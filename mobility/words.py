@@ -26,6 +26,7 @@ References
 """
 from __future__ import annotations
 
+import math
 from typing import Iterable, Sequence
 
 import numpy as np
@@ -113,12 +114,13 @@ def describe_direction(d, digits=3, planar: bool = False) -> str:
     >>> describe_direction([0.6, 0.8, 0], planar=True)
     '(0.6, 0.8)'
     """
-    d = np.asarray(d, dtype=float)
-    d = d / np.linalg.norm(d)
+    x, y, z = (float(c) for c in d)
+    n = math.sqrt(x * x + y * y + z * z)
+    u = (x / n, y / n, z / n)
     for k, name in enumerate("xyz"):
-        if abs(abs(d[k]) - 1.0) < GEOMETRY:
-            return name if d[k] > 0 else "-" + name
-    return format_vector(d[:2] if planar else d, digits)
+        if abs(abs(u[k]) - 1.0) < GEOMETRY:
+            return name if u[k] > 0 else "-" + name
+    return format_vector(np.array(u[:2] if planar else u), digits)
 
 
 def _pitch(p: float) -> str:
@@ -152,16 +154,17 @@ def describe_twist(twist, at=None, point_names=None, planar: bool = False) -> st
     return f"screw motion of pitch {_pitch(s.pitch)} about {line}"
 
 
-def describe_wrench(wrench, at=None, point_names=None, planar: bool = False) -> str:
+def describe_wrench(wrench, at=None, point_names=None, planar: bool = False, screw=None) -> str:
     """A wrench in words: a force on a line, a pure moment, or a wrench of
-    some pitch (a force along a line with a moment about it).
+    some pitch (a force along a line with a moment about it). ``screw``: the
+    wrench's :func:`~mobility.screws.wrench_screw`, when the caller has it.
 
     >>> describe_wrench([0, 0, 0, 1, 0, 0])
     'a pure moment about x'
     >>> describe_wrench([0, 0, 1, 0, -1, 1e-13])
     'a force along the axis through (1, 0, 0) along z'
     """
-    s = wrench_screw(wrench, at)
+    s = wrench_screw(wrench, at) if screw is None else screw
     if s.kind == "zero":
         return "no wrench"
     if s.kind == "moment":
@@ -183,40 +186,130 @@ def _length(point_names) -> float:
 
 class NamedPoints:
     """Named points for describing lines ("the line through c1 and c2"),
-    held as one array so a lookup is one vectorised test."""
+    held as one array so a lookup is one vectorised test; with many points,
+    lines along a direction asked for more than once are looked up in a
+    grid of the points projected across that direction (:meth:`on_line`), so
+    describing every dependency of a big mechanism stays linear overall.
+
+    >>> pts = NamedPoints({f"P{i}": [i, 0, 0] for i in range(500)} | {"Q": [3, 1, 0]})
+    >>> [pts.on_line([0, 1, 0], [1, 0, 0]) for _ in range(3)][-1]
+    ['Q']
+    >>> len(pts.on_line([0, 0, 0], [-1, 0, 0]))
+    500
+    """
+
+    #: from this many points on, a direction asked for twice gets a grid
+    INDEX_FROM = 2048
 
     def __init__(self, mapping):
         self.names = list(mapping)
         self.P = np.array([np.asarray(p, dtype=float) for p in mapping.values()]).reshape(-1, 3)
         self.scale = max(1.0, float(np.abs(self.P).max()) if len(self.P) else 1.0)
         self.index = {n: i for i, n in enumerate(self.names)}
+        self._P2 = np.einsum("ij,ij->i", self.P, self.P)
+        self._tuples = [tuple(p) for p in self.P.tolist()]
+        self._grids: dict = {}  # direction key -> None (asked once) or its grid
 
     def point(self, name):
         return self.P[self.index[name]]
 
     def on_line(self, point, direction, tol=GEOMETRY) -> list:
-        """Names of the points on the line (point, direction), in order."""
+        """Names of the points on the line (point, direction), in order: those
+        within ``tol · scale`` of it."""
         if not len(self.P):
             return []
-        r = self.P - np.asarray(point, dtype=float)
-        d = np.asarray(direction, dtype=float)
-        d = d / np.linalg.norm(d)
-        c = cross3(r, d)
-        hit = np.einsum("ij,ij->i", c, c) <= (tol * self.scale) ** 2
-        return [self.names[i] for i in np.nonzero(hit)[0]]
+        p0, p1, p2 = (float(c) for c in point)
+        d0, d1, d2 = (float(c) for c in direction)
+        nd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        d0, d1, d2 = d0 / nd, d1 / nd, d2 / nd
+        R = tol * self.scale
+        t = p0 * d0 + p1 * d1 + p2 * d2  # the line's point nearest the origin: p − (p·d) d
+        p0, p1, p2 = p0 - t * d0, p1 - t * d1, p2 - t * d2
+        pp = p0 * p0 + p1 * p1 + p2 * p2
+        if pp > 16.0 * self.scale ** 2:
+            return []  # every point is within √3·scale of the origin
+        dp = np.array([[d0, p0], [d1, p1], [d2, p2]])
+        cand = self._near_line(dp[:, 1], dp[:, 0], R) if len(self.P) >= self.INDEX_FROM else None
+        P, P2 = (self.P, self._P2) if cand is None else (self.P[cand], self._P2[cand])
+        # squared distance to the line: |x − p|² − ((x − p)·d)², with p·d = 0
+        M = P @ dp
+        dist2 = P2 - 2.0 * M[:, 1] + pp - M[:, 0] ** 2
+        hit = np.nonzero(dist2 <= R ** 2)[0]
+        if cand is not None:
+            hit = np.sort(cand[hit])
+        return [self.names[i] for i in hit]
+
+    _STEP = 2.0 ** -16  # the grid of direction keys
+
+    def _near_line(self, p, d, R):
+        """Indices of a superset of the points within R of the line (p, d), from
+        the grid of its direction key; None for the whole set (a direction
+        asked for the first time, or a query the grid cannot narrow).
+
+        The grid holds the points projected on the plane across the key
+        direction k (|d − k| ≤ δ); a point x within R of the line projects
+        within R + |x − p|·δ of p's projection, so the cells around it hold
+        every hit (candidates are then tested exactly)."""
+        i = int(np.argmax(np.abs(d)))
+        dk = d if d[i] > 0 else -d
+        key = tuple(np.round(dk / self._STEP).astype(int).tolist())
+        if key not in self._grids:
+            self._grids[key] = None  # asked once: no grid yet (a one-off direction costs no grid)
+            return None
+        grid = self._grids[key]
+        if grid is None:
+            grid = self._grids[key] = _LineGrid(self.P, np.array(key, dtype=float) * self._STEP, R)
+        return grid.near(p, d, R)
+
 
     def distinct(self, names) -> list:
         """Groups of names sitting at one point, in order of first appearance."""
         groups: list = []
         for n in names:
-            p = self.point(n)
+            p = self._tuples[self.index[n]]
             for g in groups:
-                if coincident(self.point(g[0]), p, self.scale):
+                if coincident(self._tuples[self.index[g[0]]], p, self.scale):
                     g.append(n)
                     break
             else:
                 groups.append([n])
         return groups
+
+
+class _LineGrid:
+    """The points projected on the plane across direction k, hashed in square
+    cells (for :meth:`NamedPoints.on_line`)."""
+
+    def __init__(self, P, k, R):
+        k = k / np.linalg.norm(k)
+        self.k = k
+        a = np.eye(3)[int(np.argmin(np.abs(k)))]
+        u = cross3(k, a)
+        u /= np.linalg.norm(u)
+        self.uv = np.column_stack([u, cross3(k, u)])
+        self.c = P.mean(axis=0)
+        self.ext = float(np.sqrt(np.einsum("ij,ij->i", P - self.c, P - self.c).max()))
+        X = (P - self.c) @ self.uv
+        # cells no smaller than the spread that a key's rounding can cause
+        self.h = max(R, 2.0 * self.ext * 2.0 ** -16, 1e-300)
+        cells = np.floor(X / self.h).astype(np.int64)
+        self.cells: dict = {}
+        for idx, (a0, a1) in enumerate(cells.tolist()):
+            self.cells.setdefault((a0, a1), []).append(idx)
+
+    def near(self, p, d, R):
+        delta = float(np.linalg.norm(d - self.k * np.sign(d @ self.k)))
+        reach = R + (self.ext + float(np.linalg.norm(p - self.c))) * delta
+        q = (p - self.c) @ self.uv
+        lo = np.floor((q - reach) / self.h).astype(np.int64).tolist()
+        hi = np.floor((q + reach) / self.h).astype(np.int64).tolist()
+        if (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) > 64:
+            return None  # too wide to narrow: test every point
+        out: list = []
+        for a0 in range(lo[0], hi[0] + 1):
+            for a1 in range(lo[1], hi[1] + 1):
+                out += self.cells.get((a0, a1), ())
+        return np.array(out, dtype=np.int64)
 
 
 def describe_plane_point(point, point_names=None) -> str:

@@ -148,3 +148,87 @@ def test_analyze_does_not_import_heavy_modules():
             "print([m for m in heavy if m in sys.modules])\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"
+
+
+# -- the rank certified from one factorisation (no SVD) ---------------------------------
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 40), st.integers(2, 40), st.integers(0, 30), st.floats(0, 12), st.integers(0, 2**31 - 1))
+def test_certified_rank_bounds_hold_against_the_svd(rank, ncols, extra, decades, seed):
+    """When certified_rank answers, its rank is numeric_rank's, its bounds
+    bracket the true σ_r and σ_{r+1} (numpy's SVD), and it never answers on
+    a matrix whose rank decision is not clear-cut."""
+    from mobility.linalg import certified_rank, norm_bounds, numeric_rank
+
+    rng = np.random.default_rng(seed)
+    rank = min(rank, ncols)
+    U, _ = np.linalg.qr(rng.standard_normal((rank + extra, rank)))
+    V, _ = np.linalg.qr(rng.standard_normal((ncols, rank)))
+    A = (U * np.logspace(0, -decades, rank)) @ V.T  # σ from 1 down to 10^-decades
+    lo, hi = norm_bounds(A)
+    s = np.linalg.svd(A, compute_uv=False)
+    assert lo <= s[0] * (1 + 1e-12) and s[0] <= hi * (1 + 1e-12)
+    info = certified_rank(factor_rows(A, 1e-9 * hi), A.shape, 1e-9, lo, hi)
+    ref = numeric_rank(A, 1e-9)
+    if info is None:
+        return
+    assert ref.clear and info.rank == ref.rank
+    assert info.smallest_kept <= s[info.rank - 1] * (1 + 1e-9)
+    if info.rank < len(s):
+        assert info.largest_dropped >= s[info.rank] * (1 - 1e-9) - 1e-300
+
+
+def test_certified_rank_refuses_a_marginal_matrix():
+    from mobility.linalg import certified_rank, norm_bounds
+
+    rng = np.random.default_rng(3)
+    U, _ = np.linalg.qr(rng.standard_normal((30, 10)))
+    V, _ = np.linalg.qr(rng.standard_normal((10, 10)))
+    A = (U * np.r_[np.ones(9), 1e-9]) @ V.T  # one σ at the threshold itself
+    lo, hi = norm_bounds(A)
+    assert certified_rank(factor_rows(A, 1e-9 * hi), A.shape, 1e-9, lo, hi) is None
+
+
+def test_big_comb_is_ranked_from_its_factorisation_with_the_closed_form():
+    """comb N: count 2 − N, mobility 1, N − 1 dependent (closed form); its one
+    block is big enough to be ranked without an SVD, and the report says the
+    gap is a lower bound."""
+    n = 60
+    r = analyze(comb_model(n))
+    assert (r.count, r.mobility, r.dependent) == (2 - n, 1, n - 1)
+    (b,) = r.blocks
+    assert b.evidence == "bounds" and b.clear and b.to_dict()["evidence"] == "bounds"
+    assert "singular-value gap ≥" in str(r)
+
+
+def test_numeric_ranks_batched_as_one_each():
+    from mobility.linalg import numeric_rank, numeric_ranks
+
+    rng = np.random.default_rng(5)
+    mats = [rng.standard_normal((int(rng.integers(1, 6)), 3)) @ np.diag(rng.integers(0, 2, 3).astype(float))
+            for _ in range(60)]
+    assert numeric_ranks(mats) == [numeric_rank(M).rank for M in mats]
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_named_points_grid_finds_what_the_plain_test_finds(seed):
+    """Lines through many named points: the direction grid (a direction asked
+    for twice) answers as the test of every point does."""
+    from mobility.words import NamedPoints
+
+    rng = np.random.default_rng(seed)
+    n = NamedPoints.INDEX_FROM + 200
+    base = rng.integers(-20, 20, (n, 3)).astype(float)  # many collinear triples on lattice lines
+    pts = NamedPoints({f"p{i}": p for i, p in enumerate(base)})
+    for _ in range(40):
+        i, j = rng.integers(0, n, 2)
+        d = base[j] - base[i] if i != j else np.array([1.0, 0, 0])
+        d = d + rng.normal(scale=[0, 1e-9, 1e-3][int(rng.integers(0, 3))], size=3)  # near or off a key
+        p = base[i] + rng.normal(scale=1e-8, size=3)
+        got = pts.on_line(p, d)
+        got2 = pts.on_line(p, d)  # the second time through the grid
+        dd = d / np.linalg.norm(d)
+        c = np.cross(base - p, dd)
+        want = [f"p{k}" for k in np.nonzero(np.linalg.norm(c, axis=1) <= 1e-6 * pts.scale)[0]]
+        assert got == want and got2 == want

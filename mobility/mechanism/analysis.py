@@ -29,6 +29,7 @@ References
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 import sys
@@ -44,13 +45,20 @@ from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, buil
 from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
 from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, doubt_threshold, exact_field,
-                             exact_independent_rows, factor_rows, numeric_rank, written_step)
+                             certified_rank, exact_independent_rows, factor_rows, norm_bounds, numeric_rank,
+                             written_step)
 from mobility.model import Model
 from mobility.mechanism.motions import Motion, free_motions
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.screws import wrench_screw
 from mobility.plain import json_vector
 from mobility.words import NamedPoints, describe_wrench
+
+#: Blocks of this many entries or more (≈ 200 × 200) are factored before any
+#: SVD: their rank is taken from the factorisation's bounds when those certify
+#: it (:func:`mobility.linalg.certified_rank`); smaller blocks' SVDs cost less
+#: than the bounds' bookkeeping.
+CERTIFY_ENTRIES = 40_000
 
 __all__ = ["analyze", "as_model", "MobilityResult", "Dependency", "Motion", "tally", "dependency_patterns"]
 
@@ -102,12 +110,14 @@ class BlockRank:
     doubtful_dropped: int = 0
     doubt: float = 0.0
     near: str | None = None
+    evidence: str = "singular values"
 
     def to_dict(self) -> dict:
         return {"bodies": list(self.bodies), "root": self.root, "equations": self.rows,
                 "rank": self.rank, "smallest_kept": self.smallest_kept,
                 "largest_dropped": self.largest_dropped,
                 "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear,
+                "evidence": self.evidence,
                 "doubt_threshold": self.doubt, "doubtful_kept": self.doubtful_kept,
                 "doubtful_dropped": self.doubtful_dropped, "near_pattern": self.near}
 
@@ -448,14 +458,16 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
             block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
                                          info.smallest_kept, info.largest_dropped, info.gap, info.clear,
                                          float_info.rank, float_info.gap, float_info.clear,
-                                         info.doubtful_kept, info.doubtful_dropped, doubt, near))
+                                         info.doubtful_kept, info.doubtful_dropped, doubt, near,
+                                         info.evidence))
             dep_local = list(fac.dependent)
             counted = count_cause(len(block.rows), d * len(block.bodies), len(dep_local),
                                   dict.fromkeys(system.rows[k].source for k in block.rows))
             beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
+            stress = _BlockStress(system, block)
             for j, i in enumerate(dep_local):
                 dependent_rows.append(block.rows[i])
-                dependencies.append(_self_stress(system, block, keep, i, fac.coefficients[j], point_names,
+                dependencies.append(_self_stress(stress, keep, i, fac.coefficients[j], point_names,
                                                  counted, beyond, doubt))
             block_motions.append((block, canonical_basis(fac.null)))
             if info.doubtful_dropped and len(block.rows) > r:
@@ -537,7 +549,17 @@ def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None):
     block's doubt threshold, :func:`mobility.linalg.doubt_threshold`), then one
     factorisation for the kept rows, the dependent rows' coefficients, the
     self-stresses and the null space (:func:`mobility.linalg.factor_rows`).
+    A block of :data:`CERTIFY_ENTRIES` entries or more is factored first, and
+    when that factorisation's bounds certify a clear-cut rank
+    (:func:`mobility.linalg.certified_rank`) the SVD is not computed: one
+    factorisation instead of two.
     Under ``exact``, the field of the exact rank is added to ``fields``."""
+    if not exact and A.size >= CERTIFY_ENTRIES:
+        lo, hi = norm_bounds(A)
+        fac = factor_rows(A, rtol * hi)
+        certified = certified_rank(fac, A.shape, rtol, lo, hi, small_kept=doubt)
+        if certified is not None:  # no SVD needed: the factorisation's bounds decide
+            return certified.rank, fac, certified, certified
     info = float_info = numeric_rank(A, rtol, small_kept=doubt)
     r = info.rank
     if exact:
@@ -581,61 +603,76 @@ def _match_rank(A, keep, r) -> list:
     return keep
 
 
-class _BlockRows:
-    """The rows of one block by local index, without copying them."""
+class _BlockStress:
+    """What the self-stresses of one block share: its rows, their sources and
+    wrenches, and (only when a contact pattern is looked for) each contact's
+    constraint wrenches in world units."""
 
-    def __init__(self, rows, index):
-        self._rows, self._index = rows, index
+    def __init__(self, system: ConstraintSystem, block):
+        self.system, self.block = system, block
+        self.rows = [system.rows[k] for k in block.rows]
+        self.W = system.W[list(block.rows)]
+        self._row_wrenches: dict | None = None
 
-    def __getitem__(self, k):
-        return self._rows[self._index[k]]
+    def row_wrenches(self) -> dict:
+        if self._row_wrenches is None:
+            self._row_wrenches = {}
+            for row, w in zip(self.rows, self.W):
+                if row.kind == "contact":
+                    self._row_wrenches.setdefault(row.source, []).append(self.system.unscale_wrench(w))
+        return self._row_wrenches
 
 
-def _self_stress(system: ConstraintSystem, block, keep, i, x, point_names, counted=None,
-                 beyond=1, doubt=1e-7) -> Dependency:
+def _self_stress(bs: _BlockStress, keep, i, x, point_names, counted=None, beyond=1,
+                 doubt=1e-7) -> Dependency:
     """The self-stress of dependent row i of a block: λ_i = 1 and λ_keep = −x,
     with ``x`` the row's coefficients on the kept rows (``a_i = Σ x_k a_k``,
     from the block's one factorisation, :func:`mobility.linalg.factor_rows`). Its causes:
     ``counted`` (the block's count cause, or None) and, when the block has dependencies
     ``beyond`` the count, the geometric causes checked against the carried wrenches."""
-    rows = _BlockRows(system.rows, block.rows)
+    system, rows = bs.system, bs.rows
     x = np.asarray(x, dtype=float)
-    lam = np.zeros(len(block.rows))
-    lam[i] = 1.0
-    lam[keep] = -x
     big = max(1.0, float(np.abs(x).max()) if len(x) else 1.0)
-    repeats = tuple((rows[keep[k]], float(x[k])) for k in np.flatnonzero(np.abs(x) > 1e-9 * big))
-    # The wrench each source carries: the λ-weighted sum of its equations' wrenches.
-    carried: dict = {}
-    for k in np.flatnonzero(np.abs(lam) > 1e-12 * big):
-        src = rows[k].source
-        w = system.W[block.rows[k]] * lam[k]
-        carried[src] = carried.get(src, 0) + w
-    groups: list = []  # (sources, wrench)
-    for src, w in carried.items():
-        ww = system.unscale_wrench(w)
-        if np.linalg.norm(ww) < 1e-12:
-            continue
+    ax = np.abs(x)
+    repeats = tuple((rows[keep[k]], float(x[k])) for k in np.flatnonzero(ax > 1e-9 * big))
+    # The wrench each source carries: the λ-weighted sum of its equations' wrenches
+    # (rows in block order, so sources come in order of their first equation).
+    nz = np.flatnonzero(ax > 1e-12 * big)
+    idx = np.array([keep[k] for k in nz] + [i], dtype=int)
+    lam = np.concatenate([-x[nz], [1.0]])
+    order = np.argsort(idx, kind="stable")
+    idx, lam = idx[order], lam[order]
+    slot: dict = {}
+    for k in idx.tolist():
+        slot.setdefault(rows[k].source, len(slot))
+    sums = np.zeros((len(slot), system.d))
+    np.add.at(sums, [slot[rows[k].source] for k in idx.tolist()], bs.W[idx] * lam[:, None])
+    world = system.unscale_wrench(sums)
+    norms = np.sqrt(np.einsum("ij,ij->i", world, world))
+    live = np.flatnonzero(norms >= 1e-12)
+    srcs_all = list(slot)
+    # one wrench carried by several sources is listed once: w_j alike w_i when w_j off the
+    # line of the unit u_i is within the block's doubt threshold (the rank's own tolerance rule)
+    U = world[live] / norms[live, None]
+    Wl = world[live]
+    off = Wl[None, :, :] - (U @ Wl.T)[:, :, None] * U[:, None, :]
+    alike = (np.sqrt(np.einsum("ijk,ijk->ij", off, off))
+             <= max(1e-7, doubt) * np.maximum(1.0, norms[live])[None, :]).tolist()
+    groups: list = []  # (sources, index of the first member)
+    for j in range(len(live)):
         for g in groups:
-            ref = g[1]
-            scale = np.linalg.norm(ref)
-            s = float(ref @ ww) / scale**2
-            # one wrench carried by several sources is listed once: alike within the
-            # block's doubt threshold (the rank's own tolerance rule)
-            if np.linalg.norm(ww - s * ref) <= max(1e-7, doubt) * max(scale, np.linalg.norm(ww)):
-                g[0].append(src)
+            if alike[g[1]][j]:
+                g[0].append(srcs_all[live[j]])
                 break
         else:
-            groups.append(([src], ww / np.linalg.norm(ww)))
-    carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names, planar=system.planar))
-                        for srcs, w in groups)
+            groups.append(([srcs_all[live[j]]], j))
+    groups = [(srcs, U[j]) for srcs, j in groups]
+    screws = [wrench_screw(w) for _, w in groups]
+    carried_out = tuple((tuple(srcs), w, describe_wrench(w, point_names=point_names, planar=system.planar,
+                                                         screw=sc))
+                        for (srcs, w), sc in zip(groups, screws))
     causes = [] if counted is None else [counted]
     if beyond > 0 or counted is None:
-        row_wrenches: dict = {}
-        for k in block.rows:
-            row = system.rows[k]
-            if row.kind == "contact":
-                row_wrenches.setdefault(row.source, []).append(system.unscale_wrench(system.W[k]))
         causes += causes_of(system.model, [(tuple(srcs), w) for srcs, w in groups], point_names,
-                            row_wrenches=row_wrenches, tol=doubt)
+                            row_wrenches=bs.row_wrenches(), tol=doubt, screws=screws)
     return Dependency(rows[i], repeats, carried_out, tuple(causes))

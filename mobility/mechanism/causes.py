@@ -147,7 +147,7 @@ def _lines_meet(points, dirs, L) -> np.ndarray | None:
 
 
 def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
-              row_wrenches=None, tol=GEOMETRY) -> list:
+              row_wrenches=None, tol=GEOMETRY, screws=None) -> list:
     """The geometric causes of one dependency beyond the count, each checked
     against the wrench its members carry.
 
@@ -163,6 +163,9 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
     tol : float
         The block's doubt threshold (:func:`mobility.linalg.doubt_threshold`):
         the Bennett pattern is recognised within it, as the rank decision was.
+    screws : list of Screw, optional
+        The carried wrenches' screws (:func:`mobility.screws.wrench_screw`),
+        when the caller has them.
 
     Returns a list of :class:`Cause`, never empty: ``special`` when no pattern
     fits.
@@ -220,7 +223,9 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
                          "connection that carries every component of the wrench"))
     if not model.planar:
         out += _axis_causes(free, wrench_of, L, point_names, bool(out))
-    out += _collinear_causes(js, cs, carried, L, point_names, model.planar)
+    if screws is None:
+        screws = [wrench_screw(w) for _, w in carried]
+    out += _collinear_causes(js, cs, carried, screws, L, point_names, model.planar)
     out += _contact_causes(cs, wrench_of, L, point_names, model.planar, row_wrenches, out)
     if not model.planar and not out and len(js) == 4 and all(j.type == "revolute" and not j.locked
                                                              for j in js):
@@ -228,7 +233,7 @@ def causes_of(model, carried, point_names, dependent_row=None, locked_ok=True,
         if b:
             out.append(b)
     # parallel carried forces: parallel links, as in a parallelogram
-    forces = [(srcs, wrench_screw(w)) for srcs, w in carried]
+    forces = [(srcs, sc) for (srcs, _), sc in zip(carried, screws)]
     if not out and len(forces) >= 2 and not cs and all(f.kind == "force" for _, f in forces):
         d0 = forces[0][1].direction
         if all(parallel(d0, f.direction) for _, f in forces[1:]):
@@ -331,11 +336,11 @@ def describe_point(x, point_names) -> str:
     return f"({at[0]})" if at else format_vector(x)
 
 
-def _collinear_causes(js, cs, carried, L, point_names, planar) -> list:
-    """Points of pivots / ball centres / point contacts on the carried force's line."""
+def _collinear_causes(js, cs, carried, screws, L, point_names, planar) -> list:
+    """Points of pivots / ball centres / point contacts on the carried force's
+    line (``screws``: the carried wrenches' screws)."""
     out = []
-    for srcs, w in carried:
-        s = wrench_screw(w)
+    for (srcs, _), s in zip(carried, screws):
         if s.kind != "force":
             continue
         on = []

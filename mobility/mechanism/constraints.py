@@ -369,15 +369,18 @@ class ConstraintSystem:
 
     def unscale_wrench(self, w, at=None) -> np.ndarray:
         """A scaled wrench (reference c0, moments in units of L) in world units
-        at point ``at``: m_at = L m' + (c0 − at) × f."""
+        at point ``at``: m_at = L m' + (c0 − at) × f. ``w`` may be a stack
+        (k x d) of wrenches: the result is then k x 6."""
         w = np.asarray(w, dtype=float)
         if self.planar:
-            f = np.array([w[0], w[1], 0.0])
-            m = np.array([0.0, 0.0, w[2]]) * self.L
+            f = np.zeros(w.shape[:-1] + (3,))
+            f[..., :2] = w[..., :2]
+            m = np.zeros_like(f)
+            m[..., 2] = w[..., 2] * self.L
         else:
-            f, m = w[:3], w[3:] * self.L
+            f, m = w[..., :3], w[..., 3:] * self.L
         at = np.zeros(3) if at is None else np.asarray(at, dtype=float)
-        return np.concatenate([f, m + cross3(self.c0 - at, f)])
+        return np.concatenate([f, m + cross3(self.c0 - at, f)], axis=-1)
 
 
 def connected_components(adj: dict) -> list:

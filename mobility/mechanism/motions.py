@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mobility.linalg import canonical_basis, cross3, null_space, numeric_rank
+from mobility.linalg import canonical_basis, cross3, null_space, numeric_rank, numeric_ranks
 from mobility.mechanism.constraints import ConstraintSystem
 from mobility.plain import json_vector
 from mobility.words import describe_twist
@@ -268,6 +268,7 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     for row in system.rows:
         for b in (system.row_bodies(row.index) if system.terms else (row.first, row.second)):
             touching_rows.setdefault(b, []).append(row.index)
+    candidates = []
     for body in system.columns:
         if body not in in_loop or len(g[body]) < 2:
             continue
@@ -279,10 +280,11 @@ def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
             continue
         Wb = system.W[touching] if not system.terms else np.array(
             [system.body_wrench(r, body) for r in touching])
-        info = numeric_rank(Wb, rtol)
-        if info.rank >= d:
+        candidates.append((body, Wb))
+    for (body, Wb), rank in zip(candidates, numeric_ranks([Wb for _, Wb in candidates], rtol)):
+        if rank >= d:
             continue
-        N = null_space(Wb, info.rank)
+        N = null_space(Wb, rank)
         k = system.col_of[body]
         for m in range(N.shape[1]):
             vec = np.zeros(len(system.columns) * d)

@@ -89,7 +89,10 @@ def mobility_text(r: MobilityResult, file: str | None = None, detail: bool = Fal
     out.append("")
     gaps = [b.gap for b in r.blocks if b.rows]
     gap = min(gaps) if gaps else float("inf")
-    gap_s = "no dropped singular value" if not np.isfinite(gap) else f"singular-value gap {gap:.2g}"
+    # a block ranked from the bounds of its factorisation gives a lower bound on its gap
+    at_least = any(b.evidence == "bounds" and b.gap == gap for b in r.blocks if b.rows)
+    gap_s = ("no dropped singular value" if not np.isfinite(gap) else
+             f"singular-value gap {'≥ ' if at_least else ''}{gap:.2g}")
     clear = "clear-cut" if r.clear else (
         "NOT clear-cut: check the geometry's precision" + ("" if r.exact is not None else ", or decide with --exact"))
     out.append(f"  Rank of the constraint Jacobian   {r.rank} of {r.constraints} equations "
