@@ -451,7 +451,8 @@ def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48):
         Hc = H[s0:s0 + chunk]
         if r:
             Qr = Q[:, :r]
-            P = C @ Qr
+            cols = np.flatnonzero(np.any(C != 0.0, axis=0))  # a Jacobian's rows touch few columns
+            P = C[:, cols] @ Qr[cols] if 2 * len(cols) < n else C @ Qr
             C -= P @ Qr.T
             Hc[:, :r] = P
             again = np.flatnonzero(np.einsum("ij,ij->i", C, C) > tol2)

@@ -179,7 +179,10 @@ def cone_points(M, tol=1e-8, samples=64, seed=0, stop_early=True) -> list:
     return out
 
 
-def cone_dimension(M, tol=1e-8, samples=64, seed=0) -> int:
+_FORM_ZERO = 1e-8  # a form whose entries are all below this (orthonormal stresses) is zero
+
+
+def cone_dimension(M, tol=_FORM_ZERO, samples=64, seed=0) -> int:
     """dim of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k), from sampled
     points of it (:func:`cone_points`): the largest local dimension found; 0 if
     no point is reached.
@@ -215,9 +218,17 @@ def block_second_order(system, block, A, rank, null=None, stresses=None) -> Seco
     K = null_space(A, rank) if null is None else null
     if stresses is None:
         stresses = null_space(A.T, rank)  # the states of self-stress: left null space of A
+        M = quadratic_forms(system, block, A, K, stresses)
     else:
-        stresses = np.linalg.qr(stresses)[0]  # an orthonormal basis of the same space
-    M = quadratic_forms(system, block, A, K, stresses)
+        # factor_rows' basis S has the identity at the dependent rows, so σ_min(S) ≥ 1 and
+        # the forms of an orthonormal basis S R⁻¹ are combinations (R⁻¹)ᵀ M of these with
+        # ‖R⁻¹‖ ≤ 1: entries at most √s times these. All below the cone test's zero: done
+        # without orthonormalising; else orthonormalise the forms themselves.
+        M = quadratic_forms(system, block, A, K, stresses)
+        s = M.shape[0]
+        if M.size and np.abs(M).max() * np.sqrt(s) > _FORM_ZERO:
+            R = np.linalg.qr(stresses, mode="r")
+            M = np.linalg.solve(R.T, M.reshape(s, -1)).reshape(M.shape)
     dim = cone_dimension(M)
     if dim == n_first:
         why = "every instantaneous motion extends to second order"
