@@ -416,7 +416,7 @@ def independent_rows(A, tol: float) -> list[int]:
     return _greedy_rows(np.asarray(A, dtype=float), tol)[0]
 
 
-def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48):
+def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48, step=None):
     """(kept rows, Q, H, residuals): the greedy choice of
     :func:`independent_rows`; an orthonormal basis Q (n x r) of the kept rows'
     span, column j built from kept row j; the coefficients H (m x r) of every
@@ -479,6 +479,8 @@ def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48):
                 Hc[t, r] = nv
                 r += 1
                 keep.append(s0 + t)
+        if step is not None:
+            step(C.shape[0])
     return keep, Q[:, :r], H[:, :r], res
 
 
@@ -528,7 +530,7 @@ class RowFactorization:
     kept_lower: float | None = None
 
 
-def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
+def factor_rows(A, tol: float, keep: list | None = None, step=None) -> RowFactorization:
     """Independent rows, dependent rows' coefficients, the states of
     self-stress and the null space of A from one factorisation.
 
@@ -537,7 +539,8 @@ def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
     a Q = c T: all coefficients come from one triangular solve with many
     right-hand sides (Tᵀ Cᵀ = (A[dependent] Q)ᵀ) instead of a least-squares
     solve each [GVL §5.3]. ``keep`` may be given (an exact or corrected
-    choice); Q is then rebuilt from those rows.
+    choice); Q is then rebuilt from those rows. ``step(n)``, if given, is
+    called as the greedy finishes each chunk of n rows (a progress bar).
 
     >>> f = factor_rows(np.array([[1.0, 0], [2, 0], [0, 1]]), 1e-9)
     >>> f.keep, f.dependent, f.coefficients.round(12).tolist()
@@ -549,7 +552,7 @@ def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
     m, n = A.shape
     res = H = None
     if keep is None:
-        keep, Q, H, res = _greedy_rows(A, tol)
+        keep, Q, H, res = _greedy_rows(A, tol, step=step)
     else:
         keep = list(keep)
         Q, _ = np.linalg.qr(A[keep].T) if keep else (np.zeros((n, 0)), None)

@@ -232,3 +232,27 @@ def test_named_points_grid_finds_what_the_plain_test_finds(seed):
         c = np.cross(base - p, dd)
         want = [f"p{k}" for k in np.nonzero(np.linalg.norm(c, axis=1) <= 1e-6 * pts.scale)[0]]
         assert got == want and got2 == want
+
+
+def test_progress_bar_counts_equations_then_dependencies(capsys, monkeypatch):
+    """`analyze(progress=True)`: a tqdm bar on stderr when it is a terminal (here
+    with no delay), over the equations factorised and the dependencies named;
+    nothing when stderr is not a terminal."""
+    import mobility.mechanism.analysis as an
+
+    m = comb_model(60)
+    an.analyze(m, progress=True)
+    assert capsys.readouterr().err == ""  # not a terminal
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    monkeypatch.setattr(an._Bar, "DELAY", 0.0)
+    seen = {"steps": 0, "more": 0}
+    step, more = an._Bar.step, an._Bar.more
+    monkeypatch.setattr(an._Bar, "step", lambda self, n=1: (seen.__setitem__("steps", seen["steps"] + n),
+                                                           step(self, n)))
+    monkeypatch.setattr(an._Bar, "more", lambda self, n: (seen.__setitem__("more", seen["more"] + n),
+                                                         more(self, n)))
+    r = an.analyze(m, progress=True)
+    err = capsys.readouterr().err
+    assert f"mobility: equations:   0%|          | 0/{r.constraints}" in err
+    # every equation factorised, then every dependency named: the bar ends full
+    assert seen == {"steps": r.constraints + r.dependent, "more": r.dependent}

@@ -441,13 +441,14 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     step = written_step(written)
     algebraic = any(not isinstance(v, (int, Fraction)) for v in written)
     fields: set | None = set() if exact else None
+    bar = _Bar(progress, len(system.rows))
     with _one_thread(system, blocks):  # one BLAS thread for the many small blocks
-        for block in _progress(blocks, progress, "blocks"):
+        for block in blocks:
             A = system.block_matrix(block)
             doubt = doubt_threshold(A.shape, step, system.L)
             with _threads_for(A):
                 r, fac, info, float_info = _factor_block(system, block, A, exact, rtol, notes, doubt,
-                                                         fields if algebraic else None)
+                                                         fields if algebraic else None, bar)
             float_total += float_info.rank
             keep = fac.keep
             rank += r
@@ -465,10 +466,12 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                                   dict.fromkeys(system.rows[k].source for k in block.rows))
             beyond = len(dep_local) - max(0, len(block.rows) - d * len(block.bodies))
             stress = _BlockStress(system, block)
+            bar.more(len(dep_local))
             for j, i in enumerate(dep_local):
                 dependent_rows.append(block.rows[i])
                 dependencies.append(_self_stress(stress, keep, i, fac.coefficients[j], point_names,
                                                  counted, beyond, doubt))
+                bar.step()
             block_motions.append((block, canonical_basis(fac.null)))
             if info.doubtful_dropped and len(block.rows) > r:
                 # the first-order space itself is in doubt: a second-order verdict on it would
@@ -480,6 +483,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                 with _threads_for(A):
                     second.append(block_second_order(system, block, A, r, null=fac.null,
                                                      stresses=fac.stresses))
+    bar.close()
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
     dependencies.sort(key=lambda dep: order[dep.row.index])
@@ -531,19 +535,38 @@ def _threads_for(A):
     return blas_threads(A.size) if A.size >= BIG_MATRIX else nullcontext()
 
 
-def _progress(items, show: bool, what: str):
-    """``items``, with a tqdm bar on stderr when ``show``, stderr is a terminal,
-    there is more than one item and the loop lasts over two seconds."""
-    if not show or len(items) < 2 or not sys.stderr.isatty():
-        return items
-    try:
-        from tqdm import tqdm
-    except ImportError:  # pragma: no cover - tqdm is a dependency
-        return items
-    return tqdm(items, desc=f"mobility: {what}", unit="", delay=2.0, leave=False, file=sys.stderr)
+class _Bar:
+    """The analysis's progress on stderr (a tqdm bar): equations factorised, then
+    dependencies named, shown only when ``show``, stderr is a terminal and the
+    analysis has lasted :attr:`DELAY` seconds."""
+
+    DELAY = 2.0
+
+    def __init__(self, show: bool, total: int):
+        self._bar = None
+        if show and total and sys.stderr.isatty():
+            try:
+                from tqdm import tqdm
+            except ImportError:  # pragma: no cover - tqdm is a dependency
+                return
+            self._bar = tqdm(total=total, desc="mobility: equations", unit=" eq", delay=self.DELAY,
+                             leave=False, file=sys.stderr)
+
+    def more(self, n: int) -> None:
+        """``n`` more steps to come (the dependencies, once a block's are known)."""
+        if self._bar is not None and n:
+            self._bar.total += n
+
+    def step(self, n: int = 1) -> None:
+        if self._bar is not None:
+            self._bar.update(n)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
 
 
-def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None):
+def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None, bar=None):
     """(rank, factorisation, rank evidence, floating-point rank evidence) of one
     block: the singular values for the rank and its evidence (``doubt`` the
     block's doubt threshold, :func:`mobility.linalg.doubt_threshold`), then one
@@ -553,13 +576,16 @@ def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None):
     when that factorisation's bounds certify a clear-cut rank
     (:func:`mobility.linalg.certified_rank`) the SVD is not computed: one
     factorisation instead of two.
-    Under ``exact``, the field of the exact rank is added to ``fields``."""
+    Under ``exact``, the field of the exact rank is added to ``fields``. ``bar``
+    (a :class:`_Bar`) counts the block's equations as they are factorised."""
     if not exact and A.size >= CERTIFY_ENTRIES:
         lo, hi = norm_bounds(A)
-        fac = factor_rows(A, rtol * hi)
+        fac = factor_rows(A, rtol * hi, step=None if bar is None else bar.step)
         certified = certified_rank(fac, A.shape, rtol, lo, hi, small_kept=doubt)
         if certified is not None:  # no SVD needed: the factorisation's bounds decide
             return certified.rank, fac, certified, certified
+    elif bar is not None:
+        bar.step(A.shape[0])
     info = float_info = numeric_rank(A, rtol, small_kept=doubt)
     r = info.rank
     if exact:
