@@ -227,7 +227,7 @@ def block_second_order(system, block, A, rank, null=None, stresses=None) -> Seco
         M = quadratic_forms(system, block, A, K, stresses)
         s = M.shape[0]
         if M.size and np.abs(M).max() * np.sqrt(s) > _FORM_ZERO:
-            R = np.linalg.qr(stresses, mode="r")
+            R = np.asarray(np.linalg.qr(stresses, mode="r"))
             M = np.linalg.solve(R.T, M.reshape(s, -1)).reshape(M.shape)
     dim = cone_dimension(M)
     if dim == n_first:
