@@ -38,7 +38,6 @@ one worker 1.19 and 1.35 (the 500 four-bars take 5 ms each, so the per-task cost
 of 3.4 ms shows; 1.01 at 300 files in the run before).
 """
 import logging
-import math
 import sys
 import tempfile
 import time
@@ -47,7 +46,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from mobility.parallel import BATCH_KEYS, batch, file_record
+from mobility.parallel import batch, file_record
 
 
 def grasp_doc(rng) -> dict:

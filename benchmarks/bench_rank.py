@@ -12,7 +12,6 @@ ratio of the two rank computations; all ranks must agree.
 import sys
 import time
 
-import numpy as np
 import yaml
 
 from mobility.mechanism.constraints import build_system

@@ -157,7 +157,6 @@ def test_crank_rocker_tracks_full_turns_and_toggles_are_input_singularities_only
     p = move(m, drive="D", steps=80, step=0.1)
     kinds = {e.kind for e in p.events}
     assert kinds == {"input_singularity"}
-    ps = PositionSystem(m)
     for e in p.events:
         assert e.rank == 8
         # the configuration at the event: re-trace to it (between two path steps)

@@ -41,8 +41,8 @@ BAD = [
     ("bodies: [ground, a]\njoints: [{type: Q, bodies: [ground, a]}]", "joints[0].type:", "joint type"),
     ("bodies: [ground, a]\njoints: [{type: R, bodies: [ground, a], axis: [0, 0, 1]}]",
      "joints[0].point:", "required"),
-    (f"bodies: [ground, a]\njoints: [{{name: X, type: R, bodies: [ground, a], point: [0,0,0], axis: [0,0,1]}},"
-     f" {{name: X, type: S, bodies: [ground, a], point: [0,0,0]}}]", "joints[1].name:", "not used by another"),
+    ("bodies: [ground, a]\njoints: [{name: X, type: R, bodies: [ground, a], point: [0,0,0], axis: [0,0,1]},"
+     " {name: X, type: S, bodies: [ground, a], point: [0,0,0]}]", "joints[1].name:", "not used by another"),
     ("bodies: [ground, a]\njoints: [{type: R, bodies: [ground, a], point: [0,0,0], axis: [0,0,1], locked: 1}]",
      "joints[0].locked:", "true or false"),
     ("bodies: [ground, a]\njoints: [{type: U, bodies: [ground, a], point: [0,0,0], axes: [[1,0,0],[2,0,0]]}]",

@@ -1,6 +1,5 @@
 """Mobility against independent answers, and its invariances (hypothesis)."""
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from mobility.mechanism.analysis import analyze

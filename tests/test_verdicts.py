@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
 
 from mobility.mechanism.analysis import analyze
 from mobility.mechanism.causes import CAUSE_KINDS

@@ -29,7 +29,6 @@ References
 """
 from __future__ import annotations
 
-import math
 import os
 import re
 import sys

@@ -282,7 +282,7 @@ def bracket(system, x0, *, second_order: int | None = None, rtol: float = RTOL,
         dirs = [K[:, 0] * 0 + rng.normal(size=K.shape[1]) for _ in range(starts)]
         dirs = [d / np.linalg.norm(d) for d in dirs]
     found = []  # (shell index, point, distance, secant)
-    collapsed = stalled = 0
+    stalled = 0
     tried = 0
     for si, eps in enumerate(shells):
         for c in dirs:
