@@ -6,7 +6,8 @@ same run (CPU seconds of this process, medians of ``--repeat`` runs).
     python benchmarks/bench_scale.py chain comb # some tables only
 
 Tables: ``chain`` (N parallelograms in series: analyze against one dense SVD of
-the whole Jacobian, growth exponents), ``comb`` (one big block: analyze against
+the whole Jacobian, growth exponents), ``ladder`` (N cells of three parallel
+uprights, the same), ``comb`` (one big block: analyze against
 one dense SVD and one pivoted QR of that block), ``threads`` (the default BLAS
 threads against one thread and all cores), ``trees``, ``exact`` (``--exact``
 against the float analysis), ``output`` (JSON size), ``startup`` (wall time of
@@ -30,7 +31,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.generators import (chain_model, comb_model, sphere_grasp_model,  # noqa: E402
+from benchmarks.generators import (chain_model, comb_model, ladder_model, sphere_grasp_model,  # noqa: E402
                                    tree_model)
 from mobility.mechanism.analysis import analyze  # noqa: E402
 from mobility.mechanism.constraints import build_system  # noqa: E402
@@ -65,10 +66,12 @@ def table(title, head, rows):
     sys.stdout.flush()
 
 
-def bench_chain(sizes, dense_upto, repeat):
+def bench_series(title, gen, sizes, dense_upto, repeat):
+    """A family of many small blocks (``gen(n)``): analyze against one dense SVD of
+    the whole Jacobian, with growth exponents."""
     rows, ts = [], []
     for n in sizes:
-        m = chain_model(n)
+        m = gen(n)
         t, r = cpu(lambda: analyze(m), repeat)
         ts.append(t)
         J = build_system(m).jacobian()
@@ -80,15 +83,17 @@ def bench_chain(sizes, dense_upto, repeat):
             rank = int(np.sum(s > 1e-9 * s[0]))
             assert rank == r.rank, (rank, r.rank)
             dense, ratio = f"{td:.2f}", f"{td / t:.0f}× faster"
-        rows.append([n, f"{J.shape[0]} × {J.shape[1]}", len(r.blocks), f"{t:.2f}", dense, ratio])
+        rows.append([n, f"{J.shape[0]} × {J.shape[1]}", len(r.blocks), r.mobility, r.dependent, f"{t:.2f}",
+                     dense, ratio])
     ex = exponent(sizes, ts)
     for i, e in enumerate(ex):
         rows[i + 1].append(f"{e:.2f}")
     rows[0].append("")
     fit = float(np.polyfit(np.log(sizes), np.log(ts), 1)[0]) if len(sizes) > 1 else float("nan")
-    table(f"chain of N parallelograms (one-thread dense SVD of the whole Jacobian as baseline); "
+    table(f"{title} (one-thread dense SVD of the whole Jacobian as baseline); "
           f"least-squares growth exponent over all N: {fit:.2f}",
-          ["N", "rows × cols", "blocks", "analyze (s)", "dense SVD (s)", "ratio", "growth exponent"], rows)
+          ["N", "rows × cols", "blocks", "mobility", "dependent", "analyze (s)", "dense SVD (s)", "ratio",
+           "growth exponent"], rows)
 
 
 def bench_comb(sizes, repeat):
@@ -224,7 +229,7 @@ def bench_grasp(sizes):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("tables", nargs="*", default=["chain", "comb", "threads", "trees", "exact", "output",
+    p.add_argument("tables", nargs="*", default=["chain", "ladder", "comb", "threads", "trees", "exact", "output",
                                                   "startup", "grasp"])
     p.add_argument("--quick", action="store_true")
     p.add_argument("--repeat", type=int, default=3)
@@ -234,7 +239,11 @@ def main(argv=None):
     print(f"# bench_scale ({os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f})")
     for name in a.tables:
         if name == "chain":
-            bench_chain([50, 100, 200] if q else [100, 200, 400, 800], 100 if q else 200, a.repeat)
+            bench_series("chain of N parallelograms", chain_model, [50, 100, 200] if q else [100, 200, 400, 800],
+                         100 if q else 200, a.repeat)
+        elif name == "ladder":
+            bench_series("ladder of N cells of three parallel uprights", ladder_model,
+                         [50, 100, 200] if q else [100, 200, 400, 800], 100 if q else 200, a.repeat)
         elif name == "comb":
             bench_comb(a.comb or ([100, 200] if q else [200, 400, 800, 1600]), 1 if q else a.repeat)
         elif name == "threads":

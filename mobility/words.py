@@ -36,7 +36,7 @@ from mobility.screws import twist_screw, wrench_screw
 
 __all__ = [
     "format_number", "format_vector", "significant", "significant_vector", "terms", "plural",
-    "join_names",
+    "join_names", "join_some",
     "describe_direction", "describe_twist", "describe_wrench", "describe_line",
     "describe_plane_point", "NamedPoints",
     "form_closure_sentences", "form_closure_failing", "frictional_rank_failing", "frictional_closure_failing",
@@ -101,6 +101,25 @@ def join_names(items: Iterable[str]) -> str:
     if len(items) <= 1:
         return "".join(items)
     return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+_NAMED_AT_MOST = 8  # names listed for a line or a point before "and k more"
+
+
+def join_some(items: Iterable[str], most: int = _NAMED_AT_MOST) -> str:
+    """:func:`join_names`, or for more than ``most`` names the first
+    ``most − 2`` and how many more (a line through hundreds of named points
+    is named by a few of them).
+
+    >>> join_some(["J1", "J2", "J3"])
+    'J1, J2 and J3'
+    >>> join_some([f"J{i}" for i in range(40)])
+    'J0, J1, J2, J3, J4, J5 and 34 more'
+    """
+    items = list(items)
+    if len(items) <= most:
+        return join_names(items)
+    return ", ".join(items[:most - 2]) + f" and {len(items) - (most - 2)} more"
 
 
 # -- screws in words: lines and named points ---------------------------------
@@ -199,7 +218,7 @@ class NamedPoints:
     """
 
     #: from this many points on, a direction asked for twice gets a grid
-    INDEX_FROM = 2048
+    INDEX_FROM = 8192
 
     def __init__(self, mapping):
         self.names = list(mapping)
@@ -216,8 +235,13 @@ class NamedPoints:
     def on_line(self, point, direction, tol=GEOMETRY) -> list:
         """Names of the points on the line (point, direction), in order: those
         within ``tol · scale`` of it."""
+        return [self.names[i] for i in self.line_hits(point, direction, tol).tolist()]
+
+    def line_hits(self, point, direction, tol=GEOMETRY) -> np.ndarray:
+        """The indices (ascending) of the points of :meth:`on_line`."""
+        none = np.zeros(0, dtype=np.int64)
         if not len(self.P):
-            return []
+            return none
         p0, p1, p2 = (float(c) for c in point)
         d0, d1, d2 = (float(c) for c in direction)
         nd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
@@ -227,7 +251,7 @@ class NamedPoints:
         p0, p1, p2 = p0 - t * d0, p1 - t * d1, p2 - t * d2
         pp = p0 * p0 + p1 * p1 + p2 * p2
         if pp > 16.0 * self.scale ** 2:
-            return []  # every point is within √3·scale of the origin
+            return none  # every point is within √3·scale of the origin
         dp = np.array([[d0, p0], [d1, p1], [d2, p2]])
         cand = self._near_line(dp[:, 1], dp[:, 0], R) if len(self.P) >= self.INDEX_FROM else None
         P, P2 = (self.P, self._P2) if cand is None else (self.P[cand], self._P2[cand])
@@ -237,7 +261,7 @@ class NamedPoints:
         hit = np.nonzero(dist2 <= R ** 2)[0]
         if cand is not None:
             hit = np.sort(cand[hit])
-        return [self.names[i] for i in hit]
+        return hit
 
     _STEP = 2.0 ** -16  # the grid of direction keys
 
@@ -263,17 +287,50 @@ class NamedPoints:
 
 
     def distinct(self, names) -> list:
-        """Groups of names sitting at one point, in order of first appearance."""
+        """Groups of names sitting at one point, in order of first appearance:
+        a name joins the first group whose first member it coincides with
+        (:func:`mobility.linalg.coincident`). Candidates come from a hash of
+        cells as wide as the tolerance, so hundreds of names cost linear time.
+
+        >>> NamedPoints({"a": [0, 0, 0], "b": [1, 0, 0], "c": [0, 0, 1e-9]}).distinct(["a", "b", "c"])
+        [['a', 'c'], ['b']]
+        """
+        h = GEOMETRY * self.scale
         groups: list = []
+        cells: dict = {}  # cell -> indices of the groups whose first member lies in it
         for n in names:
             p = self._tuples[self.index[n]]
-            for g in groups:
-                if coincident(self._tuples[self.index[g[0]]], p, self.scale):
-                    g.append(n)
+            c = tuple(math.floor(x / h) for x in p)
+            near = sorted(g for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
+                          for g in cells.get((c[0] + dx, c[1] + dy, c[2] + dz), ()))
+            for g in near:
+                if coincident(self._tuples[self.index[groups[g][0]]], p, self.scale):
+                    groups[g].append(n)
                     break
             else:
+                cells.setdefault(c, []).append(len(groups))
                 groups.append([n])
         return groups
+
+    def spread(self, idx) -> bool:
+        """The points of indices ``idx`` are at least two distinct points (some
+        point is not :func:`~mobility.linalg.coincident` with the first):
+        :meth:`distinct` would give two groups or more, in one vectorised test."""
+        if len(idx) < 2:
+            return False
+        lim = (GEOMETRY * self.scale) ** 2
+        for part in (idx[1:_NAMED_AT_MOST], idx[_NAMED_AT_MOST:]):  # the first few settle it mostly
+            d = self.P[part] - self.P[idx[0]]
+            if len(part) and bool(np.any(np.einsum("ij,ij->i", d, d) > lim)):
+                return True
+        return False
+
+    def at(self, x, tol=GEOMETRY) -> list:
+        """Names of the points within ``tol · scale`` of x, in order."""
+        if not len(self.P):
+            return []
+        d = self.P - np.asarray(x, dtype=float)
+        return [self.names[i] for i in np.nonzero(np.einsum("ij,ij->i", d, d) <= (tol * self.scale) ** 2)[0]]
 
 
 class _LineGrid:
@@ -293,9 +350,10 @@ class _LineGrid:
         # cells no smaller than the spread that a key's rounding can cause
         self.h = max(R, 2.0 * self.ext * 2.0 ** -16, 1e-300)
         cells = np.floor(X / self.h).astype(np.int64)
-        self.cells: dict = {}
+        lists: dict = {}
         for idx, (a0, a1) in enumerate(cells.tolist()):
-            self.cells.setdefault((a0, a1), []).append(idx)
+            lists.setdefault((a0, a1), []).append(idx)
+        self.cells = {c: np.array(v, dtype=np.int64) for c, v in lists.items()}
 
     def near(self, p, d, R):
         delta = float(np.linalg.norm(d - self.k * np.sign(d @ self.k)))
@@ -305,11 +363,9 @@ class _LineGrid:
         hi = np.floor((q + reach) / self.h).astype(np.int64).tolist()
         if (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) > 64:
             return None  # too wide to narrow: test every point
-        out: list = []
-        for a0 in range(lo[0], hi[0] + 1):
-            for a1 in range(lo[1], hi[1] + 1):
-                out += self.cells.get((a0, a1), ())
-        return np.array(out, dtype=np.int64)
+        parts = [self.cells[c] for c in ((a0, a1) for a0 in range(lo[0], hi[0] + 1)
+                                         for a1 in range(lo[1], hi[1] + 1)) if c in self.cells]
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
 
 
 def describe_plane_point(point, point_names=None) -> str:
@@ -318,7 +374,7 @@ def describe_plane_point(point, point_names=None) -> str:
         named = point_names if isinstance(point_names, NamedPoints) else NamedPoints(point_names)
         at = named.on_line(point, [0.0, 0.0, 1.0])
         if at:
-            return join_names(at)
+            return join_some(at)
     return format_vector(np.asarray(point, dtype=float)[:2])
 
 
@@ -334,13 +390,18 @@ def describe_line(point, direction, point_names=None, planar: bool = False) -> s
     >>> describe_line([0, 0, 0], [1, 0, 0], pts)
     'the line through J1, J2 and J3'
     """
-    on = []
-    named = None
+    on: list = []
     if point_names:
         named = point_names if isinstance(point_names, NamedPoints) else NamedPoints(point_names)
-        on = named.on_line(point, direction)
-    if on and len(named.distinct(on)) >= 2:
-        return "the line through " + join_names(on)
+        hits = named.line_hits(point, direction)
+        # a line through hundreds of named points is named by a few (join_some), and only
+        # those few names are made: the words cost the same however many points lie on it
+        on = [named.names[i] for i in hits[:_NAMED_AT_MOST].tolist()]
+        if len(hits) > _NAMED_AT_MOST:
+            on.append(f"{len(hits) - _NAMED_AT_MOST + 2} more")
+            on = on[:_NAMED_AT_MOST - 2] + on[-1:]
+        if len(hits) and named.spread(hits):
+            return "the line through " + join_names(on)
     d = describe_direction(direction, planar=planar)
     if len(on) == 1:
         return f"the axis through {on[0]} along {d}"

@@ -53,7 +53,8 @@ import numpy as np
 
 from mobility.linalg import GEOMETRY, coincident, cross3, null_space, numeric_rank, on_line, parallel, same_value
 from mobility.screws import twist_screw, wrench_screw
-from mobility.words import describe_direction, describe_line, describe_wrench, format_vector, join_names
+from mobility.words import (describe_direction, describe_line, describe_wrench, format_vector, join_names,
+                            join_some)
 
 __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern"]
 
@@ -330,9 +331,9 @@ def _axis_causes(free, wrench_of, L, point_names, have) -> list:
 
 def describe_point(x, point_names) -> str:
     """A point by the names sitting at it, else by its coordinates."""
-    at = [n for n in point_names.names if coincident(point_names.point(n), x, point_names.scale)]
+    at = point_names.at(x)
     if len(at) > 1:
-        return f"(the common point of {join_names(at)})"
+        return f"(the common point of {join_some(at)})"
     return f"({at[0]})" if at else format_vector(x)
 
 
