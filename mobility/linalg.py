@@ -62,7 +62,7 @@ import numpy as np
 
 __all__ = ["cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
-           "exact_rank", "exact_field", "exact_independent_rows", "orthonormal_complement", "canonical_basis",
+           "exact_rank", "exact_field", "exact_independent_rows", "exact_row_profile", "EXACT_BACKEND", "orthonormal_complement", "canonical_basis",
            "RowFactorization", "factor_rows", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
 
 RTOL = 1e-9
@@ -486,22 +486,132 @@ def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
     return RowFactorization(keep, dependent, C, S, _complement(Q, n))
 
 
-def _domain_matrix(rows):
-    """A sympy DomainMatrix over QQ, or, when some entry is an algebraic
-    irrational (a sympy expression such as ``sqrt(2)/2``), over the algebraic
-    field QQ<θ> those entries generate (a primitive element θ; exact
-    arithmetic, no rounding)."""
+#: Exact elimination backend: ``"auto"`` (python-flint for dense rational
+#: blocks when installed, sympy's sparse ``DomainMatrix`` otherwise), or
+#: ``"sympy"`` (never flint: the pure-sympy fallback; the environment variable
+#: ``MOBILITY_EXACT=sympy`` sets it too).
+EXACT_BACKEND = "auto"
+#: A rational block goes to flint's dense fraction-free/multimodular rref when at
+#: least this fraction of its entries is nonzero (and it has at least
+#: :data:`FLINT_MIN_ENTRIES` entries); sparser blocks stay with sympy's sparse
+#: Gauss–Jordan, which never touches the zeros (measured, docs/performance.md).
+FLINT_DENSITY = 0.25
+FLINT_MIN_ENTRIES = 0
+
+
+def _flint():
+    """The python-flint module, or None (absent, or the sympy backend chosen)."""
+    if EXACT_BACKEND == "sympy" or os.environ.get("MOBILITY_EXACT", "").strip().lower() == "sympy":
+        return None
+    try:
+        import flint
+    except ImportError:
+        return None
+    return flint
+
+
+def _sparse_rows(rows):
+    """(integer rows, None) when every entry is rational, each row a dict
+    ``{column: int}`` of its nonzeros scaled by the lcm of its denominators
+    (a nonzero factor per row: the same row dependencies, no fractions left);
+    else (None, rows) when some entry is an algebraic number (a sympy expression)."""
+    from math import lcm
+
+    out = []
+    for r in rows:
+        nz = [(j, x) for j, x in enumerate(r) if not isinstance(x, (int, Fraction)) or x]
+        if not all(isinstance(x, (int, Fraction)) for _, x in nz):
+            return None, rows
+        den = lcm(*[x.denominator for _, x in nz]) if nz else 1
+        out.append({j: x.numerator * (den // x.denominator) for j, x in nz})
+    return out, None
+
+
+def _domain_matrix(rows, transpose: bool = False, ints=None):
+    """A sympy DomainMatrix (sparse) over QQ, or, when some entry is an
+    algebraic irrational (a sympy expression such as ``sqrt(2)/2``), over the
+    algebraic field QQ<θ> those entries generate (a primitive element θ; exact
+    arithmetic, no rounding). Built from the nonzeros only. ``transpose``:
+    the transpose (row i of ``rows`` is column i); ``ints``: the rows'
+    :func:`_sparse_rows`, when already made."""
     from sympy import QQ
     from sympy.polys.matrices import DomainMatrix
+    from sympy.polys.matrices.sdm import SDM
 
-    ncols = len(rows[0]) if rows else 0
-    if all(isinstance(x, (int, Fraction)) for r in rows for x in r):
-        q = [[QQ(int(Fraction(x).numerator), int(Fraction(x).denominator)) for x in r] for r in rows]
-        return DomainMatrix(q, (len(rows), ncols), QQ)
+    m, n = len(rows), (len(rows[0]) if rows else 0)
+    ints, algebraic = _sparse_rows(rows) if ints is None else (ints, None)
+    shape = (n, m) if transpose else (m, n)
+    if ints is not None:
+        d: dict = {}
+        for i, r in enumerate(ints):
+            for j, v in r.items():
+                if transpose:
+                    d.setdefault(j, {})[i] = QQ(v)
+                else:
+                    d.setdefault(i, {})[j] = QQ(v)
+        return DomainMatrix.from_rep(SDM(d, shape, QQ))
     import sympy
-    sym = [[sympy.Rational(x.numerator, x.denominator) if isinstance(x, Fraction) else sympy.sympify(x)
-            for x in r] for r in rows]
-    return DomainMatrix.from_list_sympy(len(rows), ncols, sym, extension=True)
+
+    sym = [[sympy.Rational(x.numerator, x.denominator) if isinstance(x, (int, Fraction)) else sympy.sympify(x)
+            for x in r] for r in algebraic]
+    if transpose:
+        sym = [list(c) for c in zip(*sym)]
+    return DomainMatrix.from_list_sympy(*shape, sym, extension=True).to_sparse()
+
+
+def _flint_pivots(flint, ints, n):
+    """Pivot columns of the transpose (the earliest independent rows) of the
+    integer rows ``ints`` (dicts, n columns), with flint's ``fmpz_mat.rref``:
+    fraction-free Gauss–Jordan, or for bigger matrices a multimodular rref
+    with an exact check (FLINT, ``fmpz_mat_rref``); no rational arithmetic."""
+    m = len(ints)
+    flat = [0] * (n * m)
+    for i, r in enumerate(ints):
+        for j, v in r.items():
+            flat[j * m + i] = v
+    R, _, rank = flint.fmpz_mat(n, m, flat).rref()
+    pivots, j = [], 0
+    for i in range(int(rank)):  # pivots increase: one scan over the columns
+        while R[i, j] == 0:
+            j += 1
+        pivots.append(j)
+        j += 1
+    return pivots
+
+
+def exact_row_profile(rows) -> tuple[list[int], str]:
+    """(the earliest independent rows, the field) of a matrix of rationals
+    (rows of Fractions/ints) or of algebraic numbers (sympy expressions), in
+    one exact elimination: the pivot columns of the reduced row echelon form
+    of the transpose, i.e. row i is kept when it is independent of the rows
+    before it (the float greedy choice, :func:`independent_rows`, made exactly).
+
+    Over QQ each row is scaled to integers; a dense block goes to
+    python-flint's ``fmpz_mat.rref`` when installed, a sparse one (a big
+    mechanism block: at most two bodies' columns a row) to sympy's sparse
+    ``DomainMatrix.rref``, which does Gauss–Jordan on the nonzeros only, or,
+    when it is dense, clears denominators and eliminates fraction-free over
+    ZZ. An algebraic field always goes to sympy.
+
+    >>> from fractions import Fraction as F
+    >>> exact_row_profile([[1, 0], [F(1, 2), 0], [0, F(1, 3)]])
+    ([0, 2], 'QQ')
+    >>> import sympy
+    >>> exact_row_profile([[sympy.sqrt(3) / 2, 1], [F(3, 4), sympy.sqrt(3) / 2]])   # row 2 = √3/2 · row 1
+    ([0], 'QQ<sqrt(3)>')
+    """
+    if not rows or not rows[0]:
+        return [], "QQ"
+    n = len(rows[0])
+    ints, _ = _sparse_rows(rows)
+    if ints is not None:
+        nnz = sum(len(r) for r in ints)
+        flint = _flint()
+        if flint is not None and len(rows) * n >= FLINT_MIN_ENTRIES and nnz >= FLINT_DENSITY * len(rows) * n:
+            return _flint_pivots(flint, ints, n), "QQ"
+    dm = _domain_matrix(rows, transpose=True, ints=ints)
+    _, pivots = dm.rref()
+    return sorted(int(p) for p in pivots), ("QQ" if ints is not None else str(dm.domain))
 
 
 def exact_rank(rows) -> int:
@@ -515,9 +625,7 @@ def exact_rank(rows) -> int:
     >>> exact_rank([[sympy.sqrt(2), 1], [2, sympy.sqrt(2)]])   # row 2 = √2 · row 1
     1
     """
-    if not rows or not rows[0]:
-        return 0
-    return int(_domain_matrix(rows).rank())
+    return len(exact_row_profile(rows)[0])
 
 
 def exact_field(rows) -> str:
@@ -530,14 +638,11 @@ def exact_field(rows) -> str:
     """
     if not rows or not rows[0]:
         return "QQ"
+    if _sparse_rows(rows)[0] is not None:
+        return "QQ"
     return str(_domain_matrix(rows).domain)
 
 
 def exact_independent_rows(rows) -> list[int]:
-    """The earliest independent rows, exactly: the pivot columns of the reduced
-    row echelon form of the transpose."""
-    if not rows or not rows[0]:
-        return []
-    dm = _domain_matrix(rows).transpose()
-    _, pivots = dm.rref()
-    return sorted(int(p) for p in pivots)
+    """The earliest independent rows, exactly (:func:`exact_row_profile`)."""
+    return exact_row_profile(rows)[0]

@@ -43,8 +43,8 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, doubt_threshold, exact_field,
-                             exact_independent_rows, factor_rows, numeric_rank, written_step)
+from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, doubt_threshold,
+                             exact_row_profile, factor_rows, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.motions import Motion, free_motions
 from mobility.mechanism.second_order import SecondOrder, block_second_order
@@ -542,10 +542,10 @@ def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None):
     r = info.rank
     if exact:
         Aq = system.block_matrix(block, exact=True)
-        keep = exact_independent_rows(Aq)  # one exact elimination: the pivots give the rank too
+        keep, field = exact_row_profile(Aq)  # one exact elimination: the pivots give the rank too
         r = len(keep)
         if fields is not None:
-            fields.add(exact_field(Aq))
+            fields.add(field)
         info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
         fac = factor_rows(A, info.tol, keep=keep)
     else:

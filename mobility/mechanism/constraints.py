@@ -23,7 +23,6 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
 
 from typing import TYPE_CHECKING
 
@@ -250,16 +249,14 @@ class ConstraintSystem:
     def block_matrix(self, block: Block, exact: bool = False):
         """The dense Jacobian of one block with its root held still: rows
         ``block.rows``, columns ``block.bodies``. Exact: a list of rows of
-        Fractions."""
+        Fractions (or sympy algebraic numbers; the zeros as the int 0)."""
         d = self.d
         col = {b: k for k, b in enumerate(block.bodies)}
-        out: Any
         if exact:
-            out = [[Fraction(0)] * (d * len(block.bodies)) for _ in block.rows]
-        else:
-            out = np.zeros((len(block.rows), d * len(block.bodies)))
+            return [self._exact_row(r, col, d * len(block.bodies)) for r in block.rows]
+        out = np.zeros((len(block.rows), d * len(block.bodies)))
         for i, r in enumerate(block.rows):
-            for first, second, w in self.row_terms(r, exact):
+            for first, second, w in self.row_terms(r):
                 for body, sign in ((second, 1), (first, -1)):
                     k = col.get(body)
                     if k is None:
@@ -267,6 +264,25 @@ class ConstraintSystem:
                     for e in range(d):
                         out[i][d * k + e] += sign * w[e]
         return out
+
+    def _exact_row(self, r: int, col: dict, n: int) -> list:
+        """Row r of a block's exact Jacobian (``col``: the block's body -> column
+        index). Built without arithmetic where a cell has one term (every row
+        but a coupling's): the wrench's own Fractions, negated for the first
+        body; far fewer new objects than summing into Fraction zeros."""
+        d = self.d
+        row: list = [0] * n
+        for first, second, w in self.row_terms(r, True):
+            for body, sign in ((second, 1), (first, -1)):
+                k = col.get(body)
+                if k is None:
+                    continue
+                for e, x in enumerate(w):
+                    if x:
+                        c = d * k + e
+                        v = x if sign > 0 else -x
+                        row[c] = v if row[c] == 0 else row[c] + v
+        return row
 
     # -- structure ----------------------------------------------------------
     def body_graph(self) -> "nx.Graph":
