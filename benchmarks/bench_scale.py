@@ -149,15 +149,38 @@ def bench_trees(repeat):
 
 
 def bench_exact(sizes, repeat):
-    analyze(comb_model(2), exact=True)  # sympy's import out of the timing
+    """--exact against the float analysis of the same model (one BLAS thread),
+    with the exact elimination of every block alone, by the route ``auto``
+    picks and without python-flint (MOBILITY_FLINT=0: the pure-Python/sympy
+    fallback)."""
+    from mobility import linalg
+
+    analyze(comb_model(2), exact=True)  # sympy's and flint's imports out of the timing
+    linalg.exact_row_profile([[1, 2], [3, 4]])
     rows = []
     for name, gen, n in [("comb", comb_model, k) for k in sizes] + [("chain", chain_model, k) for k in sizes]:
         m = gen(n)
-        tf, rf = cpu(lambda: analyze(m), repeat)
-        te, re_ = cpu(lambda: analyze(m, exact=True), 1)
-        assert re_.rank == rf.rank and re_.exact["agrees"]
-        rows.append([f"{name} {n}", f"{tf:.2f}", f"{te:.2f}", f"{te / tf:.1f}×"])
-    table("--exact against the float analysis", ["model", "float (s)", "exact (s)", "ratio"], rows)
+        s = build_system(m)
+        blocks, _, _ = s.blocks()
+        exact_rows = [s.exact_block_rows(b) for b in blocks]
+        with one_thread():
+            tf, rf = cpu(lambda: analyze(m), repeat)
+            te, re_ = cpu(lambda: analyze(m, exact=True), repeat)
+            tx, _ = cpu(lambda: [linalg.exact_row_profile(a) for a in exact_rows], repeat)
+            linalg.USE_FLINT = False
+            try:
+                tn, rn = cpu(lambda: analyze(m, exact=True), repeat)
+            finally:
+                linalg.USE_FLINT = True
+        assert re_.rank == rf.rank == rn.rank and re_.exact["agrees"]
+        assert [c.index for c in re_.dependent_constraints] == [c.index for c in rf.dependent_constraints]
+        big = max(blocks, key=lambda b: len(b.rows))
+        rows.append([f"{name} {n}", f"{len(blocks)} (largest {len(big.rows)} × {s.d * len(big.bodies)})",
+                     f"{tf:.2f}", f"{te:.2f}", f"{te / tf:.2f}×", f"{tx:.3f}", f"{tn:.2f}", f"{tn / tf:.2f}×"])
+        print("  exact", " | ".join(str(x) for x in rows[-1]), file=sys.stderr, flush=True)
+    table("--exact against the float analysis (one BLAS thread; every dependent equation named the same)",
+          ["model", "blocks", "float (s)", "exact (s)", "ratio", "exact elimination alone (s)",
+           "exact without flint (s)", "ratio without flint"], rows)
 
 
 def bench_output(n):
@@ -240,7 +263,7 @@ def main(argv=None):
         elif name == "trees":
             bench_trees(1)
         elif name == "exact":
-            bench_exact([10, 20] if q else [25, 50], 1)
+            bench_exact([10, 20] if q else [25, 50, 100, 200], a.repeat)
         elif name == "output":
             bench_output(100 if q else 400)
         elif name == "startup":

@@ -62,7 +62,7 @@ import numpy as np
 
 __all__ = ["cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
-           "exact_rank", "exact_field", "exact_independent_rows", "exact_row_profile", "EXACT_BACKEND", "orthonormal_complement", "canonical_basis",
+           "exact_rank", "exact_field", "exact_independent_rows", "exact_row_profile", "USE_FLINT", "DENSE", "orthonormal_complement", "canonical_basis",
            "RowFactorization", "factor_rows", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
 
 RTOL = 1e-9
@@ -486,22 +486,22 @@ def factor_rows(A, tol: float, keep: list | None = None) -> RowFactorization:
     return RowFactorization(keep, dependent, C, S, _complement(Q, n))
 
 
-#: Exact elimination backend: ``"auto"`` (python-flint for dense rational
-#: blocks when installed, sympy's sparse ``DomainMatrix`` otherwise), or
-#: ``"sympy"`` (never flint: the pure-sympy fallback; the environment variable
-#: ``MOBILITY_EXACT=sympy`` sets it too).
-EXACT_BACKEND = "auto"
-#: A rational block goes to flint's dense fraction-free/multimodular rref when at
-#: least this fraction of its entries is nonzero (and it has at least
-#: :data:`FLINT_MIN_ENTRIES` entries); sparser blocks stay with sympy's sparse
-#: Gauss–Jordan, which never touches the zeros (measured, docs/performance.md).
-FLINT_DENSITY = 0.25
-FLINT_MIN_ENTRIES = 0
+#: python-flint for dense rational blocks when it is installed; False (or the
+#: environment variable ``MOBILITY_FLINT=0``) forces the pure-Python/sympy
+#: routes (the fallback, tested).
+USE_FLINT = True
+#: A rational block counts as dense (flint's ``fmpz_mat.rref``, or sympy's
+#: fraction-free ``DomainMatrix.rref`` without flint) when at least this
+#: fraction of its entries is nonzero; a sparser one (every big mechanism
+#: block: a row touches at most two bodies' columns) goes to the sparse
+#: fraction-free greedy elimination (:func:`_sparse_pivots`). Measured in
+#: docs/performance.md.
+DENSE = 0.25
 
 
 def _flint():
-    """The python-flint module, or None (absent, or the sympy backend chosen)."""
-    if EXACT_BACKEND == "sympy" or os.environ.get("MOBILITY_EXACT", "").strip().lower() == "sympy":
+    """The python-flint module, or None (absent, or switched off)."""
+    if not USE_FLINT or os.environ.get("MOBILITY_FLINT", "").strip() == "0":
         return None
     try:
         import flint
@@ -510,60 +510,105 @@ def _flint():
     return flint
 
 
-def _sparse_rows(rows):
-    """(integer rows, None) when every entry is rational, each row a dict
-    ``{column: int}`` of its nonzeros scaled by the lcm of its denominators
-    (a nonzero factor per row: the same row dependencies, no fractions left);
-    else (None, rows) when some entry is an algebraic number (a sympy expression)."""
+def _nonzeros(rows) -> tuple[list[dict], int]:
+    """(each row as ``{column: value}`` of its nonzeros, the number of
+    columns) from dense rows (sequences) or sparse ones (dicts)."""
+    out, n = [], 0
+    for r in rows:
+        if isinstance(r, dict):
+            d = {j: x for j, x in r.items() if not isinstance(x, (int, Fraction)) or x}
+            n = max(n, max(r, default=-1) + 1)
+        else:
+            d = {j: x for j, x in enumerate(r) if not isinstance(x, (int, Fraction)) or x}
+            n = max(n, len(r))
+        out.append(d)
+    return out, n
+
+
+def _integer_rows(nz: list[dict]) -> list[dict] | None:
+    """Each rational row scaled by the lcm of its denominators to integers
+    (a nonzero factor per row: the same dependencies among the rows), or None
+    when some entry is an algebraic number (a sympy expression)."""
     from math import lcm
 
     out = []
-    for r in rows:
-        nz = [(j, x) for j, x in enumerate(r) if not isinstance(x, (int, Fraction)) or x]
-        if not all(isinstance(x, (int, Fraction)) for _, x in nz):
-            return None, rows
-        den = lcm(*[x.denominator for _, x in nz]) if nz else 1
-        out.append({j: x.numerator * (den // x.denominator) for j, x in nz})
-    return out, None
+    for r in nz:
+        if not all(isinstance(x, (int, Fraction)) for x in r.values()):
+            return None
+        den = lcm(*[x.denominator for x in r.values()]) if r else 1
+        out.append({j: x.numerator * (den // x.denominator) for j, x in r.items()})
+    return out
 
 
-def _domain_matrix(rows, transpose: bool = False, ints=None):
-    """A sympy DomainMatrix (sparse) over QQ, or, when some entry is an
-    algebraic irrational (a sympy expression such as ``sqrt(2)/2``), over the
-    algebraic field QQ<θ> those entries generate (a primitive element θ; exact
-    arithmetic, no rounding). Built from the nonzeros only. ``transpose``:
-    the transpose (row i of ``rows`` is column i); ``ints``: the rows'
-    :func:`_sparse_rows`, when already made."""
-    from sympy import QQ
-    from sympy.polys.matrices import DomainMatrix
-    from sympy.polys.matrices.sdm import SDM
+def _sparse_pivots(ints: list[dict]) -> list[int]:
+    """The earliest independent rows of integer rows (dicts): each row in
+    order is reduced against the echelon rows kept so far, fraction-free
+    (``v ← (b_c/g)·v − (v_c/g)·b``, g = gcd, then v divided by the gcd of its
+    entries, so every stored row is the primitive integer multiple of the
+    reduced rational row: entries bounded by minors of the matrix, no
+    coefficient growth beyond them [Bareiss 1968; GVL §3.2]) and kept when
+    something is left: the float greedy of :func:`independent_rows`, exactly.
+    Row echelon, not reduced: a kept row is never touched again.
 
-    m, n = len(rows), (len(rows[0]) if rows else 0)
-    ints, algebraic = _sparse_rows(rows) if ints is None else (ints, None)
-    shape = (n, m) if transpose else (m, n)
-    if ints is not None:
-        d: dict = {}
-        for i, r in enumerate(ints):
-            for j, v in r.items():
-                if transpose:
-                    d.setdefault(j, {})[i] = QQ(v)
+    Fill-in: a row's pivot is its first column, so the columns are ordered by
+    the last row that uses them (a column still in use later comes later):
+    the comb's coupler columns go last and its crank rows never fill in
+    (comb of 801 cranks: 0.01 s against 0.8 s in the natural column order).
+    The column order changes the work, never the rows kept.
+
+    >>> _sparse_pivots([{0: 1, 1: 2}, {0: 2, 1: 4}, {1: 1}, {0: 3}])
+    [0, 2]
+    """
+    import heapq
+    from math import gcd
+
+    last: dict = {}
+    for i, r in enumerate(ints):
+        for c in r:
+            last[c] = i
+    pos = {c: k for k, c in enumerate(sorted(last, key=lambda c: (last[c], c)))}
+    basis: dict = {}  # pivot column -> its echelon row (all columns >= the pivot)
+    keep = []
+    for i, r in enumerate(ints):
+        v = {pos[c]: x for c, x in r.items()}
+        heap = list(v)
+        heapq.heapify(heap)
+        while heap:
+            c = heapq.heappop(heap)
+            x = v.get(c)
+            if x is None:
+                continue  # eliminated already
+            b = basis.get(c)
+            if b is None:  # the first nonzero is a new pivot: the row is independent
+                g = gcd(*v.values())
+                basis[c] = {k: y // g for k, y in v.items()} if g != 1 else v
+                keep.append(i)
+                break
+            g = gcd(b[c], x)
+            a, s = b[c] // g, x // g
+            if a != 1:
+                v = {k: a * y for k, y in v.items()}
+            for k, y in b.items():
+                old = v.get(k)
+                if old is None:
+                    v[k] = -s * y
+                    heapq.heappush(heap, k)
+                elif old != s * y:
+                    v[k] = old - s * y
                 else:
-                    d.setdefault(i, {})[j] = QQ(v)
-        return DomainMatrix.from_rep(SDM(d, shape, QQ))
-    import sympy
-
-    sym = [[sympy.Rational(x.numerator, x.denominator) if isinstance(x, (int, Fraction)) else sympy.sympify(x)
-            for x in r] for r in algebraic]
-    if transpose:
-        sym = [list(c) for c in zip(*sym)]
-    return DomainMatrix.from_list_sympy(*shape, sym, extension=True).to_sparse()
+                    del v[k]
+            if v:
+                g = gcd(*v.values())
+                if g != 1:
+                    v = {k: y // g for k, y in v.items()}
+    return keep
 
 
-def _flint_pivots(flint, ints, n):
-    """Pivot columns of the transpose (the earliest independent rows) of the
-    integer rows ``ints`` (dicts, n columns), with flint's ``fmpz_mat.rref``:
-    fraction-free Gauss–Jordan, or for bigger matrices a multimodular rref
-    with an exact check (FLINT, ``fmpz_mat_rref``); no rational arithmetic."""
+def _flint_pivots(flint, ints: list[dict], n: int) -> list[int]:
+    """The earliest independent rows of integer rows (dicts, n columns): the
+    pivot columns of the transpose's reduced row echelon form from
+    python-flint's ``fmpz_mat.rref`` (FLINT's fraction-free Gauss–Jordan,
+    multimodular for big matrices; C speed, no rationals)."""
     m = len(ints)
     flat = [0] * (n * m)
     for i, r in enumerate(ints):
@@ -579,19 +624,55 @@ def _flint_pivots(flint, ints, n):
     return pivots
 
 
-def exact_row_profile(rows) -> tuple[list[int], str]:
-    """(the earliest independent rows, the field) of a matrix of rationals
-    (rows of Fractions/ints) or of algebraic numbers (sympy expressions), in
-    one exact elimination: the pivot columns of the reduced row echelon form
-    of the transpose, i.e. row i is kept when it is independent of the rows
-    before it (the float greedy choice, :func:`independent_rows`, made exactly).
+def _domain_matrix(nz: list[dict], n: int, transpose: bool = False):
+    """A sympy DomainMatrix of the rows ``nz`` (dicts, n columns) over QQ, or,
+    when some entry is an algebraic irrational (a sympy expression such as
+    ``sqrt(2)/2``), over the algebraic field QQ<θ> those entries generate (a
+    primitive element θ; exact arithmetic, no rounding); sparse.
+    ``transpose``: the transpose (row i of ``nz`` is column i)."""
+    import sympy
+    from sympy import QQ
+    from sympy.polys.matrices import DomainMatrix
+    from sympy.polys.matrices.sdm import SDM
 
-    Over QQ each row is scaled to integers; a dense block goes to
-    python-flint's ``fmpz_mat.rref`` when installed, a sparse one (a big
-    mechanism block: at most two bodies' columns a row) to sympy's sparse
-    ``DomainMatrix.rref``, which does Gauss–Jordan on the nonzeros only, or,
-    when it is dense, clears denominators and eliminates fraction-free over
-    ZZ. An algebraic field always goes to sympy.
+    m = len(nz)
+    shape = (n, m) if transpose else (m, n)
+    ints = _integer_rows(nz)
+    if ints is not None:
+        d: dict = {}
+        for i, r in enumerate(ints):
+            for j, v in r.items():
+                a, b = (j, i) if transpose else (i, j)
+                d.setdefault(a, {})[b] = QQ(v)
+        return DomainMatrix.from_rep(SDM(d, shape, QQ))
+    sym = [[sympy.Integer(0)] * shape[1] for _ in range(shape[0])]
+    for i, r in enumerate(nz):
+        for j, x in r.items():
+            v = sympy.Rational(x.numerator, x.denominator) if isinstance(x, (int, Fraction)) else sympy.sympify(x)
+            if transpose:
+                sym[j][i] = v
+            else:
+                sym[i][j] = v
+    return DomainMatrix.from_list_sympy(*shape, sym, extension=True).to_sparse()
+
+
+def exact_row_profile(rows, method: str = "auto") -> tuple[list[int], str]:
+    """(the earliest independent rows, the field) of a matrix of rationals
+    (rows of Fractions/ints, dense sequences or ``{column: value}`` dicts) or
+    of algebraic numbers (sympy expressions), from one exact elimination: row
+    i is kept when it is independent of the rows before it (the float greedy
+    choice of :func:`independent_rows`, made exactly; the pivot columns of the
+    transpose's reduced echelon form).
+
+    ``method``: ``"auto"``, or one route forced (the tests compare them):
+
+    - ``"sparse"``: rational rows, fewer than :data:`DENSE` entries nonzero:
+      :func:`_sparse_pivots`, fraction-free over the integers on the nonzeros;
+    - ``"flint"``: dense rational rows with python-flint installed:
+      ``fmpz_mat.rref`` of the integer rows;
+    - ``"sympy"``: dense rational rows without flint, and every algebraic
+      field QQ<θ>: sympy's ``DomainMatrix.rref`` (which clears denominators and
+      eliminates fraction-free over ZZ when that pays).
 
     >>> from fractions import Fraction as F
     >>> exact_row_profile([[1, 0], [F(1, 2), 0], [0, F(1, 3)]])
@@ -600,16 +681,22 @@ def exact_row_profile(rows) -> tuple[list[int], str]:
     >>> exact_row_profile([[sympy.sqrt(3) / 2, 1], [F(3, 4), sympy.sqrt(3) / 2]])   # row 2 = √3/2 · row 1
     ([0], 'QQ<sqrt(3)>')
     """
-    if not rows or not rows[0]:
+    nz, n = _nonzeros(rows)
+    if not nz or not n:
         return [], "QQ"
-    n = len(rows[0])
-    ints, _ = _sparse_rows(rows)
-    if ints is not None:
-        nnz = sum(len(r) for r in ints)
+    ints = _integer_rows(nz)
+    if method == "auto":
         flint = _flint()
-        if flint is not None and len(rows) * n >= FLINT_MIN_ENTRIES and nnz >= FLINT_DENSITY * len(rows) * n:
-            return _flint_pivots(flint, ints, n), "QQ"
-    dm = _domain_matrix(rows, transpose=True, ints=ints)
+        dense = sum(len(r) for r in nz) >= DENSE * len(nz) * n
+        method = "sympy" if ints is None else "sparse" if not dense else "flint" if flint else "sympy"
+    if method == "sparse" and ints is not None:
+        return _sparse_pivots(ints), "QQ"
+    if method == "flint" and ints is not None:
+        import flint
+        return _flint_pivots(flint, ints, n), "QQ"
+    if method not in ("sparse", "flint", "sympy"):
+        raise ValueError(f"unknown exact method {method!r}")
+    dm = _domain_matrix(nz, n, transpose=True)
     _, pivots = dm.rref()
     return sorted(int(p) for p in pivots), ("QQ" if ints is not None else str(dm.domain))
 
@@ -636,11 +723,10 @@ def exact_field(rows) -> str:
     >>> exact_field([[1, sympy.sqrt(3) / 2]])
     'QQ<sqrt(3)>'
     """
-    if not rows or not rows[0]:
+    nz, n = _nonzeros(rows)
+    if not nz or not n or _integer_rows(nz) is not None:
         return "QQ"
-    if _sparse_rows(rows)[0] is not None:
-        return "QQ"
-    return str(_domain_matrix(rows).domain)
+    return str(_domain_matrix(nz, n).domain)
 
 
 def exact_independent_rows(rows) -> list[int]:

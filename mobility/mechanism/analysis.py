@@ -541,7 +541,7 @@ def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None):
     info = float_info = numeric_rank(A, rtol, small_kept=doubt)
     r = info.rank
     if exact:
-        Aq = system.block_matrix(block, exact=True)
+        Aq = system.exact_block_rows(block)  # sparse: {column: Fraction} a row
         keep, field = exact_row_profile(Aq)  # one exact elimination: the pivots give the rank too
         r = len(keep)
         if fields is not None:

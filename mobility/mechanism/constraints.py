@@ -253,7 +253,14 @@ class ConstraintSystem:
         d = self.d
         col = {b: k for k, b in enumerate(block.bodies)}
         if exact:
-            return [self._exact_row(r, col, d * len(block.bodies)) for r in block.rows]
+            n = d * len(block.bodies)
+            rows = []
+            for row in self.exact_block_rows(block):
+                dense: list = [0] * n
+                for c, x in row.items():
+                    dense[c] = x
+                rows.append(dense)
+            return rows
         out = np.zeros((len(block.rows), d * len(block.bodies)))
         for i, r in enumerate(block.rows):
             for first, second, w in self.row_terms(r):
@@ -265,24 +272,30 @@ class ConstraintSystem:
                         out[i][d * k + e] += sign * w[e]
         return out
 
-    def _exact_row(self, r: int, col: dict, n: int) -> list:
-        """Row r of a block's exact Jacobian (``col``: the block's body -> column
-        index). Built without arithmetic where a cell has one term (every row
-        but a coupling's): the wrench's own Fractions, negated for the first
-        body; far fewer new objects than summing into Fraction zeros."""
+    def exact_block_rows(self, block: Block) -> list[dict]:
+        """The exact Jacobian of one block (:meth:`block_matrix`), sparse: each
+        row as ``{column: value}`` of its nonzeros (Fractions, or sympy
+        algebraic numbers). Built without arithmetic where a cell has one term
+        (every row but a coupling's): the wrench's own Fractions, negated for
+        the first body (a big block's dense rows of Fraction sums cost more
+        than its exact elimination)."""
         d = self.d
-        row: list = [0] * n
-        for first, second, w in self.row_terms(r, True):
-            for body, sign in ((second, 1), (first, -1)):
-                k = col.get(body)
-                if k is None:
-                    continue
-                for e, x in enumerate(w):
-                    if x:
-                        c = d * k + e
-                        v = x if sign > 0 else -x
-                        row[c] = v if row[c] == 0 else row[c] + v
-        return row
+        col = {b: k for k, b in enumerate(block.bodies)}
+        out = []
+        for r in block.rows:
+            row: dict = {}
+            for first, second, w in self.row_terms(r, True):
+                for body, sign in ((second, 1), (first, -1)):
+                    k = col.get(body)
+                    if k is None:
+                        continue
+                    for e, x in enumerate(w):
+                        if x:
+                            c = d * k + e
+                            v = x if sign > 0 else -x
+                            row[c] = row[c] + v if c in row else v
+            out.append({c: x for c, x in row.items() if x})
+        return out
 
     # -- structure ----------------------------------------------------------
     def body_graph(self) -> "nx.Graph":
