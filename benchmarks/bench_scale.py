@@ -30,7 +30,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.generators import (chain_model, comb_model, sphere_grasp_model,  # noqa: E402
+from benchmarks.generators import (chain_model, comb_model, net_model, sphere_grasp_model,  # noqa: E402
                                    tree_model)
 from mobility.mechanism.analysis import analyze  # noqa: E402
 from mobility.mechanism.constraints import build_system  # noqa: E402
@@ -156,7 +156,8 @@ def bench_exact(sizes, repeat):
     from mobility import linalg
 
     analyze(comb_model(2), exact=True)  # sympy's and flint's imports out of the timing
-    linalg.exact_row_profile([[1, 2], [3, 4]])
+    for method in ("sparse", "flint", "sympy") if linalg._flint() else ("sparse", "sympy"):
+        linalg.exact_row_profile([[1, 2], [3, 4]], method=method)
     rows = []
     for name, gen, n in [("comb", comb_model, k) for k in sizes] + [("chain", chain_model, k) for k in sizes]:
         m = gen(n)
@@ -181,6 +182,36 @@ def bench_exact(sizes, repeat):
     table("--exact against the float analysis (one BLAS thread; every dependent equation named the same)",
           ["model", "blocks", "float (s)", "exact (s)", "ratio", "exact elimination alone (s)",
            "exact without flint (s)", "ratio without flint"], rows)
+    # The routes of the exact elimination on one block that fills in (a net of four-bars,
+    # 3-decimal geometry): the sparse fraction-free greedy, flint's dense rref, sympy's rref.
+    flint = linalg._flint()
+    rows = []
+    for k in ([6, 8] if max(sizes) < 50 else [8, 12, 16]):
+        m = net_model(k)
+        s = build_system(m)
+        blocks, _, _ = s.blocks()
+        big = max(blocks, key=lambda b: len(b.rows))
+        A = s.exact_block_rows(big)
+        with one_thread():
+            tf, rf = cpu(lambda: analyze(m), 1)
+            te, re_ = cpu(lambda: analyze(m, exact=True), 1)
+        assert re_.rank == rf.rank
+        ts, keep = cpu(lambda: linalg.exact_row_profile(A, method="sparse"), repeat)
+        tl = tq = "(not run)"
+        if flint is not None:
+            t, (kl, _) = cpu(lambda: linalg.exact_row_profile(A, method="flint"), 1)
+            assert kl == keep[0]
+            tl = f"{t:.2f}"
+        if k <= 12:  # sympy's sparse Gauss-Jordan over QQ: 190 s at k = 16
+            t, (kq, _) = cpu(lambda: linalg.exact_row_profile(A, method="sympy"), 1)
+            assert kq == keep[0]
+            tq = f"{t:.2f}"
+        rows.append([f"net {k}", f"{len(A)} × {s.d * len(big.bodies)}", f"{tf:.2f}", f"{te:.2f}",
+                     f"{te / tf:.2f}×", f"{ts:.3f}", tl, tq])
+        print("  exact", " | ".join(str(x) for x in rows[-1]), file=sys.stderr, flush=True)
+    table("--exact routes on a block that fills in (net of k × k bodies, 3-decimal points)",
+          ["model", "block", "float (s)", "exact (s)", "ratio", "sparse fraction-free (s)",
+           "flint fmpz_mat.rref (s)", "sympy DomainMatrix.rref (s)"], rows)
 
 
 def bench_output(n):

@@ -11,6 +11,10 @@ measured apart from the analysis.
   its own base body, the bases joined in series by revolutes with axes along x
   (across the four-bars'). Mobility 2N, dependent 3N, 2N blocks (N four-bars,
   N single revolutes): 25 N rows × 24 N columns.
+- :func:`net_model` — planar: a k × k net of bodies, each pinned to its right
+  and upper neighbours at 3-decimal points off the cell centres, one body
+  pinned to ground: one big block (2·2k(k − 1) rows × 3k² columns) whose
+  elimination fills in, unlike the comb's (the stress case of ``--exact``).
 - :func:`ladder` — planar: N cells stacked, each a rung carried on the rung
   below by ``uprights`` parallel uprights of equal length (2 uprights: a
   parallelogram, 3: a double parallelogram with one dependent equation). Each
@@ -32,7 +36,7 @@ from __future__ import annotations
 import yaml
 
 __all__ = ["comb", "comb_model", "chain", "chain_model", "ladder", "ladder_model", "to_model",
-           "tree_model", "sphere_grasp", "sphere_grasp_model"]
+           "tree_model", "sphere_grasp", "sphere_grasp_model", "net_dict", "net_model"]
 
 
 def _R(name, a, b, point, axis=None):
@@ -164,3 +168,27 @@ def sphere_grasp(n: int, friction: float = 0.5) -> str:
 
 def sphere_grasp_model(n: int, friction: float = 0.5):
     return to_model(sphere_grasp_dict(n, friction))
+
+
+def net_dict(k: int, seed: int = 0) -> dict:
+    """A planar k × k net of bodies pinned to their right and upper neighbours."""
+    import random
+
+    rnd = random.Random(seed)
+
+    def off():
+        return round(rnd.uniform(-0.3, 0.3), 3)
+
+    bodies = ["ground"] + [f"b{i}_{j}" for i in range(k) for j in range(k)]
+    joints = [_R("G", "ground", "b0_0", (0, 0))]
+    for i in range(k):
+        for j in range(k):
+            for di, dj in ((1, 0), (0, 1)):
+                if i + di < k and j + dj < k:
+                    joints.append(_R(f"J{i}_{j}_{di}", f"b{i}_{j}", f"b{i + di}_{j + dj}",
+                                     (i + di / 2 + off(), j + dj / 2 + off())))
+    return {"name": f"net {k}", "space": "planar", "bodies": bodies, "joints": joints}
+
+
+def net_model(k: int, seed: int = 0):
+    return to_model(net_dict(k, seed))

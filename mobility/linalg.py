@@ -62,7 +62,7 @@ import numpy as np
 
 __all__ = ["cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "null_space", "independent_rows",
-           "exact_rank", "exact_field", "exact_independent_rows", "exact_row_profile", "USE_FLINT", "DENSE", "orthonormal_complement", "canonical_basis",
+           "exact_rank", "exact_field", "exact_independent_rows", "exact_row_profile", "USE_FLINT", "DENSE", "SMALL_BLOCK", "orthonormal_complement", "canonical_basis",
            "RowFactorization", "factor_rows", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
 
 RTOL = 1e-9
@@ -495,8 +495,10 @@ USE_FLINT = True
 #: fraction of its entries is nonzero; a sparser one (every big mechanism
 #: block: a row touches at most two bodies' columns) goes to the sparse
 #: fraction-free greedy elimination (:func:`_sparse_pivots`). Measured in
-#: docs/performance.md.
+#: docs/performance.md. Blocks of fewer than :data:`SMALL_BLOCK` entries
+#: always take the sparse route (microseconds; nothing to import).
 DENSE = 0.25
+SMALL_BLOCK = 1000
 
 
 def _flint():
@@ -666,8 +668,9 @@ def exact_row_profile(rows, method: str = "auto") -> tuple[list[int], str]:
 
     ``method``: ``"auto"``, or one route forced (the tests compare them):
 
-    - ``"sparse"``: rational rows, fewer than :data:`DENSE` entries nonzero:
-      :func:`_sparse_pivots`, fraction-free over the integers on the nonzeros;
+    - ``"sparse"``: rational rows, fewer than :data:`DENSE` entries nonzero or
+      a small block: :func:`_sparse_pivots`, fraction-free over the integers
+      on the nonzeros;
     - ``"flint"``: dense rational rows with python-flint installed:
       ``fmpz_mat.rref`` of the integer rows;
     - ``"sympy"``: dense rational rows without flint, and every algebraic
@@ -687,7 +690,8 @@ def exact_row_profile(rows, method: str = "auto") -> tuple[list[int], str]:
     ints = _integer_rows(nz)
     if method == "auto":
         flint = _flint()
-        dense = sum(len(r) for r in nz) >= DENSE * len(nz) * n
+        size = len(nz) * n
+        dense = size >= SMALL_BLOCK and sum(len(r) for r in nz) >= DENSE * size
         method = "sympy" if ints is None else "sparse" if not dense else "flint" if flint else "sympy"
     if method == "sparse" and ints is not None:
         return _sparse_pivots(ints), "QQ"

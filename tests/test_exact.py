@@ -18,7 +18,7 @@ from hypothesis import given, settings, strategies as st
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.generators import chain_model, comb_model, to_model  # noqa: E402
+from benchmarks.generators import chain_model, comb_model, net_model  # noqa: E402
 from mobility import linalg  # noqa: E402
 from mobility.linalg import exact_row_profile, independent_rows, numeric_rank  # noqa: E402
 from mobility.mechanism.analysis import analyze  # noqa: E402
@@ -69,19 +69,22 @@ def test_every_route_keeps_the_rows_the_definition_keeps(rows):
     assert exact_row_profile(sparse, method="sparse")[0] == want
 
 
-def test_known_rank_construction_with_big_coefficients():
-    # A = B·C with B (m×r), C (r×n) of 3-decimal rationals: rank r exactly; rows
-    # r..m-1 are combinations of rows 0..r-1 (B's first r rows are made the identity
-    # times a scale), so the kept rows are 0..r-1.
-    rnd = random.Random(3)
-    m, n, r = 40, 30, 22
+def known_rank(m, n, r, seed):
+    """A = B·C with C (r×n) of 3-decimal rationals and B's first r rows 7/3 times
+    the identity, its other rows 3-decimal: rank r exactly, and rows r..m-1 are
+    combinations of rows 0..r-1, so the kept rows are 0..r-1."""
+    rnd = random.Random(seed)
     dec = lambda: F(rnd.randint(-999, 999), 1000)  # noqa: E731
     C = [[dec() for _ in range(n)] for _ in range(r)]
     B = [[F(7, 3) if i == k else F(0) for k in range(r)] for i in range(r)]
     B += [[dec() for _ in range(r)] for _ in range(m - r)]
-    A = [[sum((b[k] * C[k][j] for k in range(r)), F(0)) for j in range(n)] for b in B]
+    return [[sum((b[k] * C[k][j] for k in range(r)), F(0)) for j in range(n)] for b in B]
+
+
+def test_known_rank_construction_with_big_coefficients():
+    A = known_rank(40, 30, 22, 3)
     for method in METHODS:
-        assert exact_row_profile(A, method=method) == (list(range(r)), "QQ"), method
+        assert exact_row_profile(A, method=method) == (list(range(22)), "QQ"), method
 
 
 def hilbert(n):
@@ -118,40 +121,30 @@ def test_algebraic_field():
 
 
 def test_fallback_without_flint_gives_the_same_answers(monkeypatch):
-    rnd = random.Random(5)
-    dense = [[F(rnd.randint(-9, 9), rnd.randint(1, 4)) for _ in range(12)] for _ in range(8)]
-    dense += [[a - b for a, b in zip(dense[1], dense[6])], [F(0)] * 12]
-    assert linalg._flint() is not None or "flint" not in METHODS
+    # A dense block (1200 entries, all nonzero) goes to flint when it is installed and
+    # to sympy's DomainMatrix without it; a sparse one to the fraction-free greedy.
+    dense = known_rank(40, 30, 25, 7)
+    routes = []
+    for name in ("_flint_pivots", "_sparse_pivots", "_domain_matrix"):
+        real = getattr(linalg, name)
+        monkeypatch.setattr(linalg, name, lambda *a, _real=real, _name=name, **k: routes.append(_name) or _real(*a, **k))
+    assert exact_row_profile(dense) == (list(range(25)), "QQ")
+    assert routes == (["_flint_pivots"] if "flint" in METHODS else ["_domain_matrix"])
     monkeypatch.setattr(linalg, "USE_FLINT", False)
     assert linalg._flint() is None
-    assert exact_row_profile(dense) == (kept_by_definition(dense), "QQ")
-    m = comb_model(12)
-    r = analyze(m, exact=True)
-    assert (r.dependent, r.mobility, r.exact["agrees"]) == (11, 1, True)
+    routes.clear()
+    assert exact_row_profile(dense) == (list(range(25)), "QQ")
+    assert routes == ["_domain_matrix"]
+    routes.clear()
+    r = analyze(comb_model(40), exact=True)  # one sparse block of 164 x 126
+    assert (r.dependent, r.mobility, r.exact["agrees"]) == (39, 1, True)
+    assert routes == ["_sparse_pivots"]
     monkeypatch.setattr(linalg, "USE_FLINT", True)
     monkeypatch.setenv("MOBILITY_FLINT", "0")
     assert linalg._flint() is None
 
 
-def _grid(k, seed=0):
-    """A planar net of k × k bodies, each pinned to its right and upper
-    neighbour at 3-decimal points off the cell centres, one pinned to ground:
-    one big block whose elimination fills in (unlike the comb's)."""
-    rnd = random.Random(seed)
-    off = lambda: round(rnd.uniform(-0.3, 0.3), 3)  # noqa: E731
-    bodies = ["ground"] + [f"b{i}_{j}" for i in range(k) for j in range(k)]
-    joints = [{"name": "G", "type": "R", "bodies": ["ground", "b0_0"], "point": [0, 0]}]
-    for i in range(k):
-        for j in range(k):
-            for di, dj in ((1, 0), (0, 1)):
-                if i + di < k and j + dj < k:
-                    joints.append({"name": f"J{i}_{j}_{di}", "type": "R",
-                                   "bodies": [f"b{i}_{j}", f"b{i + di}_{j + dj}"],
-                                   "point": [i + di / 2 + off(), j + dj / 2 + off()]})
-    return to_model({"name": f"net {k}", "space": "planar", "bodies": bodies, "joints": joints})
-
-
-@pytest.mark.parametrize("model", [comb_model(30), chain_model(3), _grid(5)], ids=["comb", "chain", "net"])
+@pytest.mark.parametrize("model", [comb_model(30), chain_model(3), net_model(5)], ids=["comb", "chain", "net"])
 def test_mechanism_blocks_keep_the_float_greedy_rows(model):
     # Well-conditioned blocks (clear-cut SVD ranks): the exact kept rows of every block
     # are the float greedy's (independent_rows at the SVD threshold), and the analysis
