@@ -43,13 +43,18 @@ when ``σ ≤ max(SMALL_KEPT, √(mn)·δ) · σ_max``; a dropped σ is doubtful
 above ``ROUNDOFF · σ_max``. A rank with a doubtful value is *not clear-cut*;
 every later stage (second order, patterns, wording) uses the rank decided here.
 
-Exact: rank, pivots and null spaces over the rationals with sympy's
-``DomainMatrix`` (never ``Matrix.rank()``, which is orders of magnitude slower).
+Exact: rank and the earliest independent rows over the rationals
+(:func:`exact_row_profile`): a sparse fraction-free elimination of the rows in
+order, python-flint's ``fmpz_mat.rref`` for dense blocks when installed, and
+sympy's ``DomainMatrix`` over an algebraic field QQ<θ> or without flint (never
+``Matrix.rank()``, which is orders of magnitude slower).
 
 References
 ----------
 .. [GVL] G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §5.4
    (rank-deficient least squares, numerical rank), §5.2 (Gram–Schmidt).
+.. [Bareiss] E. H. Bareiss, "Sylvester's identity and multistep
+   integer-preserving Gaussian elimination", Math. Comp. 22 (1968) 565–578.
 """
 from __future__ import annotations
 
@@ -546,10 +551,11 @@ def _sparse_pivots(ints: list[dict]) -> list[int]:
     """The earliest independent rows of integer rows (dicts): each row in
     order is reduced against the echelon rows kept so far, fraction-free
     (``v ← (b_c/g)·v − (v_c/g)·b``, g = gcd, then v divided by the gcd of its
-    entries, so every stored row is the primitive integer multiple of the
-    reduced rational row: entries bounded by minors of the matrix, no
-    coefficient growth beyond them [Bareiss 1968; GVL §3.2]) and kept when
-    something is left: the float greedy of :func:`independent_rows`, exactly.
+    entries, so every row is the primitive integer multiple of its rational
+    reduction, a vector of ratios of minors by Cramer's rule: the integers do
+    not compound step after step, as in integer-preserving elimination
+    [Bareiss]) and kept when something is left: the float greedy of
+    :func:`independent_rows`, exactly.
     Row echelon, not reduced: a kept row is never touched again.
 
     Fill-in: a row's pivot is its first column, so the columns are ordered by
