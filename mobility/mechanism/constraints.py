@@ -112,7 +112,9 @@ def contact_rows(c, planar, c0=None, L=None, exact=False):
 
 def _exact_entry(x):
     """A Fraction, or a sympy algebraic number (inputs like ``sqrt(2)/2``)."""
-    if isinstance(x, (int, Fraction)):
+    if isinstance(x, Fraction):
+        return x  # Fraction(x) would build a copy
+    if isinstance(x, int):
         return Fraction(x)
     return x
 
