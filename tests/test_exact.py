@@ -129,7 +129,7 @@ def test_fallback_without_flint_gives_the_same_answers(monkeypatch):
         real = getattr(linalg, name)
         monkeypatch.setattr(linalg, name, lambda *a, _real=real, _name=name, **k: routes.append(_name) or _real(*a, **k))
     assert exact_row_profile(dense) == (list(range(25)), "QQ")
-    assert routes == (["_flint_pivots"] if "flint" in METHODS else ["_domain_matrix"])
+    assert routes == (["_flint_pivots"] if linalg._flint() is not None else ["_domain_matrix"])
     monkeypatch.setattr(linalg, "USE_FLINT", False)
     assert linalg._flint() is None
     routes.clear()
@@ -142,6 +142,10 @@ def test_fallback_without_flint_gives_the_same_answers(monkeypatch):
     monkeypatch.setattr(linalg, "USE_FLINT", True)
     monkeypatch.setenv("MOBILITY_FLINT", "0")
     assert linalg._flint() is None
+    monkeypatch.delenv("MOBILITY_FLINT")
+    monkeypatch.setitem(sys.modules, "flint", None)  # python-flint not installed: import fails
+    assert linalg._flint() is None
+    assert exact_row_profile(dense) == (list(range(25)), "QQ")
 
 
 @pytest.mark.parametrize("model", [comb_model(30), chain_model(3), net_model(5)], ids=["comb", "chain", "net"])
