@@ -43,9 +43,8 @@ from mobility import contact_models
 from mobility.mechanism.constraints import ConstraintRow, ConstraintSystem, build_system
 from mobility.mechanism.causes import causes_of, count_cause, near_pattern
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, doubt_threshold, exact_field,
-                             certified_rank, exact_independent_rows, factor_rows, norm_bounds, numeric_rank,
-                             written_step)
+from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, certified_rank, doubt_threshold,
+                             exact_row_profile, factor_rows, norm_bounds, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.motions import Motion, free_motions
 from mobility.mechanism.second_order import SecondOrder, block_second_order
@@ -577,22 +576,25 @@ def _factor_block(system, block, A, exact, rtol, notes, doubt, fields=None, bar=
     factorisation instead of two.
     Under ``exact``, the field of the exact rank is added to ``fields``. ``bar``
     (a :class:`_Bar`) counts the block's equations as they are factorised."""
-    if not exact and A.size >= CERTIFY_ENTRIES:
+    keep = None
+    if exact:
+        # one exact elimination of the sparse exact rows: the pivots give the rank too
+        keep, field = exact_row_profile(system.exact_block_rows(block))
+        if fields is not None:
+            fields.add(field)
+    if A.size >= CERTIFY_ENTRIES:
         lo, hi = norm_bounds(A)
         fac = factor_rows(A, rtol * hi, step=None if bar is None else bar.step)
         certified = certified_rank(fac, A.shape, rtol, lo, hi, small_kept=doubt)
-        if certified is not None:  # no SVD needed: the factorisation's bounds decide
+        if certified is not None and (keep is None or fac.keep == keep):
+            # no SVD needed: the factorisation's bounds decide (and agree with the exact rows)
             return certified.rank, fac, certified, certified
     elif bar is not None:
         bar.step(A.shape[0])
     info = float_info = numeric_rank(A, rtol, small_kept=doubt)
     r = info.rank
-    if exact:
-        Aq = system.block_matrix(block, exact=True)
-        keep = exact_independent_rows(Aq)  # one exact elimination: the pivots give the rank too
+    if keep is not None:
         r = len(keep)
-        if fields is not None:
-            fields.add(exact_field(Aq))
         info = numeric_rank(A, rtol, rank=r, svd=info.singular_values, small_kept=doubt)
         fac = factor_rows(A, info.tol, keep=keep)
     else:

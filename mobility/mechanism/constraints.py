@@ -23,7 +23,6 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
 
 from typing import TYPE_CHECKING
 
@@ -113,7 +112,9 @@ def contact_rows(c, planar, c0=None, L=None, exact=False):
 
 def _exact_entry(x):
     """A Fraction, or a sympy algebraic number (inputs like ``sqrt(2)/2``)."""
-    if isinstance(x, (int, Fraction)):
+    if isinstance(x, Fraction):
+        return x  # Fraction(x) would build a copy
+    if isinstance(x, int):
         return Fraction(x)
     return x
 
@@ -250,22 +251,52 @@ class ConstraintSystem:
     def block_matrix(self, block: Block, exact: bool = False):
         """The dense Jacobian of one block with its root held still: rows
         ``block.rows``, columns ``block.bodies``. Exact: a list of rows of
-        Fractions."""
+        Fractions (or sympy algebraic numbers; the zeros as the int 0)."""
         d = self.d
         col = {b: k for k, b in enumerate(block.bodies)}
-        out: Any
         if exact:
-            out = [[Fraction(0)] * (d * len(block.bodies)) for _ in block.rows]
-        else:
-            out = np.zeros((len(block.rows), d * len(block.bodies)))
+            n = d * len(block.bodies)
+            rows = []
+            for row in self.exact_block_rows(block):
+                dense: list = [0] * n
+                for c, x in row.items():
+                    dense[c] = x
+                rows.append(dense)
+            return rows
+        out = np.zeros((len(block.rows), d * len(block.bodies)))
         for i, r in enumerate(block.rows):
-            for first, second, w in self.row_terms(r, exact):
+            for first, second, w in self.row_terms(r):
                 for body, sign in ((second, 1), (first, -1)):
                     k = col.get(body)
                     if k is None:
                         continue
                     for e in range(d):
                         out[i][d * k + e] += sign * w[e]
+        return out
+
+    def exact_block_rows(self, block: Block) -> list[dict]:
+        """The exact Jacobian of one block (:meth:`block_matrix`), sparse: each
+        row as ``{column: value}`` of its nonzeros (Fractions, or sympy
+        algebraic numbers). Built without arithmetic where a cell has one term
+        (every row but a coupling's): the wrench's own Fractions, negated for
+        the first body (a big block's dense rows of Fraction sums cost more
+        than its exact elimination)."""
+        d = self.d
+        col = {b: k for k, b in enumerate(block.bodies)}
+        out = []
+        for r in block.rows:
+            row: dict = {}
+            for first, second, w in self.row_terms(r, True):
+                for body, sign in ((second, 1), (first, -1)):
+                    k = col.get(body)
+                    if k is None:
+                        continue
+                    for e, x in enumerate(w):
+                        if x:
+                            c = d * k + e
+                            v = x if sign > 0 else -x
+                            row[c] = row[c] + v if c in row else v
+            out.append({c: x for c, x in row.items() if x})
         return out
 
     # -- structure ----------------------------------------------------------
