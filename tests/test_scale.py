@@ -256,3 +256,15 @@ def test_progress_bar_counts_equations_then_dependencies(capsys, monkeypatch):
     assert f"mobility: equations:   0%|          | 0/{r.constraints}" in err
     # every equation factorised, then every dependency named: the bar ends full
     assert seen == {"steps": r.constraints + r.dependent, "more": r.dependent}
+
+
+def test_a_line_through_many_named_points_is_named_by_a_few():
+    """The ladder: each upright's two pins in every cell lie on one line (2N
+    named points); a dependency names six of them and how many more, and the
+    closed form holds (one dependency and one motion a cell)."""
+    n = 30
+    r = analyze(ladder_model(n))
+    assert (r.mobility, r.dependent, len(r.blocks)) == (n, n, n)
+    words = [w for dep in r.dependencies for _, _, w in dep.carried]
+    assert words and all(w.endswith(f"and {2 * n - 6} more") for w in words), words[:3]
+    assert "a force along the line through L1_0, U1_0, L2_0, U2_0, L3_0, U3_0 and 54 more" in words
