@@ -190,7 +190,14 @@ def bench_startup(repeat):
           [["mobility analyze four_bar_planar.yaml", f"{statistics.median(walls):.2f}", f"{numpy_only:.2f}"]])
 
 
-def bench_grasp(sizes):
+def bench_grasp(sizes, repeat=1):
+    """A unit sphere held by N hard fingers (generators.sphere_grasp): each analysis
+    of ``mobility grasp`` alone, the whole command (wall, JSON and text), and two
+    baselines of the same run: one dense SVD of G with its full null space (what
+    any N(G) basis costs) and, up to 64 contacts, the whole 6-D Qhull hull that ε
+    used to need."""
+    import tempfile
+    from mobility.grasp import analyze_grasp
     from mobility.grasp import closure as cl
     from mobility.grasp.blocks import normal_columns
     from mobility.grasp import quality as ql
@@ -198,26 +205,52 @@ def bench_grasp(sizes):
     from mobility.grasp.classes import grasp_classes
     from mobility.grasp.matrices import grasp_matrices
     from mobility.linalg import blas_threads
+    from benchmarks.generators import sphere_grasp
 
-    rows = []
+    rows, base = [], []
     for n in sizes:
         m = sphere_grasp_model(n)
         with blas_threads(0):
-            t_m, gm = cpu(lambda: grasp_matrices(m))
-            t_c, _ = cpu(lambda: grasp_classes(gm))
+            t_m, gm = cpu(lambda: grasp_matrices(m), repeat)
+            t_c, _ = cpu(lambda: grasp_classes(gm), repeat)
             Gs, Js = gm.dimensionless()
             bs, _ = se._blocks(gm, m, scaled=True)
             bw, _ = se._blocks(gm, m, scaled=False)
-            t_f, _ = cpu(lambda: cl.form_closure(normal_columns(Gs, bs)))
-            t_ffc, _ = cpu(lambda: cl.frictional_form_closure(Gs, bs, method="exact"))
-            t_fc, _ = cpu(lambda: cl.force_closure(Gs, Js, bs))
-            t_q, _ = cpu(lambda: ql.epsilon(gm.G, bw, norm="L1", edges=8, torque_scale=1.0))
-            t_all, _ = cpu(lambda: se.grasp_security(gm, m))
-        rows.append([n, f"{t_m + t_c:.2f}", f"{t_f:.3f}", f"{t_ffc:.3f}", f"{t_fc:.3f}", f"{t_q:.2f}",
-                     f"{t_all:.2f}"])
-    table("grasps: a sphere held by N hard fingers (CPU s, one BLAS thread)",
-          ["contacts", "matrices + classes", "form closure", "frictional form closure", "force closure",
-           "quality ε (L1, hull)", "security in all"], rows)
+            t_f, _ = cpu(lambda: cl.form_closure(normal_columns(Gs, bs)), repeat)
+            t_ffc, _ = cpu(lambda: (cl.frictional_form_closure(Gs, bs, method="exact"),
+                                    cl.frictional_form_closure(Gs, bs, method="linear")), repeat)
+            t_fc, _ = cpu(lambda: cl.force_closure(Gs, Js, bs), repeat)
+            t_q, e = cpu(lambda: (ql.epsilon(gm.G, bw, norm="L1", edges=8, torque_scale=1.0),
+                                  ql.sigma_min(gm.G, torque_scale=1.0)), repeat)
+            t_all, _ = cpu(lambda: analyze_grasp(m), repeat)
+            t_svd, _ = cpu(lambda: np.linalg.svd(Gs, full_matrices=True), max(repeat, 3))
+            t_hull = None
+            if n <= 64:
+                W = ql.primitive_wrenches(gm.G, bw, edges=8, torque_scale=1.0)
+                t_hull, _ = cpu(lambda: ql._qhull(W.T), repeat)
+        with tempfile.TemporaryDirectory() as tmp:
+            f = Path(tmp) / f"sphere{n}.yaml"
+            f.write_text(sphere_grasp(n))
+            walls, sizes_out = [], {}
+            for flag in ("--json", None):
+                t = time.perf_counter()
+                out = subprocess.run([sys.executable, "-m", "mobility", "grasp", str(f)] + ([flag] if flag else []),
+                                     capture_output=True, text=True, check=True).stdout
+                walls.append(time.perf_counter() - t)
+                sizes_out[flag or "text"] = (len(out.encode()), out.count("\n"))
+        rows.append([n, f"{t_m + t_c:.3f}", f"{t_f:.3f}", f"{t_ffc:.3f}", f"{t_fc:.3f}", f"{t_q:.3f}",
+                     f"{t_all:.2f}", f"{walls[0]:.2f}", f"{sizes_out['--json'][0] / 1e6:.2f} MB",
+                     f"{sizes_out['text'][1]} lines"])
+        base.append([n, f"{t_svd:.4f}", f"{(t_m + t_c) / t_svd:.0f}x" if t_svd > 0 else "-",
+                     "-" if t_hull is None else f"{t_hull:.2f}",
+                     "-" if t_hull is None else f"{t_q / t_hull:.2f}x", f"{e[0].epsilon:.6f}"])
+    table("grasps: a sphere held by N hard fingers (CPU s, one BLAS thread; target: each analysis < 1 s at 64)",
+          ["contacts", "matrices + classes", "form closure", "frictional form closure (exact + 8-edge)",
+           "force closure", "quality (ε L1 + σ_min)", "analyze_grasp in all", "`mobility grasp --json` wall",
+           "JSON", "text"], rows)
+    table("grasp baselines in the same run",
+          ["contacts", "one dense SVD of G (full V)", "matrices + classes / SVD",
+           "whole 6-D hull (Qhull, the old ε)", "ε now / whole hull", "ε L1"], base)
 
 
 def main(argv=None):
@@ -246,7 +279,7 @@ def main(argv=None):
         elif name == "startup":
             bench_startup(a.repeat)
         elif name == "grasp":
-            bench_grasp([16, 64] if q else [64, 256])
+            bench_grasp([16, 64] if q else [64, 256], 1 if q else a.repeat)
         else:
             p.error(f"unknown table {name}")
 

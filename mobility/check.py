@@ -150,7 +150,7 @@ def check_model(model: Model, exact: bool = False) -> CheckResult:
     if any(k in GRASP_KEYS for k in keys):
         from mobility.grasp import analyze_grasp
 
-        found.update(analyze_grasp(model).to_dict())
+        found.update(analyze_grasp(model).to_dict(detail=True))
     mismatches = []
     for k in keys:
         if k not in found:

@@ -81,6 +81,9 @@ def _parser() -> argparse.ArgumentParser:
     g = sub.add_parser("grasp", help="grasp matrices G, J, classes and closure")
     g.add_argument("file", metavar="FILE")
     g.add_argument("--json", action="store_true")
+    g.add_argument("--detail", action="store_true",
+                   help="every basis and matrix in full (default: those of more than 100,000 "
+                        "numbers left out of --json, repeated lines of the text grouped)")
 
     v = sub.add_parser("velocity", help="forward or inverse velocity kinematics of a grasp")
     v.add_argument("file", metavar="FILE")
@@ -328,9 +331,9 @@ def cmd_grasp(args) -> int:
     model = _load(args.file, args)
     result = analyze_grasp(model)
     if args.json:
-        _emit_json([result.to_dict()], False)
+        _emit_json([result.to_dict(detail=args.detail)], False)
     else:
-        print(grasp_text(result))
+        print(grasp_text(result, detail=args.detail))
     return EXIT_OK
 
 

@@ -69,9 +69,10 @@ MAX_INT_DIGITS = 400
 #: reports (a motion or a dependency per freedom) grow past tens of megabytes.
 MAX_BODIES = 10_000
 MAX_ITEMS = 20_000
-#: Contacts as written: a grasp's analysis (internal forces, closure LPs,
-#: their sentences) grows with the cube of their number (100: ~10 s).
-MAX_CONTACTS = 100
+#: Contacts as written: a grasp's analysis (internal forces, closure LPs, ε,
+#: their sentences) grows with about the cube of their number (256: ~3 s,
+#: 1,000: see docs/performance.md, well within the 60 s time limit).
+MAX_CONTACTS = 1000
 
 
 if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~8x faster

@@ -69,6 +69,9 @@ class GraspClass:
     labels: tuple
     words: tuple
     rank: RankInfo
+    #: graspable: when the basis is pairwise squeezes, the two contacts of each
+    #: (``to_dict`` key ``pairs``), else empty.
+    pairs: tuple = ()
 
     @property
     def dimension(self) -> int:
@@ -76,12 +79,15 @@ class GraspClass:
 
     def to_dict(self) -> dict:
         gap = self.rank.gap
-        return {"present": self.present, "subspace": SUBSPACE[self.name],
-                "meaning": MEANING[self.name], "dimension": self.dimension,
-                "labels": list(self.labels), "basis": self.basis.T.tolist(),
-                "words": list(self.words),
-                "rank": self.rank.rank, "gap": None if not np.isfinite(gap) else gap,
-                "clear": self.rank.clear}
+        d = {"present": self.present, "subspace": SUBSPACE[self.name],
+             "meaning": MEANING[self.name], "dimension": self.dimension,
+             "labels": list(self.labels), "basis": self.basis.T.tolist(),
+             "words": list(self.words),
+             "rank": self.rank.rank, "gap": None if not np.isfinite(gap) else gap,
+             "clear": self.rank.clear}
+        if self.pairs:
+            d["pairs"] = [list(p) for p in self.pairs]
+        return d
 
 
 @dataclass(frozen=True, eq=False)
@@ -143,9 +149,10 @@ def world_basis(basis_s: np.ndarray, to_world: np.ndarray) -> np.ndarray:
 
 def terms(vec, labels, digits=3) -> str:
     """``J1 = 1, J2 = -0.5`` for the nonzero entries."""
+    vec = np.asarray(vec, dtype=float)
     big = float(np.abs(vec).max()) if vec.size else 0.0
-    parts = [f"{lab} = {format_number(x, digits)}" for lab, x in zip(labels, vec)
-             if abs(x) > 1e-9 * max(big, 1e-300)]
+    parts = [f"{labels[i]} = {format_number(vec[i], digits)}"
+             for i in np.flatnonzero(np.abs(vec) > 1e-9 * max(big, 1e-300))]
     return ", ".join(parts) if parts else "0"
 
 
@@ -165,55 +172,130 @@ def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
     return tuple(out)
 
 
-def _pairwise_squeezes(gm: GraspMatrices, B) -> np.ndarray:
-    """N(G) in the natural basis of pairwise squezes when they span it: for each
-    pair of contacts, equal and opposite forces along the line through their
-    points, pushing both (kept when both contacts transmit that force and it
-    exerts no net wrench). Otherwise B unchanged."""
-    k = B.shape[1]
+#: Work budget (floating-point operations) of the search for pairwise squeezes: a
+#: grasp whose pairs are mostly dependent (thousands of contacts, few of them
+#: spanning) keeps the plain basis instead of searching for minutes.
+SQUEEZE_FLOPS = 4e10
+_SQUEEZE_TOL = 1e-9     # a candidate is independent when its residual exceeds this (world units)
+
+
+def _squeeze_rows(gm: GraspMatrices):
+    """Per contact i, the candidates (i, j > i) of :func:`_pairwise_squeezes` in file
+    order, vectorised over j: yields ``(i, js, lam_i, lam_j)`` with ``lam_i`` (b × 3)
+    the components along (n, t, o) at contact i (0 where it transmits none) and
+    ``lam_j`` those at the contacts ``js``; only the pairs whose squeeze the
+    contacts transmit and that exert no net wrench."""
+    n = gm.n_c
+    comp = gm.component_of
+    suffix = [lab.split(".")[-1] for lab in gm.component_labels]
+    col = np.full((n, 3), -1, dtype=int)        # G's column of (n, t, o) at each contact, or -1
+    for m_, (c, nm) in enumerate(zip(comp, suffix)):
+        if nm in ("n", "t", "o"):
+            col[c, "nto".index(nm)] = m_
+    kept = col >= 0
+    Gc = np.where(kept[:, None, :], gm.G[:, np.maximum(col, 0)].transpose(1, 0, 2), 0.0)  # (n, 6, 3)
+    R = gm.frames                                                                          # (n, 3, 3)
+    pts = gm.points
+    tiny = 1e-9 * max(gm.length, 1e-300)
+    gmax = 1e-9 * max(1.0, float(np.abs(gm.G).max()) if gm.G.size else 1.0)
+    for i in range(n - 1):
+        js = np.arange(i + 1, n)
+        u = pts[js] - pts[i]
+        nu = np.linalg.norm(u, axis=1)
+        far = nu > tiny
+        js, u = js[far], u[far] / nu[far, None]
+        loc_i = u @ R[i]                                   # Rᵢᵀ u, one row a pair
+        loc_j = -np.einsum("bk,bkl->bl", u, R[js])         # Rⱼᵀ (−u)
+        miss_i = np.linalg.norm(np.where(kept[i], 0.0, loc_i), axis=1)
+        miss_j = np.linalg.norm(np.where(kept[js], 0.0, loc_j), axis=1)
+        lam_i = np.where(kept[i], loc_i, 0.0)
+        lam_j = np.where(kept[js], loc_j, 0.0)
+        wrench = lam_i @ Gc[i].T + np.einsum("bij,bj->bi", Gc[js], lam_j)
+        ok = (miss_i <= 1e-9) & (miss_j <= 1e-9) & (np.linalg.norm(wrench, axis=1) <= gmax)
+        if np.any(ok):
+            yield i, js[ok], lam_i[ok], lam_j[ok], col
+
+
+def _pairwise_squeezes(gm: GraspMatrices, k: int) -> tuple[np.ndarray, list] | None:
+    """N(G) (dimension k) in the natural basis of pairwise squeezes when they span
+    it: for each pair of contacts, equal and opposite forces along the line through
+    their points, pushing both (kept when both contacts transmit that force and it
+    exerts no net wrench), with the pairs (contact indices); None otherwise.
+
+    The pairs are taken greedily in file order ((c1, c2), (c1, c3), …, (c2, c3), …),
+    each kept when it is independent of those kept before: its residual after the
+    projection onto their span exceeds 1e-9 (the squeezes have unit forces). The
+    search runs one contact's pairs at a time, as one block: the block is projected
+    onto the kept squeezes' orthonormal basis (twice, for orthogonality), then one
+    Householder QR of the residuals accepts every pair up to the first dependent one
+    (its R diagonal is each pair's distance to the span of those before it), which is
+    dropped, and the rest of the block is taken up again. It stops as soon as k are
+    kept: for contacts in general position that is after the pairs of the first three
+    contacts (the stars of c1, c2 and c3, a Henneberg construction of the complete
+    framework), O(m·k·n) operations instead of a rank decision per pair.
+
+    Hard fingers only (every contact transmitting n, t, o): the squeezes are the bars
+    of the complete framework on the contact points, rigid exactly when the points
+    span 3-D (Asimow & Roth 1978); coplanar or collinear points have internal forces
+    out of the squeezes' span, so no search is made.
+    """
     if k == 0 or gm.G.shape[0] != 6 or gm.frames.shape[1:] != (3, 3):
-        return B
-    cands = []
-    for i in range(gm.n_c):
-        for j in range(i + 1, gm.n_c):
-            u = gm.points[j] - gm.points[i]
-            nu = np.linalg.norm(u)
-            if nu <= 1e-9 * max(gm.length, 1e-300):
-                continue
-            u = u / nu
-            lam = np.zeros(len(gm.component_labels))
-            ok = True
-            for c, f in ((i, u), (j, -u)):
-                local = gm.frames[c].T @ f  # components along n, t, o
-                sl = np.flatnonzero(gm.component_of == c)
-                names = [gm.component_labels[m].split(".")[-1] for m in sl]
-                got = np.zeros(3)
-                for m, name in zip(sl, names):
-                    if name in ("n", "t", "o"):
-                        idx = "nto".index(name)
-                        lam[m] = local[idx]
-                        got[idx] = local[idx]
-                if np.linalg.norm(got - local) > 1e-9:
-                    ok = False
-            if ok and np.linalg.norm(gm.G @ lam) <= 1e-9 * max(1.0, np.abs(gm.G).max()):
-                cands.append(lam)
-    if len(cands) < k:
-        return B
-    pick: list = []
-    for lam in cands:
-        M = np.array(pick + [lam]).T
-        if np.linalg.matrix_rank(M, tol=1e-9) == len(pick) + 1:
-            pick.append(lam)
-        if len(pick) == k:
-            return np.array(pick).T
-    return B
+        return None
+    m = gm.m
+    suffix = [lab.split(".")[-1] for lab in gm.component_labels]
+    forces = np.array([s in ("n", "t", "o") for s in suffix])
+    # the squeezes live in the force components: they span at most N(G) ∩ {torsions = 0}
+    Gf = gm.G[:, forces]
+    if forces.sum() - (np.linalg.matrix_rank(Gf, tol=1e-9) if Gf.size else 0) < k:
+        return None
+    if forces.all() and len(suffix) == 3 * gm.n_c and gm.n_c >= 4:
+        spread = np.linalg.svd(gm.points - gm.points.mean(axis=0), compute_uv=False)
+        if spread[2] <= 1e-9 * max(1.0, spread[0]):
+            return None
+    Q = np.zeros((m, k))
+    r = 0
+    picked = np.zeros((m, k))
+    pairs: list = []
+    flops = 0.0
+    for i, js, lam_i, lam_j, col in _squeeze_rows(gm):
+        b = len(js)
+        C = np.zeros((m, b))
+        ci, cj = col[i], col[js]
+        for a in range(3):
+            if ci[a] >= 0:
+                C[ci[a], :] = lam_i[:, a]
+            sel = cj[:, a] >= 0
+            C[cj[sel, a], np.flatnonzero(sel)] = lam_j[sel, a]
+        start = 0
+        while start < b and r < k:
+            X = C[:, start:]
+            Qr = Q[:, :r]
+            for _ in range(2):
+                X = X - Qr @ (Qr.T @ X)
+            q, rr = np.linalg.qr(X)
+            flops += 4.0 * m * X.shape[1] * (r + X.shape[1])
+            diag = np.abs(np.diag(rr))
+            bad = np.flatnonzero(diag <= _SQUEEZE_TOL)
+            stop = int(bad[0]) if bad.size else X.shape[1]
+            take = min(stop, k - r)
+            Q[:, r:r + take] = q[:, :take]
+            picked[:, r:r + take] = C[:, start:start + take]
+            pairs += [(i, int(j)) for j in js[start:start + take]]
+            r += take
+            start += take + (1 if take == stop else 0)
+        if r == k:
+            return picked, pairs
+        if flops > SQUEEZE_FLOPS:
+            return None
+    return None
 
 
 def _contact_columns(gm: GraspMatrices) -> list:
     """Per contact, the indices of its columns of G (``component_of`` is
     recomputed from H on every access: read it once)."""
-    comp = gm.component_of
-    return [np.flatnonzero(comp == i) for i in range(gm.n_c)]
+    comp = gm.component_of                          # grouped by contact, in order
+    edges = np.searchsorted(comp, np.arange(gm.n_c + 1))
+    return [np.arange(edges[i], edges[i + 1]) for i in range(gm.n_c)]
 
 
 def _words_graspable(gm: GraspMatrices, B) -> tuple:
@@ -222,14 +304,13 @@ def _words_graspable(gm: GraspMatrices, B) -> tuple:
     and a soft finger's torsion as a torsion about its normal."""
     out = []
     columns = _contact_columns(gm)
+    comp = gm.component_of
     for k in range(B.shape[1]):
         lam = B[:, k]
         big = float(np.abs(lam).max())
         parts = []
-        for i in range(gm.n_c):
+        for i in np.unique(comp[np.abs(lam) > 1e-9 * big]):  # the contacts it loads, in order
             sl = columns[i]
-            if not len(sl) or not np.any(np.abs(lam[sl]) > 1e-9 * big):
-                continue
             names = [gm.component_labels[m].split(".")[-1] for m in sl]
             force = [m for m, nm in zip(sl, names) if nm in ("n", "t", "o")]
             torsion = [m for m, nm in zip(sl, names) if nm == "wn"]
@@ -257,6 +338,13 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
     n_fixed = int(fixed.sum())
     if n_fixed:
         on = [f"{c} (on {h})" for c, h, still in zip(gm.contacts, gm.hands, gm.immobile) if still]
+        if len(on) > 6:          # many: grouped by the hand body they are on
+            groups: dict = {}
+            for c, h, still in zip(gm.contacts, gm.hands, gm.immobile):
+                if still:
+                    groups.setdefault(h, []).append(c)
+            on = [f"{', '.join(cs[:3])}, …, {cs[-1]} ({len(cs)} contacts on {h})" if len(cs) > 6 else
+                  f"{', '.join(cs)} (on {h})" for h, cs in groups.items()]
         out.append(f"no joint moves {', '.join(on)}: the hand cannot move "
                    f"{'them' if len(on) > 1 else 'it'} at all "
                    f"({', '.join(np.array(gm.component_labels)[fixed])}), and contact forces there "
@@ -329,7 +417,9 @@ def grasp_classes(gm: GraspMatrices, rtol: float = RTOL) -> GraspClasses:
     # world units: q̇ = E⁻¹ q̇_s, v = Dv⁻¹ v_s, contact forces λ = Dc λ_s (see dimensionless())
     N_J = world_basis(null_space(Js, info_J.rank), 1.0 / gm.rate_scale())
     N_Gt = world_basis(null_space(Gs.T, info_G.rank), 1.0 / gm.twist_scale())
-    N_G = _pairwise_squeezes(gm, world_basis(null_space(Gs, info_G.rank), dc))
+    k_G = Gs.shape[1] - info_G.rank
+    squeezes = _pairwise_squeezes(gm, k_G)
+    N_G, pairs = squeezes if squeezes is not None else (world_basis(null_space(Gs, info_G.rank), dc), [])
     N_Jt, fixed = _left_null_J(gm, Js, info_J.rank, dc)
     return GraspClasses(
         redundant=GraspClass("redundant", N_J.shape[1] > 0, N_J, gm.joint_labels,
@@ -337,7 +427,8 @@ def grasp_classes(gm: GraspMatrices, rtol: float = RTOL) -> GraspClasses:
         indeterminate=GraspClass("indeterminate", N_Gt.shape[1] > 0, N_Gt, gm.twist_labels,
                                  _words_indeterminate(gm, N_Gt), info_G),
         graspable=GraspClass("graspable", N_G.shape[1] > 0, N_G, gm.component_labels,
-                             _words_graspable(gm, N_G), info_G),
+                             _words_graspable(gm, N_G), info_G,
+                             tuple((gm.contacts[i], gm.contacts[j]) for i, j in pairs)),
         defective=GraspClass("defective", N_Jt.shape[1] > 0, N_Jt, gm.component_labels,
                              _words_defective(gm, N_Jt, fixed), info_J),
     )

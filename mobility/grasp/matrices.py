@@ -51,6 +51,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import networkx as nx
 import numpy as np
@@ -159,17 +160,22 @@ class GraspMatrices:
     def m(self) -> int:
         return self.G.shape[1]
 
-    @property
+    @cached_property
     def component_of(self) -> np.ndarray:
-        """(m,) int: the contact index of each of G's columns (J's rows)."""
-        return np.nonzero(self.H)[1] // self.d
+        """(m,) int: the contact index of each of G's columns (J's rows).
+        Computed once (a scan of H, m × d·n_c) and kept: read-only."""
+        out = np.nonzero(self.H)[1] // self.d
+        out.flags.writeable = False
+        return out
 
-    @property
+    @cached_property
     def immobile(self) -> tuple:
         """Per contact: True when no joint freedom moves it (on ground, or
         beyond only locked and fixed joints): its rows of J̃ are zero by
         construction."""
-        return tuple(not np.any(self.J_tilde[self.contact_rows(c)]) for c in self.contacts)
+        rows = np.any(self.J_tilde != 0, axis=1).reshape(self.n_c, self.d) if self.J_tilde.size else \
+            np.zeros((self.n_c, self.d), dtype=bool)
+        return tuple(not np.any(r) for r in rows)
 
     @property
     def G_tilde_T(self) -> np.ndarray:

@@ -188,9 +188,10 @@ class EpsilonResult(PlainFields):
     n_wrenches : int
         Points given to Qhull.
     volume : float
-        Volume of the hull (0 if degenerate), in the scaled wrench units; for L∞ with
-        the origin outside the hull is not built and the volume is NaN (``None`` in
-        :meth:`to_dict`).
+        Volume of the hull (0 if degenerate), in the scaled wrench units; NaN
+        (``None`` in :meth:`to_dict`) when the hull was not built: L∞ with the
+        origin outside, or L1 beyond :data:`HULL_POINTS` wrenches in 6-D (ε then
+        comes from the nearest facet alone; ``gws_volume`` builds it).
     weakest_direction : tuple or None
         Unit outward normal of the nearest facet: the wrench direction the grasp
         resists least, in scaled units ``[f; m/ρ]``.
@@ -225,15 +226,114 @@ def _qhull(X: np.ndarray):
     return None
 
 
-def _hull_measures(W: np.ndarray):
-    """(signed min facet offset, volume, nearest facet normal, degenerate) of conv(W.T)."""
+#: Primitive wrenches up to which ε comes with the volume of the whole hull (one
+#: Qhull run over every point). Beyond, in 6-D the hull has 10⁵–10⁶ facets
+#: (64 hard fingers, 512 wrenches: 1.5 × 10⁵ facets, 1.4 s; 128: 4.4 × 10⁵, 6 s)
+#: and ε is found by :func:`_nearest_facet` without it; the volume is then not
+#: computed (NaN) unless asked for (``volume=True``, :func:`gws_volume`).
+HULL_POINTS = 200
+
+
+def _full_dimensional(X: np.ndarray) -> bool:
+    d = X.shape[1]
+    spread = np.linalg.svd(X - X.mean(axis=0), compute_uv=False)
+    return bool(spread.size >= d and spread[d - 1] > 1e-10 * max(1.0, spread[0]))
+
+
+def _nearest_facet(X: np.ndarray):
+    """(offset, unit normal) of the facet of conv(X) nearest the origin, exactly,
+    without the whole hull; None when a sub-hull cannot be built.
+
+    Cutting planes on the points (column generation): Qhull builds the hull of a
+    subset S (at first the extreme points in ±e_k and in 8d fixed pseudo-random
+    directions) and grows it incrementally. Its nearest facet (a, b) bounds ε from
+    below (conv S ⊆ conv X, so ε_X ≥ b when the origin is inside) and the support
+    h(a) = max_x a·x bounds it from above (the half-space a·x ≤ h(a) contains
+    conv X). When h(a) ≤ b + tol the two meet: that facet is a facet of conv X and
+    ε = b. Otherwise the points that cut the nearest facets (those nearer than the
+    best upper bound; of the nearest max(256, 2|S|) facets, up to max(64, |S|) of them
+    a round) are added. A facet with
+    b ≤ 0 that no point cuts shows the origin is not strictly inside. Every round
+    adds a point, so it ends; only the part of the hull near the inscribed ball is
+    built (256 hard fingers: ~10⁵ facets on 420 of the 2048 wrenches).
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    n, d = X.shape
+    tol = 1e-12 * max(1.0, float(np.abs(X).max()))
+    rng = np.random.default_rng(12345)              # fixed: the same answer every run
+    dirs = np.vstack([np.eye(d), -np.eye(d), rng.standard_normal((8 * d, d))])
+    S = np.zeros(n, dtype=bool)
+    S[np.argmax(X @ dirs.T, axis=0)] = True
+    while S.sum() <= d or not _full_dimensional(X[S]):
+        before = S.sum()
+        S[np.argmax(X @ rng.standard_normal((d, 4 * d)), axis=0)] = True
+        if S.sum() == before:
+            return None
+    hull = None
+    try:
+        return _cutting_planes(X, S, tol)
+    finally:
+        pass
+
+
+def _cutting_planes(X, S, tol):
+    """The rounds of :func:`_nearest_facet` from the start set S (modified)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    hull = None
+    upper = math.inf
+    while True:
+        if hull is None:
+            try:
+                hull = ConvexHull(X[S], incremental=True)
+            except (QhullError, ValueError):
+                hull = _qhull(X[S])
+                if hull is None:
+                    return None
+        A, b = hull.equations[:, :-1], -hull.equations[:, -1]
+        j = int(np.argmin(b))
+        near = np.flatnonzero(b < upper)                # only facets nearer than a known bound matter,
+        near = near[np.argsort(b[near])][:max(256, 2 * int(S.sum()))]   # the nearest first
+        h = np.empty(len(near))
+        arg = np.empty(len(near), dtype=int)
+        for lo in range(0, len(near), 4096):            # support function of those facet normals
+            P = X @ A[near[lo:lo + 4096]].T
+            arg[lo:lo + 4096] = np.argmax(P, axis=0)
+            h[lo:lo + 4096] = P[arg[lo:lo + 4096], np.arange(P.shape[1])]
+        if h.size:
+            upper = min(upper, float(h.min()))          # ε ≤ every facet normal's support
+        hj = h[0] if near.size and near[0] == j else float(np.max(X @ A[j]))
+        if hj <= b[j] + tol or S.all():
+            return float(b[j]), A[j]
+        cut = np.flatnonzero(h > b[near] + tol)[:max(64, int(S.sum()))]
+        new = np.setdiff1d(arg[cut], np.flatnonzero(S))
+        if new.size == 0:                               # the cutting points are in S: precision
+            return float(b[j]), A[j]
+        S[new] = True
+        try:
+            hull.add_points(X[new])
+        except (QhullError, ValueError, AttributeError, RuntimeError):
+            hull = None                                 # rebuilt from scratch (joggled if need be)
+
+
+def _hull_measures(W: np.ndarray, volume: bool | None = None):
+    """(signed min facet offset, volume, nearest facet normal, degenerate) of conv(W.T).
+
+    ``volume``: None builds the whole hull (and gives its volume) up to
+    :data:`HULL_POINTS` points, beyond finds the nearest facet alone (volume NaN);
+    True always builds the whole hull, False never."""
     d, n = W.shape
     if n < d + 1:
         return 0.0, 0.0, None, True
     X = W.T
-    spread = np.linalg.svd(X - X.mean(axis=0), compute_uv=False)
-    if spread.size < d or spread[d - 1] <= 1e-10 * max(1.0, spread[0]):
+    if not _full_dimensional(X):
         return 0.0, 0.0, None, True
+    whole = volume if volume is not None else (n <= HULL_POINTS or d <= 3)
+    if not whole:
+        near = _nearest_facet(X)
+        if near is not None:
+            return near[0], float("nan"), tuple(float(x) for x in near[1]), False
     hull = _qhull(X)
     if hull is None:
         return 0.0, 0.0, None, True
@@ -259,14 +359,14 @@ def _minkowski_with_zero(W: np.ndarray, owner: np.ndarray) -> np.ndarray:
     return pts.T
 
 
-def _epsilon_from_wrenches(W, owner, norm):
-    off, vol, direction, degenerate = _hull_measures(W)
+def _epsilon_from_wrenches(W, owner, norm, volume=None):
+    off, vol, direction, degenerate = _hull_measures(W, volume if norm == "L1" else True)
     inside = (not degenerate) and off > _TOL
     if norm == "Linf" and inside:
         # The origin is interior to W_L∞ iff the primitive wrenches positively span the
         # wrench space iff it is interior to W_L1: only then build the Minkowski sum.
         W = _minkowski_with_zero(W, owner)
-        off, vol, direction, degenerate = _hull_measures(W)
+        off, vol, direction, degenerate = _hull_measures(W, True)
         inside = (not degenerate) and off > _TOL
     elif norm == "Linf":
         vol = float("nan")        # the L∞ hull is not built when ε = 0
@@ -283,7 +383,7 @@ def _check_norm(norm):
 
 
 def epsilon(G, contacts, *, norm: str = "L1", torque_scale: float | None = None,
-            edges: int = 8) -> EpsilonResult:
+            edges: int = 8, volume: bool | None = None) -> EpsilonResult:
     """Ferrari–Canny ε of a grasp [FC], [MA].
 
     Parameters
@@ -299,6 +399,12 @@ def epsilon(G, contacts, *, norm: str = "L1", torque_scale: float | None = None,
         ρ, moments are divided by it; ``None`` → :func:`default_torque_scale`.
     edges : int
         Edges of each linearised (inscribed) spatial friction cone.
+    volume : bool or None
+        Build the whole hull for its volume: None (default) up to
+        :data:`HULL_POINTS` primitive wrenches (always in the plane), True always,
+        False never. Without it the L1 ε is the same exact facet distance, found by
+        cutting planes (:func:`_nearest_facet`), and ``volume`` is NaN. L∞ always
+        builds its whole hull.
 
     Returns
     -------
@@ -319,7 +425,7 @@ def epsilon(G, contacts, *, norm: str = "L1", torque_scale: float | None = None,
     rho = default_torque_scale(A, blocks) if torque_scale is None else _check_scale(torque_scale)
     E, owner = primitive_forces(blocks, d, edges)
     W = _scale_rows(A, rho) @ E
-    eps, vol, direction, degenerate, inside, npts = _epsilon_from_wrenches(W, owner, nm)
+    eps, vol, direction, degenerate, inside, npts = _epsilon_from_wrenches(W, owner, nm, volume)
     return EpsilonResult(epsilon=float(eps), norm=nm, torque_scale=float(rho), edges=int(edges),
                          origin_inside=bool(inside), degenerate=bool(degenerate), n_wrenches=int(npts),
                          volume=float(vol), weakest_direction=direction)
@@ -336,7 +442,7 @@ def gws_volume(G, contacts, *, torque_scale: float | None = None, edges: int = 8
     >>> round(gws_volume(G, blocks_from_models(["hard_finger"] * 2, 1.0, planar=True)), 6)
     2.666667
     """
-    return epsilon(G, contacts, norm="L1", torque_scale=torque_scale, edges=edges).volume
+    return epsilon(G, contacts, norm="L1", torque_scale=torque_scale, edges=edges, volume=True).volume
 
 
 def sigma_min(G, *, torque_scale: float = 1.0) -> float:

@@ -41,23 +41,53 @@ def matrix_text(M, rows, cols, title: str = "", indent: str = "  ", digits: int 
     return "\n".join(out)
 
 
-def _header(gm: GraspMatrices) -> list:
+#: Beyond this many lines of one kind (contacts, basis vectors) the text groups
+#: them (``detail=False``); a matrix of more entries than MATRIX_ENTRIES is named,
+#: not printed. The JSON keeps them (``--json``), ``--detail`` prints them all.
+GROUP_LINES = 12
+MATRIX_ENTRIES = 600
+
+
+def _names(names) -> str:
+    """``c0, c1, c2, …, c255`` for a long list of names, all of them for a short one."""
+    names = list(names)
+    return ", ".join(names) if len(names) <= 6 else ", ".join(names[:3]) + f", …, {names[-1]}"
+
+
+def _header(gm: GraspMatrices, detail: bool = True) -> list:
     out = [f"{gm.name}: grasp of {gm.object!r} ({gm.space}; {gm.n_c} contact"
            f"{'s' if gm.n_c != 1 else ''}, {gm.n_q} joint freedom{'s' if gm.n_q != 1 else ''})"]
     out.append(f"  object twist [v; w] at its origin {significant_vector(gm.origin)}, world axes; "
                "contact frames [n t o], n into the object")
+    groups: dict = {}
     for name, model, hand, p in zip(gm.contacts, gm.models, gm.hands, gm.points):
         path = gm.paths[name]
         via = ("on " + hand + " (no joint moves it)") if not path else (
             f"on {hand}, moved by " + ", ".join(j + ("" if s > 0 else " (crossed child to parent)")
                                                 for j, s in path))
-        out.append(f"  {name}: {model.replace('_', ' ')} at {significant_vector(p)}, {via}")
+        if detail or gm.n_c <= GROUP_LINES:
+            out.append(f"  {name}: {model.replace('_', ' ')} at {significant_vector(p)}, {via}")
+        else:
+            groups.setdefault((model, via), []).append(name)
+    for (model, via), names in groups.items():
+        out.append(f"  {_names(names)} ({len(names)} contacts): {model.replace('_', ' ')}, {via}"
+                   " (points: --json or --detail)")
     return out
 
 
-def matrices_text(gm: GraspMatrices) -> str:
+def _matrix_or_size(M, rows, cols, title: str, detail: bool) -> str:
+    if detail or np.size(M) <= MATRIX_ENTRIES:
+        return matrix_text(M, rows, cols, title)
+    return f"  {title.split(':')[0]}: {len(rows)} x {len(cols)} (not printed; --json or --detail)"
+
+
+def matrices_text(gm: GraspMatrices, detail: bool = True) -> str:
     """G̃ᵀ, J̃, G and J with their labels (twists: v = linear, w = angular;
-    contact components n, t, o and rotations/moments wn, wt, wo)."""
+    contact components n, t, o and rotations/moments wn, wt, wo); without
+    ``detail``, a matrix of more than MATRIX_ENTRIES entries by its size only."""
+    def matrix_text(M, rows, cols, title):
+        return _matrix_or_size(M, rows, cols, title, detail)
+
     parts = [
         matrix_text(gm.G_tilde_T, gm.contact_labels, gm.twist_labels,
                     "G~^T: object twist -> object contact-point twists in the contact frames "
@@ -74,16 +104,29 @@ def matrices_text(gm: GraspMatrices) -> str:
     return "\n\n".join(parts)
 
 
-def classes_text(classes: GraspClasses) -> str:
-    """The four classes, yes or no, what each means and what it means here."""
+def classes_text(classes: GraspClasses, detail: bool = True) -> str:
+    """The four classes, yes or no, what each means and what it means here;
+    without ``detail``, more than GROUP_LINES sentences of a class are grouped
+    (pairwise squeezes by their first contact, others the first few)."""
     out = ["  Classes (Prattichizzo & Trinkle)"]
     for name in CLASSES:
         c = getattr(classes, name)
         sub = SUBSPACE[name]
         if c.present:
             out.append(f"    {name:<14} yes  {sub} has dimension {c.dimension}: {MEANING[name]}")
-            for w in c.words:
-                out.append(f"      - {w}")
+            if detail or len(c.words) <= GROUP_LINES:
+                out += [f"      - {w}" for w in c.words]
+            elif c.pairs:
+                out.append(f"      - {len(c.pairs)} pairwise squeezes: each pair of contacts pushes with "
+                           "equal and opposite forces along the line through its two points, those of")
+                by_first: dict = {}
+                for a, b in c.pairs:
+                    by_first.setdefault(a, []).append(b)
+                for a, bs in by_first.items():
+                    out.append(f"        {a} with {_names(bs)} ({len(bs)})")
+            else:
+                out += [f"      - {w}" for w in c.words[:5]]
+                out.append(f"      - … and {len(c.words) - 5} more (--json or --detail)")
         else:
             out.append(f"    {name:<14} no   {sub} = 0")
     if not classes.clear:
@@ -91,11 +134,13 @@ def classes_text(classes: GraspClasses) -> str:
     return "\n".join(out)
 
 
-def grasp_text(result) -> str:
+def grasp_text(result, detail: bool = False) -> str:
     """The report of ``mobility grasp``: header, matrices, classes (and any
-    closure results the result carries, through their own ``to_dict``)."""
+    closure results the result carries, through their own ``to_dict``).
+    Without ``detail`` (``--detail``) a big grasp's repeated lines are grouped
+    and its big matrices named by their size (GROUP_LINES, MATRIX_ENTRIES)."""
     gm = result.matrices
-    parts = ["\n".join(_header(gm)), matrices_text(gm), classes_text(result.classes)]
+    parts = ["\n".join(_header(gm, detail)), matrices_text(gm, detail), classes_text(result.classes, detail)]
     if getattr(result, "security", None) is not None:
         parts.append(security_text(result.security, gm))
     return "\n\n".join(parts)
@@ -152,7 +197,10 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
     e = s.epsilon_l1
     out.append(f"  quality: epsilon L1 = {significant(e.epsilon)}"
                + (f", epsilon Linf = {significant(s.epsilon_linf.epsilon)}" if s.epsilon_linf is not None else "")
-               + f", sigma_min(G) = {significant(s.sigma_min)}, GWS volume (L1) = {significant(e.volume)}"
+               + f", sigma_min(G) = {significant(s.sigma_min)}, GWS volume (L1) = "
+               + (significant(e.volume) if e.volume == e.volume else
+                  f"not computed ({e.n_wrenches} primitive wrenches: epsilon from its nearest facet alone, "
+                  "quality.gws_volume builds the whole hull)")
                + f"  (torque scale {significant(e.torque_scale)})")
     for n in s.notes:
         out.append(f"  note: {n}")
