@@ -82,7 +82,7 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("file", metavar="FILE")
     g.add_argument("--json", action="store_true")
     g.add_argument("--detail", action="store_true",
-                   help="every basis and matrix in full (default: those of more than 100,000 "
+                   help="every basis and matrix in full (default: those of more than 20,000 "
                         "numbers left out of --json, repeated lines of the text grouped)")
 
     v = sub.add_parser("velocity", help="forward or inverse velocity kinematics of a grasp")

@@ -70,9 +70,10 @@ MAX_INT_DIGITS = 400
 MAX_BODIES = 10_000
 MAX_ITEMS = 20_000
 #: Contacts as written: a grasp's analysis (internal forces, closure LPs, ε,
-#: their sentences) grows with about the cube of their number (256: ~3 s,
-#: 1,000: see docs/performance.md, well within the 60 s time limit).
-MAX_CONTACTS = 1000
+#: their sentences) grows with about the cube of their number (256: ~3 s CPU,
+#: 500: ~8 s, 1,000: ~25 s and 1.8 GB, too near the 60 s time limit on a
+#: loaded machine; docs/performance.md).
+MAX_CONTACTS = 500
 
 
 if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~8x faster

@@ -84,7 +84,7 @@ class GraspResult:
 BULKY = (("H",), ("class_details", "redundant", "basis"), ("class_details", "indeterminate", "basis"),
          ("class_details", "graspable", "basis"), ("class_details", "defective", "basis"),
          ("closure", "force", "uncontrollable_forces"))
-DETAIL_ENTRIES = 100_000
+DETAIL_ENTRIES = 20_000
 
 
 def analyze_grasp(model: Model | str | os.PathLike, rtol: float = RTOL) -> GraspResult:

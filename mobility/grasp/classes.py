@@ -338,6 +338,8 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
     n_fixed = int(fixed.sum())
     if n_fixed:
         on = [f"{c} (on {h})" for c, h, still in zip(gm.contacts, gm.hands, gm.immobile) if still]
+        several = len(on) > 1
+        labels = list(np.array(gm.component_labels)[fixed])
         if len(on) > 6:          # many: grouped by the hand body they are on
             groups: dict = {}
             for c, h, still in zip(gm.contacts, gm.hands, gm.immobile):
@@ -345,9 +347,10 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
                     groups.setdefault(h, []).append(c)
             on = [f"{', '.join(cs[:3])}, …, {cs[-1]} ({len(cs)} contacts on {h})" if len(cs) > 6 else
                   f"{', '.join(cs)} (on {h})" for h, cs in groups.items()]
+            labels = labels[:3] + ["…", labels[-1]]
         out.append(f"no joint moves {', '.join(on)}: the hand cannot move "
-                   f"{'them' if len(on) > 1 else 'it'} at all "
-                   f"({', '.join(np.array(gm.component_labels)[fixed])}), and contact forces there "
+                   f"{'them' if several else 'it'} at all "
+                   f"({', '.join(labels)}), and contact forces there "
                    "load no joint")
     columns = _contact_columns(gm)
     for k in range(n_fixed, B.shape[1]):

@@ -255,7 +255,7 @@ def _nearest_facet(X: np.ndarray):
     a round) are added. A facet with
     b ≤ 0 that no point cuts shows the origin is not strictly inside. Every round
     adds a point, so it ends; only the part of the hull near the inscribed ball is
-    built (256 hard fingers: ~10⁵ facets on 420 of the 2048 wrenches).
+    built (256 hard fingers: a sub-hull of 460 of the 2048 wrenches).
     """
     from scipy.spatial import ConvexHull, QhullError
 
