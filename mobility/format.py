@@ -70,10 +70,10 @@ MAX_INT_DIGITS = 400
 MAX_BODIES = 10_000
 MAX_ITEMS = 20_000
 #: Contacts as written: a grasp's analysis (internal forces, closure LPs, ε,
-#: their sentences) grows with about the cube of their number (256: ~3 s CPU,
-#: 500: ~8 s, 1,000: ~25 s and 1.8 GB, too near the 60 s time limit on a
-#: loaded machine; docs/performance.md).
-MAX_CONTACTS = 500
+#: their sentences) grows with about the cube of their number (a sphere held
+#: by 1,000 hard fingers: 12 s CPU, 21 s wall on the loaded 2-core machine,
+#: 1.2 GB; docs/performance.md).
+MAX_CONTACTS = 1000
 
 
 if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~8x faster

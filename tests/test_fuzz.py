@@ -316,7 +316,7 @@ def test_model_budget_is_a_clear_refusal(tmp_path):
     contact = {"bodies": ["ground", "a"], "point": [1, 0, 0], "normal": [-1, 0, 0]}
     f.write_text(json.dumps({"bodies": ["ground", "a"], "contacts": [contact] * 2000, "object": "a"}))
     rc, _, err, seconds = run(["grasp", str(f)])
-    assert rc == 2 and "at most 500 contacts" in err and seconds < 5, err
+    assert rc == 2 and "at most 1,000 contacts" in err and seconds < 5, err
 
 
 def test_time_limit_stops_with_one_line(tmp_path):

@@ -199,3 +199,19 @@ def test_256_contacts_run_in_seconds_and_print_compactly():
     full = res.to_dict(detail=True)
     assert len(full["class_details"]["graspable"]["basis"]) == 3 * 256 - 6
     assert len(str(res).splitlines()) < 200
+
+
+def test_degenerate_wrenches_give_a_certified_bracket():
+    # hard fingers on an equator: many wrenches on common facets (Qhull joggles); whatever the
+    # cutting planes return (exact, or a bracket at the facet budget) holds the whole hull's ε
+    a = 2 * np.pi * np.arange(28) / 28
+    P = np.c_[np.cos(a), np.sin(a), np.zeros(28)]
+    G = grasp_matrix(P, -P, ["hard_finger"] * 28)
+    cs = blocks_from_models(["hard_finger"] * 28, 0.5, planar=False)
+    fast = epsilon(G, cs, torque_scale=1.0, volume=False)
+    whole = epsilon(G, cs, torque_scale=1.0, volume=True)
+    assert whole.exact and whole.epsilon > 0.3
+    slack = 1e-8      # both may be joggled (Qhull 'QJ' for the whole hull)
+    assert fast.epsilon - slack <= whole.epsilon <= fast.epsilon_upper + slack
+    assert fast.exact == (fast.epsilon == fast.epsilon_upper)
+    assert fast.epsilon_upper - fast.epsilon <= 0.01 * whole.epsilon

@@ -54,36 +54,24 @@ class GraspResult:
 
     def to_dict(self, detail: bool = False) -> dict:
         """The JSON of ``mobility grasp``. Without ``detail``, the arrays outside
-        CLI.md that grow with the square of the contacts (:data:`BULKY`: ``H``,
-        the class bases, the uncontrollable forces) are left out when they hold
-        more than :data:`DETAIL_ENTRIES` numbers, and ``omitted`` says which (their
-        shapes); ``detail=True`` (``--detail``) keeps everything."""
-        d = self.matrices.to_dict()
+        CLI.md that grow with the square of the contacts (``H``, the class bases,
+        ``closure.force.uncontrollable_forces``) are not built when one holds more
+        than :data:`DETAIL_ENTRIES` numbers, and ``omitted`` gives their shapes;
+        ``detail=True`` (``--detail``) keeps everything."""
+        limit = None if detail else DETAIL_ENTRIES
+        omitted: dict = {}
+        d = self.matrices.to_dict(limit, omitted)
         d["classes"] = self.classes.flags()
-        d["class_details"] = self.classes.to_dict()
+        d["class_details"] = self.classes.to_dict(limit, omitted)
         if self.security is not None:
-            d.update(self.security.to_dict())
-        if not detail:
-            omitted = {}
-            for path in BULKY:
-                parent = d
-                for key in path[:-1]:
-                    parent = parent.get(key) if isinstance(parent, dict) else None
-                value = parent.get(path[-1]) if isinstance(parent, dict) else None
-                if isinstance(value, (list, tuple)) and value and isinstance(value[0], (list, tuple)) \
-                        and len(value) * len(value[0]) > DETAIL_ENTRIES:
-                    omitted[".".join(path)] = [len(value), len(value[0])]
-                    del parent[path[-1]]
-            if omitted:
-                d["omitted"] = omitted
+            d.update(self.security.to_dict(limit, omitted))
+        if omitted:
+            d["omitted"] = omitted
         return d
 
 
-#: Keys of :meth:`GraspResult.to_dict` left out beyond :data:`DETAIL_ENTRIES` numbers
-#: unless ``detail`` (none of them is a CLI.md key).
-BULKY = (("H",), ("class_details", "redundant", "basis"), ("class_details", "indeterminate", "basis"),
-         ("class_details", "graspable", "basis"), ("class_details", "defective", "basis"),
-         ("closure", "force", "uncontrollable_forces"))
+#: Numbers beyond which an array outside CLI.md's keys is left out of
+#: :meth:`GraspResult.to_dict` unless ``detail``.
 DETAIL_ENTRIES = 20_000
 
 

@@ -34,7 +34,7 @@ import scipy.linalg
 
 from mobility.grasp.matrices import GraspMatrices
 from mobility.linalg import RTOL, RankInfo, null_space, numeric_rank
-from mobility.words import format_number, describe_twist, describe_wrench
+from mobility.words import NamedPoints, format_number, describe_twist, describe_wrench
 
 __all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING", "SUBSPACE",
            "embed_planar", "readable_basis", "world_basis", "terms"]
@@ -77,14 +77,21 @@ class GraspClass:
     def dimension(self) -> int:
         return self.basis.shape[1]
 
-    def to_dict(self) -> dict:
+    def to_dict(self, limit: int | None = None, omitted: dict | None = None) -> dict:
+        """The class's JSON; ``basis`` left out (its shape put in ``omitted``) when it
+        holds more than ``limit`` numbers (``GraspResult.to_dict``)."""
         gap = self.rank.gap
+        big = limit is not None and self.basis.size > limit
         d = {"present": self.present, "subspace": SUBSPACE[self.name],
              "meaning": MEANING[self.name], "dimension": self.dimension,
-             "labels": list(self.labels), "basis": self.basis.T.tolist(),
+             "labels": list(self.labels), "basis": None if big else self.basis.T.tolist(),
              "words": list(self.words),
              "rank": self.rank.rank, "gap": None if not np.isfinite(gap) else gap,
              "clear": self.rank.clear}
+        if big:
+            del d["basis"]
+            if omitted is not None:
+                omitted[f"class_details.{self.name}.basis"] = [self.basis.shape[1], self.basis.shape[0]]
         if self.pairs:
             d["pairs"] = [list(p) for p in self.pairs]
         return d
@@ -110,8 +117,8 @@ class GraspClasses:
     def clear(self) -> bool:
         return all(c.rank.clear for c in self)
 
-    def to_dict(self) -> dict:
-        return {c.name: c.to_dict() for c in self}
+    def to_dict(self, limit: int | None = None, omitted: dict | None = None) -> dict:
+        return {c.name: c.to_dict(limit, omitted) for c in self}
 
 
 # -- helpers ---------------------------------------------------------------------------
@@ -305,6 +312,12 @@ def _words_graspable(gm: GraspMatrices, B) -> tuple:
     out = []
     columns = _contact_columns(gm)
     comp = gm.component_of
+    # The named points, indexed once for the thousands of sentences of a big grasp.
+    # describe_wrench judges a pitch against the named points' scale when given
+    # NamedPoints but against 1 when given a mapping: only when the two agree is the
+    # index passed (the same words either way).
+    named = NamedPoints(gm.point_names)
+    where = named if named.scale == 1.0 else gm.point_names
     for k in range(B.shape[1]):
         lam = B[:, k]
         big = float(np.abs(lam).max())
@@ -321,8 +334,7 @@ def _words_graspable(gm: GraspMatrices, B) -> tuple:
             words = []
             if any(abs(lam[m]) > 1e-9 * big for m in force):
                 wrench = gm.G[:, force] @ lam[force]
-                words.append(describe_wrench(embed_planar(wrench), at=gm.origin,
-                                             point_names=gm.point_names))
+                words.append(describe_wrench(embed_planar(wrench), at=gm.origin, point_names=where))
             for m in torsion:
                 if abs(lam[m]) > 1e-9 * big:
                     words.append(f"a torsion of {format_number(lam[m])} about its normal")

@@ -63,7 +63,9 @@ def _svd_rank(M: np.ndarray, tol: float):
     """Rank with the singular values ≤ tol·max(1, σ_max) counted as zero."""
     if M.size == 0:
         return 0, np.zeros(0), np.eye(M.shape[0])
-    U, s, _ = np.linalg.svd(M, full_matrices=True)
+    # U must be d × d (the left null space); economic already is when d ≤ m, and
+    # then no m × m V is formed (1,000 hard fingers: 0.3 s a call saved).
+    U, s, _ = np.linalg.svd(M, full_matrices=M.shape[0] > M.shape[1])
     # The project's one rank decision (mobility.linalg) on these singular values,
     # with the threshold tol·max(1, σ_max) (G here is dimensionless, σ_max ≈ 1).
     smax = float(s[0]) if s.size else 0.0
@@ -480,6 +482,28 @@ def _column_scales(layout, me):
     return sc
 
 
+class _Rows:
+    """Sparse rows built as (row, column, value) triplets: the cone constraints of one
+    contact touch 2–4 of the m + 1 variables, so a dense row each would cost O(m²)
+    memory (1,000 hard fingers: 8,000 × 3,001 for the 8-edge cones)."""
+
+    def __init__(self, nv: int):
+        self.nv, self.n = nv, 0
+        self.r: list = []
+        self.c: list = []
+        self.v: list = []
+
+    def add(self, entries) -> None:
+        for col, val in entries:
+            self.r.append(self.n)
+            self.c.append(col)
+            self.v.append(val)
+        self.n += 1
+
+    def matrix(self):
+        return sp.csr_matrix((self.v, (self.r, self.c)), shape=(self.n, self.nv))
+
+
 def _ffc_exact(Ge, layout, n_c):
     """Clarabel: max s s.t. Ge λ = 0, Σλn = n_c, s ≥ 0, λ − s e ∈ F (second-order cones)."""
     import clarabel
@@ -493,33 +517,29 @@ def _ffc_exact(Ge, layout, n_c):
     for kind, blk, idx in layout:
         zero[d, idx[0]] = 1.0
     zero_b = np.r_[np.zeros(d), float(n_c)]
-    nn_rows, soc_blocks = [], []
-    r = np.zeros(nv)
-    r[S] = -1.0       # slack = s ≥ 0
-    nn_rows.append(r)
+    nn = _Rows(nv)
+    soc = _Rows(nv)
+    soc_sizes = []
+    nn.add([(S, -1.0)])                                           # slack = s ≥ 0
     for kind, blk, idx in layout:
         n_i = idx[0]
         if kind == "ray":                                         # τn − s ≥ 0
-            r = np.zeros(nv); r[n_i] = -1.0; r[S] = 1.0
-            nn_rows.append(r)
+            nn.add([(n_i, -1.0), (S, 1.0)])
         elif kind in ("planar", "torsion"):                       # (τn − s) ∓ τx ≥ 0
             for sgn in (1.0, -1.0):
-                r = np.zeros(nv); r[n_i] = -1.0; r[S] = 1.0; r[idx[1]] = sgn
-                nn_rows.append(r)
+                nn.add([(n_i, -1.0), (S, 1.0), (idx[1], sgn)])
         else:                                                     # (τn − s, τ_rest) ∈ SOC
-            rows = np.zeros((len(idx), nv))
-            rows[0, n_i], rows[0, S] = -1.0, 1.0
-            for j, col in enumerate(idx[1:], start=1):
-                rows[j, col] = -1.0
-            soc_blocks.append(rows)
-    A = np.vstack([zero] + nn_rows + soc_blocks)
-    b = np.r_[zero_b, np.zeros(len(nn_rows) + sum(x.shape[0] for x in soc_blocks))]
-    cones = [clarabel.ZeroConeT(d + 1), clarabel.NonnegativeConeT(len(nn_rows))]
-    cones += [clarabel.SecondOrderConeT(x.shape[0]) for x in soc_blocks]
+            soc.add([(n_i, -1.0), (S, 1.0)])
+            for col in idx[1:]:
+                soc.add([(col, -1.0)])
+            soc_sizes.append(len(idx))
+    A = sp.vstack([sp.csr_matrix(zero), nn.matrix(), soc.matrix()], format="csc")
+    b = np.r_[zero_b, np.zeros(nn.n + soc.n)]
+    cones = [clarabel.ZeroConeT(d + 1), clarabel.NonnegativeConeT(nn.n)]
+    cones += [clarabel.SecondOrderConeT(k) for k in soc_sizes]
     q = np.zeros(nv)
     q[S] = -1.0
-    solver = clarabel.DefaultSolver(sp.csc_matrix((nv, nv)), q, sp.csc_matrix(A), b, cones,
-                                    _clarabel_settings())
+    solver = clarabel.DefaultSolver(sp.csc_matrix((nv, nv)), q, A, b, cones, _clarabel_settings())
     sol = solver.solve()
     status = str(sol.status)
     if status in ("Solved", "AlmostSolved"):
@@ -534,31 +554,23 @@ def _ffc_linear(Ge, layout, n_c, edges):
     sc = _column_scales(layout, me)
     nv = me + 1
     S = me
-    A_ub = []
+    A_ub = _Rows(nv)
     cosk = math.cos(math.pi / edges)
     phis = 2 * np.pi * (np.arange(edges) + 0.5) / edges
     for kind, blk, idx in layout:
         n_i = idx[0]
         if kind == "ray":                                           # s − τn ≤ 0
-            r = np.zeros(nv); r[S] = 1.0; r[n_i] = -1.0
-            A_ub.append(r)
+            A_ub.add([(S, 1.0), (n_i, -1.0)])
         elif kind in ("planar", "torsion"):                         # ±τx − (τn − s) ≤ 0
             for sgn in (1.0, -1.0):
-                r = np.zeros(nv); r[idx[1]] = sgn; r[n_i] = -1.0; r[S] = 1.0
-                A_ub.append(r)
+                A_ub.add([(idx[1], sgn), (n_i, -1.0), (S, 1.0)])
         elif kind == "cone":                                        # facets of the inscribed polygon
             for ph in phis:
-                r = np.zeros(nv)
-                r[idx[1]], r[idx[2]] = math.cos(ph), math.sin(ph)
-                r[n_i], r[S] = -cosk, cosk
-                A_ub.append(r)
+                A_ub.add([(idx[1], math.cos(ph)), (idx[2], math.sin(ph)), (n_i, -cosk), (S, cosk)])
         elif kind == "ellipse":                                     # facets of the inscribed polytope
             _, a, bb = sphere_polytope(edges)
             for aj, bj in zip(a, bb):
-                r = np.zeros(nv)
-                r[idx[1]], r[idx[2]], r[idx[3]] = aj
-                r[n_i], r[S] = -bj, bj
-                A_ub.append(r)
+                A_ub.add([(idx[1], aj[0]), (idx[2], aj[1]), (idx[3], aj[2]), (n_i, -bj), (S, bj)])
     A_eq = np.zeros((d + 1, nv))
     A_eq[:d, :me] = Ge * sc
     for kind, blk, idx in layout:
@@ -567,7 +579,7 @@ def _ffc_linear(Ge, layout, n_c, edges):
     bounds = [(None, None)] * me + [(0, None)]
     c = np.zeros(nv)
     c[S] = -1.0
-    res = linprog(c, A_ub=np.array(A_ub), b_ub=np.zeros(len(A_ub)), A_eq=A_eq, b_eq=b_eq,
+    res = linprog(c, A_ub=A_ub.matrix(), b_ub=np.zeros(A_ub.n), A_eq=sp.csr_matrix(A_eq), b_eq=b_eq,
                   bounds=bounds, method="highs")
     if res.status == 0 and res.x is not None:
         return float(res.x[S]), res.x[:me] * sc, "optimal"
@@ -715,5 +727,5 @@ def force_closure(G, J, contacts, *, tol: float = TOL, **kw) -> ForceClosureResu
         failing = force_closure_failing(None if ffc.closed else ffc.failing, ndim)
     return ForceClosureResult(
         closed=bool(closed), frictional=ffc, internal_dim=int(m - rG), uncontrollable_dim=int(ndim),
-        uncontrollable_forces=tuple(tuple(float(x) for x in basis[:, j]) for j in range(ndim)),
+        uncontrollable_forces=tuple(map(tuple, basis.T.tolist())),
         failing=failing)

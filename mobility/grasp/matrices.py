@@ -219,13 +219,18 @@ class GraspMatrices:
         i = self.contacts.index(name)
         return slice(self.d * i, self.d * (i + 1))
 
-    def to_dict(self) -> dict:
+    def to_dict(self, limit: int | None = None, omitted: dict | None = None) -> dict:
+        """The matrices' JSON; ``H`` left out (and its shape put in ``omitted``)
+        when it holds more than ``limit`` numbers (``GraspResult.to_dict``)."""
+        big = limit is not None and self.H.size > limit
+        if big and omitted is not None:
+            omitted["H"] = list(self.H.shape)
         return {
             "name": self.name, "space": self.space, "object": self.object,
             "origin": self.origin.tolist(),
             "G": self.G.tolist(), "J": self.J.tolist(),
             "G_tilde": self.G_tilde.tolist(), "J_tilde": self.J_tilde.tolist(),
-            "H": self.H.tolist(),
+            **({} if big else {"H": self.H.tolist()}),
             "labels": {"twist": list(self.twist_labels), "wrench": list(self.wrench_labels),
                        "contact_components": list(self.contact_labels),
                        "components": list(self.component_labels),

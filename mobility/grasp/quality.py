@@ -195,6 +195,12 @@ class EpsilonResult(PlainFields):
     weakest_direction : tuple or None
         Unit outward normal of the nearest facet: the wrench direction the grasp
         resists least, in scaled units ``[f; m/ρ]``.
+    exact : bool
+        False when the cutting planes stopped at :data:`FACET_BUDGET` facets
+        (degenerate 6-D sets of many wrenches): ``epsilon`` is then a certified
+        lower bound and ``epsilon_upper`` an upper one.
+    epsilon_upper : float
+        ``epsilon`` when exact, else the certified upper bound.
     """
 
     epsilon: float
@@ -206,6 +212,8 @@ class EpsilonResult(PlainFields):
     n_wrenches: int
     volume: float
     weakest_direction: tuple | None
+    exact: bool = True
+    epsilon_upper: float | None = None
     reference: str = "Ferrari & Canny, ICRA 1992; Miller & Allen, ICRA 1999"
 
 
@@ -240,6 +248,16 @@ def _full_dimensional(X: np.ndarray) -> bool:
     return bool(spread.size >= d and spread[d - 1] > 1e-10 * max(1.0, spread[0]))
 
 
+#: Relative size of the perturbation when Qhull needs the points in general position
+#: (the role of its 'QJ' joggle): moves ε by about as much.
+JOGGLE = 1e-11
+#: Facets of the cutting-plane sub-hull beyond which ε is given as a certified
+#: bracket [lower, upper] instead of exactly: 1,000 contacts on a sphere end exact
+#: at 3.4 × 10⁵; a joggled set (contacts on one plane) has simplicial facets only
+#: and half the budget (60 contacts on an equator would grow past 5 × 10⁵).
+FACET_BUDGET = 400_000
+
+
 def _nearest_facet(X: np.ndarray):
     """(offset, unit normal) of the facet of conv(X) nearest the origin, exactly,
     without the whole hull; None when a sub-hull cannot be built.
@@ -251,16 +269,24 @@ def _nearest_facet(X: np.ndarray):
     h(a) = max_x a·x bounds it from above (the half-space a·x ≤ h(a) contains
     conv X). When h(a) ≤ b + tol the two meet: that facet is a facet of conv X and
     ε = b. Otherwise the points that cut the nearest facets (those nearer than the
-    best upper bound; of the nearest max(256, 2|S|) facets, up to max(64, |S|) of them
-    a round) are added. A facet with
-    b ≤ 0 that no point cuts shows the origin is not strictly inside. Every round
-    adds a point, so it ends; only the part of the hull near the inscribed ball is
-    built (256 hard fingers: a sub-hull of 460 of the 2048 wrenches).
-    """
-    from scipy.spatial import ConvexHull, QhullError
+    best upper bound; of the nearest max(256, 2|S|) facets, up to max(64, |S|) of
+    them a round) are added. A facet with b ≤ 0 that no point cuts shows the origin
+    is not strictly inside. Every round adds a point, so it ends; only the part of
+    the hull near the inscribed ball is built (256 hard fingers: a sub-hull of 460
+    of the 2048 wrenches).
 
+    Degenerate sets (contacts on one plane: many wrenches on common facets) can make
+    Qhull's facet merging fail; then the rounds are run again on the points moved by
+    :data:`JOGGLE` of their size in fixed pseudo-random directions (what Qhull's
+    'QJ' does for the whole hull; up to three tries, ten times more each), which
+    moves ε by about as much.
+
+    Returns ``(lower, normal, upper)``: ``upper == lower`` when exact; when the
+    sub-hull passes :data:`FACET_BUDGET` facets first (half of it joggled), the
+    rounds stop with ``lower ≤ ε ≤ upper`` (both certified, as above).
+    """
     n, d = X.shape
-    tol = 1e-12 * max(1.0, float(np.abs(X).max()))
+    scale = max(1.0, float(np.abs(X).max()))
     rng = np.random.default_rng(12345)              # fixed: the same answer every run
     dirs = np.vstack([np.eye(d), -np.eye(d), rng.standard_normal((8 * d, d))])
     S = np.zeros(n, dtype=bool)
@@ -270,51 +296,65 @@ def _nearest_facet(X: np.ndarray):
         S[np.argmax(X @ rng.standard_normal((d, 4 * d)), axis=0)] = True
         if S.sum() == before:
             return None
-    hull = None
-    try:
-        return _cutting_planes(X, S, tol)
-    finally:
-        pass
+    found = _cutting_planes(X, S.copy(), 1e-12 * scale, FACET_BUDGET)
+    for k in range(3):                              # joggled, ten times more each try (as 'QJ')
+        if found is not None:
+            break
+        Xj = X + JOGGLE * 10.0 ** k * scale * rng.uniform(-1.0, 1.0, X.shape)
+        found = _cutting_planes(Xj, S.copy(), 1e-12 * scale, FACET_BUDGET // 2)
+    return found
 
 
-def _cutting_planes(X, S, tol):
-    """The rounds of :func:`_nearest_facet` from the start set S (modified)."""
+def _cutting_planes(X, S, tol, budget):
+    """The rounds of :func:`_nearest_facet` from the start set S (modified); None
+    when Qhull fails on a sub-hull."""
     from scipy.spatial import ConvexHull, QhullError
 
-    hull = None
-    upper = math.inf
-    while True:
-        if hull is None:
+    try:
+        hull = ConvexHull(X[S], incremental=True)
+    except (QhullError, ValueError):
+        return None
+    try:
+        upper = math.inf
+        rebuilds = 0
+        while True:
+            A, b = hull.equations[:, :-1], -hull.equations[:, -1]
+            j = int(np.argmin(b))
+            near = np.flatnonzero(b < upper)            # only facets nearer than a known bound matter,
+            near = near[np.argsort(b[near])][:max(256, 2 * int(S.sum()))]   # the nearest first
+            h = np.empty(len(near))
+            arg = np.empty(len(near), dtype=int)
+            for lo in range(0, len(near), 4096):        # support function of those facet normals
+                P = X @ A[near[lo:lo + 4096]].T
+                arg[lo:lo + 4096] = np.argmax(P, axis=0)
+                h[lo:lo + 4096] = P[arg[lo:lo + 4096], np.arange(P.shape[1])]
+            if h.size:
+                upper = min(upper, float(h.min()))      # ε ≤ every facet normal's support
+            hj = h[0] if near.size and near[0] == j else float(np.max(X @ A[j]))
+            if hj <= b[j] + tol or S.all():
+                return float(b[j]), A[j], float(b[j])
+            if len(b) > budget:                         # a certified bracket, not the exact value
+                return float(b[j]), A[j], max(float(b[j]), upper)
+            grow = max(64, int(S.sum())) if len(b) < budget // 4 else 64
+            cut = np.flatnonzero(h > b[near] + tol)[:grow]
+            new = np.setdiff1d(arg[cut], np.flatnonzero(S))
+            if new.size == 0:                           # the cutting points are in S: Qhull's precision
+                return float(b[j]), A[j], float(b[j])
+            S[new] = True
             try:
+                hull.add_points(X[new])
+            except (QhullError, ValueError, RuntimeError):
+                # Qhull's merging depends on the order the points came in: build the
+                # sub-hull afresh (up to three times) before giving up on these points
+                hull.close()
+                rebuilds += 1
+                if rebuilds > 3:
+                    raise
                 hull = ConvexHull(X[S], incremental=True)
-            except (QhullError, ValueError):
-                hull = _qhull(X[S])
-                if hull is None:
-                    return None
-        A, b = hull.equations[:, :-1], -hull.equations[:, -1]
-        j = int(np.argmin(b))
-        near = np.flatnonzero(b < upper)                # only facets nearer than a known bound matter,
-        near = near[np.argsort(b[near])][:max(256, 2 * int(S.sum()))]   # the nearest first
-        h = np.empty(len(near))
-        arg = np.empty(len(near), dtype=int)
-        for lo in range(0, len(near), 4096):            # support function of those facet normals
-            P = X @ A[near[lo:lo + 4096]].T
-            arg[lo:lo + 4096] = np.argmax(P, axis=0)
-            h[lo:lo + 4096] = P[arg[lo:lo + 4096], np.arange(P.shape[1])]
-        if h.size:
-            upper = min(upper, float(h.min()))          # ε ≤ every facet normal's support
-        hj = h[0] if near.size and near[0] == j else float(np.max(X @ A[j]))
-        if hj <= b[j] + tol or S.all():
-            return float(b[j]), A[j]
-        cut = np.flatnonzero(h > b[near] + tol)[:max(64, int(S.sum()))]
-        new = np.setdiff1d(arg[cut], np.flatnonzero(S))
-        if new.size == 0:                               # the cutting points are in S: precision
-            return float(b[j]), A[j]
-        S[new] = True
-        try:
-            hull.add_points(X[new])
-        except (QhullError, ValueError, AttributeError, RuntimeError):
-            hull = None                                 # rebuilt from scratch (joggled if need be)
+    except (QhullError, ValueError, RuntimeError):
+        return None
+    finally:
+        hull.close()
 
 
 def _hull_measures(W: np.ndarray, volume: bool | None = None):
@@ -333,7 +373,7 @@ def _hull_measures(W: np.ndarray, volume: bool | None = None):
     if not whole:
         near = _nearest_facet(X)
         if near is not None:
-            return near[0], float("nan"), tuple(float(x) for x in near[1]), False
+            return near[0], float("nan"), tuple(float(x) for x in near[1]), False, near[2]
     hull = _qhull(X)
     if hull is None:
         return 0.0, 0.0, None, True
@@ -360,7 +400,7 @@ def _minkowski_with_zero(W: np.ndarray, owner: np.ndarray) -> np.ndarray:
 
 
 def _epsilon_from_wrenches(W, owner, norm, volume=None):
-    off, vol, direction, degenerate = _hull_measures(W, volume if norm == "L1" else True)
+    off, vol, direction, degenerate, *upper = _hull_measures(W, volume if norm == "L1" else True)
     inside = (not degenerate) and off > _TOL
     if norm == "Linf" and inside:
         # The origin is interior to W_L∞ iff the primitive wrenches positively span the
@@ -370,7 +410,9 @@ def _epsilon_from_wrenches(W, owner, norm, volume=None):
         inside = (not degenerate) and off > _TOL
     elif norm == "Linf":
         vol = float("nan")        # the L∞ hull is not built when ε = 0
-    return (off if inside else 0.0), vol, direction, degenerate, inside, W.shape[1]
+    # the cutting planes stopped at FACET_BUDGET: ε only bracketed, [reported, high]
+    high = max(float(upper[0]), 0.0) if upper and upper[0] > off else None
+    return (off if inside else 0.0), vol, direction, degenerate, inside, W.shape[1], high
 
 
 def _check_norm(norm):
@@ -425,10 +467,11 @@ def epsilon(G, contacts, *, norm: str = "L1", torque_scale: float | None = None,
     rho = default_torque_scale(A, blocks) if torque_scale is None else _check_scale(torque_scale)
     E, owner = primitive_forces(blocks, d, edges)
     W = _scale_rows(A, rho) @ E
-    eps, vol, direction, degenerate, inside, npts = _epsilon_from_wrenches(W, owner, nm, volume)
+    eps, vol, direction, degenerate, inside, npts, high = _epsilon_from_wrenches(W, owner, nm, volume)
     return EpsilonResult(epsilon=float(eps), norm=nm, torque_scale=float(rho), edges=int(edges),
                          origin_inside=bool(inside), degenerate=bool(degenerate), n_wrenches=int(npts),
-                         volume=float(vol), weakest_direction=direction)
+                         volume=float(vol), weakest_direction=direction, exact=high is None,
+                         epsilon_upper=float(eps) if high is None else high)
 
 
 def gws_volume(G, contacts, *, torque_scale: float | None = None, edges: int = 8) -> float:
@@ -549,7 +592,7 @@ def epsilon_batch(G, contacts, *, norm: str = "L1", torque_scale=None, edges: in
     vol = np.zeros(k)
     deg = np.zeros(k, dtype=bool)
     for i in range(k):
-        e, v, _, dg, _, _ = _epsilon_from_wrenches(W[i], owner, nm)
+        e, v, _, dg, _, _, _ = _epsilon_from_wrenches(W[i], owner, nm)
         eps[i], vol[i], deg[i] = e, v, dg
     return EpsilonBatch(epsilon=eps, volume=vol, degenerate=deg, torque_scale=rhos, norm=nm,
                         edges=int(edges))

@@ -195,7 +195,10 @@ def security_text(s, gm: GraspMatrices | None = None) -> str:
     if not fc.closed:
         out.append("    fails: " + "; and ".join(s.reasons["force"]))
     e = s.epsilon_l1
-    out.append(f"  quality: epsilon L1 = {significant(e.epsilon)}"
+    eps = (significant(e.epsilon) if e.exact else
+           f"{significant(e.epsilon)} (bracketed: between {significant(e.epsilon)} and "
+           f"{significant(e.epsilon_upper)}, the 6-D hull cut off at its facet budget)")
+    out.append(f"  quality: epsilon L1 = {eps}"
                + (f", epsilon Linf = {significant(s.epsilon_linf.epsilon)}" if s.epsilon_linf is not None else "")
                + f", sigma_min(G) = {significant(s.sigma_min)}, GWS volume (L1) = "
                + (significant(e.volume) if e.volume == e.volume else

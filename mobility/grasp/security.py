@@ -23,6 +23,7 @@ soft finger without ``torsion``: torsion 0), and the result says so.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,6 +32,7 @@ from mobility.grasp import closure as cl
 from mobility.grasp.blocks import ContactBlock, normal_columns
 from mobility.grasp import quality as ql
 from mobility.grasp.matrices import GraspMatrices
+from mobility.plain import to_plain
 from mobility.screws import twist_screw
 from mobility.words import (
     NamedPoints, describe_twist, force_closure_reasons, form_closure_reasons, frictional_closure_failing,
@@ -84,7 +86,20 @@ class GraspSecurity:
         d["free_description"] = words
         return d
 
-    def to_dict(self) -> dict:
+    def _force_dict(self, limit, omitted) -> dict:
+        """``closure.force``; its ``uncontrollable_forces`` left out (shape in
+        ``omitted``) beyond ``limit`` numbers."""
+        u = self.force.uncontrollable_forces
+        size = len(u) * (len(u[0]) if u else 0)
+        if limit is None or size <= limit:
+            return self.force.to_dict()
+        if omitted is not None:
+            omitted["closure.force.uncontrollable_forces"] = [len(u), len(u[0])]
+        return {f.name: to_plain(getattr(self.force, f.name)) for f in dataclasses.fields(self.force)
+                if f.name != "uncontrollable_forces"}
+
+    def to_dict(self, limit: int | None = None, omitted: dict | None = None) -> dict:
+        """The security keys of ``mobility grasp --json`` (``GraspResult.to_dict``)."""
         return {
             "form_closure": self.form_closure,
             "frictional_form_closure": self.frictional_form_closure,
@@ -93,7 +108,7 @@ class GraspSecurity:
                 "form": self.form.to_dict(),
                 "frictional": self._in_world(self.frictional),
                 "frictional_linearised": self._in_world(self.frictional_linear),
-                "force": self.force.to_dict(),
+                "force": self._force_dict(limit, omitted),
                 "escape": self.escape,
             },
             "quality": {
