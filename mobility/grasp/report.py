@@ -46,6 +46,7 @@ def matrix_text(M, rows, cols, title: str = "", indent: str = "  ", digits: int 
 #: not printed. The JSON keeps them (``--json``), ``--detail`` prints them all.
 GROUP_LINES = 12
 MATRIX_ENTRIES = 600
+LINE_CHARS = 400      # a grouped class's sentences are cut there (one naming hundreds of contacts)
 
 
 def _names(names) -> str:
@@ -125,7 +126,8 @@ def classes_text(classes: GraspClasses, detail: bool = True) -> str:
                 for a, bs in by_first.items():
                     out.append(f"        {a} with {_names(bs)} ({len(bs)})")
             else:
-                out += [f"      - {w}" for w in c.words[:5]]
+                out += [f"      - {w if len(w) <= LINE_CHARS else w[:LINE_CHARS] + ' … (--detail)'}"
+                        for w in c.words[:5]]
                 out.append(f"      - … and {len(c.words) - 5} more (--json or --detail)")
         else:
             out.append(f"    {name:<14} no   {sub} = 0")
