@@ -30,7 +30,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from mobility.linalg import GEOMETRY, coincident, cross3
+from mobility.linalg import GEOMETRY, cross3
 from mobility.screws import twist_screw, wrench_screw
 
 __all__ = [
@@ -206,16 +206,25 @@ class NamedPoints:
         return [self.names[i] for i in np.nonzero(hit)[0]]
 
     def distinct(self, names) -> list:
-        """Groups of names sitting at one point, in order of first appearance."""
+        """Groups of names sitting at one point, in order of first appearance: each
+        name joins the first earlier group whose first point it coincides with
+        (:func:`mobility.linalg.coincident`), one vectorised test a group.
+
+        >>> NamedPoints({"a": [0, 0, 0], "b": [1, 0, 0], "c": [0, 0, 0]}).distinct(["a", "b", "c"])
+        [['a', 'c'], ['b']]
+        """
+        names = list(names)
+        P = self.P[[self.index[n] for n in names]] if names else np.zeros((0, 3))
+        group = np.full(len(names), -1)
         groups: list = []
-        for n in names:
-            p = self.point(n)
-            for g in groups:
-                if coincident(self.point(g[0]), p, self.scale):
-                    g.append(n)
-                    break
-            else:
-                groups.append([n])
+        for i in range(len(names)):
+            if group[i] >= 0:
+                continue
+            d = P[i:] - P[i]
+            near = np.einsum("ij,ij->i", d, d) <= (GEOMETRY * self.scale) ** 2
+            take = i + np.flatnonzero(near & (group[i:] < 0))
+            group[take] = len(groups)
+            groups.append([names[k] for k in take])
         return groups
 
 

@@ -182,7 +182,7 @@ def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
 #: Work budget (floating-point operations) of the search for pairwise squeezes: a
 #: grasp whose pairs are mostly dependent (thousands of contacts, few of them
 #: spanning) keeps the plain basis instead of searching for minutes.
-SQUEEZE_FLOPS = 4e10
+SQUEEZE_FLOPS = 2e11
 _SQUEEZE_TOL = 1e-9     # a candidate is independent when its residual exceeds this (world units)
 
 
@@ -244,7 +244,10 @@ def _pairwise_squeezes(gm: GraspMatrices, k: int) -> tuple[np.ndarray, list] | N
     Hard fingers only (every contact transmitting n, t, o): the squeezes are the bars
     of the complete framework on the contact points, rigid exactly when the points
     span 3-D (Asimow & Roth 1978); coplanar or collinear points have internal forces
-    out of the squeezes' span, so no search is made.
+    out of the squeezes' span, so no search is made. Nor is one when fewer pairs
+    than k qualify, or when a component some internal force loads is loaded by no
+    squeeze (a frictionless contact with no contact on its normal line); and a search
+    past :data:`SQUEEZE_FLOPS` gives up (the plain basis then).
     """
     if k == 0 or gm.G.shape[0] != 6 or gm.frames.shape[1:] != (3, 3):
         return None
@@ -259,35 +262,62 @@ def _pairwise_squeezes(gm: GraspMatrices, k: int) -> tuple[np.ndarray, list] | N
         spread = np.linalg.svd(gm.points - gm.points.mean(axis=0), compute_uv=False)
         if spread[2] <= 1e-9 * max(1.0, spread[0]):
             return None
+    rows = list(_squeeze_rows(gm))                  # O(n²) small vectors, not m-long ones
+    covered = np.zeros(m, dtype=bool)
+    count = 0
+    for i, js, lam_i, lam_j, col in rows:
+        ci, cj = col[i], col[js]
+        for a in range(3):
+            if ci[a] >= 0 and np.any(lam_i[:, a] != 0):
+                covered[ci[a]] = True
+            sel = (cj[:, a] >= 0) & (lam_j[:, a] != 0)
+            covered[cj[sel, a]] = True
+        count += len(js)
+    # Every component some internal force loads must be loaded by some squeeze (a
+    # frictionless contact's squeezes run only along its normal): a component with
+    # |row of N(G)| > 0, i.e. e_l not in range(Gᵀ), that no squeeze touches shows
+    # at once that they cannot span N(G).
+    _, sv, vt = np.linalg.svd(gm.G, full_matrices=False)
+    rg = int(np.sum(sv > 1e-9 * max(1.0, float(sv[0]) if sv.size else 0.0)))
+    in_null = 1.0 - np.einsum("ij,ij->j", vt[:rg], vt[:rg]) > 1e-9
+    if count < k or np.any(in_null & ~covered):
+        return None
     Q = np.zeros((m, k))
     r = 0
     picked = np.zeros((m, k))
     pairs: list = []
     flops = 0.0
-    for i, js, lam_i, lam_j, col in _squeeze_rows(gm):
-        b = len(js)
-        C = np.zeros((m, b))
+    for i, js, lam_i, lam_j, col in rows:
+        C = np.zeros((m, len(js)))                  # this contact's squeezes, one a column
         ci, cj = col[i], col[js]
         for a in range(3):
             if ci[a] >= 0:
                 C[ci[a], :] = lam_i[:, a]
             sel = cj[:, a] >= 0
             C[cj[sel, a], np.flatnonzero(sel)] = lam_j[sel, a]
+        Qr = Q[:, :r]
+        X = C
+        for _ in range(2):
+            X = X - Qr @ (Qr.T @ X)
+        flops += 4.0 * m * X.shape[1] * max(r, 1)
+        # a pair already in the span of those kept stays there: drop all such at once
+        live = np.flatnonzero(np.linalg.norm(X, axis=0) > _SQUEEZE_TOL)
         start = 0
-        while start < b and r < k:
-            X = C[:, start:]
+        while start < len(live) and r < k:
+            cols = live[start:]
             Qr = Q[:, :r]
+            Y = C[:, cols]
             for _ in range(2):
-                X = X - Qr @ (Qr.T @ X)
-            q, rr = np.linalg.qr(X)
-            flops += 4.0 * m * X.shape[1] * (r + X.shape[1])
+                Y = Y - Qr @ (Qr.T @ Y)
+            q, rr = np.linalg.qr(Y)
+            flops += 4.0 * m * Y.shape[1] * (r + Y.shape[1])
             diag = np.abs(np.diag(rr))
             bad = np.flatnonzero(diag <= _SQUEEZE_TOL)
-            stop = int(bad[0]) if bad.size else X.shape[1]
+            stop = int(bad[0]) if bad.size else Y.shape[1]
             take = min(stop, k - r)
             Q[:, r:r + take] = q[:, :take]
-            picked[:, r:r + take] = C[:, start:start + take]
-            pairs += [(i, int(j)) for j in js[start:start + take]]
+            picked[:, r:r + take] = C[:, cols[:take]]
+            pairs += [(i, int(j)) for j in js[cols[:take]]]
             r += take
             start += take + (1 if take == stop else 0)
         if r == k:
