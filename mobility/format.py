@@ -71,7 +71,7 @@ MAX_BODIES = 10_000
 MAX_ITEMS = 20_000
 #: Contacts as written: a grasp's analysis (internal forces, closure LPs, ε,
 #: their sentences) grows with about the cube of their number (a sphere held
-#: by 1,000 hard fingers: 12 s CPU, 21 s wall on the loaded 2-core machine,
+#: by 1,000 hard fingers: 14 s CPU, 16 s wall on the shared 2-core machine,
 #: 1.2 GB; docs/performance.md).
 MAX_CONTACTS = 1000
 
