@@ -69,9 +69,11 @@ MAX_INT_DIGITS = 400
 #: reports (a motion or a dependency per freedom) grow past tens of megabytes.
 MAX_BODIES = 10_000
 MAX_ITEMS = 20_000
-#: Contacts as written: a grasp's analysis (internal forces, closure LPs,
-#: their sentences) grows with the cube of their number (100: ~10 s).
-MAX_CONTACTS = 100
+#: Contacts as written: a grasp's analysis (internal forces, closure LPs, ε,
+#: their sentences) grows with about the cube of their number (a sphere held
+#: by 1,000 hard fingers: 14 s CPU, 16 s wall on the shared 2-core machine,
+#: 1.2 GB; docs/performance.md).
+MAX_CONTACTS = 1000
 
 
 if getattr(yaml, "__with_libyaml__", False):  # libyaml scans and parses in C: ~8x faster

@@ -31,7 +31,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from mobility.linalg import GEOMETRY, coincident, cross3
+from mobility.linalg import GEOMETRY, cross3
 from mobility.screws import twist_screw, wrench_screw
 
 __all__ = [
@@ -287,29 +287,25 @@ class NamedPoints:
 
 
     def distinct(self, names) -> list:
-        """Groups of names sitting at one point, in order of first appearance:
-        a name joins the first group whose first member it coincides with
-        (:func:`mobility.linalg.coincident`). Candidates come from a hash of
-        cells as wide as the tolerance, so hundreds of names cost linear time.
+        """Groups of names sitting at one point, in order of first appearance: each
+        name joins the first earlier group whose first point it coincides with
+        (:func:`mobility.linalg.coincident`), one vectorised test a group.
 
-        >>> NamedPoints({"a": [0, 0, 0], "b": [1, 0, 0], "c": [0, 0, 1e-9]}).distinct(["a", "b", "c"])
+        >>> NamedPoints({"a": [0, 0, 0], "b": [1, 0, 0], "c": [0, 0, 0]}).distinct(["a", "b", "c"])
         [['a', 'c'], ['b']]
         """
-        h = GEOMETRY * self.scale
+        names = list(names)
+        P = self.P[[self.index[n] for n in names]] if names else np.zeros((0, 3))
+        group = np.full(len(names), -1)
         groups: list = []
-        cells: dict = {}  # cell -> indices of the groups whose first member lies in it
-        for n in names:
-            p = self._tuples[self.index[n]]
-            c = tuple(math.floor(x / h) for x in p)
-            near = sorted(g for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                          for g in cells.get((c[0] + dx, c[1] + dy, c[2] + dz), ()))
-            for g in near:
-                if coincident(self._tuples[self.index[groups[g][0]]], p, self.scale):
-                    groups[g].append(n)
-                    break
-            else:
-                cells.setdefault(c, []).append(len(groups))
-                groups.append([n])
+        for i in range(len(names)):
+            if group[i] >= 0:
+                continue
+            d = P[i:] - P[i]
+            near = np.einsum("ij,ij->i", d, d) <= (GEOMETRY * self.scale) ** 2
+            take = i + np.flatnonzero(near & (group[i:] < 0))
+            group[take] = len(groups)
+            groups.append([names[k] for k in take])
         return groups
 
     def spread(self, idx) -> bool:

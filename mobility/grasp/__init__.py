@@ -52,13 +52,27 @@ class GraspResult:
         return (f"GraspResult({gm.name!r}, {gm.n_c} contacts, G {gm.G.shape[0]}x{gm.G.shape[1]}, "
                 f"classes: {flags})")
 
-    def to_dict(self) -> dict:
-        d = self.matrices.to_dict()
+    def to_dict(self, detail: bool = False) -> dict:
+        """The JSON of ``mobility grasp``. Without ``detail``, the arrays outside
+        CLI.md that grow with the square of the contacts (``H``, the class bases,
+        ``closure.force.uncontrollable_forces``) are not built when one holds more
+        than :data:`DETAIL_ENTRIES` numbers, and ``omitted`` gives their shapes;
+        ``detail=True`` (``--detail``) keeps everything."""
+        limit = None if detail else DETAIL_ENTRIES
+        omitted: dict = {}
+        d = self.matrices.to_dict(limit, omitted)
         d["classes"] = self.classes.flags()
-        d["class_details"] = self.classes.to_dict()
+        d["class_details"] = self.classes.to_dict(limit, omitted)
         if self.security is not None:
-            d.update(self.security.to_dict())
+            d.update(self.security.to_dict(limit, omitted))
+        if omitted:
+            d["omitted"] = omitted
         return d
+
+
+#: Numbers beyond which an array outside CLI.md's keys is left out of
+#: :meth:`GraspResult.to_dict` unless ``detail``.
+DETAIL_ENTRIES = 20_000
 
 
 def analyze_grasp(model: Model | str | os.PathLike, rtol: float = RTOL) -> GraspResult:

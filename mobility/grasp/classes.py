@@ -34,7 +34,7 @@ import scipy.linalg
 
 from mobility.grasp.matrices import GraspMatrices
 from mobility.linalg import RTOL, RankInfo, null_space, numeric_rank
-from mobility.words import format_number, describe_twist, describe_wrench
+from mobility.words import NamedPoints, format_number, describe_twist, describe_wrench
 
 __all__ = ["GraspClass", "GraspClasses", "grasp_classes", "CLASSES", "MEANING", "SUBSPACE",
            "embed_planar", "readable_basis", "world_basis", "terms"]
@@ -69,19 +69,32 @@ class GraspClass:
     labels: tuple
     words: tuple
     rank: RankInfo
+    #: graspable: when the basis is pairwise squeezes, the two contacts of each
+    #: (``to_dict`` key ``pairs``), else empty.
+    pairs: tuple = ()
 
     @property
     def dimension(self) -> int:
         return self.basis.shape[1]
 
-    def to_dict(self) -> dict:
+    def to_dict(self, limit: int | None = None, omitted: dict | None = None) -> dict:
+        """The class's JSON; ``basis`` left out (its shape put in ``omitted``) when it
+        holds more than ``limit`` numbers (``GraspResult.to_dict``)."""
         gap = self.rank.gap
-        return {"present": self.present, "subspace": SUBSPACE[self.name],
-                "meaning": MEANING[self.name], "dimension": self.dimension,
-                "labels": list(self.labels), "basis": self.basis.T.tolist(),
-                "words": list(self.words),
-                "rank": self.rank.rank, "gap": None if not np.isfinite(gap) else gap,
-                "clear": self.rank.clear}
+        big = limit is not None and self.basis.size > limit
+        d = {"present": self.present, "subspace": SUBSPACE[self.name],
+             "meaning": MEANING[self.name], "dimension": self.dimension,
+             "labels": list(self.labels), "basis": None if big else self.basis.T.tolist(),
+             "words": list(self.words),
+             "rank": self.rank.rank, "gap": None if not np.isfinite(gap) else gap,
+             "clear": self.rank.clear}
+        if big:
+            del d["basis"]
+            if omitted is not None:
+                omitted[f"class_details.{self.name}.basis"] = [self.basis.shape[1], self.basis.shape[0]]
+        if self.pairs:
+            d["pairs"] = [list(p) for p in self.pairs]
+        return d
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,8 +117,8 @@ class GraspClasses:
     def clear(self) -> bool:
         return all(c.rank.clear for c in self)
 
-    def to_dict(self) -> dict:
-        return {c.name: c.to_dict() for c in self}
+    def to_dict(self, limit: int | None = None, omitted: dict | None = None) -> dict:
+        return {c.name: c.to_dict(limit, omitted) for c in self}
 
 
 # -- helpers ---------------------------------------------------------------------------
@@ -143,9 +156,10 @@ def world_basis(basis_s: np.ndarray, to_world: np.ndarray) -> np.ndarray:
 
 def terms(vec, labels, digits=3) -> str:
     """``J1 = 1, J2 = -0.5`` for the nonzero entries."""
+    vec = np.asarray(vec, dtype=float)
     big = float(np.abs(vec).max()) if vec.size else 0.0
-    parts = [f"{lab} = {format_number(x, digits)}" for lab, x in zip(labels, vec)
-             if abs(x) > 1e-9 * max(big, 1e-300)]
+    parts = [f"{labels[i]} = {format_number(vec[i], digits)}"
+             for i in np.flatnonzero(np.abs(vec) > 1e-9 * max(big, 1e-300))]
     return ", ".join(parts) if parts else "0"
 
 
@@ -165,55 +179,160 @@ def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
     return tuple(out)
 
 
-def _pairwise_squeezes(gm: GraspMatrices, B) -> np.ndarray:
-    """N(G) in the natural basis of pairwise squezes when they span it: for each
-    pair of contacts, equal and opposite forces along the line through their
-    points, pushing both (kept when both contacts transmit that force and it
-    exerts no net wrench). Otherwise B unchanged."""
-    k = B.shape[1]
+#: Work budget (floating-point operations) of the search for pairwise squeezes: a
+#: grasp whose pairs are mostly dependent (thousands of contacts, few of them
+#: spanning) keeps the plain basis instead of searching for minutes.
+SQUEEZE_FLOPS = 2e11
+_SQUEEZE_TOL = 1e-9     # a candidate is independent when its residual exceeds this (world units)
+
+
+def _squeeze_rows(gm: GraspMatrices):
+    """Per contact i, the candidates (i, j > i) of :func:`_pairwise_squeezes` in file
+    order, vectorised over j: yields ``(i, js, lam_i, lam_j)`` with ``lam_i`` (b × 3)
+    the components along (n, t, o) at contact i (0 where it transmits none) and
+    ``lam_j`` those at the contacts ``js``; only the pairs whose squeeze the
+    contacts transmit and that exert no net wrench."""
+    n = gm.n_c
+    comp = gm.component_of
+    suffix = [lab.split(".")[-1] for lab in gm.component_labels]
+    col = np.full((n, 3), -1, dtype=int)        # G's column of (n, t, o) at each contact, or -1
+    for m_, (c, nm) in enumerate(zip(comp, suffix)):
+        if nm in ("n", "t", "o"):
+            col[c, "nto".index(nm)] = m_
+    kept = col >= 0
+    Gc = np.where(kept[:, None, :], gm.G[:, np.maximum(col, 0)].transpose(1, 0, 2), 0.0)  # (n, 6, 3)
+    R = gm.frames                                                                          # (n, 3, 3)
+    pts = gm.points
+    tiny = 1e-9 * max(gm.length, 1e-300)
+    gmax = 1e-9 * max(1.0, float(np.abs(gm.G).max()) if gm.G.size else 1.0)
+    for i in range(n - 1):
+        js = np.arange(i + 1, n)
+        u = pts[js] - pts[i]
+        nu = np.linalg.norm(u, axis=1)
+        far = nu > tiny
+        js, u = js[far], u[far] / nu[far, None]
+        loc_i = u @ R[i]                                   # Rᵢᵀ u, one row a pair
+        loc_j = -np.einsum("bk,bkl->bl", u, R[js])         # Rⱼᵀ (−u)
+        miss_i = np.linalg.norm(np.where(kept[i], 0.0, loc_i), axis=1)
+        miss_j = np.linalg.norm(np.where(kept[js], 0.0, loc_j), axis=1)
+        lam_i = np.where(kept[i], loc_i, 0.0)
+        lam_j = np.where(kept[js], loc_j, 0.0)
+        wrench = lam_i @ Gc[i].T + np.einsum("bij,bj->bi", Gc[js], lam_j)
+        ok = (miss_i <= 1e-9) & (miss_j <= 1e-9) & (np.linalg.norm(wrench, axis=1) <= gmax)
+        if np.any(ok):
+            yield i, js[ok], lam_i[ok], lam_j[ok], col
+
+
+def _pairwise_squeezes(gm: GraspMatrices, k: int) -> tuple[np.ndarray, list] | None:
+    """N(G) (dimension k) in the natural basis of pairwise squeezes when they span
+    it: for each pair of contacts, equal and opposite forces along the line through
+    their points, pushing both (kept when both contacts transmit that force and it
+    exerts no net wrench), with the pairs (contact indices); None otherwise.
+
+    The pairs are taken greedily in file order ((c1, c2), (c1, c3), …, (c2, c3), …),
+    each kept when it is independent of those kept before: its residual after the
+    projection onto their span exceeds 1e-9 (the squeezes have unit forces). The
+    search runs one contact's pairs at a time, as one block: the block is projected
+    onto the kept squeezes' orthonormal basis (twice, for orthogonality), then one
+    Householder QR of the residuals accepts every pair up to the first dependent one
+    (its R diagonal is each pair's distance to the span of those before it), which is
+    dropped, and the rest of the block is taken up again. It stops as soon as k are
+    kept: for contacts in general position that is after the pairs of the first three
+    contacts (the stars of c1, c2 and c3, a Henneberg construction of the complete
+    framework), O(m·k·n) operations instead of a rank decision per pair.
+
+    Hard fingers only (every contact transmitting n, t, o): the squeezes are the bars
+    of the complete framework on the contact points, rigid exactly when the points
+    span 3-D (Asimow & Roth 1978); coplanar or collinear points have internal forces
+    out of the squeezes' span, so no search is made. Nor is one when fewer pairs
+    than k qualify, or when a component some internal force loads is loaded by no
+    squeeze (a frictionless contact with no contact on its normal line); and a search
+    past :data:`SQUEEZE_FLOPS` gives up (the plain basis then).
+    """
     if k == 0 or gm.G.shape[0] != 6 or gm.frames.shape[1:] != (3, 3):
-        return B
-    cands = []
-    for i in range(gm.n_c):
-        for j in range(i + 1, gm.n_c):
-            u = gm.points[j] - gm.points[i]
-            nu = np.linalg.norm(u)
-            if nu <= 1e-9 * max(gm.length, 1e-300):
-                continue
-            u = u / nu
-            lam = np.zeros(len(gm.component_labels))
-            ok = True
-            for c, f in ((i, u), (j, -u)):
-                local = gm.frames[c].T @ f  # components along n, t, o
-                sl = np.flatnonzero(gm.component_of == c)
-                names = [gm.component_labels[m].split(".")[-1] for m in sl]
-                got = np.zeros(3)
-                for m, name in zip(sl, names):
-                    if name in ("n", "t", "o"):
-                        idx = "nto".index(name)
-                        lam[m] = local[idx]
-                        got[idx] = local[idx]
-                if np.linalg.norm(got - local) > 1e-9:
-                    ok = False
-            if ok and np.linalg.norm(gm.G @ lam) <= 1e-9 * max(1.0, np.abs(gm.G).max()):
-                cands.append(lam)
-    if len(cands) < k:
-        return B
-    pick: list = []
-    for lam in cands:
-        M = np.array(pick + [lam]).T
-        if np.linalg.matrix_rank(M, tol=1e-9) == len(pick) + 1:
-            pick.append(lam)
-        if len(pick) == k:
-            return np.array(pick).T
-    return B
+        return None
+    m = gm.m
+    suffix = [lab.split(".")[-1] for lab in gm.component_labels]
+    forces = np.array([s in ("n", "t", "o") for s in suffix])
+    # the squeezes live in the force components: they span at most N(G) ∩ {torsions = 0}
+    Gf = gm.G[:, forces]
+    if forces.sum() - (np.linalg.matrix_rank(Gf, tol=1e-9) if Gf.size else 0) < k:
+        return None
+    if forces.all() and len(suffix) == 3 * gm.n_c and gm.n_c >= 4:
+        spread = np.linalg.svd(gm.points - gm.points.mean(axis=0), compute_uv=False)
+        if spread[2] <= 1e-9 * max(1.0, spread[0]):
+            return None
+    rows = list(_squeeze_rows(gm))                  # O(n²) small vectors, not m-long ones
+    covered = np.zeros(m, dtype=bool)
+    count = 0
+    for i, js, lam_i, lam_j, col in rows:
+        ci, cj = col[i], col[js]
+        for a in range(3):
+            if ci[a] >= 0 and np.any(lam_i[:, a] != 0):
+                covered[ci[a]] = True
+            sel = (cj[:, a] >= 0) & (lam_j[:, a] != 0)
+            covered[cj[sel, a]] = True
+        count += len(js)
+    # Every component some internal force loads must be loaded by some squeeze (a
+    # frictionless contact's squeezes run only along its normal): a component with
+    # |row of N(G)| > 0, i.e. e_l not in range(Gᵀ), that no squeeze touches shows
+    # at once that they cannot span N(G).
+    _, sv, vt = np.linalg.svd(gm.G, full_matrices=False)
+    rg = int(np.sum(sv > 1e-9 * max(1.0, float(sv[0]) if sv.size else 0.0)))
+    in_null = 1.0 - np.einsum("ij,ij->j", vt[:rg], vt[:rg]) > 1e-9
+    if count < k or np.any(in_null & ~covered):
+        return None
+    Q = np.zeros((m, k))
+    r = 0
+    picked = np.zeros((m, k))
+    pairs: list = []
+    flops = 0.0
+    for i, js, lam_i, lam_j, col in rows:
+        C = np.zeros((m, len(js)))                  # this contact's squeezes, one a column
+        ci, cj = col[i], col[js]
+        for a in range(3):
+            if ci[a] >= 0:
+                C[ci[a], :] = lam_i[:, a]
+            sel = cj[:, a] >= 0
+            C[cj[sel, a], np.flatnonzero(sel)] = lam_j[sel, a]
+        Qr = Q[:, :r]
+        X = C
+        for _ in range(2):
+            X = X - Qr @ (Qr.T @ X)
+        flops += 4.0 * m * X.shape[1] * max(r, 1)
+        # a pair already in the span of those kept stays there: drop all such at once
+        live = np.flatnonzero(np.linalg.norm(X, axis=0) > _SQUEEZE_TOL)
+        start = 0
+        while start < len(live) and r < k:
+            cols = live[start:]
+            Qr = Q[:, :r]
+            Y = C[:, cols]
+            for _ in range(2):
+                Y = Y - Qr @ (Qr.T @ Y)
+            q, rr = np.linalg.qr(Y)
+            flops += 4.0 * m * Y.shape[1] * (r + Y.shape[1])
+            diag = np.abs(np.diag(rr))
+            bad = np.flatnonzero(diag <= _SQUEEZE_TOL)
+            stop = int(bad[0]) if bad.size else Y.shape[1]
+            take = min(stop, k - r)
+            Q[:, r:r + take] = q[:, :take]
+            picked[:, r:r + take] = C[:, cols[:take]]
+            pairs += [(i, int(j)) for j in js[cols[:take]]]
+            r += take
+            start += take + (1 if take == stop else 0)
+        if r == k:
+            return picked, pairs
+        if flops > SQUEEZE_FLOPS:
+            return None
+    return None
 
 
 def _contact_columns(gm: GraspMatrices) -> list:
     """Per contact, the indices of its columns of G (``component_of`` is
     recomputed from H on every access: read it once)."""
-    comp = gm.component_of
-    return [np.flatnonzero(comp == i) for i in range(gm.n_c)]
+    comp = gm.component_of                          # grouped by contact, in order
+    edges = np.searchsorted(comp, np.arange(gm.n_c + 1))
+    return [np.arange(edges[i], edges[i + 1]) for i in range(gm.n_c)]
 
 
 def _words_graspable(gm: GraspMatrices, B) -> tuple:
@@ -222,14 +341,19 @@ def _words_graspable(gm: GraspMatrices, B) -> tuple:
     and a soft finger's torsion as a torsion about its normal."""
     out = []
     columns = _contact_columns(gm)
+    comp = gm.component_of
+    # The named points, indexed once for the thousands of sentences of a big grasp.
+    # describe_wrench judges a pitch against the named points' scale when given
+    # NamedPoints but against 1 when given a mapping: only when the two agree is the
+    # index passed (the same words either way).
+    named = NamedPoints(gm.point_names)
+    where = named if named.scale == 1.0 else gm.point_names
     for k in range(B.shape[1]):
         lam = B[:, k]
         big = float(np.abs(lam).max())
         parts = []
-        for i in range(gm.n_c):
+        for i in np.unique(comp[np.abs(lam) > 1e-9 * big]):  # the contacts it loads, in order
             sl = columns[i]
-            if not len(sl) or not np.any(np.abs(lam[sl]) > 1e-9 * big):
-                continue
             names = [gm.component_labels[m].split(".")[-1] for m in sl]
             force = [m for m, nm in zip(sl, names) if nm in ("n", "t", "o")]
             torsion = [m for m, nm in zip(sl, names) if nm == "wn"]
@@ -240,8 +364,7 @@ def _words_graspable(gm: GraspMatrices, B) -> tuple:
             words = []
             if any(abs(lam[m]) > 1e-9 * big for m in force):
                 wrench = gm.G[:, force] @ lam[force]
-                words.append(describe_wrench(embed_planar(wrench), at=gm.origin,
-                                             point_names=gm.point_names))
+                words.append(describe_wrench(embed_planar(wrench), at=gm.origin, point_names=where))
             for m in torsion:
                 if abs(lam[m]) > 1e-9 * big:
                     words.append(f"a torsion of {format_number(lam[m])} about its normal")
@@ -257,9 +380,19 @@ def _words_defective(gm: GraspMatrices, B, fixed: np.ndarray) -> tuple:
     n_fixed = int(fixed.sum())
     if n_fixed:
         on = [f"{c} (on {h})" for c, h, still in zip(gm.contacts, gm.hands, gm.immobile) if still]
+        several = len(on) > 1
+        labels = list(np.array(gm.component_labels)[fixed])
+        if len(on) > 6:          # many: grouped by the hand body they are on
+            groups: dict = {}
+            for c, h, still in zip(gm.contacts, gm.hands, gm.immobile):
+                if still:
+                    groups.setdefault(h, []).append(c)
+            on = [f"{', '.join(cs[:3])}, …, {cs[-1]} ({len(cs)} contacts on {h})" if len(cs) > 6 else
+                  f"{', '.join(cs)} (on {h})" for h, cs in groups.items()]
+            labels = labels[:3] + ["…", labels[-1]]
         out.append(f"no joint moves {', '.join(on)}: the hand cannot move "
-                   f"{'them' if len(on) > 1 else 'it'} at all "
-                   f"({', '.join(np.array(gm.component_labels)[fixed])}), and contact forces there "
+                   f"{'them' if several else 'it'} at all "
+                   f"({', '.join(labels)}), and contact forces there "
                    "load no joint")
     columns = _contact_columns(gm)
     for k in range(n_fixed, B.shape[1]):
@@ -329,7 +462,9 @@ def grasp_classes(gm: GraspMatrices, rtol: float = RTOL) -> GraspClasses:
     # world units: q̇ = E⁻¹ q̇_s, v = Dv⁻¹ v_s, contact forces λ = Dc λ_s (see dimensionless())
     N_J = world_basis(null_space(Js, info_J.rank), 1.0 / gm.rate_scale())
     N_Gt = world_basis(null_space(Gs.T, info_G.rank), 1.0 / gm.twist_scale())
-    N_G = _pairwise_squeezes(gm, world_basis(null_space(Gs, info_G.rank), dc))
+    k_G = Gs.shape[1] - info_G.rank
+    squeezes = _pairwise_squeezes(gm, k_G)
+    N_G, pairs = squeezes if squeezes is not None else (world_basis(null_space(Gs, info_G.rank), dc), [])
     N_Jt, fixed = _left_null_J(gm, Js, info_J.rank, dc)
     return GraspClasses(
         redundant=GraspClass("redundant", N_J.shape[1] > 0, N_J, gm.joint_labels,
@@ -337,7 +472,8 @@ def grasp_classes(gm: GraspMatrices, rtol: float = RTOL) -> GraspClasses:
         indeterminate=GraspClass("indeterminate", N_Gt.shape[1] > 0, N_Gt, gm.twist_labels,
                                  _words_indeterminate(gm, N_Gt), info_G),
         graspable=GraspClass("graspable", N_G.shape[1] > 0, N_G, gm.component_labels,
-                             _words_graspable(gm, N_G), info_G),
+                             _words_graspable(gm, N_G), info_G,
+                             tuple((gm.contacts[i], gm.contacts[j]) for i, j in pairs)),
         defective=GraspClass("defective", N_Jt.shape[1] > 0, N_Jt, gm.component_labels,
                              _words_defective(gm, N_Jt, fixed), info_J),
     )
