@@ -22,7 +22,7 @@ from mobility.grasp.closure import (
 )
 
 
-from graspgen import frame, grasp_matrix  # noqa: E402  (independent G, docs/conventions.md)
+from graspgen import grasp_matrix  # noqa: E402  (independent G, docs/conventions.md)
 
 
 def exact_rank(M):
