@@ -31,7 +31,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from mobility.linalg import GEOMETRY, cross3
+from mobility.linalg import GEOMETRY, coincident, cross3
 from mobility.screws import twist_screw, wrench_screw
 
 __all__ = [
@@ -314,6 +314,9 @@ class NamedPoints:
         :meth:`distinct` would give two groups or more, in one vectorised test."""
         if len(idx) < 2:
             return False
+        if len(idx) <= _NAMED_AT_MOST:  # a few: plain floats
+            first = self._tuples[idx[0]]
+            return any(not coincident(first, self._tuples[k], self.scale) for k in idx[1:].tolist())
         lim = (GEOMETRY * self.scale) ** 2
         for part in (idx[1:_NAMED_AT_MOST], idx[_NAMED_AT_MOST:]):  # the first few settle it mostly
             d = self.P[part] - self.P[idx[0]]
