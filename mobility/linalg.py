@@ -447,7 +447,7 @@ def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48, step=None):
     again against their chunk's own vectors, so every row gets both passes.)
     """
     m, n = A.shape
-    Q = np.zeros((n, min(m, n)))
+    Qt = np.zeros((min(m, n), n))  # the basis as rows: contiguous to read and to extend
     H = np.zeros((m, min(m, n)))
     r = 0
     keep: list[int] = []
@@ -457,38 +457,38 @@ def _greedy_rows(A: np.ndarray, tol: float, chunk: int = 48, step=None):
         C = A[s0:s0 + chunk].copy()
         Hc = H[s0:s0 + chunk]
         if r:
-            Qr = Q[:, :r]
+            Qr = Qt[:r]
             cols = np.flatnonzero(np.any(C != 0.0, axis=0))  # a Jacobian's rows touch few columns
-            P = C[:, cols] @ Qr[cols] if 2 * len(cols) < n else C @ Qr
-            C -= P @ Qr.T
+            P = C[:, cols] @ Qr[:, cols].T if 2 * len(cols) < n else C @ Qr.T
+            C -= P @ Qr
             Hc[:, :r] = P
-            again = np.flatnonzero(np.einsum("ij,ij->i", C, C) > tol2)
+            again = np.flatnonzero(np.einsum("ij,ij->i", C, C) > tol2)  # CGS2; within tol: dependent
             if len(again):
-                P2 = C[again] @ Qr
-                C[again] -= P2 @ Qr.T
+                P2 = C[again] @ Qr.T
+                C[again] -= P2 @ Qr
                 Hc[again, :r] += P2
         start = r
         for t in range(C.shape[0]):
             v = C[t]
             if r > start:
-                Qc = Q[:, start:r]
-                p = v @ Qc
-                v = v - Qc @ p
+                Qc = Qt[start:r]
+                p = Qc @ v
+                v = v - p @ Qc
                 if float(v @ v) > tol2:
-                    p2 = v @ Qc
-                    v = v - Qc @ p2
+                    p2 = Qc @ v
+                    v = v - p2 @ Qc
                     p = p + p2
                 Hc[t, start:r] = p
             nv = math.sqrt(float(v @ v))
             res[s0 + t] = nv
             if nv > tol and r < n:
-                Q[:, r] = v / nv
+                Qt[r] = v / nv
                 Hc[t, r] = nv
                 r += 1
                 keep.append(s0 + t)
         if step is not None:
             step(C.shape[0])
-    return keep, Q[:, :r], H[:, :r], res
+    return keep, Qt[:r].T, H[:, :r], res
 
 
 def _complement(Q: np.ndarray, n: int) -> np.ndarray:
@@ -588,7 +588,7 @@ def factor_rows(A, tol: float, keep: list | None = None, step=None) -> RowFactor
 
 def _triangular_sigma_min_lower(T: np.ndarray) -> float:
     """A lower bound on the smallest singular value of the lower triangular T
-    (r x r): ``1/‖T⁻¹‖₂ ≥ 1/min(‖T⁻¹‖_F, √(‖T⁻¹‖₁‖T⁻¹‖_∞))`` [GVL §2.3.3] with
+    (r x r, its upper triangle zero): ``1/‖T⁻¹‖₂ ≥ 1/min(‖T⁻¹‖_F, √(‖T⁻¹‖₁‖T⁻¹‖_∞))`` [GVL §2.3.3] with
     T⁻¹ from one triangular inversion (r³/3 flops, LAPACK ``trtri``);
     0 when T is singular.
 
@@ -602,14 +602,13 @@ def _triangular_sigma_min_lower(T: np.ndarray) -> float:
         return 0.0
     if r > 64:
         from scipy.linalg.lapack import dtrtri
-        Ti, info = dtrtri(T, lower=1)
+        Ti, info = dtrtri(T, lower=1)  # reads the lower triangle; T's upper one is zero
         if info != 0:
             return 0.0
     else:
         Ti = np.linalg.inv(T)
-    Ti = np.tril(Ti)
     a = np.abs(Ti)
-    bound = min(float(np.sqrt((a * a).sum())), float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
+    bound = min(float(np.linalg.norm(Ti)), float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
     return 1.0 / bound if bound > 0 and np.isfinite(bound) else 0.0
 
 
