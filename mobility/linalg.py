@@ -607,8 +607,9 @@ def _triangular_sigma_min_lower(T: np.ndarray) -> float:
             return 0.0
     else:
         Ti = np.linalg.inv(T)
-    a = np.abs(Ti)
-    bound = min(float(np.linalg.norm(Ti)), float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
+    fro = float(np.linalg.norm(Ti))
+    a = np.abs(Ti, out=Ti)  # in place: T⁻¹ is not needed beyond its norms
+    bound = min(fro, float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
     return 1.0 / bound if bound > 0 and np.isfinite(bound) else 0.0
 
 
