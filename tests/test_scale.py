@@ -268,3 +268,26 @@ def test_a_line_through_many_named_points_is_named_by_a_few():
     words = [w for dep in r.dependencies for _, _, w in dep.carried]
     assert words and all(w.endswith(f"and {2 * n - 6} more") for w in words), words[:3]
     assert "a force along the line through L1_0, U1_0, L2_0, U2_0, L3_0, U3_0 and 54 more" in words
+
+
+@pytest.mark.parametrize("eps", [1e-3, 1e-8, 1e-12])
+def test_certified_route_agrees_with_the_svd_route_near_a_singular_comb(eps, monkeypatch):
+    """A comb with one coupler pin moved by eps: the rank, its clear-cut flag and
+    the dependent equations are the same whether the big block is ranked from
+    its factorisation's bounds or by numpy's SVD (marginal blocks fall back to
+    the SVD)."""
+    import mobility.mechanism.analysis as an
+    from benchmarks.generators import comb_dict, to_model
+
+    d = comb_dict(60)
+    j = next(x for x in d["joints"] if x["name"] == "C5")
+    j["point"] = [j["point"][0], j["point"][1] + eps] + list(j["point"][2:])
+    m = to_model(d)
+    r = an.analyze(m)
+    monkeypatch.setattr(an, "CERTIFY_ENTRIES", 10 ** 12)  # every block by its SVD
+    s = an.analyze(m)
+    assert s.blocks[0].evidence == "singular values"
+    assert (r.rank, r.clear) == (s.rank, s.clear)
+    assert [dep.row.label() for dep in r.dependencies] == [dep.row.label() for dep in s.dependencies]
+    if r.blocks[0].evidence == "bounds":
+        assert r.blocks[0].smallest_kept <= s.blocks[0].smallest_kept * (1 + 1e-9)
