@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mobility.screws import cross
+from mobility.linalg import cross
 
 __all__ = ["MODELS", "ALIASES", "canonical_model", "selected", "component_names",
            "selection_matrix", "contact_wrenches", "n_components"]

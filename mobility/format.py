@@ -43,9 +43,10 @@ import yaml
 from mobility import contact_models
 from mobility.errors import InputError
 from mobility.joints import JOINT_TYPES, canonical_type
+from mobility.linalg import cross
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 from mobility.model import Body, Contact, Joint, Model, PendingContact
-from mobility.screws import cross, direction_scaled, frame_from_normal
+from mobility.screws import direction_scaled, frame_from_normal
 
 __all__ = ["load_model", "loads_model", "read_document", "world_document", "document_model"]
 

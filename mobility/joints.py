@@ -41,7 +41,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from mobility.screws import cross, direction_scaled, perpendiculars
+from mobility.linalg import cross
+from mobility.screws import direction_scaled, perpendiculars
 from mobility.words import describe_direction
 
 __all__ = ["JointType", "JOINT_TYPES", "ALIASES", "canonical_type", "unit_float", "project_planar",

@@ -66,7 +66,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
+__all__ = ["cross", "cross3", "RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step", "doubt_threshold", "parallel", "coincident", "on_line",
            "same_value", "is_negligible", "RankInfo", "numeric_rank", "numeric_ranks", "null_space", "independent_rows",
            "exact_rank", "exact_field", "exact_independent_rows", "exact_row_profile", "USE_FLINT", "DENSE",
            "SMALL_BLOCK", "orthonormal_complement", "canonical_basis",
@@ -127,6 +127,16 @@ def doubt_threshold(shape, step: float = 0.0, L: float = 1.0) -> float:
     return max(SMALL_KEPT, float(np.sqrt(m * n)) * step / max(L, 1e-300))
 
 
+def cross(a, b) -> tuple:
+    """a × b for 3-sequences of any number type (floats, ints, Fractions); a tuple.
+
+    >>> from fractions import Fraction as F
+    >>> cross((F(1, 2), 0, 0), (0, 1, 0))
+    (0, Fraction(0, 1), Fraction(1, 2))
+    """
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
 def cross3(a, b) -> np.ndarray:
     """a × b of float 3-vectors as an array, or row-wise of stacks (..., 3)
     with broadcasting; the same numbers as ``np.cross``, which costs ~17 µs a
@@ -141,9 +151,7 @@ def cross3(a, b) -> np.ndarray:
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     if a.shape == (3,) and b.shape == (3,):
-        a0, a1, a2 = a.tolist()
-        b0, b1, b2 = b.tolist()
-        return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
+        return np.array(cross(a.tolist(), b.tolist()))
     out = np.empty(np.broadcast(a, b).shape)
     out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
@@ -174,8 +182,7 @@ def parallel(a, b, tol: float = GEOMETRY) -> bool:
         return False
     if not (1e-100 < na < 1e100 and 1e-100 < nb < 1e100):  # normalise first: no over/underflow
         return bool(np.linalg.norm(cross3(np.array((a0, a1, a2)) / na, np.array((b0, b1, b2)) / nb)) <= tol)
-    c = (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
-    return _norm3(*c) <= tol * na * nb
+    return _norm3(*cross((a0, a1, a2), (b0, b1, b2))) <= tol * na * nb
 
 
 def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:
@@ -201,8 +208,7 @@ def on_line(x, point, direction, L: float = 1.0, tol: float = GEOMETRY) -> bool:
     d0, d1, d2 = d0 / n, d1 / n, d2 / n
     x0, x1, x2 = _floats3(x)
     p0, p1, p2 = _floats3(point)
-    r0, r1, r2 = x0 - p0, x1 - p1, x2 - p2
-    return _norm3(r1 * d2 - r2 * d1, r2 * d0 - r0 * d2, r0 * d1 - r1 * d0) <= tol * L
+    return _norm3(*cross((x0 - p0, x1 - p1, x2 - p2), (d0, d1, d2))) <= tol * L
 
 
 def same_value(x: float, y: float, L: float = 1.0, tol: float = GEOMETRY) -> bool:
@@ -350,9 +356,8 @@ def numeric_ranks(mats, rtol: float = RTOL) -> list[int]:
             by_shape.setdefault(M.shape, []).append((i, M))
     for items in by_shape.values():
         s = np.linalg.svd(np.stack([M for _, M in items]), compute_uv=False)
-        tol = rtol * np.maximum(s[:, 0], 1e-300)
-        for (i, _), r in zip(items, (s > tol[:, None]).sum(axis=1).tolist()):
-            out[i] = int(r)
+        for (i, M), sv in zip(items, s):
+            out[i] = numeric_rank(M, rtol, svd=sv).rank
     return out
 
 

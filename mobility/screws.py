@@ -20,22 +20,17 @@ from fractions import Fraction
 
 import numpy as np
 
-from mobility.linalg import cross3
+from mobility.linalg import cross, cross3
 
 
 __all__ = [
-    "cross", "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
+    "dot", "skew", "twist_transform", "complete_frame", "complete_frame_q",
     "complete_frame_2d", "frame_from_normal",
     "perpendiculars", "frame_bar", "twist_screw", "wrench_screw", "Screw",
     "unit_direction", "direction_scaled",
 ]
 
 # -- generic vector arithmetic (floats or Fractions) --------------------------
-
-def cross(a, b):
-    """a × b for 3-sequences of any number type; returns a tuple."""
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
 
 def direction_scaled(v) -> np.ndarray | None:
     """``v`` times a power of two (exact, no rounding) that brings its largest

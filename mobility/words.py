@@ -285,6 +285,11 @@ class NamedPoints:
             grid = self._grids[key] = _LineGrid(self.P, np.array(key, dtype=float) * self._STEP, R)
         return grid.near(p, d, R)
 
+    def _close(self, P, x, tol=GEOMETRY) -> np.ndarray:
+        """Which points (rows of P) are :func:`~mobility.linalg.coincident` with x
+        at this set's scale, in one vectorised test."""
+        d = P - x
+        return np.einsum("ij,ij->i", d, d) <= (tol * self.scale) ** 2
 
     def distinct(self, names) -> list:
         """Groups of names sitting at one point, in order of first appearance: each
@@ -301,9 +306,7 @@ class NamedPoints:
         for i in range(len(names)):
             if group[i] >= 0:
                 continue
-            d = P[i:] - P[i]
-            near = np.einsum("ij,ij->i", d, d) <= (GEOMETRY * self.scale) ** 2
-            take = i + np.flatnonzero(near & (group[i:] < 0))
+            take = i + np.flatnonzero(self._close(P[i:], P[i]) & (group[i:] < 0))
             group[take] = len(groups)
             groups.append([names[k] for k in take])
         return groups
@@ -314,22 +317,16 @@ class NamedPoints:
         :meth:`distinct` would give two groups or more, in one vectorised test."""
         if len(idx) < 2:
             return False
-        if len(idx) <= _NAMED_AT_MOST:  # a few: plain floats
+        if len(idx) <= _NAMED_AT_MOST:  # a few: plain floats (cheaper than arrays)
             first = self._tuples[idx[0]]
             return any(not coincident(first, self._tuples[k], self.scale) for k in idx[1:].tolist())
-        lim = (GEOMETRY * self.scale) ** 2
-        for part in (idx[1:_NAMED_AT_MOST], idx[_NAMED_AT_MOST:]):  # the first few settle it mostly
-            d = self.P[part] - self.P[idx[0]]
-            if len(part) and bool(np.any(np.einsum("ij,ij->i", d, d) > lim)):
-                return True
-        return False
+        return not bool(self._close(self.P[idx[1:]], self.P[idx[0]]).all())
 
     def at(self, x, tol=GEOMETRY) -> list:
         """Names of the points within ``tol · scale`` of x, in order."""
         if not len(self.P):
             return []
-        d = self.P - np.asarray(x, dtype=float)
-        return [self.names[i] for i in np.nonzero(np.einsum("ij,ij->i", d, d) <= (tol * self.scale) ** 2)[0]]
+        return [self.names[i] for i in np.flatnonzero(self._close(self.P, np.asarray(x, dtype=float), tol))]
 
 
 class _LineGrid:
