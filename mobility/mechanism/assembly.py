@@ -1,15 +1,10 @@
 """Assembly: project a configuration onto Φ(x) = 0.
 
-Damped Gauss–Newton (Levenberg–Marquardt) on the full, redundant equations of
-:mod:`mobility.mechanism.position`: the step is the damped pseudo-inverse
-solution δ = −V diag(σ/(σ² + μ²)) Uᵀ Φ of J δ = −Φ (no equation is dropped, so
-dependent constraints cost nothing and need no choice), clamped in length,
-then a backtracking line search on ‖Φ‖; μ shrinks after a good step and grows
-after a bad one [Nocedal & Wright, *Numerical Optimization*, 2nd ed., §10.3;
-Deuflhard, *Newton Methods for Nonlinear Problems*, 2004, §4.3 (Gauss–Newton
-with rank-deficient Jacobians)]. The minimum-norm step moves the configuration
-as little as possible, so the projection lands on the nearest part of the
-configuration set.
+The package's one nonlinear kernel, :func:`mobility.mechanism.newton.project`
+(damped minimum-norm Gauss–Newton on the full, redundant equations of
+:mod:`mobility.mechanism.position`, steps clamped to 0.25): the minimum-norm
+step moves the configuration as little as possible, so the projection lands on
+the nearest part of the configuration set.
 
 A file written in world coordinates is assembled by construction (residual at
 round-off). A configuration reached by a step, set by joint values, or read from
@@ -38,10 +33,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mobility.errors import InputError
+from mobility.mechanism.newton import project
 from mobility.mechanism.position import Poses, PositionSystem
 from mobility.model import Model
 
-__all__ = ["Configuration", "Assembly", "assemble", "project", "configured_model", "TOL"]
+__all__ = ["Configuration", "Assembly", "assemble", "configured_model", "TOL"]
 
 TOL = 1e-10   # on the dimensionless residual (lengths / L, angles)
 
@@ -95,49 +91,6 @@ class Assembly:
     model: Model | None = field(default=None, compare=False)  # the configured model (world_model=True)
 
 
-def project(ps: PositionSystem, x: Poses, tol: float = TOL, max_iter: int = 100,
-            max_step: float = 0.25, mu: float = 1e-8) -> tuple[Poses, float, int]:
-    """Levenberg–Marquardt projection of ``x`` onto Φ = 0 (module docstring).
-
-    Returns ``(x, ‖Φ‖∞, iterations)``; never raises. ``max_step`` clamps each
-    step's length (dimensionless twist norm).
-    """
-    phi, J = ps.evaluate(x)
-    r = float(np.abs(phi).max()) if len(phi) else 0.0
-    it = 0
-    while r > tol and it < max_iter:
-        it += 1
-        u, s, vt = np.linalg.svd(J, full_matrices=False)
-        smax = s[0] if len(s) else 0.0
-        if smax == 0.0:
-            break
-        damp = mu * smax
-        coef = s / (s**2 + damp**2) * (u.T @ phi)
-        coef[s < 1e-13 * smax] = 0.0
-        step = -(vt.T @ coef)
-        n = float(np.linalg.norm(step))
-        if n > max_step:
-            step *= max_step / n
-        f0 = float(phi @ phi)
-        lam = 1.0
-        while True:
-            xn = ps.retract(x, lam * step)
-            pn, Jn = ps.evaluate(xn)
-            fn = float(pn @ pn)
-            if fn < f0 * (1 - 1e-4 * lam) or lam < 1e-4:
-                break
-            lam *= 0.5
-        if fn >= f0:
-            mu = min(mu * 10, 1.0)
-            if mu >= 1.0 and lam < 1e-4:
-                break
-            continue
-        mu = max(mu / 10, 1e-12)
-        x, phi, J = xn, pn, Jn
-        r = float(np.abs(phi).max())
-    return x, r, it
-
-
 def assemble(model_or_configuration, *, tol: float = TOL, max_iter: int = 100,
              child_ends: dict | None = None, world_model: bool = True) -> Assembly:
     """Close the loops: project a configuration onto Φ(x) = 0.
@@ -172,7 +125,8 @@ def assemble(model_or_configuration, *, tol: float = TOL, max_iter: int = 100,
         conf = Configuration(conf, PositionSystem(conf, child_ends=child_ends))
     ps = conf.system
     x0 = conf.poses
-    x, r, it = project(ps, x0, tol=tol, max_iter=max_iter)
+    p = project(ps, x0, tol=tol, max_iter=max_iter, max_step=0.25)
+    x, r, it = p.x, p.residual, p.iterations
     phi = ps.residual(x)
     if r > tol:
         k = int(np.argmax(np.abs(phi)))

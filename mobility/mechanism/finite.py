@@ -84,7 +84,7 @@ from typing import Callable
 import numpy as np
 
 from mobility.linalg import RTOL, null_space, numeric_rank
-from mobility.mechanism.assembly import project
+from mobility.mechanism.newton import project
 from mobility.mechanism.constraints import ConstraintSystem
 from mobility.mechanism.second_order import cone_dimension, cone_points
 
@@ -221,7 +221,8 @@ def _local_dimension(system, p, dist, n_samples, rng, inst):
     for _ in range(n_samples):
         g = rng.normal(size=system.n)
         g *= delta / np.linalg.norm(g)
-        q, r, _ = project(system, system.retract(p, g), tol=RES_TOL, max_iter=60, max_step=delta)
+        pr = project(system, system.retract(p, g), tol=RES_TOL, max_iter=60, max_step=delta)
+        q, r = pr.x, pr.residual
         if r > RES_TOL:
             continue
         sec.append(system.local(p, q) / delta)
