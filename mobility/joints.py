@@ -138,7 +138,14 @@ class JointType:
 
     @property
     def n_constraints_planar(self) -> int | None:
-        return None if self.planar is None else len(self.planar)
+        """Constraints of the joint in a planar file: 3 minus its planar freedoms
+        (a planar prismatic joint removes 2: the force normal to the slide and the
+        moment; None for types with no planar form).
+
+        >>> JOINT_TYPES["prismatic"].n_constraints_planar, JOINT_TYPES["revolute"].n_constraints_planar
+        (2, 2)
+        """
+        return None if self.planar is None else 3 - len(self.planar_freedoms)
 
 
 # -- the table -----------------------------------------------------------------

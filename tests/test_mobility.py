@@ -2,6 +2,9 @@
 import numpy as np
 from hypothesis import HealthCheck, given, settings, strategies as st
 
+import pytest
+
+from mobility.check import catalog_files
 from mobility.mechanism.analysis import analyze
 from mechgen import freedom_matrix, model_of, random_rotation, rigid_move, single_loop
 
@@ -152,3 +155,13 @@ def test_near_dependency_is_flagged_not_hidden():
     doc["joints"][2]["axis"] = [0, 1e-7, 1]   # almost parallel: a near-dependency
     r = analyze(model_of(doc))
     assert not r.clear
+
+
+@pytest.mark.parametrize("path", catalog_files(), ids=lambda p: p.stem)
+def test_tally_rows_add_up_to_the_count(path):
+    """The itemised count is the count: its rows add up to freedoms minus the
+    constraint equations actually built (a planar prismatic joint is 2 of them)."""
+    from mobility.mechanism.analysis import analyze
+
+    r = analyze(path)
+    assert sum(v for _, v in r.tally) == r.count == r.freedoms - r.constraints
