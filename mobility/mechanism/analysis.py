@@ -47,6 +47,7 @@ from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, ce
                              exact_row_profile, factor_rows, norm_bounds, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.motions import Motion, free_motions
+from mobility.mechanism.finite import BlockLinear, finite_from_blocks
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.screws import wrench_screw
 from mobility.plain import json_vector
@@ -150,6 +151,7 @@ class MobilityResult:
     second_order: dict | None = None
     _model_names: frozenset = field(default=frozenset(), repr=False, compare=False)
     finite: dict | None = None  # analyze(finite=True): mobility.mechanism.finite
+    finite_result: object = field(default=None, repr=False, compare=False)  # its FiniteResult
 
     @property
     def effective_mobility(self) -> int:
@@ -383,7 +385,7 @@ def as_model(model: Model | str | os.PathLike) -> Model:
 
 
 def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float = RTOL,
-            finite: bool = False, progress: bool = False) -> MobilityResult:
+            finite: bool = False, progress: bool = False, finite_seed: int = 0) -> MobilityResult:
     """Count, rank, dependent constraints, motions and idle freedoms of a model.
 
     Parameters
@@ -403,6 +405,8 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     progress : bool
         Show a progress bar on stderr (tqdm) when the analysis takes more than
         two seconds.
+    finite_seed : int
+        Seed of the finite-mobility sampling (the answer must not depend on it).
 
     Examples
     --------
@@ -434,6 +438,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     dependencies = []
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
+    linear = []  # what the finite-mobility bracket takes of each block
     point_names = _point_names(model)
     written = _written_values(model)
     step = written_step(written)
@@ -481,6 +486,10 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                 with _threads_for(A):
                     second.append(block_second_order(system, block, A, r, null=fac.null,
                                                      stresses=fac.stresses))
+            if finite:
+                unclear = bool(info.doubtful_dropped or info.doubtful_kept or r != float_info.rank)
+                linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), fac.null,
+                                          len(block.rows), second[-1]))
     bar.close()
     dependent_rows.sort()
     order = {row: k for k, row in enumerate(dependent_rows)}
@@ -497,6 +506,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         if model.inexact:
             notes.append("exact rank used rounded values for irrational expressions at: "
                          + ", ".join(model.inexact[:6]) + (" …" if len(model.inexact) > 6 else ""))
+    fin = finite_from_blocks(model, system, linear, rtol, finite_seed) if finite else None
     return MobilityResult(
         name=model.name, space=model.space, bodies=len(model.bodies),
         moving_bodies=len(model.moving_bodies), joints=len(model.joints),
@@ -508,14 +518,8 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         exact=exact_info, notes=tuple(notes), second_order=second_order,
         _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]
                                + [c.name for c in model.contacts]),
-        finite=_finite(model, rtol) if finite else None,
+        finite=fin.to_dict() if fin is not None else None, finite_result=fin,
     )
-
-
-def _finite(model, rtol) -> dict:
-    from mobility.mechanism.finite import finite_mobility
-
-    return finite_mobility(model, rtol=rtol).to_dict()
 
 
 def _one_thread(system, blocks):

@@ -76,31 +76,26 @@ class Tolerances:
     """The cut-offs of the nonlinear analyses, in one place.
 
     ``rtol``: rank decisions (σ > rtol·σ₁), the caller's. ``residual``: a point
-    is on Φ = 0 when ‖Φ‖∞ ≤ residual. ``scale``: the block's length scale in
-    the tangent coordinates (its shortest joint-to-joint distance over the
-    characteristic length, at most 1): shells and steps are fractions of it, so
-    a small loop inside a large model is sampled at its own size.
-    ``shell``: the largest shell radius as a fraction of ``scale``; ``shells``:
-    how many radii, each half the last.
+    is on Φ = 0 when ‖Φ‖∞ ≤ residual (the equations are dimensionless, of
+    size ~1: lengths over the characteristic length L, angles as sines).
+    ``shell``: the largest shell radius and ``shells`` how many, each half the
+    last; ``widest``: the largest radius an adaptive search may add. The
+    tangent coordinates are dimensionless (rotations in radians, translations
+    over L), so the radii mean the same for a file rigidly moved or scaled.
+    ``iterations``: Gauss–Newton iterations per unknown freedom, on top of a base.
     """
 
     rtol: float = RTOL
     residual: float = ROUNDOFF_RESIDUAL
-    scale: float = 1.0
-    shell: float = 0.12
+    shell: float = 0.2
     shells: int = 5
+    widest: float = 0.8
 
     @property
     def radii(self) -> tuple:
         """The shell radii ε₀ > ε₁ > …, ε_{j+1} = ε_j / 2 (the ratio the order
         fit reads: ‖Φ‖ ~ c·εᵏ halves k times a shell)."""
-        e0 = self.shell * self.scale
-        return tuple(e0 / 2**j for j in range(self.shells))
-
-    def with_scale(self, scale: float) -> "Tolerances":
-        from dataclasses import replace
-
-        return replace(self, scale=float(min(max(scale, 1e-6), 1.0)))
+        return tuple(self.shell / 2**j for j in range(self.shells))
 
 
 @dataclass(frozen=True)

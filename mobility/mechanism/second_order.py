@@ -42,13 +42,14 @@ References
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from mobility.linalg import cross3, null_space, numeric_rank
 
-__all__ = ["SecondOrder", "block_second_order", "quadratic_forms", "cone_dimension", "cone_points"]
+__all__ = ["SecondOrder", "Cone", "real_cone", "block_second_order", "quadratic_forms", "cone_dimension",
+           "cone_points"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,65 @@ class SecondOrder:
     second: int | None
     assessed: bool
     reason: str
+    cone: "Cone | None" = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Cone:
+    """The real second-order cone: ``dimension`` (None: undecided),
+    ``certified``, ``how`` it was decided, the unit ``lines`` (1-dimensional
+    pieces, up to sign) and ``sheets`` ((dimension, basis) pairs) found, the
+    ``subspace`` it was reduced to and how many ``samples`` were run."""
+
+    dimension: int | None
+    certified: bool
+    how: str
+    lines: tuple = ()
+    sheets: tuple = ()
+    subspace: np.ndarray | None = None
+    samples: int = 0
+
+
+def real_cone(M, *, tol=1e-8, seed=0, samples=64) -> Cone:
+    """Interim: semidefinite single forms reduced, then sampled."""
+    M = np.asarray(M, dtype=float)
+    s, k, _ = M.shape
+    W = np.eye(k)
+    if s == 0 or k == 0 or np.abs(M).max() <= tol:
+        return Cone(k, True, "every form vanishes", subspace=W)
+    for _ in range(k):
+        R = np.einsum("ia,sij,jb->sab", W, M, W) if W.shape[1] else M[:, :0, :0]
+        changed = False
+        for form in R:
+            ev, V = np.linalg.eigh(form)
+            big = max(abs(ev).max(), 1e-300)
+            if ev[0] > -tol * big or ev[-1] < tol * big:
+                if abs(ev).max() <= tol:
+                    continue
+                ker = V[:, np.abs(ev) <= 1e-7 * big]
+                W = W @ ker
+                changed = True
+                break
+        if not changed or W.shape[1] == 0:
+            break
+    if W.shape[1] == 0:
+        return Cone(0, True, "a definite combination of the forms", subspace=W)
+    R = np.einsum("ia,sij,jb->sab", W, M, W)
+    if np.abs(R).max() <= tol * max(np.abs(M).max(), 1e-300):
+        kw = W.shape[1]
+        return Cone(kw, True, "the forms vanish on the subspace left", subspace=W,
+                    lines=(W[:, 0],) if kw == 1 else (), sheets=((kw, W),) if kw > 1 else ())
+    pts = cone_points(R, samples=samples, seed=seed, stop_early=False)
+    if not pts:
+        return Cone(None, False, f"no real point found in {samples} starts", subspace=W, samples=samples)
+    lines = []
+    for c, d in pts:
+        v = W @ c
+        v /= np.linalg.norm(v)
+        if all(abs(float(v @ u)) < 0.999 for u in lines):
+            lines.append(v)
+    dim = max(d for _, d in pts)
+    return Cone(dim, False, "sampled", lines=tuple(lines), subspace=W, samples=samples)
 
 
 def _embed(x, planar):
