@@ -713,15 +713,13 @@ def _finite(model, system, linear, rtol, seed) -> FiniteResult:
         block, r = bl.block, bl.rank
         inst = d * len(block.bodies) - r
         s = bl.rows - r
-        if s == 0 or inst == 0:
-            b = _regular(inst, bl.null, s, "a regular point (no self-stress)" if inst
-                         else "no instantaneous motion")
-            out.append((block.root, block.bodies, b))
-            continue
         if not bl.clear:
             b = Bracket(inst, None, 0, inst + bl.doubtful, (),
                         "the rank is not clear-cut, so finite mobility is not decided (decide the rank "
                         "first: --exact, or the geometry written exactly)", s)
+        elif s == 0 or inst == 0:
+            b = _regular(inst, bl.null, s, "a regular point (no self-stress)" if inst
+                         else "no instantaneous motion")
         elif any(system.rows[i].kind == "contact" for i in block.rows):
             b = Bracket(inst, None, 0, inst, (),
                         "contacts: second and higher order need the surfaces' curvature", s)

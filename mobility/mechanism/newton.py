@@ -69,6 +69,13 @@ __all__ = ["Projection", "Tolerances", "project", "ROUNDOFF_RESIDUAL"]
 #: as sines) below which a point is on Φ = 0: a few hundred units of round-off of
 #: equations of size ~1. Every "on the configuration set" decision uses it, scaled.
 ROUNDOFF_RESIDUAL = 1e-12
+#: A solve has stalled (it sits at a least-squares minimum of ‖F‖ above zero)
+#: when STALL_WINDOW accepted steps lowered the residual by less than 1 − STALL_RATIO.
+STALL_WINDOW = 6
+STALL_RATIO = 0.99
+#: The line search halves the step down to this fraction, then the damping grows
+#: (×100 a time, up to σ₁): a step that lowers nothing at μ = σ₁ ends the solve.
+SHORTEST = 1 / 64
 
 
 @dataclass(frozen=True)
@@ -192,12 +199,12 @@ def project(system, x, *, tol: float = ROUNDOFF_RESIDUAL * 100, max_iter: int = 
                 xn = system.retract(x0, un * (eps / rn))
             Fn, Jn = system.evaluate(xn)
             fn = float(Fn @ Fn)
-            if fn < f0 * (1 - 1e-4 * lam) or lam < 1e-4:
+            if fn < f0 * (1 - 1e-4 * lam) or lam < SHORTEST:
                 break
             lam *= 0.5
         if not fn < f0:
-            mu = min(mu * 10, 1.0)
-            if mu >= 1.0 and lam < 1e-4:
+            mu = min(mu * 100, 1.0)
+            if mu >= 1.0 and lam < SHORTEST:
                 why = "no step lowers the residual (a least-squares minimum)"
                 break
             continue
@@ -206,4 +213,7 @@ def project(system, x, *, tol: float = ROUNDOFF_RESIDUAL * 100, max_iter: int = 
         moved += lam * n
         res = float(np.abs(F).max()) if len(F) else 0.0
         hist.append(res)
+        if res > tol and len(hist) > STALL_WINDOW and res >= STALL_RATIO * hist[-1 - STALL_WINDOW]:
+            why = "stalled at a least-squares minimum"
+            break
     return Projection(x, res, res <= tol, it, tuple(hist), moved, why)

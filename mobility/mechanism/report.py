@@ -43,6 +43,10 @@ def verdict(r: MobilityResult) -> str:
             like = f", as {near} the decimals approximate would" if h.get("near") else ""
             return (f"NOT clear-cut: {_dof(h['as_written'])} at this tolerance{like}; "
                     f"{_dof(h['tighter'])} if the dropped singular values above round-off are real")
+    if r.finite is not None:
+        said = _finite_verdict(r)
+        if said is not None:
+            return said
     so = (r.second_order or {}).get("mobility")
     if so is not None and so < r.mobility:
         if so == 0:
@@ -50,7 +54,8 @@ def verdict(r: MobilityResult) -> str:
                     "equation" + ("s" if r.dependent != 1 else "") + "), but no motion extends to second "
                     "order (a shaky structure)")
         return (f"instantaneously {r.mobility} degrees of freedom at this singular pose, but only {so} "
-                + ("extends" if so == 1 else "extend") + " to second order: branches of motion cross here")
+                + ("extends" if so == 1 else "extend") + " to second order (whether it moves, and on "
+                "how many branches, is for --finite to say)")
     dof = f"{r.mobility} degree{'s' if r.mobility != 1 else ''} of freedom"
     eff = ""
     if r.idle:
@@ -68,6 +73,42 @@ def verdict(r: MobilityResult) -> str:
     return (f"the count says {r.count} but it moves with {dof}{eff}: "
             + (f"{r.dependent} constraint equations repeat the others" if r.dependent != 1
                else "1 constraint equation repeats the others"))
+
+
+def _finite_verdict(r: MobilityResult) -> str | None:
+    """The verdict when the finite mobility was bracketed (``analyze --finite``):
+    it follows the bracket, never saying "moves" beyond what it established.
+    None where the instantaneous verdict already says it (a regular point)."""
+    f = r.finite
+    k = f["mobility"]
+    inst = r.mobility
+    if r.dependent == 0 and k == inst:
+        return None
+    deps = f"{r.dependent} dependent equation" + ("s" if r.dependent != 1 else "")
+    if k is None:
+        return (f"moves instantaneously ({_dof(inst).removeprefix('moves with ')}, {deps}); finite "
+                f"motion not established: between {f['lower']} and {f['upper']} degrees of freedom")
+    order = f.get("order")
+    at = f" (decided at order {order})" if order and order > 1 else ""
+    if k == 0:
+        if inst == 0:
+            return None
+        return (f"rigid: it moves instantaneously ({inst} to first order, {deps}), but no finite motion "
+                f"exists{at}" + (" (a shaky structure)" if f.get("shaky") else ""))
+    eff = ""
+    idle = min(r.idle, k)
+    if idle:
+        eff = f" ({idle} idle, so {k - idle} effective)" if k > idle else f" (all {idle} idle: no effective motion)"
+    crossing = f.get("branch_count", 0) >= 2
+    if k < inst:
+        tail = (f": {f['branch_count']} branches of motion cross here" if crossing else
+                (": a shaky pose" if f.get("shaky") else ""))
+        return (f"moves with {k} degree{'s' if k != 1 else ''} of freedom{eff}{at}, though "
+                f"{inst} instantaneously" + tail)
+    if crossing:
+        return (f"moves with {_dof(k).removeprefix('moves with ')}{eff}; {f['branch_count']} branches "
+                "of motion cross here")
+    return None
 
 
 def mobility_text(r: MobilityResult, file: str | None = None, detail: bool = False) -> str:
