@@ -312,14 +312,19 @@ def bracket(system, x0, *, second_order: int | None = None, cone: Cone | None = 
                        stresses, cone.samples, 2)
     upper = inst if dim2 is None else min(inst, dim2)
     dirs = _directions(cone, K.shape[1], rng)
-    found, least, tried = _shells(system, x0, K, dirs, tol.radii, tol, rng)
-    lines = [np.asarray(u, float) for u in cone.lines]
-    branches = _branches(system, found, inst, rng, tol, [K @ u for u in lines])
+    lines = [K @ np.asarray(u, float) for u in cone.lines]
+    # Branches are accepted on the two largest shells: sample those first, the
+    # smaller ones only when no branch is there (for the order of the residual).
+    radii = tol.radii[:2]
+    found, least, tried = _shells(system, x0, K, dirs, radii, tol, rng)
+    branches = _branches(system, found, inst, rng, tol, lines)
+    if not branches:
+        more, smaller, t2 = _shells(system, x0, K, dirs, tol.radii[2:], tol, rng)
+        least, tried, radii = least + smaller, tried + t2, tol.radii
     lower = max((b.dimension for b in branches), default=0)
     order = None
-    radii = tol.radii
     if branches:
-        basis = f"branches found on shells of radius {radii[0]:.3g} to {radii[-1]:.3g}"
+        basis = f"branches reached on spheres of radius {radii[0]:.3g} and {radii[1]:.3g}"
         if lower == upper:
             order = 1 if upper == inst else 2
             basis += (": as many freedoms as the instantaneous ones" if order == 1

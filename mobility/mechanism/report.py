@@ -97,8 +97,11 @@ def _finite_verdict(r: MobilityResult) -> str | None:
                 f"exists{at}" + (" (a shaky structure)" if f.get("shaky") else ""))
     eff = ""
     idle = min(r.idle, k)
+    if idle and k == idle:
+        return (f"rigid but for {idle} idle freedom{'s' if idle != 1 else ''} (a body spinning in place): "
+                f"no effective motion, though {inst} instantaneously{at}")
     if idle:
-        eff = f" ({idle} idle, so {k - idle} effective)" if k > idle else f" (all {idle} idle: no effective motion)"
+        eff = f" ({idle} idle, so {k - idle} effective)"
     crossing = f.get("branch_count", 0) >= 2
     if k < inst:
         tail = (f": {f['branch_count']} branches of motion cross here" if crossing else
