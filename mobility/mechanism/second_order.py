@@ -42,25 +42,29 @@ References
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from mobility.linalg import cross3, null_space, numeric_rank
 
-__all__ = ["SecondOrder", "block_second_order", "quadratic_forms", "cone_dimension", "cone_points"]
+__all__ = ["SecondOrder", "Cone", "real_cone", "block_second_order", "quadratic_forms", "cone_dimension",
+           "cone_points"]
 
 
 @dataclass(frozen=True)
 class SecondOrder:
     """The second-order test of one block: ``first`` = instantaneous mobility of
-    the block, ``second`` = dim C₂ (None when not assessed), ``assessed``,
-    ``reason`` in words."""
+    the block, ``second`` = dim C₂ (None when not assessed, or when the cone's
+    dimension is undecided: then ``assessed`` is False too and ``reason`` says
+    why), ``assessed``, ``reason`` in words, ``cone`` the :class:`Cone` when one
+    was computed (its lines are the directions a finite-mobility search follows)."""
 
     first: int
     second: int | None
     assessed: bool
     reason: str
+    cone: "Cone | None" = field(default=None, compare=False, repr=False)
 
 
 def _embed(x, planar):
@@ -116,76 +120,574 @@ def quadratic_forms(system, block, A, K, stresses) -> np.ndarray:
     return 0.5 * (M + np.transpose(M, (0, 2, 1)))
 
 
-def cone_points(M, tol=1e-8, samples=64, seed=0, stop_early=True) -> list:
-    """Sampled points of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k):
-    ``(c, local dimension)`` pairs, c on the unit sphere, reached by Gauss–Newton
-    on the sphere from random starts; the local dimension is k − rank of the
-    forms' gradients there. ``stop_early`` stops once a (k−1)-dimensional point
-    is found (enough for the dimension). With no forms (or all zero) every
-    direction is in the cone: random unit vectors of local dimension k.
+# --- The real second-order cone -------------------------------------------------------------
+#
+# Every tolerance below is relative: the forms are first divided by their largest entry
+# (so multiplying all M_i by 1e-6 or 1e6 changes nothing), and on each subspace the forms
+# are replaced by a Frobenius-orthonormal basis of their span.
+
+CONE_RTOL = 1e-9
+"""Relative size below which a form (a singular value of the stacked forms, against the
+largest) is zero, and the relative semidefiniteness margin of a single form's eigenvalues."""
+
+RANK_GAP = 1e3
+"""The kernel of a semidefinite combination Z is cut where the eigenvalues drop by at least
+this factor (the largest such drop; eigenvalues below ``CONE_RTOL`` · λ_max count as that
+floor): an interior-point Z has kernel eigenvalues of 1e-9…1e-6, not 0."""
+
+ON_CONE = 1e-11
+"""A unit vector c is on the cone when max_i |Q_i(c)| ≤ ON_CONE (orthonormal forms): round-off."""
+
+OFF_CONE = 1e-6
+"""…and certainly off it when max_i |Q_i(c)| ≥ OFF_CONE (used by the exact two-dimensional test;
+in between the answer is undecided)."""
+
+GRADIENT_RTOL = 1e-6
+"""Relative rank threshold of the forms' gradients at a cone point (the upper bound k′ − rank)."""
+
+SAME_LINE = 1e-6
+"""Two unit vectors are the same line when ‖c ∓ l‖ ≤ SAME_LINE; a vector lies in a sheet when
+its distance to the sheet's span is below it."""
+
+SECANT_RADII = (1e-3, 1e-4)
+"""Radii (on the unit sphere) of the balls whose points are projected back onto the cone for the
+secant test of the local dimension."""
+
+SECANT_SHARE = 0.05
+"""A secant singular value counts when above SECANT_SHARE · the largest: tangent directions give
+O(1), the cone's curvature O(radius)."""
+
+FLAT_RTOL = 1e-7
+"""Points projected from a candidate sheet span a linear piece when their (d+1)-th singular value
+is below FLAT_RTOL · the largest."""
+
+GN_ITERS = 100
+"""Gauss–Newton iterations per start (quadratic convergence at regular points: ~6 suffice)."""
+
+QUIET_MIN, QUIET_PER_DIM, MAX_STARTS = 32, 8, 2000
+"""Sampling stops after max(QUIET_MIN, QUIET_PER_DIM · k′) consecutive starts bring nothing new
+(no new line, sheet or wider sheet), or after MAX_STARTS starts."""
+
+_BATCH = 32  # starts run together (one batched pseudo-inverse per Gauss–Newton iteration)
+
+
+@dataclass(frozen=True, eq=False)
+class Cone:
+    """The real second-order cone C₂ = {c ∈ ℝᵏ : cᵀ M_i c = 0 ∀ i} (:func:`real_cone`).
+
+    ``dimension``: dim C₂, or None when undecided (sampling found no point and nothing
+    certifies that there is none). ``certified``: the dimension follows from a certificate
+    (a definite or vanishing restriction after facial reduction, a single form, the exact
+    two-dimensional test, or a smooth point of the largest possible dimension), not from
+    sampling alone. ``how``: what decided it. ``lines``: unit vectors of ℝᵏ, one per
+    1-dimensional piece found (up to sign; the largest component positive). ``sheets``:
+    ``(dimension, basis)`` of the pieces of dimension ≥ 2 found, basis orthonormal (k x d):
+    the piece itself when it is linear, the span of the points found on it when curved (then
+    ``how`` says so). ``subspace``: orthonormal basis (k x k′) of the subspace W the cone was
+    reduced to (C₂ ⊂ W). ``samples``: random starts run. ``points``: the cone points found,
+    ``(c, local dimension)`` with c ∈ ℝᵏ unit."""
+
+    dimension: int | None
+    certified: bool
+    how: str
+    lines: tuple = ()
+    sheets: tuple = ()
+    subspace: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    samples: int = 0
+    points: tuple = ()
+
+    def __repr__(self) -> str:
+        return (f"Cone(dimension={self.dimension}, certified={self.certified}, "
+                f"lines={len(self.lines)}, sheets={[d for d, _ in self.sheets]}, "
+                f"subspace={self.subspace.shape[1]}, samples={self.samples}, how={self.how!r})")
+
+
+def _canonical(c):
+    """c with its largest-magnitude component positive (a line's representative)."""
+    c = np.asarray(c, dtype=float)
+    return c if c[np.argmax(np.abs(c))] >= 0 else -c
+
+
+def _basis_of_forms(M, rtol):
+    """A Frobenius-orthonormal basis of the span of the forms M (s x k x k) and the singular
+    values kept: those above rtol (the forms are already scaled to largest entry 1)."""
+    s, k, _ = M.shape
+    if s == 0 or k == 0:
+        return np.zeros((0, k, k)), np.zeros(0)
+    _, sv, vt = np.linalg.svd(M.reshape(s, k * k), full_matrices=False)
+    keep = sv > rtol
+    F = vt[keep].reshape(-1, k, k)
+    return 0.5 * (F + np.transpose(F, (0, 2, 1))), sv[keep]
+
+
+def _values(F, C):
+    """Q_i(c) for each row c of C: (n x s)."""
+    return np.einsum("bi,sij,bj->bs", C, F, C)
+
+
+def _semidefinite(form, rtol):
+    """+1 / −1 when the form is positive / negative semidefinite (within rtol · max |λ|), else 0."""
+    ev = np.linalg.eigvalsh(form)
+    top = max(float(np.abs(ev).max()), 1e-300)
+    if ev[0] >= -rtol * top:
+        return 1
+    if ev[-1] <= rtol * top:
+        return -1
+    return 0
+
+
+def _svec(X):
+    """Clarabel's PSDTriangleConeT vectorisation: the upper triangle by columns, off-diagonal
+    entries times √2 (so ⟨svec X, svec Y⟩ = tr(XY))."""
+    n = X.shape[-1]
+    iu, ju = np.triu_indices(n)
+    order = np.lexsort((iu, ju))  # column-major: by column j, then row i
+    iu, ju = iu[order], ju[order]
+    w = np.where(iu == ju, 1.0, np.sqrt(2.0))
+    return X[..., iu, ju] * w
+
+
+def _psd_combination(F, rtol):
+    """A nonzero positive semidefinite Z = Σ a_i F_i of trace 1, or None, and a word on how.
+
+    One form: its eigenvalues. Several: first each form alone, then the traces (a nonzero
+    PSD matrix has positive trace: all forms traceless ⇒ none), then the SDP
+    max tr Z s.t. Z ⪰ 0, tr Z ≤ 1 (Clarabel), whose optimum is 1 when such a Z exists and 0
+    otherwise (the feasible set is a cone cut by tr Z ≤ 1) [BW81; DW17, §3.1]."""
+    for form in F:
+        sg = _semidefinite(form, rtol)
+        if sg:
+            Z = sg * form
+            return Z / np.trace(Z), "a semidefinite form"
+    if len(F) == 1:
+        return None, "the form is indefinite"
+    t = np.einsum("sii->s", F)
+    if np.abs(t).max() <= rtol:
+        return None, "every combination is traceless, so none is semidefinite"
+    import clarabel
+    import scipy.sparse as sp
+
+    s, n, _ = F.shape
+    Sv = _svec(F).T  # (n(n+1)/2) x s
+    A = sp.csc_matrix(np.vstack([t[None, :], -Sv]))
+    b = np.zeros(A.shape[0])
+    b[0] = 1.0
+    st = clarabel.DefaultSettings()
+    st.verbose = False
+    st.tol_gap_abs = st.tol_gap_rel = st.tol_feas = 1e-10
+    solver = clarabel.DefaultSolver(sp.csc_matrix((s, s)), -t, A, b,
+                                    [clarabel.NonnegativeConeT(1), clarabel.PSDTriangleConeT(n)], st)
+    sol = solver.solve()
+    status = str(sol.status)
+    if status not in ("Solved", "AlmostSolved"):
+        return None, f"the SDP for a semidefinite combination ended {status}"
+    a = np.asarray(sol.x, dtype=float)
+    opt = float(t @ a)
+    if opt < 0.5:  # the optimum is 0 or 1
+        return None, f"no semidefinite combination (SDP optimum {opt:.1e})"
+    Z = np.einsum("s,sij->ij", a, F)
+    return Z / np.trace(Z), f"a semidefinite combination of {s} forms (SDP)"
+
+
+def _kernel_of(Z, rtol):
+    """Orthonormal basis of the kernel of a semidefinite Z (trace 1), cut at the largest relative
+    drop of its eigenvalues (at least RANK_GAP), or None when no clear drop exists or Z is not
+    semidefinite after all."""
+    ev, V = np.linalg.eigh(Z)
+    ev, V = ev[::-1], V[:, ::-1]
+    top = float(ev[0])
+    if top <= 0:
+        return None
+    floor = rtol * top
+    ext = np.r_[ev, 0.0]
+    gaps = ext[:-1] / np.maximum(ext[1:], floor)
+    r = int(np.argmax(gaps)) + 1
+    if gaps[r - 1] < RANK_GAP or ev[-1] < -ev[r - 1] / RANK_GAP:
+        return None
+    return V[:, r:]
+
+
+def _gn_sphere(F, C, iters=GN_ITERS):
+    """Gauss–Newton on the unit sphere from the rows of C: the forms' gradients projected on the
+    sphere's tangent plane (a radial step would be undone by the normalisation), minimum-norm
+    steps. Returns the points and their residuals max_i |Q_i|."""
+    C = C / np.linalg.norm(C, axis=1, keepdims=True)
+    for _ in range(iters):
+        r = _values(F, C)
+        res = np.abs(r).max(axis=1)
+        live = res > ON_CONE * 1e-2
+        if not live.any():
+            break
+        c, rl = C[live], r[live]
+        G = 2 * np.einsum("sij,bj->bsi", F, c)
+        Jg = G - np.einsum("bs,bi->bsi", np.einsum("bsi,bi->bs", G, c), c)
+        step = -np.einsum("bis,bs->bi", np.linalg.pinv(Jg, rcond=1e-10), rl)
+        c = c + step
+        nc = np.linalg.norm(c, axis=1, keepdims=True)
+        ok = (nc[:, 0] > 1e-12) & np.isfinite(nc[:, 0])
+        c[ok] /= nc[ok]
+        c[~ok] = C[live][~ok]
+        C[live] = c
+    res = np.abs(_values(F, C)).max(axis=1)
+    return C, np.where(np.isfinite(res), res, np.inf)
+
+
+def _project(F, Y, iters=30):
+    """Nearby cone points of the rows of Y (minimum-norm Gauss–Newton steps, off the sphere)."""
+    Y = Y.copy()
+    for _ in range(iters):
+        r = _values(F, Y)
+        scale = np.einsum("bi,bi->b", Y, Y)
+        if (np.abs(r).max(axis=1) <= ON_CONE * 1e-2 * scale).all():
+            break
+        G = 2 * np.einsum("sij,bj->bsi", F, Y)
+        Y = Y - np.einsum("bis,bs->bi", np.linalg.pinv(G, rcond=1e-10), r)
+    res = np.abs(_values(F, Y)).max(axis=1) / np.maximum(np.einsum("bi,bi->b", Y, Y), 1e-300)
+    return Y, res
+
+
+def _secant_rank(F, p, rng, radius):
+    """The rank of the secants from p to points of a ball of the given radius around p projected
+    back onto the cone, and the secants' leading directions (k x rank)."""
+    k = len(p)
+    m = 2 * k + 4
+    U = rng.normal(size=(m, k))
+    U /= np.linalg.norm(U, axis=1, keepdims=True)
+    Y, res = _project(F, p + radius * U)
+    D = Y - p
+    dist = np.linalg.norm(D, axis=1)
+    ok = (res <= 100 * ON_CONE) & (dist > 0) & (dist <= 4 * radius)
+    if ok.sum() < 2:
+        return None, None
+    S = D[ok] / dist[ok, None]
+    _, sv, vt = np.linalg.svd(S, full_matrices=False)
+    rank = int(np.sum(sv > SECANT_SHARE * sv[0]))
+    return rank, vt[:rank].T
+
+
+def _flat_piece(F, T, rng):
+    """An orthonormal basis of the linear piece of the cone spanned near T (k x d), or None when
+    the points projected from span T do not lie in a d-dimensional subspace inside the cone."""
+    k, d = T.shape
+    C, res = _gn_sphere(F, (T @ rng.normal(size=(d, 2 * d + 2))).T)
+    if (res > ON_CONE).any():
+        return None
+    u, sv, _ = np.linalg.svd(C.T, full_matrices=False)
+    if d < len(sv) and sv[d] > FLAT_RTOL * sv[0]:
+        return None
+    B = u[:, :d]
+    G = (B @ rng.normal(size=(d, 2 * d + 2))).T
+    G /= np.linalg.norm(G, axis=1, keepdims=True)
+    if np.abs(_values(F, G)).max() > 100 * ON_CONE:
+        return None
+    return B
+
+
+def _in_span(c, B):
+    return float(np.linalg.norm(c - B @ (B.T @ c))) <= SAME_LINE
+
+
+class _Pieces:
+    """Lines and sheets found on the cone (coordinates of W), with the novelty rule."""
+
+    def __init__(self, F, rng):
+        self.F, self.rng = F, rng
+        self.k = F.shape[1]
+        self.lines: list = []
+        self.flats: list = []     # (d, B)
+        self.curved: dict = {}    # d -> span of the points found on curved pieces
+        self.points: list = []
+        self.smooth = 0           # the largest dimension at a smooth point
+        self.notes: set = set()
+
+    def known(self, c):
+        return (any(min(np.linalg.norm(c - l), np.linalg.norm(c + l)) <= SAME_LINE for l in self.lines)
+                or any(_in_span(c, B) for _, B in self.flats))
+
+    def add(self, c) -> bool:
+        """Classify a cone point; True when it brings something new."""
+        if self.known(c):
+            return False
+        F, k = self.F, self.k
+        G = 2 * np.einsum("sij,j->si", F, c)
+        rg = numeric_rank(G, GRADIENT_RTOL).rank
+        upper = k - rg
+        T = None
+        if upper == 1:     # the radial line is in the cone: local dimension ≥ 1
+            dim = 1
+        elif rg == len(F):  # independent gradients: a manifold of dimension k′ − s′ (IFT)
+            dim = upper
+            T = null_space(G, rg)
+            self.smooth = max(self.smooth, dim)
+        else:
+            r1, T1 = _secant_rank(F, c, self.rng, SECANT_RADII[0])
+            r2, T2 = _secant_rank(F, c, self.rng, SECANT_RADII[1])
+            if r2 is None and r1 is None:
+                self.notes.add("a secant test failed (projections did not converge); the gradient "
+                               "bound was used")
+                dim, T = upper, null_space(G, rg)
+            else:
+                dim, T = (r2, T2) if r2 is not None else (r1, T1)
+                if r1 is not None and r2 is not None and r1 != r2:
+                    self.notes.add("the secant ranks on the two radii disagreed at some point; "
+                                   "the smaller radius was taken")
+                if dim > upper:
+                    self.notes.add("a secant rank exceeded the gradient bound (a crossing); "
+                                   "the bound was taken")
+                    dim, T = upper, null_space(G, rg)
+                elif dim < upper:
+                    self.notes.add("the gradient bound exceeded the secant rank at singular points; "
+                                   "the secant rank was taken")
+                if dim < 1:
+                    dim = 1
+        self.points.append((c, dim))
+        if dim == 1:
+            self.lines.append(_canonical(c))
+            return True
+        B = _flat_piece(F, T, self.rng)
+        if B is not None:
+            self.flats.append((dim, B))
+            self.lines = [l for l in self.lines if not _in_span(l, B)]
+            return True
+        H = self.curved.get(dim)
+        stack = T if H is None else np.hstack([H, T])
+        u, sv, _ = np.linalg.svd(stack, full_matrices=False)
+        H2 = u[:, sv > 1e-6 * sv[0]]
+        self.curved[dim] = H2
+        return H is None or H2.shape[1] > H.shape[1]
+
+    def sheets(self):
+        return [(d, B) for d, B in self.flats] + sorted(self.curved.items())
+
+    def dimension(self):
+        dims = [d for _, d in self.points]
+        return max(dims) if dims else None
+
+
+def _whole(W):
+    """lines/sheets of the cone that is all of W."""
+    k = W.shape[1]
+    if k == 0:
+        return (), ()
+    if k == 1:
+        return (_canonical(W[:, 0]),), ()
+    return (), ((k, W),)
+
+
+def _two_dimensional(F):
+    """The exact cone of forms on ℝ² with no semidefinite combination: the first form is indefinite,
+    its two lines are the only candidates; keep those where every form vanishes. Returns the lines
+    and whether every candidate was decided."""
+    ev, V = np.linalg.eigh(F[0])
+    lo, hi = ev[0], ev[-1]  # lo < 0 < hi
+    cands = [np.sqrt(hi) * V[:, 0] + sg * np.sqrt(-lo) * V[:, 1] for sg in (1.0, -1.0)]
+    lines, decided = [], True
+    for c in cands:
+        c = c / np.linalg.norm(c)
+        r = float(np.abs(_values(F, c[None])).max())
+        if r <= 100 * ON_CONE:
+            lines.append(c)
+        elif r < OFF_CONE:
+            decided = False
+    return lines, decided
+
+
+def _rank_two(form, rtol):
+    """The two linear factors p, q of an indefinite rank-2 form (cᵀ form c = (p·c)(q·c)), or None."""
+    ev, V = np.linalg.eigh(form)
+    top = float(np.abs(ev).max())
+    small = np.abs(ev) <= rtol * top
+    if np.sum(~small) != 2 or not (ev[0] < 0 < ev[-1]):
+        return None
+    a, b = np.sqrt(ev[-1]) * V[:, -1], np.sqrt(-ev[0]) * V[:, 0]
+    return a + b, a - b
+
+
+def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
+              quiet: int | None = None, max_starts: int = MAX_STARTS) -> Cone:
+    """The real cone C₂ = {c ∈ ℝᵏ : cᵀ M_i c = 0 ∀ i} of the forms M (s x k x k): its dimension,
+    certified where possible, and its pieces (lines and sheets).
+
+    Method
+    ------
+    1. *Facial reduction* [BW81; DW17]. If some combination Z = Σ a_i M_i is positive
+       semidefinite and nonzero, every real cone point has cᵀZc = 0, hence Zc = 0: C₂ ⊂ ker Z.
+       Restrict the forms to W = ker Z and repeat; Z definite on W ⇒ C₂ = {0} (certified:
+       second-order rigid [CW96, Thm 5.1; M16, §4]). One form is tested by its eigenvalues,
+       several by the SDP max tr Z s.t. Z ⪰ 0, tr Z ≤ 1 (Clarabel), whose interior-point
+       optimum lies in the relative interior of the optimal face (the largest-rank Z); its kernel
+       is cut at the largest relative eigenvalue drop (``RANK_GAP``). This is exact on
+       semidefinite forms: idle spins, positive forms on crank and rocker.
+    2. On W (dimension k′): forms all zero ⇒ C₂ = W (certified). k′ = 2 ⇒ the candidate lines of
+       one indefinite form are tested against the others (certified, 0 or 1). One indefinite form
+       ⇒ dim k′ − 1 (certified; a rank-2 form is two hyperplanes, given exactly). Else sample:
+       Gauss–Newton on the unit sphere of W from random starts, until max(32, 8k′) consecutive
+       starts bring no new line or sheet (at most ``max_starts``). At each point found the local
+       dimension is k′ − rank(∇Q) when the gradients are independent (implicit function
+       theorem), 1 when that bound is 1 (the radial line), else the rank of the secants to a
+       ball around the point projected back onto the cone, on two radii [M18, §3] (the gradient
+       bound overstates the dimension where the gradients are dependent).
+    3. dim C₂ = the largest local dimension found; certified when it is k′ − 1 at a smooth point
+       (a nonzero form bounds it by k′ − 1). With no point found: ``None`` (undecided) — a
+       sampled-only zero is never reported as 0.
+
+    Parameters
+    ----------
+    M : array (s x k x k), or (k x k) for one form.
+    tol : absolute size below which all forms count as zero (the caller's units).
+    rtol : relative size below which a form, or a combination, is zero (``CONE_RTOL``).
+    seed : the random starts' seed. quiet : override of the no-novelty run length.
+    max_starts : the cap on random starts.
+
+    References
+    ----------
+    [BW81] J. M. Borwein, H. Wolkowicz, "Facial reduction for a cone-convex programming problem",
+    J. Austral. Math. Soc. A 30 (1981). [DW17] D. Drusvyatskiy, H. Wolkowicz, "The many faces of
+    degeneracy in conic optimization", Found. Trends Optim. 3 (2017). [CW96], [M16] (module).
+    [M18] A. Müller, "Higher-order analysis of kinematic singularities of lower pair linkages and
+    serial manipulators", J. Mech. Robot. 10 (2018).
+
+    Examples
+    --------
+    >>> real_cone(np.diag([1.0, -1.0])).dimension              # x² − y²: two lines
+    1
+    >>> c = real_cone(np.diag([1.0, 1.0])); c.dimension, c.certified   # x² + y²: the origin
+    (0, True)
+    >>> real_cone(np.diag([1.0, 0.0])).dimension               # x² = 0 in ℝ²: the y axis
+    1
+    >>> pencil = np.array([np.diag([1.0, -1.0]), [[0.0, 1.0], [1.0, 0.0]]])  # (x + iy)² = 0
+    >>> c = real_cone(pencil); c.dimension, c.certified
+    (0, True)
+    >>> c = real_cone(np.diag([0.0, 1.0, 1.0, 0.0]))           # y² + z² in ℝ⁴: the spin plane
+    >>> c.dimension, c.certified, c.subspace.shape
+    (2, True, (4, 2))
     """
     M = np.asarray(M, dtype=float)
-    s, k, _ = M.shape
+    if M.ndim == 2:
+        M = M[None]
+    s, k = M.shape[0], M.shape[-1]
+    if k == 0:
+        return Cone(0, True, "no motion to extend", subspace=np.zeros((0, 0)))
+    scale = float(np.abs(M).max()) if M.size else 0.0
+    I = np.eye(k)
+    if s == 0 or scale <= tol or scale == 0.0:
+        lines, sheets = _whole(I)
+        return Cone(k, True, "no (nonzero) forms: every direction extends", lines, sheets, I)
+    Mh = M / scale
+    Mh = 0.5 * (Mh + np.transpose(Mh, (0, 2, 1)))
+    W = I
+    steps: list[str] = []
     rng = np.random.default_rng(seed)
+
+    def done(dim, certified, how, lines=(), sheets=(), samples=0, points=()):
+        reduced = f"facial reduction to dimension {W.shape[1]} ({'; '.join(steps)}); " if steps else ""
+        return Cone(dim, certified, reduced + how, tuple(lines), tuple(sheets), W, samples, tuple(points))
+
+    while True:
+        kk = W.shape[1]
+        if kk == 0:
+            return done(0, True, "nothing is left: the cone is {0} (second-order rigid)")
+        F, _ = _basis_of_forms(np.einsum("ia,sij,jb->sab", W, Mh, W), rtol)
+        if len(F) == 0:
+            lines, sheets = _whole(W)
+            return done(kk, True, f"every form vanishes on W: the cone is W, dimension {kk}",
+                        lines, sheets)
+        Z, why = _psd_combination(F, rtol)
+        if Z is None:
+            break
+        V = _kernel_of(Z, rtol)
+        if V is None:
+            steps.append(f"{why} without a clear kernel: not used")
+            break
+        steps.append(f"{why}, kernel {V.shape[1]} of {kk}")
+        if V.shape[1] == 0:
+            W = W @ V
+            return done(0, True, "a positive definite combination: the cone is {0}, second-order rigid")
+        W = W @ V
+    kk = W.shape[1]
+    to_k = lambda c: _canonical(W @ c)  # noqa: E731
+    if kk == 2:
+        lines, decided = _two_dimensional(F)
+        if not decided:
+            return done(None, False, "on the plane W, a candidate line is neither on nor clearly off "
+                                     "the cone: undecided")
+        return done(len(lines) and 1, True,
+                    f"exact on the plane W: {len(lines)} common real line(s) of the forms",
+                    [to_k(c) for c in lines], points=[(W @ c, 1) for c in lines])
+    if len(F) == 1:
+        pq = _rank_two(F[0], rtol)
+        if pq is not None:
+            sheets = [(kk - 1, W @ null_space(v[None], 1)) for v in pq]
+            if kk - 1 == 1:
+                return done(1, True, "one rank-2 form: two lines", [_canonical(B[:, 0]) for _, B in sheets])
+            return done(kk - 1, True, f"one rank-2 form: two hyperplanes of W, dimension {kk - 1}",
+                        sheets=sheets)
+    pieces = _Pieces(F, rng)
+    quiet = quiet if quiet is not None else max(QUIET_MIN, QUIET_PER_DIM * kk)
+    starts = run = 0
+    least = np.inf
+    while starts < max_starts and run < quiet:
+        C, res = _gn_sphere(F, rng.normal(size=(min(_BATCH, max_starts - starts), kk)))
+        for c, r in zip(C, res):
+            starts += 1
+            least = min(least, float(r))
+            new = r <= ON_CONE and pieces.add(c)
+            run = 0 if new else run + 1
+            if run >= quiet:
+                break
+    dim = pieces.dimension()
+    lines = [to_k(l) for l in pieces.lines]
+    sheets = [(d, W @ B) for d, B in pieces.sheets()]
+    points = [(W @ c, d) for c, d in pieces.points]
+    curved = [d for d in pieces.curved]
+    notes = "".join(f"; {n}" for n in sorted(pieces.notes))
+    if curved:
+        notes += f"; curved pieces of dimension {curved}: their sheets are the spans of the points found"
+    if len(F) == 1:
+        return done(kk - 1, True, f"one indefinite form: a hypersurface of W, dimension {kk - 1}{notes}",
+                    lines, sheets, starts, points)
+    if dim is None:
+        return done(None, False, f"no cone point reached from {starts} starts (least residual "
+                                 f"{least:.1e}) and no certificate that there is none: undecided",
+                    samples=starts)
+    cert = dim == kk - 1 and pieces.smooth == dim
+    how = (f"sampled {starts} starts: {len(lines)} line(s), sheets of dimension "
+           f"{[d for d, _ in sheets]}; the largest local dimension {dim}"
+           + (" at a smooth point, the most a nonzero form allows (certified)" if cert else
+              " (sampled, not certified)") + notes)
+    return done(dim, cert, how, lines, sheets, starts, points)
+
+
+def cone_points(M, tol=1e-8, samples=64, seed=0, stop_early=True) -> list:
+    """Points of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k): ``(c, local dimension)``
+    pairs, c a unit vector of ℝᵏ, from :func:`real_cone` (``tol`` its absolute zero). One point
+    per line found, and for each sheet random unit vectors of its span; at most ``samples``.
+    ``stop_early`` is kept for old callers and ignored (the cone is sampled to its own rule).
+
+    >>> [d for _, d in cone_points(np.array([np.diag([1.0, -1.0])]))]
+    [1, 1]
+    """
+    M = np.asarray(M, dtype=float)
+    k = M.shape[-1]
     if k == 0:
         return []
-    if s == 0 or np.abs(M).max() <= tol:
-        out = []
-        for _ in range(min(samples, 2 * k + 2)):
-            c = rng.normal(size=k)
-            out.append((c / np.linalg.norm(c), k))
-        return out
-    scale = max(float(np.abs(M).max()), 1e-300)
-    M = M / scale
-    # Keep an independent set of forms: dependent ones (say, the same form from
-    # two self-stresses) add nothing but ill-conditioned Newton steps.
-    u, sv, vt = np.linalg.svd(M.reshape(s, k * k), full_matrices=False)
-    keep = sv > 1e-9 * sv[0]
-    M = (vt[keep] * sv[keep, None]).reshape(-1, k, k)
-    M = 0.5 * (M + np.transpose(M, (0, 2, 1)))
-    # A definite form (all eigenvalues of one sign) vanishes only at c = 0: no cone point.
-    for form in M:
-        ev = np.linalg.eigvalsh(form)
-        if ev[0] > tol or ev[-1] < -tol:  # definite (the forms are scaled to max entry ~1)
-            return []
-    out = []
-    for _ in range(samples):
-        c = rng.normal(size=k)
-        c /= np.linalg.norm(c)
-        for _ in range(100):
-            r = np.einsum("i,sij,j->s", c, M, c)
-            if np.linalg.norm(r) < 1e-13:
-                break
-            # Newton on the sphere: the gradients projected on its tangent plane
-            # (a radial step would be undone by the normalisation)
-            G = 2 * np.einsum("sij,j->si", M, c)
-            Jg = G - np.outer(G @ c, c)
-            if np.abs(Jg).max() <= 1e-9 * max(float(np.abs(G).max()), 1e-300):
-                break  # the gradients are radial: no move on the sphere lowers the forms
-            step, *_ = np.linalg.lstsq(Jg, -r, rcond=1e-10)
-            c = c + step
-            nc = np.linalg.norm(c)
-            if not 1e-12 <= nc < np.inf:
-                break
-            c /= nc
-        r = np.einsum("i,sij,j->s", c, M, c)
-        if not np.linalg.norm(r) <= 1e-9:  # also drops a non-finite point
-            continue
-        Jg = 2 * np.einsum("sij,j->si", M, c)
-        rank = numeric_rank(Jg, 1e-6).rank if Jg.size else 0
-        out.append((c, k - rank))
-        if stop_early and k - rank == k - 1:
-            break
-    return out
+    cone = real_cone(M, tol=tol, seed=seed)
+    rng = np.random.default_rng(seed)
+    out = [(l, 1) for l in cone.lines]
+    for d, B in cone.sheets:
+        for _ in range(max(2, 2 * d)):
+            c = B @ rng.normal(size=d)
+            out.append((c / np.linalg.norm(c), d))
+    return out[:samples]
 
 
 _FORM_ZERO = 1e-8  # a form whose entries are all below this (orthonormal stresses) is zero
 
 
-def cone_dimension(M, tol=_FORM_ZERO, samples=64, seed=0) -> int:
-    """dim of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k), from sampled
-    points of it (:func:`cone_points`): the largest local dimension found; 0 if
-    no point is reached.
+def cone_dimension(M, tol=_FORM_ZERO, samples=64, seed=0) -> int | None:
+    """dim of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k): ``real_cone(M).dimension``
+    (``tol`` the absolute zero of the forms; ``samples`` is kept for old callers and ignored).
+    None when undecided (no point found and no certificate of {0}); 0 only when certified.
 
     >>> cone_dimension(np.array([[[1.0, 0], [0, -1]]]))   # c1² − c2² = 0: two lines
     1
@@ -193,11 +695,9 @@ def cone_dimension(M, tol=_FORM_ZERO, samples=64, seed=0) -> int:
     0
     """
     M = np.asarray(M, dtype=float)
-    s, k, _ = M.shape
-    if s == 0 or k == 0 or np.abs(M).max() <= tol:
-        return k
-    pts = cone_points(M, tol, samples, seed)
-    return max((d for _, d in pts), default=0)
+    if M.ndim == 3 and (M.shape[0] == 0 or M.shape[-1] == 0):
+        return M.shape[-1]
+    return real_cone(M, tol=tol, seed=seed).dimension
 
 
 def block_second_order(system, block, A, rank, null=None, stresses=None) -> SecondOrder:
@@ -229,7 +729,11 @@ def block_second_order(system, block, A, rank, null=None, stresses=None) -> Seco
         if M.size and np.abs(M).max() * np.sqrt(s) > _FORM_ZERO:
             R = np.asarray(np.linalg.qr(stresses, mode="r"))
             M = np.linalg.solve(R.T, M.reshape(s, -1)).reshape(M.shape)
-    dim = cone_dimension(M)
+    cone = real_cone(M, tol=_FORM_ZERO)
+    dim = cone.dimension
+    if dim is None:
+        return SecondOrder(n_first, None, False,
+                           f"the second-order cone is undecided: {cone.how}", cone)
     if dim == n_first:
         why = "every instantaneous motion extends to second order"
     elif dim == 0:
@@ -238,4 +742,6 @@ def block_second_order(system, block, A, rank, null=None, stresses=None) -> Seco
     else:
         why = (f"only {dim} of the {n_first} instantaneous directions extend{'s' if dim == 1 else ''} "
                "to second order (branches meet here)")
-    return SecondOrder(n_first, dim, True, why)
+    if not cone.certified:
+        why += " [sampled, not certified]"
+    return SecondOrder(n_first, dim, True, why, cone)
