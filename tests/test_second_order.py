@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from mobility.check import catalog_path
 from mobility.format import load_model
 from mobility.mechanism.analysis import analyze
-from mobility.mechanism.second_order import cone_dimension
+from mobility.mechanism.second_order import cone_dimension, real_cone
 from mechgen import freedom_matrix, model_of
 
 SET = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -166,3 +166,159 @@ def test_cone_dimension_of_definite_forms_is_zero():
         for M in (np.eye(k), 0.12 * np.eye(k), Q @ np.diag(rng.uniform(1, 2, k)) @ Q.T):
             assert cone_dimension(np.array([M])) == 0
             assert cone_dimension(np.array([-M, M @ M])) == 0
+
+
+# --- real_cone against closed forms ---------------------------------------------------------
+
+def _sym(i, j, k):
+    A = np.zeros((k, k))
+    A[i, j] += 0.5
+    A[j, i] += 0.5
+    return A
+
+
+def _star(loops=3):
+    """(φ, a_1 … a_n): forms a_i (a_i − 2φ); the real cone is the 2ⁿ lines a_i ∈ {0, 2φ}."""
+    k = loops + 1
+    forms, lines = [], []
+    for i in range(1, k):
+        A = np.zeros((k, k))
+        A[i, i] = 1.0
+        A[0, i] = A[i, 0] = -1.0
+        forms.append(A)
+    for bits in range(2 ** loops):
+        v = np.r_[1.0, [2.0 * ((bits >> j) & 1) for j in range(loops)]]
+        lines.append(v / np.linalg.norm(v))
+    return np.array(forms), lines
+
+
+def _plane_and_line():
+    """(x, y, z, w): the plane z = w = 0 and the line x = y = 0, z = w (products of linear forms)."""
+    x, y, z, w = range(4)
+    M = np.array([2 * _sym(x, z, 4), 2 * _sym(y, z, 4), 2 * _sym(x, w, 4), 2 * _sym(y, w, 4),
+                  np.diag([0, 0, 1.0, 0]) - _sym(z, w, 4), _sym(z, w, 4) - np.diag([0, 0, 0, 1.0])])
+    return M, np.array([0, 0, 1.0, 1.0]) / np.sqrt(2), np.eye(4)[:, :2]
+
+
+CASES = {  # name: (forms, dimension, certified, number of lines or None)
+    "two lines": (np.array([np.diag([1.0, -1.0])]), 1, True, 2),
+    "origin": (np.array([np.eye(2)]), 0, True, 0),
+    "x² = 0": (np.array([np.diag([1.0, 0.0])]), 1, True, 1),
+    "(x + iy)² = 0": (np.array([np.diag([1.0, -1.0]), [[0, 1.0], [1.0, 0]]]), 0, True, 0),
+    # three bars on spherical joints in a straight line: 2(y'² + z'²), two idle spins
+    "spins": (np.array([np.diag([0, 2.0, 2.0, 0])]), 2, True, 0),
+    # RSSR, coupler meeting both axes: positive on crank and rocker, zero on the spin
+    "RSSR": (np.array([np.diag([1.0, 3.0, 0.0])]), 1, True, 1),
+    "star of three loops": (_star()[0], 1, True, 8),
+    "plane and line": (_plane_and_line()[0], 2, True, 1),
+    "definite pair": (np.array([np.diag([1.0, 2, 3]), np.diag([1.0, -1, 0])]), 0, True, 0),
+}
+
+
+def _rotate(M, Q):
+    return np.einsum("ai,sij,jb->sab", Q.T, M, Q)
+
+
+@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize("scale", [1.0, 1e-6, 1e6])
+@pytest.mark.parametrize("rotate", [False, True])
+def test_real_cone_closed_forms(name, scale, rotate):
+    M, dim, certified, n_lines = CASES[name]
+    k = M.shape[1]
+    Q = np.linalg.qr(np.random.default_rng(7).normal(size=(k, k)))[0] if rotate else np.eye(k)
+    c = real_cone(_rotate(M, Q) * scale)
+    assert (c.dimension, c.certified, len(c.lines)) == (dim, certified, n_lines), c.how
+    for line in c.lines:   # every line is on the cone
+        assert np.abs(np.einsum("i,sij,j->s", line, _rotate(M, Q), line)).max() < 1e-9
+
+
+def test_star_lines_are_the_eight_given_ones():
+    M, lines = _star()
+    rng = np.random.default_rng(1)
+    Q = np.linalg.qr(rng.normal(size=(4, 4)))[0]
+    for forms in (M, np.einsum("ts,sij->tij", rng.normal(size=(3, 3)), M)):  # the second: mixed forms
+        c = real_cone(_rotate(forms, Q))
+        assert c.dimension == 1 and len(c.lines) == 8, c.how
+        want = [Q.T @ v for v in lines]
+        for v in want:
+            assert min(min(np.linalg.norm(v - l), np.linalg.norm(v + l)) for l in c.lines) < 1e-6
+
+
+def test_star_found_by_sampling_when_no_form_factors():
+    # A random mix of the star's forms has no rank-2 member in general: the cone is sampled.
+    M, _ = _star()
+    rng = np.random.default_rng(5)
+    mixed = np.einsum("ts,sij->tij", np.linalg.qr(rng.normal(size=(3, 3)))[0] + 0.3 * rng.normal(size=(3, 3)), M)
+    c = real_cone(mixed)
+    assert c.dimension == 1 and len(c.lines) == 8 and c.samples > 0, c.how
+
+
+def test_plane_and_line_pieces():
+    M, line, plane = _plane_and_line()
+    c = real_cone(M)
+    assert c.dimension == 2 and [d for d, _ in c.sheets] == [2]
+    B = c.sheets[0][1]
+    assert np.allclose(B @ B.T, plane @ plane.T, atol=1e-8)
+    assert len(c.lines) == 1 and min(np.linalg.norm(c.lines[0] - line), np.linalg.norm(c.lines[0] + line)) < 1e-8
+
+
+def test_spin_subspace_is_the_spin_plane():
+    c = real_cone(np.array([np.diag([0, 2.0, 2.0, 0])]))
+    P = c.subspace @ c.subspace.T
+    assert np.allclose(P, np.diag([1.0, 0, 0, 1.0]), atol=1e-12)
+    assert c.sheets[0][0] == 2 and c.lines == ()
+
+
+def test_curved_cone_and_intersection():
+    c = real_cone(np.array([np.diag([1.0, 1.0, -1.0])]))   # the circular cone x² + y² = z²
+    assert (c.dimension, c.certified) == (2, True)
+    c = real_cone(np.array([np.diag([1.0, 1, -1, 0]), np.diag([0, 1.0, 0, -1]),
+                            np.diag([1.0, 0, 0, -1]) + _sym(0, 1, 4)]))
+    assert c.dimension == 1   # three quadrics in ℝ⁴: finitely many lines, if any
+
+
+def test_undecided_is_not_zero():
+    # Sampling with a single start that cannot converge: no point, no certificate ⇒ None, not 0.
+    rng = np.random.default_rng(0)
+    M = rng.normal(size=(3, 5, 5))
+    M = M + M.transpose(0, 2, 1)
+    c = real_cone(M, max_starts=1, quiet=1)
+    assert c.dimension in (None, 2) and (c.dimension is not None or not c.certified)
+    assert c.dimension != 0
+
+
+@SET
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(3, 5), data=st.data())
+def test_coordinate_lines_in_any_basis(seed, k, data):
+    """The forms vanishing at m coordinate points (all x_i x_j, i ≠ j, and x_j², j > m) cut out exactly
+    the m coordinate lines; in a random (non-orthogonal) basis, with mixed and scaled forms."""
+    m = data.draw(st.integers(1, k))
+    rng = np.random.default_rng(seed)
+    E = [2 * _sym(i, j, k) for i in range(k) for j in range(i + 1, k)] + \
+        [np.diag(np.eye(k)[j]) for j in range(m, k)]
+    T = rng.normal(size=(k, k)) + 2 * np.eye(k)   # c = T y: forms T⁻ᵀ E T⁻¹
+    Ti = np.linalg.inv(T)
+    M = np.einsum("ai,sij,jb->sab", Ti.T, np.array(E), Ti)
+    M = np.einsum("ts,sij->tij", rng.normal(size=(len(E), len(E))), M) * 10.0 ** rng.uniform(-6, 6)
+    c = real_cone(M, seed=seed % 1000)
+    assert c.dimension == 1 and len(c.lines) == m, c.how
+    want = [T[:, i] / np.linalg.norm(T[:, i]) for i in range(m)]
+    for v in want:
+        assert min(min(np.linalg.norm(v - l), np.linalg.norm(v + l)) for l in c.lines) < 1e-6
+
+
+@SET
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(2, 5), data=st.data())
+def test_subspace_cones_in_any_basis(seed, k, data):
+    """The forms x_i x_j with j ≥ d (all i) vanish exactly on span(e_1 … e_d): dimension d, found by
+    facial reduction (Σ_{j ≥ d} x_j² is a semidefinite combination), certified."""
+    d = data.draw(st.integers(0, k - 1))
+    rng = np.random.default_rng(seed)
+    E = np.array([2 * _sym(i, j, k) for j in range(d, k) for i in range(k)])
+    Q = np.linalg.qr(rng.normal(size=(k, k)))[0]
+    M = np.einsum("ts,sij->tij", rng.normal(size=(len(E), len(E))), _rotate(E, Q))
+    c = real_cone(M * 10.0 ** rng.uniform(-6, 6))
+    assert (c.dimension, c.certified) == (d, True), c.how
+    if d:
+        P = c.subspace @ c.subspace.T
+        assert np.allclose(P, Q.T[:, :d] @ Q.T[:, :d].T, atol=1e-6)

@@ -29,9 +29,13 @@ a₁ × a₂ turns with both bodies (a₁ on the parent, a₂ on the child):
 ṅ = (ω₁ × a₁) × a₂ + a₁ × (ω₂ × a₂). Contacts are not assessed (their second
 order involves the surfaces' curvature), nor is anything beyond second order.
 
-The dimension of C₂ is found as the largest local dimension at sampled points of
-C₂ (random starts projected onto the quadrics by Gauss–Newton; the local
-dimension is k minus the rank of the quadrics' gradients there).
+The cone itself is :func:`real_cone`: facial reduction first (a semidefinite
+combination of the forms confines C₂ to its kernel: exact for idle spins and
+definite forms), splitting along forms that are products of two linear forms,
+exact tests on a plane and for a single form, and only then sampling, whose
+local dimensions are measured (independent gradients, or secants), not assumed.
+A dimension of 0 always comes from a certificate; sampling that finds nothing
+leaves the dimension undecided (None).
 
 References
 ----------
@@ -48,8 +52,15 @@ import numpy as np
 
 from mobility.linalg import cross3, null_space, numeric_rank
 
-__all__ = ["SecondOrder", "Cone", "real_cone", "block_second_order", "quadratic_forms", "cone_dimension",
-           "cone_points"]
+__all__ = [
+    "Cone",
+    "SecondOrder",
+    "block_second_order",
+    "cone_dimension",
+    "cone_points",
+    "quadratic_forms",
+    "real_cone",
+]
 
 
 @dataclass(frozen=True)
@@ -64,7 +75,7 @@ class SecondOrder:
     second: int | None
     assessed: bool
     reason: str
-    cone: "Cone | None" = field(default=None, compare=False, repr=False)
+    cone: Cone | None = field(default=None, compare=False, repr=False)
 
 
 def _embed(x, planar):
@@ -136,10 +147,11 @@ this factor (the largest such drop; eigenvalues below ``CONE_RTOL`` · λ_max co
 floor): an interior-point Z has kernel eigenvalues of 1e-9…1e-6, not 0."""
 
 ON_CONE = 1e-11
-"""A unit vector c is on the cone when max_i |Q_i(c)| ≤ ON_CONE (orthonormal forms): round-off."""
+"""A unit vector c is on the cone when ‖(Q_i(c))_i‖ ≤ ON_CONE, the forms scaled to largest entry 1
+(:func:`_residual`): round-off."""
 
 OFF_CONE = 1e-6
-"""…and certainly off it when max_i |Q_i(c)| ≥ OFF_CONE (used by the exact two-dimensional test;
+"""…and certainly off it when the residual is ≥ OFF_CONE (used by the exact two-dimensional test;
 in between the answer is undecided)."""
 
 GRADIENT_RTOL = 1e-6
@@ -167,6 +179,9 @@ GN_ITERS = 100
 QUIET_MIN, QUIET_PER_DIM, MAX_STARTS = 32, 8, 2000
 """Sampling stops after max(QUIET_MIN, QUIET_PER_DIM · k′) consecutive starts bring nothing new
 (no new line, sheet or wider sheet), or after MAX_STARTS starts."""
+
+POLISH_ITERS = 20
+"""Gauss–Newton iterations polishing a point of W on all the forms in ℝᵏ."""
 
 _BATCH = 32  # starts run together (one batched pseudo-inverse per Gauss–Newton iteration)
 
@@ -218,6 +233,14 @@ def _basis_of_forms(M, rtol):
     keep = sv > rtol
     F = vt[keep].reshape(-1, k, k)
     return 0.5 * (F + np.transpose(F, (0, 2, 1))), sv[keep]
+
+
+def _residual(F, C, w=None):
+    """The residual of the rows of C (n): ‖(w_i Q_i(c))_i‖₂ — with ``w`` the singular values of the
+    forms' basis, the 2-norm of the original (scaled) forms' values, whatever basis of self-stresses
+    they came in (an orthonormal basis of ill-conditioned forms would blow round-off up by 1/σ)."""
+    r = _values(F, C)
+    return np.linalg.norm(r if w is None else r * w, axis=1)
 
 
 def _values(F, C):
@@ -292,30 +315,33 @@ def _psd_combination(F, rtol):
 def _kernel_of(Z, rtol):
     """Orthonormal basis of the kernel of a semidefinite Z (trace 1), cut at the largest relative
     drop of its eigenvalues (at least RANK_GAP), or None when no clear drop exists or Z is not
-    semidefinite after all."""
+    semidefinite after all; and a bound on the error of the forms restricted to it."""
     ev, V = np.linalg.eigh(Z)
     ev, V = ev[::-1], V[:, ::-1]
     top = float(ev[0])
     if top <= 0:
-        return None
+        return None, 0.0
     floor = rtol * top
     ext = np.r_[ev, 0.0]
     gaps = ext[:-1] / np.maximum(ext[1:], floor)
     r = int(np.argmax(gaps)) + 1
     if gaps[r - 1] < RANK_GAP or ev[-1] < -ev[r - 1] / RANK_GAP:
-        return None
-    return V[:, r:]
+        return None, 0.0
+    # how far the computed kernel may be from the exact one: for a semidefinite Z the block
+    # coupling range and kernel is at most √(μ λ_max) (μ the largest kernel eigenvalue), so the
+    # angle is at most √(μ λ_max) / λ_r (Davis–Kahan); the forms restricted to it err as much
+    mu = float(np.abs(ev[r:]).max()) if r < len(ev) else 0.0
+    return V[:, r:], 2 * np.sqrt(mu * top) / float(ev[r - 1])
 
 
-def _gn_sphere(F, C, iters=GN_ITERS):
+def _gn_sphere(F, C, iters=GN_ITERS, w=None):
     """Gauss–Newton on the unit sphere from the rows of C: the forms' gradients projected on the
     sphere's tangent plane (a radial step would be undone by the normalisation), minimum-norm
-    steps. Returns the points and their residuals max_i |Q_i|."""
+    steps. Returns the points and their residuals (:func:`_residual`, weights ``w``)."""
     C = C / np.linalg.norm(C, axis=1, keepdims=True)
     for _ in range(iters):
         r = _values(F, C)
-        res = np.abs(r).max(axis=1)
-        live = res > ON_CONE * 1e-2
+        live = np.linalg.norm(r if w is None else r * w, axis=1) > ON_CONE * 1e-2
         if not live.any():
             break
         c, rl = C[live], r[live]
@@ -328,32 +354,32 @@ def _gn_sphere(F, C, iters=GN_ITERS):
         c[ok] /= nc[ok]
         c[~ok] = C[live][~ok]
         C[live] = c
-    res = np.abs(_values(F, C)).max(axis=1)
+    res = _residual(F, C, w)
     return C, np.where(np.isfinite(res), res, np.inf)
 
 
-def _project(F, Y, iters=30):
+def _project(F, Y, iters=30, w=None):
     """Nearby cone points of the rows of Y (minimum-norm Gauss–Newton steps, off the sphere)."""
     Y = Y.copy()
     for _ in range(iters):
         r = _values(F, Y)
         scale = np.einsum("bi,bi->b", Y, Y)
-        if (np.abs(r).max(axis=1) <= ON_CONE * 1e-2 * scale).all():
+        if (np.linalg.norm(r if w is None else r * w, axis=1) <= ON_CONE * 1e-2 * scale).all():
             break
         G = 2 * np.einsum("sij,bj->bsi", F, Y)
         Y = Y - np.einsum("bis,bs->bi", np.linalg.pinv(G, rcond=1e-10), r)
-    res = np.abs(_values(F, Y)).max(axis=1) / np.maximum(np.einsum("bi,bi->b", Y, Y), 1e-300)
+    res = _residual(F, Y, w) / np.maximum(np.einsum("bi,bi->b", Y, Y), 1e-300)
     return Y, res
 
 
-def _secant_rank(F, p, rng, radius):
+def _secant_rank(F, w, p, rng, radius):
     """The rank of the secants from p to points of a ball of the given radius around p projected
     back onto the cone, and the secants' leading directions (k x rank)."""
     k = len(p)
     m = 2 * k + 4
     U = rng.normal(size=(m, k))
     U /= np.linalg.norm(U, axis=1, keepdims=True)
-    Y, res = _project(F, p + radius * U)
+    Y, res = _project(F, p + radius * U, w=w)
     D = Y - p
     dist = np.linalg.norm(D, axis=1)
     ok = (res <= 100 * ON_CONE) & (dist > 0) & (dist <= 4 * radius)
@@ -365,11 +391,11 @@ def _secant_rank(F, p, rng, radius):
     return rank, vt[:rank].T
 
 
-def _flat_piece(F, T, rng):
+def _flat_piece(F, w, T, rng):
     """An orthonormal basis of the linear piece of the cone spanned near T (k x d), or None when
     the points projected from span T do not lie in a d-dimensional subspace inside the cone."""
-    k, d = T.shape
-    C, res = _gn_sphere(F, (T @ rng.normal(size=(d, 2 * d + 2))).T)
+    d = T.shape[1]
+    C, res = _gn_sphere(F, (T @ rng.normal(size=(d, 2 * d + 2))).T, w=w)
     if (res > ON_CONE).any():
         return None
     u, sv, _ = np.linalg.svd(C.T, full_matrices=False)
@@ -378,7 +404,7 @@ def _flat_piece(F, T, rng):
     B = u[:, :d]
     G = (B @ rng.normal(size=(d, 2 * d + 2))).T
     G /= np.linalg.norm(G, axis=1, keepdims=True)
-    if np.abs(_values(F, G)).max() > 100 * ON_CONE:
+    if _residual(F, G, w).max() > 100 * ON_CONE:
         return None
     return B
 
@@ -390,8 +416,8 @@ def _in_span(c, B):
 class _Pieces:
     """Lines and sheets found on the cone (coordinates of W), with the novelty rule."""
 
-    def __init__(self, F, rng):
-        self.F, self.rng = F, rng
+    def __init__(self, F, w, rng):
+        self.F, self.w, self.rng = F, w, rng
         self.k = F.shape[1]
         self.lines: list = []
         self.flats: list = []     # (d, B)
@@ -420,8 +446,8 @@ class _Pieces:
             T = null_space(G, rg)
             self.smooth = max(self.smooth, dim)
         else:
-            r1, T1 = _secant_rank(F, c, self.rng, SECANT_RADII[0])
-            r2, T2 = _secant_rank(F, c, self.rng, SECANT_RADII[1])
+            r1, T1 = _secant_rank(F, self.w, c, self.rng, SECANT_RADII[0])
+            r2, T2 = _secant_rank(F, self.w, c, self.rng, SECANT_RADII[1])
             if r2 is None and r1 is None:
                 self.notes.add("a secant test failed (projections did not converge); the gradient "
                                "bound was used")
@@ -438,13 +464,12 @@ class _Pieces:
                 elif dim < upper:
                     self.notes.add("the gradient bound exceeded the secant rank at singular points; "
                                    "the secant rank was taken")
-                if dim < 1:
-                    dim = 1
+                dim = max(dim, 1)
         self.points.append((c, dim))
         if dim == 1:
             self.lines.append(_canonical(c))
             return True
-        B = _flat_piece(F, T, self.rng)
+        B = _flat_piece(F, self.w, T, self.rng)
         if B is not None:
             self.flats.append((dim, B))
             self.lines = [l for l in self.lines if not _in_span(l, B)]
@@ -474,7 +499,7 @@ def _whole(W):
     return (), ((k, W),)
 
 
-def _two_dimensional(F):
+def _two_dimensional(F, polish):
     """The exact cone of forms on ℝ² with no semidefinite combination: the first form is indefinite,
     its two lines are the only candidates; keep those where every form vanishes. Returns the lines
     and whether every candidate was decided."""
@@ -484,7 +509,7 @@ def _two_dimensional(F):
     lines, decided = [], True
     for c in cands:
         c = c / np.linalg.norm(c)
-        r = float(np.abs(_values(F, c[None])).max())
+        r = float(polish(c[None])[1][0])
         if r <= 100 * ON_CONE:
             lines.append(c)
         elif r < OFF_CONE:
@@ -575,9 +600,64 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
         return Cone(k, True, "no (nonzero) forms: every direction extends", lines, sheets, I)
     Mh = M / scale
     Mh = 0.5 * (Mh + np.transpose(Mh, (0, 2, 1)))
-    W = I
+    quiet_run = quiet
+    full = _basis_of_forms(Mh, rtol)
+    return _solve(Mh, I, rtol, np.random.default_rng(seed), quiet_run, max_starts, [MAX_SPLITS], full)
+
+
+MAX_SPLITS = 64
+"""At most this many splits of the cone along rank-2 forms (each a product of two linear forms)
+in one :func:`real_cone` call; beyond, the remaining pieces are sampled."""
+
+
+def _split(Mh, W, rtol):
+    """A form of the given family, restricted to W, that is indefinite of rank 2 — the product of
+    two linear forms (p·c)(q·c) — as (p, q) in W's coordinates, or None."""
+    N = np.einsum("ia,sij,jb->sab", W, Mh, W)
+    F, _ = _basis_of_forms(N, rtol)
+    for form in list(N) + list(F):
+        if np.abs(form).max() <= rtol:
+            continue
+        pq = _rank_two(form, rtol)
+        if pq is not None:
+            return pq
+    return None
+
+
+def _union(parts, W, steps_how):
+    """The cone that is the union of the cones ``parts`` (of hyperplanes of W), or None when a part
+    is undecided."""
+    if any(c.dimension is None for c in parts):
+        return None
+    sheets: list = []
+    for c in parts:
+        for d, B in c.sheets:
+            if not any(d == d2 and np.allclose(B @ B.T, B2 @ B2.T, atol=SAME_LINE) for d2, B2 in sheets):
+                sheets.append((d, B))
+    lines: list = []
+    for c in parts:
+        for l in c.lines:
+            if any(min(np.linalg.norm(l - m), np.linalg.norm(l + m)) <= SAME_LINE for m in lines):
+                continue
+            if any(_in_span(l, B) for _, B in sheets):
+                continue
+            lines.append(l)
+    dim = max(c.dimension for c in parts)
+    cert = all(c.certified for c in parts)
+    leaves = [h for c in parts for h in (c.how.split(" | ")[1:] if c.how.startswith("split:") else [c.how])]
+    count = sum(int(c.how.split(" into ", 1)[1].split(" ", 1)[0]) if c.how.startswith("split:") else 1
+                for c in parts)
+    how = (f"split: {steps_how}: split along products of two linear forms into {count} "
+           f"pieces | " + " | ".join(dict.fromkeys(leaves)))
+    return Cone(dim, cert, how, tuple(lines), tuple(sheets), W, sum(c.samples for c in parts),
+                tuple(pt for c in parts for pt in c.points))
+
+
+def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Cone:
+    """:func:`real_cone` of the forms Mh (largest entry 1) on the subspace W (orthonormal); ``full``
+    an orthonormal basis of all the forms on ℝᵏ."""
     steps: list[str] = []
-    rng = np.random.default_rng(seed)
+    noise = rtol if noise is None else noise  # forms below this on W are zero (grows with inexact reductions)
 
     def done(dim, certified, how, lines=(), sheets=(), samples=0, points=()):
         reduced = f"facial reduction to dimension {W.shape[1]} ({'; '.join(steps)}); " if steps else ""
@@ -587,7 +667,7 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
         kk = W.shape[1]
         if kk == 0:
             return done(0, True, "nothing is left: the cone is {0} (second-order rigid)")
-        F, _ = _basis_of_forms(np.einsum("ia,sij,jb->sab", W, Mh, W), rtol)
+        F, wF = _basis_of_forms(np.einsum("ia,sij,jb->sab", W, Mh, W), noise)
         if len(F) == 0:
             lines, sheets = _whole(W)
             return done(kk, True, f"every form vanishes on W: the cone is W, dimension {kk}",
@@ -595,7 +675,8 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
         Z, why = _psd_combination(F, rtol)
         if Z is None:
             break
-        V = _kernel_of(Z, rtol)
+        V, err = _kernel_of(Z, rtol)
+        noise = max(noise, err)
         if V is None:
             steps.append(f"{why} without a clear kernel: not used")
             break
@@ -604,10 +685,19 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
             W = W @ V
             return done(0, True, "a positive definite combination: the cone is {0}, second-order rigid")
         W = W @ V
+    def polish(C):
+        """Points of W (rows of C) polished on the sphere of ℝᵏ with all the forms, and their
+        residuals there: W from an interior-point Z is exact only to ~1e-10, so the cone's points
+        may lie that far outside it; a point counts when the original forms vanish to round-off."""
+        X, res = _gn_sphere(full[0], C @ W.T, iters=POLISH_ITERS, w=full[1])
+        Y = X @ W
+        n = np.linalg.norm(Y, axis=1, keepdims=True)
+        return Y / np.maximum(n, 1e-300), res
+
     kk = W.shape[1]
-    to_k = lambda c: _canonical(W @ c)  # noqa: E731
+    to_k = lambda c: _canonical(W @ c)
     if kk == 2:
-        lines, decided = _two_dimensional(F)
+        lines, decided = _two_dimensional(F, polish)
         if not decided:
             return done(None, False, "on the plane W, a candidate line is neither on nor clearly off "
                                      "the cone: undecided")
@@ -622,12 +712,22 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
                 return done(1, True, "one rank-2 form: two lines", [_canonical(B[:, 0]) for _, B in sheets])
             return done(kk - 1, True, f"one rank-2 form: two hyperplanes of W, dimension {kk - 1}",
                         sheets=sheets)
-    pieces = _Pieces(F, rng)
+    if len(F) > 1 and splits[0] > 0:
+        pq = _split(Mh, W, noise)
+        if pq is not None:
+            splits[0] -= 1
+            parts = [_solve(Mh, W @ null_space(v[None], 1), rtol, rng, quiet, max_starts, splits, full, noise)
+                     for v in pq]
+            u = _union(parts, W, "; ".join(steps) or "on W")
+            if u is not None:
+                return u
+            steps.append("a split along a rank-2 form left a piece undecided: sampled instead")
+    pieces = _Pieces(F, wF, rng)
     quiet = quiet if quiet is not None else max(QUIET_MIN, QUIET_PER_DIM * kk)
     starts = run = 0
     least = np.inf
     while starts < max_starts and run < quiet:
-        C, res = _gn_sphere(F, rng.normal(size=(min(_BATCH, max_starts - starts), kk)))
+        C, res = polish(_gn_sphere(F, rng.normal(size=(min(_BATCH, max_starts - starts), kk)))[0])
         for c, r in zip(C, res):
             starts += 1
             least = min(least, float(r))
