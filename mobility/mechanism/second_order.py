@@ -46,7 +46,7 @@ References
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -658,16 +658,25 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
     an orthonormal basis of all the forms on ℝᵏ."""
     steps: list[str] = []
     noise = rtol if noise is None else noise  # forms below this on W are zero (grows with inexact reductions)
+    dropped = [0.0]  # the floor at which forms above rtol were dropped (0: none)
 
     def done(dim, certified, how, lines=(), sheets=(), samples=0, points=()):
         reduced = f"facial reduction to dimension {W.shape[1]} ({'; '.join(steps)}); " if steps else ""
+        if certified and dim and dropped[0]:
+            # forms below the raised floor were dropped: the cone may be smaller (never a wrong 0)
+            certified = False
+            how += (f" (an upper bound only: forms below {dropped[0]:.1e}, the error of an interior-point "
+                    "reduction, were taken as zero)")
         return Cone(dim, certified, reduced + how, tuple(lines), tuple(sheets), W, samples, tuple(points))
 
     while True:
         kk = W.shape[1]
         if kk == 0:
             return done(0, True, "nothing is left: the cone is {0} (second-order rigid)")
-        F, wF = _basis_of_forms(np.einsum("ia,sij,jb->sab", W, Mh, W), noise)
+        N = np.einsum("ia,sij,jb->sab", W, Mh, W)
+        F, wF = _basis_of_forms(N, noise)
+        if noise > rtol and len(_basis_of_forms(N, rtol)[1]) > len(wF):
+            dropped[0] = max(dropped[0], noise)
         if len(F) == 0:
             lines, sheets = _whole(W)
             return done(kk, True, f"every form vanishes on W: the cone is W, dimension {kk}",
@@ -720,6 +729,9 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
                      for v in pq]
             u = _union(parts, W, "; ".join(steps) or "on W")
             if u is not None:
+                if u.certified and u.dimension and dropped[0]:
+                    u = replace(u, certified=False, how=u.how + f" (an upper bound only: forms below "
+                                f"{dropped[0]:.1e} were taken as zero)")
                 return u
             steps.append("a split along a rank-2 form left a piece undecided: sampled instead")
     pieces = _Pieces(F, wF, rng)
