@@ -130,6 +130,9 @@ ORDER_SPREAD = 0.3
 #: Residuals within this factor of the kernel's tolerance are round-off: the
 #: order fit uses only shells whose least residual is above it.
 FLOOR_FACTOR = 100.0
+#: Relative size below which finite-difference second-order forms are noise
+#: (central differences with h = 1e-5: errors ~h² relative).
+FD_FORM_RTOL = 1e-7
 #: The highest order the fit may report; above it the smallest shells' residuals
 #: reach round-off and nothing is decided.
 MAX_ORDER = 8
@@ -266,7 +269,7 @@ def _regular(inst, K, stresses, why) -> Bracket:
     return Bracket(inst, inst, inst, inst, br, why, stresses, 0, 1)
 
 
-def bracket(system, x0, *, second_order: int | None = None, cone: Cone | None = None,
+def bracket(system, x0, *, cone: Cone | None = None,
             null: np.ndarray | None = None, rank: int | None = None, tol: Tolerances | None = None,
             seed: int = 0) -> Bracket:
     """Bracket the finite mobility of ``system`` at ``x0`` (module docstring).
@@ -283,8 +286,6 @@ def bracket(system, x0, *, second_order: int | None = None, cone: Cone | None = 
         The real second-order cone on the null basis ``null`` when already known
         (:func:`mobility.mechanism.second_order.block_second_order`); else from
         finite-difference forms (:func:`second_order_forms`).
-    second_order : int, optional
-        dim C₂ when known but not its cone (kept for callers of the old API).
     rank : int, optional
         The rank of J at x₀ when already decided.
     tol : Tolerances, optional
@@ -305,9 +306,11 @@ def bracket(system, x0, *, second_order: int | None = None, cone: Cone | None = 
         return _regular(inst, K, 0, "a regular point (no self-stress): the implicit function theorem")
     if cone is None:
         M = second_order_forms(system, x0, K, null_space(J.T, r))
-        cone = real_cone(M, seed=seed)
-    dim2 = cone.dimension if cone.dimension is not None else second_order
-    if dim2 == 0 and (cone.certified or cone.dimension is None):
+        cone = real_cone(M, rtol=FD_FORM_RTOL, seed=seed)
+    dim2 = cone.dimension
+    if dim2 == 0 and not cone.certified:   # a zero that is not certified bounds nothing
+        dim2 = None
+    if dim2 == 0:
         return Bracket(inst, 0, 0, 0, (), f"second-order rigid ({cone.how}; Connelly–Gortler Thm 2.6)",
                        stresses, cone.samples, 2)
     upper = inst if dim2 is None else min(inst, dim2)
@@ -733,8 +736,7 @@ def _finite(model, system, linear, rtol, seed) -> FiniteResult:
             sub = SubSystem(ps, list(block.rows), cols)
             so = bl.second
             cone = getattr(so, "cone", None)
-            b = bracket(sub, x0, cone=cone, second_order=getattr(so, "second", None),
-                        null=bl.null if cone is not None else None, rank=r,
+            b = bracket(sub, x0, cone=cone, null=bl.null if cone is not None else None, rank=r,
                         tol=tol0, seed=seed)
         lost_lower += inst - b.lower
         lost_upper += inst - b.upper
