@@ -102,11 +102,16 @@ def _parser() -> argparse.ArgumentParser:
     how = mv.add_mutually_exclusive_group()
     how.add_argument("--along", type=int, default=1, metavar="K",
                      help="follow the K-th free motion (default 1)")
-    how.add_argument("--drive", metavar="JOINT", help="drive by this joint's value")
+    how.add_argument("--drive", metavar="JOINT",
+                     help="drive by this joint's value; one freedom of a U, S, C or E joint as "
+                          "JOINT:I (1-based, FORMAT.md order)")
     mv.add_argument("--steps", type=int, default=100, metavar="N", help="steps (default 100)")
     mv.add_argument("--step", type=float, default=0.05, metavar="H",
                     help="initial step, dimensionless arclength (default 0.05)")
     mv.add_argument("--range", metavar="LO,HI", help="stop when the driving joint leaves [LO, HI]")
+    mv.add_argument("--switch", metavar="K[,K...]",
+                    help="at the K-th branch point passed (1 the first), leave along the other "
+                         "branch (default: stay on the branch the path came along)")
     out = mv.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="path and events as JSON")
     out.add_argument("--csv", action="store_true", help="one row a step")
@@ -394,8 +399,17 @@ def cmd_move(args) -> int:
         require("plotly")
         if not pathlib.Path(args.html).resolve().parent.is_dir():
             raise InputError("<command line>", "--html", "a path in an existing folder", repr(args.html))
+    switch = None
+    if args.switch is not None:
+        try:
+            switch = [int(v) for v in args.switch.split(",")]
+        except ValueError:
+            switch = None
+        if not switch or min(switch) < 1:
+            raise InputError("<command line>", "--switch", "branch point numbers ≥ 1, comma "
+                             "separated", repr(args.switch))
     result = move(model, drive=args.drive, along=args.along, steps=args.steps, step=args.step,
-                  joint_range=rng)
+                  joint_range=rng, switch=switch)
     if args.html is not None:
         from mobility.viz.html import path_html
 

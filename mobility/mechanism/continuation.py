@@ -2,28 +2,48 @@
 
 Moore–Penrose pseudo-arclength continuation on the full, redundant equations
 [Allgower & Georg, *Introduction to Numerical Continuation Methods*, SIAM 2003,
-§2–3; Dhooge, Govaerts, Kuznetsov, MATCONT, ACM TOMS 29 (2003) (the
+§2–3, §8.1; Dhooge, Govaerts, Kuznetsov, MATCONT, ACM TOMS 29 (2003) (the
 Moore–Penrose corrector)]:
 
-- the curve is Φ(x) = 0 plus, when the mechanism has k > 1 freedoms, k − 1
-  held joints (chosen so one motion is left; listed in the result);
-- the **tangent** τ is the null vector of the augmented Jacobian (its SVD, no
-  equation dropped), oriented to keep τ·τ_prev > 0 (never turning back);
-- **predictor** x̃ = exp(h τ) x on SE(3); **corrector** Newton with the
-  pseudo-inverse (each correction orthogonal to the current null space);
+- **idle freedoms** (one body moving alone inside a loop: the RSSR coupler
+  spinning about its ball-to-ball line, a Delta rod about its own axis; found by
+  :mod:`mobility.mechanism.motions`, the rule of ``analyze``) are projected out
+  first: the drive, the held joints and the start tangent are chosen among the
+  *effective* motions, and along the path the tangent is kept orthogonal to the
+  idle directions of the current configuration (the *gauge* rows; each idle
+  direction is the null space of its body's own columns of J, carried from step
+  to step without flipping);
+- the curve is Φ(x) = 0 plus, when k > 1 effective freedoms are free, k − 1
+  held joint freedoms (listed in the result): a joint of one freedom by its
+  name, a freedom of a universal, spherical, cylindrical or planar joint as
+  ``NAME:I`` (the freedom order of FORMAT.md);
+- the **tangent** τ is the null vector of [J_aug; Gᵀ] (J_aug: Φ and the held
+  joints, G the idle directions), oriented to keep τ·τ_prev > 0;
+- **predictor** x̃ = exp(h τ) x on SE(3); **corrector**
+  :func:`mobility.mechanism.newton.project` with ``keep`` = the curve's rank
+  (the Moore–Penrose corrector: each correction orthogonal to the tangent);
+  a point is accepted only when it converged;
 - **step control**: the step grows after a quick contraction and shrinks when
-  the corrector needs many iterations, the tangent turns by more than 0.3 rad,
-  or the corrector lands farther than h/2 from its prediction — a jump that
-  would silently flip the mechanism to its mirror assembly branch is refused;
-- **events**: an *input singularity* where the driving joint's rate along the
-  path changes sign (a toggle: the joint cannot drive through it) and the end
-  of a joint range are located by bisection inside the step; a *branch point*
-  is reported at the step where the smallest kept singular value of J has a
-  minimum below 1 % of its starting value (not refined further: run
-  ``analyze --finite`` there for the branches); at a start where branches
-  cross, the branches' tangents come from :mod:`mobility.mechanism.finite` and
-  ``along`` chooses one (branch switching); *lock-up* when no step, however
-  small, continues.
+  the corrector needs many iterations, fails, the tangent turns by more than
+  :data:`MAX_TURN`, or the corrector lands farther than
+  :data:`MAX_CORRECTION` · h from its prediction — a jump that would silently
+  flip the mechanism to its mirror assembly branch is refused;
+- **events**, each located by bisection inside its step on converged points
+  only: an *input singularity* where the driving joint's rate along the path
+  changes sign (a toggle), the end of a joint range, and every **branch point**
+  passed: the test function det[Wᵀ J_aug; Gᵀ; τᵀ] (W an orthonormal basis of
+  the range of J_aug at the step's start, held fixed over the step, so
+  redundant equations cost nothing) changes sign exactly at a simple branch
+  point [AG03 §8.1]; the path stays on the branch it came along, and
+  ``switch=K`` leaves the K-th branch point along the other branch (its tangent
+  a root of the algebraic bifurcation equation, the quadratic form of the new
+  self-stress on the null space [AG03 §8.3]);
+- at a start where branches cross (a change point), the branches' tangents
+  come from :mod:`mobility.mechanism.finite` and ``along`` chooses one;
+  *lock-up* when no step, however small, continues;
+- a start that :func:`~mobility.mechanism.finite.finite_mobility` finds rigid
+  (finite mobility 0, a shaky structure) is refused: it moves
+  instantaneously only.
 
 Examples
 --------
@@ -45,12 +65,64 @@ import numpy as np
 
 from mobility.errors import InputError
 from mobility.linalg import RTOL, canonical_basis, null_space, numeric_rank
+from mobility.mechanism.newton import ROUNDOFF_RESIDUAL, project
 from mobility.mechanism.position import PositionSystem
 
-__all__ = ["move", "Path", "PathPoint", "Event", "path_text", "path_csv"]
+__all__ = ["move", "Path", "PathPoint", "Event", "Freedom", "freedoms_of", "path_text",
+           "path_csv"]
 
+#: Joint types whose single freedom drives or is held by the joint's name
+#: (the cylindrical joint's name alone is its rotation, as before ``NAME:I``).
 DRIVABLE = ("revolute", "prismatic", "helical", "cylindrical")
-TOL = 1e-10
+#: Joint types with several freedoms, driven or held one at a time as ``NAME:I``.
+MULTI = {"cylindrical": ("rotation about axis", "translation along axis"),
+         "universal": ("rotation about parent axis", "rotation about child axis"),
+         "spherical": ("rotation about x", "rotation about y", "rotation about z"),
+         "planar": ("translation along u", "translation along w", "rotation about normal")}
+
+#: A point is on the curve when its equations' residual (dimensionless) is at
+#: most this: the kernel's convergence test, 100 units of its round-off level.
+RESIDUAL_TOL = 100 * ROUNDOFF_RESIDUAL
+#: Corrector iterations before a step is refused (and halved): a good predictor
+#: converges quadratically in 2–4.
+CORRECTOR_ITER = 8
+#: Largest turn (radians) of the tangent over one accepted step: more means the
+#: step jumped across a sharp bend or onto another branch.
+MAX_TURN = 0.3
+#: Largest distance of the corrected point from its prediction, as a fraction
+#: of the step h: a corrector that travels farther has landed elsewhere (often
+#: the mirror assembly branch).
+MAX_CORRECTION = 0.5
+#: The smallest step (dimensionless arclength) tried before declaring lock-up.
+MIN_STEP = 1e-7
+#: Step growth after a quick contraction (≤ FAST_ITER iterations) and shrink
+#: after a slow one (≥ SLOW_ITER).
+GROW, SHRINK, FAST_ITER, SLOW_ITER = 1.5, 0.7, 2, 5
+#: The largest step, unless given: this many times the first step, at least
+#: DEFAULT_MAX_STEP_FLOOR.
+MAX_STEP_FACTOR, DEFAULT_MAX_STEP_FLOOR = 4.0, 0.2
+#: Bisection halvings of an event's step: its place to 2⁻³⁰ of a step.
+BISECT_ITER = 30
+#: The residual a bisection point must reach: Φ is quadratic about a branch
+#: point, so a point with residual r is only placed to ~√r there; the kernel's
+#: round-off level (1e-12) places a branch point to ~1e-6, where the path's
+#: RESIDUAL_TOL would give ~1e-5. Twice the iterations are allowed for it.
+BISECT_TOL = ROUNDOFF_RESIDUAL
+#: When a bisection point does not converge, how many nearer points (each
+#: halfway back to the converged end) are tried before the event stays at the
+#: bracket's converged end.
+BISECT_RETRIES = 3
+#: Relative step of the central differences of the algebraic bifurcation
+#: equation (second derivatives of Φ at a branch point): F ~ ε² against
+#: round-off 1e-16 leaves 8 digits.
+ABE_STEP = 1e-4
+
+
+def _direction_tol(rtol: float) -> float:
+    """Relative size below which a component of a direction (a joint's rate
+    on the free motions, a tangent's part on them) is round-off: √rtol, the
+    accuracy of a null space computed with rank tolerance rtol."""
+    return float(np.sqrt(rtol))
 
 
 @dataclass(frozen=True)
@@ -78,10 +150,15 @@ class Event:
     rank: int
     detail: str
     joints: dict = field(default_factory=dict)
+    passage: int | None = None   # branch points: 1, 2, … along the path (0: the start)
+    follows: str | None = None   # branch points: "same" (the branch it came along) or "other"
 
     def to_dict(self) -> dict:
-        return {"at": self.at, "kind": self.kind, "rank": self.rank, "detail": self.detail,
-                "joints": self.joints}
+        out = {"at": self.at, "kind": self.kind, "rank": self.rank, "detail": self.detail,
+               "joints": self.joints}
+        if self.kind == "branch_point":
+            out["passage"], out["follows"] = self.passage, self.follows
+        return out
 
 
 @dataclass(frozen=True)
@@ -92,159 +169,453 @@ class Path:
     path: tuple
     events: tuple
     seconds: float = 0.0
+    idle: int = 0            # idle freedoms projected out (their spins held by the gauge)
 
     def to_dict(self) -> dict:
         return {"name": self.name, "drive": self.drive, "held": list(self.held),
-                "steps": len(self.path) - 1, "path": [p.to_dict() for p in self.path],
+                "idle": self.idle, "steps": len(self.path) - 1,
+                "path": [p.to_dict() for p in self.path],
                 "events": [e.to_dict() for e in self.events]}
 
 
-class _Curve:
-    """Φ plus the held joints: the equations of the traced curve."""
+# -- joint freedoms ----------------------------------------------------------------
 
-    def __init__(self, ps: PositionSystem, x0, held):
-        self.ps, self.held = ps, held
-        self.q0 = [ps.joint_value(x0, j)[0] for j in held]
+@dataclass(frozen=True)
+class Freedom:
+    """One freedom of a joint: ``label`` is the joint's name (one-freedom joints,
+    and a cylindrical joint's rotation) or ``NAME:I`` (1-based, FORMAT.md order);
+    ``length`` when its value is a slide (world units), else an angle."""
+
+    joint: object
+    index: int           # 0: the joint's one value (PositionSystem.joint_value)
+    label: str
+    length: bool
+
+    def value(self, ps: PositionSystem, x) -> tuple:
+        """(q, dq): the value relative to the file's and its rate row (n,)."""
+        if self.index == 0:
+            return ps.joint_value(x, self.joint)
+        return _multi_value(ps, x, self)
+
+
+def freedoms_of(model, joint) -> list:
+    """The freedoms of an unlocked joint, each a :class:`Freedom`."""
+    if joint.locked:
+        return []
+    if joint.type in MULTI and not model.planar:
+        names = MULTI[joint.type]
+        return [Freedom(joint, i + 1, f"{joint.name}:{i + 1}",
+                        "translation" in names[i]) for i in range(len(names))]
+    if joint.type in DRIVABLE:
+        return [Freedom(joint, 0, joint.name, joint.type == "prismatic")]
+    return []
+
+
+def _parse_freedom(model, spec: str, place: str) -> Freedom:
+    """``NAME`` or ``NAME:I`` (also ``NAME.I``) to a :class:`Freedom`; InputError
+    naming what exists otherwise."""
+    name, index = spec, None
+    for sep in (":", "."):
+        if sep in spec and spec.rsplit(sep, 1)[1].isdigit():
+            name, tail = spec.rsplit(sep, 1)
+            index = int(tail)
+            break
+    j = next((j for j in model.joints if j.name == name), None)
+    if j is None and index is not None:   # a joint whose own name ends in ":2"
+        j, index = next((j for j in model.joints if j.name == spec), None), None
+    if j is None or j.locked or not freedoms_of(model, j):
+        raise InputError(model.file, place, "the name of an unlocked joint with a freedom "
+                         "(R, P, H or C by name; a freedom of a U, S, C or E joint as NAME:I)",
+                         repr(spec))
+    fr = freedoms_of(model, j)
+    if index is None:
+        if j.type == "cylindrical" or len(fr) == 1:
+            return Freedom(j, 0, j.name, j.type == "prismatic")
+        listed = ", ".join(f"{f.label} ({MULTI[j.type][f.index - 1]})" for f in fr)
+        raise InputError(model.file, place, f"one freedom of the {j.type} joint {j.name}: {listed}",
+                         repr(spec))
+    if not 1 <= index <= len(fr) or fr[0].index == 0:
+        have = ", ".join(f.label for f in fr)
+        raise InputError(model.file, place, f"a freedom of {j.name}: {have}", repr(spec))
+    return fr[index - 1]
+
+
+def _multi_value(ps: PositionSystem, x, fr: Freedom) -> tuple:
+    """A freedom of a universal, spherical, cylindrical or planar joint: its
+    value (exact angle about the parent's or child's axis of a universal joint;
+    rotation-vector component about world x, y, z of a spherical one; the slide
+    along the axis, u or w, world units; the rotation about a planar joint's
+    normal) and its rate row (central differences over the two bodies' twists)."""
+    sy = ps.system
+    j = fr.joint
+    ground = ps.nb
+    p, c = sy.col_of.get(j.parent, ground), sy.col_of.get(j.child, ground)
+    q0 = _multi_raw(ps, x, fr, p, c)
+    row = np.zeros(ps.n)
+    eps = 1e-6
+    d = ps.d
+    for b, sign in ((p, 1), (c, 1)):
+        if b == ground:
+            continue
+        for e in range(d):
+            dx = np.zeros(ps.n)
+            dx[d * b + e] = eps
+            qp = _multi_raw(ps, ps.retract(x, dx), fr, p, c)
+            qm = _multi_raw(ps, ps.retract(x, -dx), fr, p, c)
+            row[d * b + e] = sign * _wrap(qp - qm, fr.length) / (2 * eps)
+    return q0, row
+
+
+def _wrap(dq, length):
+    return dq if length else (dq + np.pi) % (2 * np.pi) - np.pi
+
+
+def _multi_raw(ps, x, fr, p, c) -> float:
+    from mobility.mechanism.constraints import joint_geometry
+    from mobility.mechanism.position import _turn_angle, log_poses
+    from mobility.screws import perpendiculars
+
+    sy = ps.system
+    j = fr.joint
+    R, t = ps._all(x)
+    P, a, axes, _ = joint_geometry(j, sy.c0, sy.L)
+    P = np.asarray(P, float)
+    Rp, Rc = R[p], R[c]
+    kind = MULTI[j.type][fr.index - 1]
+    if "translation" in kind:
+        if j.type == "cylindrical":
+            e0 = np.asarray(a, float)
+        else:
+            u, w = (np.asarray(v, float) for v in perpendiculars(np.asarray(a, float)))
+            e0 = (u if kind.endswith("u") else w)
+            e0 = e0 / np.linalg.norm(e0)
+        e = Rp @ e0
+        P1, P2 = Rp @ P + t[p], Rc @ P + t[c]
+        return float(e @ (P2 - P1)) * sy.L
+    if j.type in ("cylindrical", "planar"):
+        th, _ = _turn_angle(Rp[None], Rc[None], np.asarray(a, float)[None], False)
+        return float(th[0])
+    Q = Rp.T @ Rc
+    if j.type == "universal":
+        a1, a2 = (np.asarray(v, float) / np.linalg.norm(v) for v in axes)
+        if fr.index == 1:      # the child's axis turns about the parent's: Q a2 = Rot(a1, α) a2
+            v = Q @ a2
+            return float(np.arctan2(np.cross(a1, a2) @ v, a2 @ v - (a1 @ a2) * (a1 @ v)))
+        v = Q.T @ a1           # the parent's axis seen from the child: Rot(a2, −β) a1
+        return float(-np.arctan2(np.cross(a2, a1) @ v, a1 @ v - (a1 @ a2) * (a2 @ v)))
+    rv = log_poses(Q[None], np.zeros((1, 3)))[0, 3:]   # spherical: rotation vector
+    return float(rv[fr.index - 1])
+
+
+# -- idle freedoms: the gauge ----------------------------------------------------------
+
+class _Idle:
+    """The idle freedoms of the model (bodies and how many each, found once by
+    :func:`mobility.mechanism.motions._idle_motions`, the rule of ``analyze``)
+    and their directions at a configuration: the null space of the body's own
+    columns of J there, carried from the previous basis without flipping."""
+
+    def __init__(self, ps: PositionSystem, J0, rtol):
+        from mobility.mechanism.motions import _idle_motions
+
+        sy = ps.system
+        d = ps.d
+        self.d = d
+        vecs = _idle_motions(sy, sy.blocks()[0], rtol)
+        counts: dict = {}
+        for v in vecs:
+            k = int(np.argmax([np.linalg.norm(v[d * b:d * b + d]) for b in range(ps.nb)]))
+            counts[k] = counts.get(k, 0) + 1
+        self.bodies = sorted(counts.items())       # [(column block, count)]
+        self.vectors = vecs                         # at the file's configuration
+        self.count = len(vecs)
+        self.skip = None                            # a body whose idle spin is followed
         self.n = ps.n
 
-    def evaluate(self, x):
+    def active(self):
+        return [(k, c) for k, c in self.bodies if k != self.skip]
+
+    def basis(self, J, ref=None) -> np.ndarray:
+        """(n, i): the idle directions at the configuration of J (orthonormal),
+        each body's block rotated onto ``ref`` (the previous basis)."""
+        d = self.d
+        act = self.active()
+        G = np.zeros((self.n, sum(c for _, c in act)))
+        col = 0
+        for k, c in act:
+            B = J[:, d * k:d * k + d]
+            _, _, vt = np.linalg.svd(B, full_matrices=True)
+            N = vt[d - c:].T                        # (d, c): the c smallest directions
+            if ref is not None:
+                P = ref[d * k:d * k + d, col:col + c]
+                u, _, wt = np.linalg.svd(N.T @ P)
+                N = N @ (u @ wt)                    # the nearest orthonormal basis to ref
+            G[d * k:d * k + d, col:col + c] = N
+            col += c
+        return G
+
+
+class _Curve:
+    """Φ plus the held joint freedoms: the equations of the traced curve (the
+    ``system`` of :func:`mobility.mechanism.newton.project`), and the idle gauge."""
+
+    def __init__(self, ps: PositionSystem, x0, held, idle: _Idle):
+        self.ps, self.held, self.idle = ps, held, idle
+        self.q0 = [f.value(ps, x0)[0] for f in held]
+        self.n = ps.n
+        self.scale = [ps.system.L if f.length else 1.0 for f in held]
+
+    def evaluate(self, x, jacobian=True):
         phi, J = self.ps.evaluate(x)
         if not self.held:
-            return phi, J, J
-        rows = [self.ps.joint_value(x, j) for j in self.held]
-        L = self.ps.system.L
-        extra = np.array([(q - q0) / (L if j.type == "prismatic" else 1.0)
-                          for (q, _), q0, j in zip(rows, self.q0, self.held)])
-        C = np.array([c / (L if j.type == "prismatic" else 1.0) for (_, c), j in zip(rows, self.held)])
-        return np.concatenate([phi, extra]), np.vstack([J, C]), J
+            return phi, J
+        vals = [f.value(self.ps, x) for f in self.held]
+        extra = np.array([_wrap(q - q0, f.length) / s
+                          for (q, _), q0, f, s in zip(vals, self.q0, self.held, self.scale)])
+        C = np.array([c / s for (_, c), s in zip(vals, self.scale)])
+        return np.concatenate([phi, extra]), np.vstack([J, C])
+
+    def retract(self, x, dx):
+        return self.ps.retract(x, dx)
+
+    def local(self, x0, x):
+        return self.ps.local(x0, x)
+
+    @property
+    def rank(self) -> int:
+        """The rank of J_aug on the curve: n − 1 − (idle directions gauged)."""
+        return self.n - 1 - sum(c for _, c in self.idle.active())
+
+    def tangent(self, JF, G, prev=None):
+        A = np.vstack([JF, G.T]) if G.shape[1] else JF
+        _, _, vt = np.linalg.svd(A, full_matrices=True)
+        t = vt[-1]
+        if prev is not None and float(t @ prev) < 0:
+            t = -t
+        return t
+
+    def correct(self, x, tol=RESIDUAL_TOL, max_iter=CORRECTOR_ITER):
+        return project(self, x, tol=tol, max_iter=max_iter, keep=self.rank)
 
 
-def _tangent(JF, prev=None):
-    _, s, vt = np.linalg.svd(JF, full_matrices=True)
-    t = vt[-1]
-    if prev is not None and float(t @ prev) < 0:
-        t = -t
-    return t
+@dataclass
+class _State:
+    """A converged point of the curve with what the next step needs."""
+
+    x: object
+    JF: np.ndarray
+    G: np.ndarray
+    tau: np.ndarray
+    iterations: int = 0
 
 
-def _correct(curve, x, tol=TOL, max_iter=8):
-    """Moore–Penrose corrector: y ← y − JF⁺ F, the pseudo-inverse of rank n − 1."""
-    ps = curve.ps
-    moved = 0.0
-    for it in range(max_iter + 1):
-        F, JF, J = curve.evaluate(x)
-        r = float(np.abs(F).max()) if len(F) else 0.0
-        if r <= tol:
-            return x, r, it, JF, J, moved
-        if it == max_iter:
+def _state(curve: _Curve, x, G_ref, tau_ref, it=0) -> _State:
+    _, JF = curve.evaluate(x)
+    G = curve.idle.basis(JF[:curve.ps.m], G_ref)
+    return _State(x, JF, G, curve.tangent(JF, G, tau_ref), it)
+
+
+def _test_frame(curve: _Curve, st: _State):
+    """W: an orthonormal basis of the range of J_aug at ``st`` (its rank
+    columns), or None where that rank is short (a branch point itself)."""
+    u, s, _ = np.linalg.svd(st.JF, full_matrices=False)
+    r = curve.rank
+    if len(s) < r or r <= 0 or s[r - 1] <= 1e-8 * s[0]:
+        return None
+    return u[:, :r]
+
+
+def _test_value(W, st: _State) -> float:
+    """det[Wᵀ J_aug; Gᵀ; τᵀ]: changes sign at a simple branch point."""
+    rows = [W.T @ st.JF]
+    if st.G.shape[1]:
+        rows.append(st.G.T)
+    rows.append(st.tau[None])
+    return float(np.linalg.det(np.vstack(rows)))
+
+
+def _candidates(model, exclude=()) -> list:
+    """Freedoms that may be held: one-freedom joints (file order) first, then
+    each freedom of the multi-freedom joints."""
+    one, multi = [], []
+    for j in model.joints:
+        for f in freedoms_of(model, j):
+            if f.joint in exclude:
+                continue
+            (one if f.index == 0 else multi).append(f)
+    return one + multi
+
+
+def _effective_basis(ps, K, idle: _Idle, rtol) -> tuple:
+    """(E, N): an orthonormal basis E of the effective motions (the instantaneous
+    motions K orthogonal to the idle directions G0) and the readable basis N of
+    them that ``along`` counts (as ``analyze`` lists the effective motions:
+    :func:`mobility.mechanism.motions._without_idle` when idle freedoms exist,
+    else the canonical basis), each projected orthogonal to G0."""
+    k = K.shape[1]
+    if idle.count == 0:
+        N = canonical_basis(K) if k > 1 else K
+        return K, N
+    from mobility.mechanism.motions import _without_idle
+
+    G0 = np.array(idle.vectors).T
+    Gq, _ = np.linalg.qr(G0)
+    P = K - Gq @ (Gq.T @ K)
+    u, s, _ = np.linalg.svd(P, full_matrices=False)
+    ke = k - idle.count
+    E = u[:, :ke]
+    N = _without_idle(ps.system, list(K.T), idle.vectors, ke) if ke > 0 else E
+    N = N - Gq @ (Gq.T @ N)
+    N = N / np.maximum(np.linalg.norm(N, axis=0), 1e-300)
+    return E, N
+
+
+def _hold(ps, x, E, base_rows, order, need, rtol) -> list:
+    """``need`` freedoms from ``order`` whose rates on E, with ``base_rows``,
+    are independent."""
+    held, rows = [], list(base_rows)
+    tol = _direction_tol(rtol)
+    for f in order:
+        if len(held) == need:
             break
-        u, s, vt = np.linalg.svd(JF, full_matrices=False)
-        k = min(len(s), curve.n - 1)
-        keep = s[:k] > 1e-12 * s[0]
-        coef = np.zeros(len(s))
-        coef[:k][keep] = (u[:, :k][:, keep].T @ F) / s[:k][keep]
-        dx = vt.T @ coef
-        moved += float(np.linalg.norm(dx))
-        x = ps.retract(x, -dx)
-    return x, r, max_iter, JF, J, moved
+        r = f.value(ps, x)[1] @ E
+        cand = np.array(rows + [r])
+        if numeric_rank(cand, tol).rank == len(cand):
+            held.append(f)
+            rows.append(r)
+    return held
 
 
-def _choose_held(ps, x, J, drive, along, rtol, tangent=None):
-    """Joints to hold so that one motion is left, and the start tangent
-    (``tangent``: the given direction projected on the instantaneous motions)."""
+def _choose(ps, model, x, J, idle: _Idle, drive, along, rtol, tangent):
+    """Held freedoms and the start direction at a regular start, in the
+    complement of the idle freedoms; ``(held, t, K)``."""
     r = numeric_rank(J, rtol).rank if J.size else 0
     K = null_space(J, r) if J.size else np.eye(ps.n)
     k = K.shape[1]
-    model = ps.model
-    drivable = [j for j in model.joints if j.type in DRIVABLE and not j.locked]
-    rates = {j.name: ps.joint_value(x, j)[1] @ K for j in drivable}
     if k == 0:
-        return [], None, K
+        raise InputError(model.file, "", "a mechanism that moves (instantaneous mobility ≥ 1)",
+                         "no instantaneous motion")
+    E, N = _effective_basis(ps, K, idle, rtol)
+    ke = E.shape[1]
+    tol = _direction_tol(rtol)
     if drive is not None:
-        base = [rates[drive.name]]
+        if ke == 0:
+            raise InputError(model.file, "--drive", "a mechanism with an effective motion to drive",
+                             f"only {idle.count} idle freedom(s) (a body spinning alone)")
+        c = drive.value(ps, x)[1]
+        rate = c @ E
+        if float(np.linalg.norm(rate)) <= tol * max(float(np.linalg.norm(c)), 1e-300):
+            raise InputError(model.file, "--drive", "a joint that moves along the free motion",
+                             f"{drive.label}: it stays still along every effective motion")
+        order = [f for f in _candidates(model) if f.label != drive.label]
+        held = _hold(ps, x, E, [rate], order, ke - 1, rtol)
+        if len(held) < ke - 1:
+            raise InputError(model.file, "--drive", f"a joint that, with {ke - 1} others held, "
+                             f"drives the {ke} effective freedoms",
+                             f"{drive.label}: no such set of joints")
+        return held, None, K
+    if tangent is not None:
+        tangent = np.asarray(tangent, float)
+        tn = max(float(np.linalg.norm(tangent)), 1e-300)
+        te = E @ (E.T @ tangent)
+        if float(np.linalg.norm(te)) > tol * tn or idle.count == 0:
+            t = te
+        else:            # the tangent is an idle spin: follow it, hold the effective motions
+            return _choose_idle(ps, model, x, E, idle, tangent, rtol, K)
+        if float(np.linalg.norm(t)) < tol * tn:
+            raise InputError(model.file, "tangent", "a direction with a component along the "
+                             "instantaneous motions", "one orthogonal to all of them")
+        t = t / np.linalg.norm(t)
+    elif ke == 0:
+        if along > idle.count:
+            raise InputError(model.file, "--along", f"a motion number from 1 to {idle.count} "
+                             "(the idle freedoms: it has no other motion)", str(along))
+        return _choose_idle(ps, model, x, E, idle, idle.vectors[along - 1], rtol, K)
     else:
-        if tangent is not None:
-            t = K @ (K.T @ np.asarray(tangent, float))
-            if float(np.linalg.norm(t)) < 1e-9 * max(float(np.linalg.norm(tangent)), 1e-300):
-                raise InputError(model.file, "tangent", "a direction with a component along the "
-                                 "instantaneous motions", "one orthogonal to all of them")
-            t = t / np.linalg.norm(t)
-        else:
-            N = canonical_basis(K) if k > 1 else K
-            t = N[:, min(along, k) - 1]
-        base = []
-        # hold joints that do not move along the chosen motion first
-        order = sorted(drivable, key=lambda j: abs(float(ps.joint_value(x, j)[1] @ t)))
-        held = []
-        for j in order:
-            if len(held) == k - 1:
-                break
-            cand = np.array([rates[h.name] for h in held] + [rates[j.name]])
-            if numeric_rank(cand, 1e-6).rank == len(held) + 1:
-                held.append(j)
-        return held, t, K
-    held = []
-    for j in drivable:
-        if len(held) == k - 1:
-            break
-        if j is drive:
-            continue
-        cand = np.array(base + [rates[h.name] for h in held] + [rates[j.name]])
-        if numeric_rank(cand, 1e-6).rank == len(cand):
-            held.append(j)
-    if len(held) < k - 1:
-        raise InputError(model.file, "--drive", f"a joint that, with {k - 1} others held, drives "
-                         f"the {k} freedoms", f"{drive.name}: no such set of joints")
-    return held, None, K
+        if along > ke:
+            more = f" (and {idle.count} idle, projected out)" if idle.count else ""
+            raise InputError(model.file, "--along", f"a motion number from 1 to {ke}: the "
+                             f"effective freedoms{more}", f"{along}")
+        t = N[:, along - 1]
+    order = sorted(_candidates(model), key=lambda f: (f.index != 0,
+                                                      abs(float(f.value(ps, x)[1] @ t))))
+    held = _hold(ps, x, E, [], order, ke - 1, rtol)
+    return held, t, K
+
+
+def _choose_idle(ps, model, x, E, idle: _Idle, t, rtol, K):
+    """Follow an idle spin: hold freedoms that stop every effective motion and
+    gauge the other idle bodies."""
+    d = ps.d
+    t = np.asarray(t, float)
+    idle.skip = max((k for k, _ in idle.bodies),
+                    key=lambda k: float(np.linalg.norm(t[d * k:d * k + d])))
+    ke = E.shape[1]
+    held = _hold(ps, x, E, [], _candidates(model), ke, rtol) if ke else []
+    if len(held) < ke:
+        raise InputError(model.file, "tangent", "an idle spin that joints can isolate",
+                         "no joints stop the effective motions")
+    return held, t / np.linalg.norm(t), K
 
 
 def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
          step: float = 0.05, joint_range: tuple | None = None, rtol: float = RTOL,
-         max_step: float | None = None, tangent=None, time_limit: float | None = None) -> Path:
+         max_step: float | None = None, tangent=None, time_limit: float | None = None,
+         switch: tuple | int | None = None) -> Path:
     """Trace the motion of ``model`` from its file's configuration.
 
     Parameters
     ----------
     drive : joint name, optional
-        The joint whose value drives the motion (revolute, prismatic, helical,
-        cylindrical); the path goes the way that joint's value increases at the
-        start. Default: the ``along``-th basis motion.
+        The joint freedom whose value drives the motion: a revolute, prismatic,
+        helical or cylindrical (its rotation) joint by name, or one freedom of a
+        universal, spherical, cylindrical or planar joint as ``NAME:I``
+        (1-based, FORMAT.md order; ``NAME.I`` too). The path goes the way that
+        value increases at the start. Default: the ``along``-th effective motion.
     along : int
-        Which free motion to follow (1-based, the canonical basis of the
-        instantaneous motions) when no joint drives; at a start where branches
-        cross (a change point), which branch (branch switching).
+        Which effective motion to follow (1-based; the idle freedoms projected
+        out; the basis ``analyze`` lists) when no joint drives; at a start where
+        branches cross (a change point), which branch. Out of range: InputError.
     steps : int
         Number of accepted steps.
     step : float
         Initial step length (dimensionless: arclength over the characteristic
         length, i.e. radians for a rotation).
     joint_range : (lo, hi), optional
-        Stop when the driving joint leaves this range (event ``range_end``).
+        Stop when the driving joint leaves this range (event ``range_end``);
+        it must contain the start value 0.
     tangent : array (n,), optional
         Instead of ``along``: start along this direction of the configuration's
         tangent space (:class:`~mobility.mechanism.position.PositionSystem`
-        coordinates), projected on the instantaneous motions; the joints held
-        (when several motions are free) are those that move least along it.
+        coordinates), projected on the effective motions (an idle spin is
+        followed as such, the effective motions held); the joints held are
+        those that move least along it.
     time_limit : float, optional
         Stop after this many seconds (the path so far is returned).
+    switch : int or iterable of int, optional
+        At these branch points along the path (1 the first passed), leave along
+        the other branch instead of staying on the one the path came along.
 
     BLAS is held to one thread while it runs.
 
     Raises
     ------
     InputError
-        Unknown or non-drivable joint, a rigid mechanism, bad step sizes.
+        Unknown or non-drivable joint, ``along`` out of range, a range without
+        the start, a rigid mechanism (also a shaky one: finite mobility 0),
+        bad step sizes.
     """
     from mobility.mechanism.position import one_blas_thread
 
+    sw = set() if switch is None else ({int(switch)} if np.isscalar(switch) else set(map(int, switch)))
     with one_blas_thread():
         return _move(model, drive=drive, along=along, steps=steps, step=step,
                      joint_range=joint_range, rtol=rtol, max_step=max_step, tangent=tangent,
-                     time_limit=time_limit)
+                     time_limit=time_limit, switch=sw)
 
 
 def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tangent=None,
-          time_limit=None) -> Path:
+          time_limit=None, switch=frozenset()) -> Path:
     """The body of :func:`move`."""
     import time
 
@@ -252,177 +623,282 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
     if steps < 0 or not (step > 0) or not np.isfinite(step):
         raise InputError("<command line>", "--steps/--step", "steps ≥ 0 and a positive step",
                          f"{steps}, {step}")
+    if along < 1:
+        raise InputError("<command line>", "--along", "a motion number ≥ 1", str(along))
     ps = PositionSystem(model)
     x = ps.identity()
     phi, J = ps.evaluate(x)
-    dj = None
-    if drive is not None:
-        dj = next((j for j in model.joints if j.name == drive), None)
-        if dj is None or dj.type not in DRIVABLE or dj.locked:
-            raise InputError(model.file, "--drive", "the name of an unlocked revolute, prismatic, "
-                             "helical or cylindrical joint", repr(drive))
-    branch_tau, events = _start_branch(ps, model, J, along, dj, rtol, tangent)
+    dj = _parse_freedom(model, drive, "--drive") if drive is not None else None
+    if joint_range is not None:
+        lo, hi = joint_range
+        if dj is None:
+            raise InputError("<command line>", "--range", "a range of the driving joint (--drive)",
+                             f"{lo:g},{hi:g} without --drive")
+        if not lo <= 0.0 <= hi:
+            raise InputError(model.file, "--range", f"a range containing the start value of "
+                             f"{dj.label} (0: values are relative to the file's)",
+                             f"[{lo:g}, {hi:g}]")
+    from mobility.mechanism.finite import finite_mobility
+
+    fin = finite_mobility(model, rtol=rtol)      # once: rigidity and the branches at the start
+    if fin.decided and fin.mobility == 0:
+        raise InputError(model.file, "", "a mechanism with a finite motion",
+                         "rigid: it moves instantaneously only (finite mobility 0)")
+    idle = _Idle(ps, J, rtol)
+    branch_tau, events = _start_branch(ps, model, J, along, dj, rtol, tangent, fin, idle)
     if branch_tau is not None:
-        held, t_along, K = [], branch_tau, null_space(J, numeric_rank(J, rtol).rank)
+        held, t_along = [], branch_tau
     else:
-        held, t_along, K = _choose_held(ps, x, J, dj, along, rtol, tangent)
-    if K.shape[1] == 0:
-        raise InputError(model.file, "", "a mechanism that moves (instantaneous mobility ≥ 1)",
-                         "no instantaneous motion")
-    curve = _Curve(ps, x, held)
-    F, JF, J = curve.evaluate(x)
-    tau = _tangent(JF) if branch_tau is None else branch_tau.copy()
-    if t_along is not None and float(tau @ t_along) < 0:
-        tau = -tau
-    if dj is not None:
-        c = ps.joint_value(x, dj)[1]
-        if float(c @ tau) < 0:
-            tau = -tau
-    hmax = max_step if max_step is not None else max(4 * step, 0.2)
+        held, t_along, _ = _choose(ps, model, x, J, idle, dj, along, rtol, tangent)
+    curve = _Curve(ps, x, held, idle)
+    st = _state(curve, x, None, None)
+    if branch_tau is not None:
+        st.tau = branch_tau.copy()
+    if t_along is not None and float(st.tau @ t_along) < 0:
+        st.tau = -st.tau
+    if dj is not None and float(dj.value(ps, x)[1] @ st.tau) < 0:
+        st.tau = -st.tau
+    hmax = max_step if max_step is not None else max(MAX_STEP_FACTOR * step,
+                                                     DEFAULT_MAX_STEP_FLOOR)
     h = step
-    path = [_point(ps, model, x, J, 0, 0.0, 0, rtol)]
+    path = [_point(ps, model, x, J, 0, 0.0, 0, rtol, extra=_extra(ps, x, dj, held))]
     s_total = 0.0
-    prev_rate = float(ps.joint_value(x, dj)[1] @ tau) if dj is not None else None
-    sig_hist = [_sigma_kept(J, rtol)]
+    prev_rate = float(dj.value(ps, x)[1] @ st.tau) if dj is not None else None
+    at_branch = branch_tau is not None      # the step's start is itself a branch point
+    passages = 0
     k = 0
     while k < steps:
         if time_limit is not None and time.perf_counter() - t0 > time_limit:
             break
-        ok = False
-        while h >= 1e-7:
-            xp = ps.retract(x, h * tau)
-            y, r, it, JF_new, J_new, moved = _correct(curve, xp)
+        new = None
+        while h >= MIN_STEP:
+            pr = curve.correct(ps.retract(st.x, h * st.tau))
             # the corrector's path length bounds its distance from the prediction
-            if r <= TOL and moved <= 0.5 * h:
-                tau_new = _tangent(JF_new, tau)
-                if float(tau_new @ tau) > np.cos(0.3):
-                    ok = True
+            if pr.converged and pr.moved <= MAX_CORRECTION * h:
+                cand = _state(curve, pr.x, st.G, st.tau, pr.iterations)
+                if float(cand.tau @ st.tau) > np.cos(MAX_TURN):
+                    new = cand
                     break
             h *= 0.5
-        if not ok:
+        if new is None:
             events.append(Event(float(k), "lock_up", path[-1].rank,
                                 "no step continues the motion: lock-up (or a cusp of the path)"))
             break
         k += 1
-        s_total += h
-        x_prev, tau_prev = x, tau
-        x, tau, J = y, tau_new, J_new
-        sv = np.linalg.svd(J, compute_uv=False)
-        pt = _point(ps, model, x, J, k, s_total, it, rtol, sv)
+        prev = st
+        W = None if at_branch else _test_frame(curve, prev)
+        at_branch = False
+        if W is not None and _test_value(W, prev) * _test_value(W, new) < 0:
+            frac, bp = _bisect(curve, prev, new, h, lambda z: _test_value(W, z))
+            passages += 1
+            other = passages in switch
+            jv = _joint_values(ps, model, bp.x, dj, held)
+            if other:
+                tau_o = _other_branch(curve, bp, W, dj, _incoming(ps, prev, bp))
+            if other and tau_o is not None:
+                detail = (f"branch point {passages} (the constraint Jacobian loses rank: branches "
+                          "cross); leaves along the other branch (as asked: --switch "
+                          f"{passages})")
+                events.append(Event(k - 1 + frac, "branch_point", _rank(ps, bp.x, rtol), detail,
+                                    jv, passages, "other"))
+                bp.tau = tau_o
+                new = bp
+                h_used = frac * h
+                at_branch = True
+            else:
+                why = ("; no other branch found there" if other else "")
+                detail = (f"branch point {passages} (the constraint Jacobian loses rank: branches "
+                          "cross); stays on the branch it came along (--switch "
+                          f"{passages} leaves along the other){why}")
+                events.append(Event(k - 1 + frac, "branch_point", _rank(ps, bp.x, rtol), detail,
+                                    jv, passages, "same"))
+                h_used = h
+        else:
+            h_used = h
+        s_total += h_used
+        st = new
+        Jn = st.JF[:ps.m]
+        sv = np.linalg.svd(Jn, compute_uv=False)
+        pt = _point(ps, model, st.x, Jn, k, s_total, st.iterations, rtol, sv,
+                    extra=_extra(ps, st.x, dj, held))
         path.append(pt)
-        if dj is not None:
-            rate = float(ps.joint_value(x, dj)[1] @ tau)
+        if dj is not None and not at_branch:
+            rate = float(dj.value(ps, st.x)[1] @ st.tau)
             if prev_rate is not None and rate * prev_rate < 0:
-                frac = _bisect(curve, x_prev, tau_prev, h,
-                               lambda z, tz: float(ps.joint_value(z, dj)[1] @ tz))
-                zq = _at(curve, x_prev, tau_prev, frac * h)
-                events.append(Event(k - 1 + frac, "input_singularity", _rank(ps, zq[0], rtol),
-                                    f"{dj.name} reaches an extreme value and turns back: "
+                frac, z = _bisect(curve, prev, st, h,
+                                  lambda z: float(dj.value(ps, z.x)[1] @ z.tau))
+                events.append(Event(k - 1 + frac, "input_singularity", _rank(ps, z.x, rtol),
+                                    f"{dj.label} reaches an extreme value and turns back: "
                                     "a toggle, it cannot drive through here",
-                                    _joint_values(ps, model, zq[0])))
+                                    _joint_values(ps, model, z.x, dj, held)))
             prev_rate = rate
             if joint_range is not None:
-                q = ps.joint_value(x, dj)[0]
+                q = dj.value(ps, st.x)[0]
                 lo, hi = joint_range
                 if q < lo or q > hi:
                     bound = hi if q > hi else lo
-                    frac = _bisect(curve, x_prev, tau_prev, h,
-                                   lambda z, tz: ps.joint_value(z, dj)[0] - bound)
+                    frac, z = _bisect(curve, prev, st, h,
+                                      lambda z: dj.value(ps, z.x)[0] - bound)
                     events.append(Event(k - 1 + frac, "range_end", pt.rank,
-                                        f"{dj.name} reaches the end of its range ({bound:g})"))
+                                        f"{dj.label} reaches the end of its range ({bound:g})",
+                                        _joint_values(ps, model, z.x, dj, held)))
                     break
-        sig_hist.append(_sigma_kept(J, rtol, sv))
-        if len(sig_hist) >= 3 and sig_hist[-2] < sig_hist[-3] and sig_hist[-2] < sig_hist[-1] \
-                and sig_hist[-2] < 1e-2 * max(sig_hist[0], 1e-300):
-            events.append(_branch_event(ps, curve, path, k - 1, rtol))
-        if it <= 2:
-            h = min(h * 1.5, hmax)
-        elif it >= 5:
-            h *= 0.7
-    return Path(model.name, drive, tuple(j.name for j in held), tuple(path), tuple(events),
-                time.perf_counter() - t0)
+        elif dj is not None:
+            prev_rate = float(dj.value(ps, st.x)[1] @ st.tau)
+        if st.iterations <= FAST_ITER:
+            h = min(h * GROW, hmax)
+        elif st.iterations >= SLOW_ITER:
+            h *= SHRINK
+    return Path(model.name, dj.label if dj is not None else None, tuple(f.label for f in held),
+                tuple(path), tuple(events), time.perf_counter() - t0, idle.count)
 
 
-def _start_branch(ps, model, J, along, drive, rtol, tangent=None):
-    """At a start with self-stress where branches cross (a change point), the
-    tangent of the ``along``-th branch found by the finite-mobility bracket
-    (branch switching on request), and a ``branch_point`` event at step 0;
-    (None, []) at a regular start or one with a single branch."""
+def _start_branch(ps, model, J, along, drive, rtol, tangent, fin, idle):
+    """At a start where branches cross (a change point), the tangent of the
+    ``along``-th branch found by the finite-mobility bracket (branch switching
+    on request), and a ``branch_point`` event at step 0; (None, []) at a
+    regular start or one with a single branch."""
     sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
     r = numeric_rank(J, rtol, svd=sv).rank if J.size else 0
-    if J.shape[0] - r == 0 or J.shape[1] - r < 2:
+    if J.shape[0] - r == 0 or J.shape[1] - r - idle.count < 2:
         return None, []
-    from mobility.mechanism.finite import finite_mobility
-
-    fin = finite_mobility(model, rtol=rtol)
-    if fin.mobility != 1 or len(fin.branches) < 2:
+    if fin.mobility is None or fin.mobility - idle.count != 1:
+        return None, []
+    groups: dict = {}
+    for root, bodies, br in fin.branches:
+        if br.dimension == 1:
+            groups.setdefault((root, tuple(bodies)), []).append((bodies, br))
+    crossing = [g for g in groups.values() if len(g) >= 2]
+    if not crossing:
         return None, []
     sy = ps.system
     tangents = []
-    for root, bodies, br in fin.branches:
-        if br.dimension != 1:
-            continue
+    for bodies, br in crossing[0]:
         t = np.zeros(ps.n)
         for i, b in enumerate(bodies):
             k = sy.col_of[b]
-            t[sy.d * k:sy.d * k + sy.d] = br.tangent[0][sy.d * i:sy.d * i + sy.d]
+            t[sy.d * k:sy.d * k + sy.d] = np.asarray(br.tangent[0])[sy.d * i:sy.d * i + sy.d]
         tangents.append(t / np.linalg.norm(t))
-    if len(tangents) < 2:
-        return None, []
-    i = (along - 1) % len(tangents)
     if tangent is not None:  # the branch nearest the given direction, oriented along it
         dots = [float(t @ tangent) for t in tangents]
         i = int(np.argmax(np.abs(dots)))
         tangents[i] = tangents[i] * (1.0 if dots[i] >= 0 else -1.0)
-    pick = tangents[i]
+    else:
+        if along > len(tangents):
+            raise InputError(model.file, "--along", f"a branch number from 1 to {len(tangents)}: "
+                             f"{len(tangents)} branches cross at the start", str(along))
+        i = along - 1
     ev = Event(0.0, "branch_point", r, f"{len(tangents)} branches cross at the start; following "
-               f"branch {i + 1} (choose with --along K)")
-    return pick, [ev]
+               f"branch {i + 1} (choose with --along K)", _joint_values(ps, model, ps.identity()),
+               0, f"branch {i + 1}")
+    return tangents[i], [ev]
 
 
-def _sigma_kept(J, rtol, s=None):
-    s = np.linalg.svd(J, compute_uv=False) if s is None else s
-    r = numeric_rank(J, rtol, svd=s).rank
-    return float(s[r - 1]) if r else 0.0
+def _incoming(ps, prev: _State, bp: _State) -> np.ndarray:
+    """The direction the path came into the branch point along: the secant
+    from the step's start (the tangent computed at a point ~√residual from a
+    branch point mixes the two branches; the secant over the step does not)."""
+    d = ps.local(prev.x, bp.x)
+    n = float(np.linalg.norm(d))
+    return d / n if n > 0 else prev.tau
 
 
-def _branch_event(ps, curve, path, k, rtol):
-    p = path[k]
-    return Event(float(k), "branch_point", p.rank,
-                 "the constraint Jacobian nearly loses rank here (smallest kept singular value "
-                 f"{p.singular_values[0]:.2g} at a minimum): a change point or branch point nearby; "
-                 "run analyze --finite on the configuration to see its branches", p.joints)
+def _other_branch(curve: _Curve, bp: _State, W, drive, came):
+    """At a simple branch point, the tangent of the branch the path did not come
+    along: the other root of the algebraic bifurcation equation
+    ψᵀ Φ''[v, v] = 0 on the 2-dimensional null space of [J_aug; Gᵀ] (ψ the new
+    left null vector of Wᵀ J_aug) [AG03 §8.3]; None when it is not simple."""
+    ps = curve.ps
+    A = np.vstack([bp.JF, bp.G.T]) if bp.G.shape[1] else bp.JF
+    _, s, vt = np.linalg.svd(A, full_matrices=True)
+    N = vt[-2:].T
+    R = W.T @ bp.JF
+    u, _, _ = np.linalg.svd(R, full_matrices=True)
+    psi = W @ u[:, -1]
+    F0 = curve.evaluate(bp.x)[0]
+
+    def q(v):
+        Fp = curve.evaluate(ps.retract(bp.x, ABE_STEP * v))[0]
+        Fm = curve.evaluate(ps.retract(bp.x, -ABE_STEP * v))[0]
+        return float(psi @ (Fp + Fm - 2 * F0)) / ABE_STEP**2
+
+    n1, n2 = N[:, 0], N[:, 1]
+    q11, q22 = q(n1), q(n2)
+    q12 = 0.5 * (q((n1 + n2) / np.sqrt(2)) * 2 - q11 - q22)
+    disc = q12**2 - q11 * q22
+    if not disc > 0:
+        return None
+    # the roots (a, b) of q11 a² + 2 q12 a b + q22 b² = 0
+    if abs(q11) >= abs(q22):
+        roots = [np.array([-q12 + sg * np.sqrt(disc), q11]) for sg in (1, -1)]
+    else:
+        roots = [np.array([q22, -q12 + sg * np.sqrt(disc)]) for sg in (1, -1)]
+    cs = [N @ (r / np.linalg.norm(r)) for r in roots]
+    here = [abs(float(c @ came)) for c in cs]
+    t = cs[int(np.argmin(here))]      # the root farther from the branch it came along
+    if drive is not None and abs(float(drive.value(ps, bp.x)[1] @ t)) > 0:
+        t = t * np.sign(float(drive.value(ps, bp.x)[1] @ t))
+    elif float(t @ came) < 0:
+        t = -t
+    return t / np.linalg.norm(t)
 
 
-def _at(curve, x, tau, s):
-    y, r, it, JF, J, _ = _correct(curve, curve.ps.retract(x, s * tau))
-    return y, _tangent(JF, tau)
+def _at(curve, st: _State, s):
+    """The converged point at arclength s along the step from ``st`` (None if
+    the corrector does not converge there)."""
+    pr = curve.correct(curve.ps.retract(st.x, s * st.tau), BISECT_TOL, 2 * CORRECTOR_ITER)
+    if not pr.converged:
+        return None
+    return _state(curve, pr.x, st.G, st.tau, pr.iterations)
 
 
-def _bisect(curve, x, tau, h, f, iters=30):
-    """The fraction θ ∈ [0, 1] of the step where f(point, tangent) changes sign."""
+def _bisect(curve, a: _State, b: _State, h, f):
+    """(θ, point): the fraction θ ∈ [0, 1] of the step from ``a`` (to ``b``, both
+    converged) where f(point) changes sign, and the converged point there. A
+    trial point where the corrector does not converge is refused: nearer points
+    are tried, and the bracket stops shrinking if none converges."""
     lo, hi = 0.0, 1.0
-    flo = f(x, tau)
-    for _ in range(iters):
+    flo = f(a)
+    plo, phi_ = a, b
+    for _ in range(BISECT_ITER):
         mid = 0.5 * (lo + hi)
-        z, tz = _at(curve, x, tau, mid * h)
-        fm = f(z, tz)
+        z = _at(curve, a, mid * h)
+        tries = 0
+        while z is None and tries < BISECT_RETRIES:
+            mid = 0.5 * (lo + mid)
+            z = _at(curve, a, mid * h)
+            tries += 1
+        if z is None:
+            break
+        fm = f(z)
         if fm * flo <= 0:
-            hi = mid
+            hi, phi_ = mid, z
         else:
-            lo, flo = mid, fm
-    return 0.5 * (lo + hi)
+            lo, flo, plo = mid, fm, z
+    # the converged end of the bracket nearer its middle: the later one (on the far side)
+    return hi, phi_
 
 
 def _rank(ps, x, rtol):
     return numeric_rank(ps.jacobian(x), rtol).rank
 
 
-def _joint_values(ps, model, x) -> dict:
-    return ps.joint_values(x, [j for j in model.joints if j.type in DRIVABLE])
+def _extra(ps, x, dj, held) -> dict:
+    """Values of the multi-freedom freedoms driven or held (``NAME:I``)."""
+    out = {}
+    for f in ([dj] if dj is not None else []) + list(held):
+        if f.index:
+            out[f.label] = f.value(ps, x)[0]
+    return out
 
 
-def _point(ps, model, x, J, k, s, it, rtol, sv=None) -> PathPoint:
+def _joint_values(ps, model, x, dj=None, held=()) -> dict:
+    out = ps.joint_values(x, [j for j in model.joints if j.type in DRIVABLE])
+    out.update(_extra(ps, x, dj, held))
+    return out
+
+
+def _point(ps, model, x, J, k, s, it, rtol, sv=None, extra=None) -> PathPoint:
     if sv is None:
         sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
     info = numeric_rank(J, rtol, svd=sv) if J.size else None
@@ -430,8 +906,9 @@ def _point(ps, model, x, J, k, s, it, rtol, sv=None) -> PathPoint:
     phi = ps.residual(x)
     res = float(np.abs(ps.world_residual(phi)).max()) if len(phi) else 0.0
     smallest = tuple(float(v) for v in sv[max(r - 1, 0):][:3]) if len(sv) else ()
-    return PathPoint(k, float(s), ps.world_poses(x), _joint_values(ps, model, x), res, r,
-                     smallest, it)
+    joints = ps.joint_values(x, [j for j in model.joints if j.type in DRIVABLE])
+    joints.update(extra or {})
+    return PathPoint(k, float(s), ps.world_poses(x), joints, res, r, smallest, it)
 
 
 def _rotvec(R) -> np.ndarray:
