@@ -112,6 +112,10 @@ BISECT_TOL = ROUNDOFF_RESIDUAL
 #: halfway back to the converged end) are tried before the event stays at the
 #: bracket's converged end.
 BISECT_RETRIES = 3
+#: Step (dimensionless twist) of the central differences giving the rate row of
+#: a freedom of a multi-freedom joint: error ~ε² ≈ 1e-12 against round-off
+#: 1e-16/ε ≈ 1e-10.
+RATE_STEP = 1e-6
 #: Relative step of the central differences of the algebraic bifurcation
 #: equation (second derivatives of Φ at a branch point): F ~ ε² against
 #: round-off 1e-16 leaves 8 digits.
@@ -252,7 +256,7 @@ def _multi_value(ps: PositionSystem, x, fr: Freedom) -> tuple:
     p, c = sy.col_of.get(j.parent, ground), sy.col_of.get(j.child, ground)
     q0 = _multi_raw(ps, x, fr, p, c)
     row = np.zeros(ps.n)
-    eps = 1e-6
+    eps = RATE_STEP
     d = ps.d
     for b, sign in ((p, 1), (c, 1)):
         if b == ground:
@@ -415,12 +419,13 @@ def _state(curve: _Curve, x, G_ref, tau_ref, it=0) -> _State:
     return _State(x, JF, G, curve.tangent(JF, G, tau_ref), it)
 
 
-def _test_frame(curve: _Curve, st: _State):
+def _test_frame(curve: _Curve, st: _State, rtol):
     """W: an orthonormal basis of the range of J_aug at ``st`` (its rank
-    columns), or None where that rank is short (a branch point itself)."""
+    columns), or None where that rank is short by the caller's rank rule
+    (σ_r ≤ rtol·σ₁: the step starts at a branch point itself)."""
     u, s, _ = np.linalg.svd(st.JF, full_matrices=False)
     r = curve.rank
-    if len(s) < r or r <= 0 or s[r - 1] <= 1e-8 * s[0]:
+    if len(s) < r or r <= 0 or s[r - 1] <= rtol * s[0]:
         return None
     return u[:, :r]
 
@@ -533,14 +538,23 @@ def _choose(ps, model, x, J, idle: _Idle, drive, along, rtol, tangent):
         return _choose_idle(ps, model, x, E, idle, idle.vectors[along - 1], rtol, K)
     else:
         if along > ke:
-            more = f" (and {idle.count} idle, projected out)" if idle.count else ""
-            raise InputError(model.file, "--along", f"a motion number from 1 to {ke}: the "
-                             f"effective freedoms{more}", f"{along}")
+            more = f" (its {idle.count} idle freedom(s) projected out)" if idle.count else ""
+            want = ("--along 1: it has one effective freedom" if ke == 1 else
+                    f"a motion number from 1 to {ke}: it has {ke} effective freedoms")
+            raise InputError(model.file, "--along", want + more, f"{along}")
         t = N[:, along - 1]
-    order = sorted(_candidates(model), key=lambda f: (f.index != 0,
-                                                      abs(float(f.value(ps, x)[1] @ t))))
-    held = _hold(ps, x, E, [], order, ke - 1, rtol)
+    held = _hold(ps, x, E, [], _least_moving(ps, x, t, _candidates(model)), ke - 1, rtol)
     return held, t, K
+
+
+def _least_moving(ps, x, t, cands):
+    """The candidates that move least along t first: the one-freedom joints,
+    then (computed only when those do not suffice) the multi-freedom ones."""
+    def rate(f):
+        return abs(float(f.value(ps, x)[1] @ t))
+
+    yield from sorted((f for f in cands if f.index == 0), key=rate)
+    yield from sorted((f for f in cands if f.index != 0), key=rate)
 
 
 def _choose_idle(ps, model, x, E, idle: _Idle, t, rtol, K):
@@ -686,7 +700,7 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
             break
         k += 1
         prev = st
-        W = None if at_branch else _test_frame(curve, prev)
+        W = None if at_branch else _test_frame(curve, prev, rtol)
         at_branch = False
         if W is not None and _test_value(W, prev) * _test_value(W, new) < 0:
             frac, bp = _bisect(curve, prev, new, h, lambda z: _test_value(W, z))
