@@ -194,6 +194,7 @@ def test_change_point_four_bar_every_passage_is_a_branch_point_at_the_flat_angle
     assert len(bps) == 6 and p.events[0].passage == 0
     for i, e in enumerate(bps, 1):
         assert e.passage == i and e.follows == "same" and "came along" in e.detail
+        assert e.rank == 7                      # the Jacobian loses rank there (8 elsewhere)
         d = (e.joints["A"] - flat[0] + np.pi) % (2 * np.pi) - np.pi
         assert abs(d) < 1e-5
     assert not any(e.kind == "lock_up" for e in p.events)

@@ -108,6 +108,10 @@ BISECT_ITER = 30
 #: round-off level (1e-12) places a branch point to ~1e-6, where the path's
 #: RESIDUAL_TOL would give ~1e-5. Twice the iterations are allowed for it.
 BISECT_TOL = ROUNDOFF_RESIDUAL
+#: The rank reported at a located branch point: singular values below this
+#: fraction of the largest count as dropped there, since the point is only
+#: placed to ~√BISECT_TOL (1e-6) of the singular configuration (ten times that).
+BRANCH_RANK_RTOL = 10 * np.sqrt(BISECT_TOL)
 #: When a bisection point does not converge, how many nearer points (each
 #: halfway back to the converged end) are tried before the event stays at the
 #: bracket's converged end.
@@ -707,13 +711,14 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
             passages += 1
             other = passages in switch
             jv = _joint_values(ps, model, bp.x, dj, held)
+            bp_rank = _rank(ps, bp.x, max(rtol, BRANCH_RANK_RTOL))
             if other:
                 tau_o = _other_branch(curve, bp, W, dj, _incoming(ps, prev, bp))
             if other and tau_o is not None:
                 detail = (f"branch point {passages} (the constraint Jacobian loses rank: branches "
                           "cross); leaves along the other branch (as asked: --switch "
                           f"{passages})")
-                events.append(Event(k - 1 + frac, "branch_point", _rank(ps, bp.x, rtol), detail,
+                events.append(Event(k - 1 + frac, "branch_point", bp_rank, detail,
                                     jv, passages, "other"))
                 bp.tau = tau_o
                 new = bp
@@ -724,7 +729,7 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
                 detail = (f"branch point {passages} (the constraint Jacobian loses rank: branches "
                           "cross); stays on the branch it came along (--switch "
                           f"{passages} leaves along the other){why}")
-                events.append(Event(k - 1 + frac, "branch_point", _rank(ps, bp.x, rtol), detail,
+                events.append(Event(k - 1 + frac, "branch_point", bp_rank, detail,
                                     jv, passages, "same"))
                 h_used = h
         else:
@@ -962,6 +967,8 @@ def path_text(p: Path) -> str:
     out = [p.name]
     how = f"driven by {p.drive}" if p.drive else "along its free motion"
     held = f"; held: {', '.join(p.held)}" if p.held else ""
+    if p.idle:
+        held += f"; {p.idle} idle freedom{'s' if p.idle > 1 else ''} projected out"
     last = p.path[-1]
     out.append(f"  {len(p.path) - 1} steps {how}{held}; arclength {last.s:.4g}; "
                f"largest residual {max(q.residual for q in p.path):.2g}")
