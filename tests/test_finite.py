@@ -18,7 +18,8 @@ from mobility.linalg import null_space, numeric_rank
 from mobility.mechanism.analysis import analyze
 from mobility.mechanism.assembly import Configuration, assemble
 from mobility.mechanism.continuation import move
-from mobility.mechanism.finite import VectorSystem, bracket, finite_mobility, second_order_forms
+from mobility.mechanism.analysis import finite_mobility
+from mobility.mechanism.finite import VectorSystem, bracket, second_order_forms
 from mobility.mechanism.position import PositionSystem
 from mobility.mechanism.second_order import quadratic_forms
 

@@ -47,7 +47,7 @@ from mobility.linalg import (BIG_MATRIX, RTOL, blas_threads, canonical_basis, ce
                              exact_row_profile, factor_rows, norm_bounds, numeric_rank, written_step)
 from mobility.model import Model
 from mobility.mechanism.motions import Motion, free_motions
-from mobility.mechanism.finite import BlockLinear, finite_from_blocks
+from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.screws import wrench_screw
 from mobility.plain import json_vector
@@ -59,7 +59,8 @@ from mobility.words import NamedPoints, describe_wrench
 #: than the bounds' bookkeeping.
 CERTIFY_ENTRIES = 40_000
 
-__all__ = ["analyze", "as_model", "MobilityResult", "Dependency", "Motion", "tally", "dependency_patterns"]
+__all__ = ["analyze", "finite_mobility", "as_model", "MobilityResult", "Dependency", "Motion", "tally",
+           "dependency_patterns"]
 
 
 @dataclass(frozen=True)
@@ -151,7 +152,7 @@ class MobilityResult:
     second_order: dict | None = None
     _model_names: frozenset = field(default=frozenset(), repr=False, compare=False)
     finite: dict | None = None  # analyze(finite=True): mobility.mechanism.finite
-    finite_result: object = field(default=None, repr=False, compare=False)  # its FiniteResult
+    finite_result: FiniteResult | None = field(default=None, repr=False, compare=False)  # the object behind `finite`
 
     @property
     def effective_mobility(self) -> int:
@@ -400,7 +401,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         Relative tolerance of the floating-point rank (``σ > rtol·σ_max``), on
         the dimensionless Jacobian.
     finite : bool
-        Also bracket the finite mobility (:func:`mobility.mechanism.finite.finite_mobility`):
+        Also bracket the finite mobility (:func:`mobility.mechanism.finite.finite_from_blocks`):
         the result's ``finite`` (JSON key ``finite``).
     progress : bool
         Show a progress bar on stderr (tqdm) when the analysis takes more than
@@ -520,6 +521,33 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                                + [c.name for c in model.contacts]),
         finite=fin.to_dict() if fin is not None else None, finite_result=fin,
     )
+
+
+def finite_mobility(model, rtol: float = RTOL, seed: int = 0) -> FiniteResult:
+    """Bracket the finite mobility of a model at its file's configuration,
+    block by block (blocks couple only through cut bodies, so the
+    configuration set is locally a product and dimensions add). The blocks'
+    ranks, null spaces and second-order cones are those of
+    :func:`mobility.mechanism.analysis.analyze`, which this runs.
+
+    Blocks without self-stress are regular: their finite mobility is their
+    instantaneous one, with no sampling. Blocks with contacts and self-stress are
+    not decided beyond first order (their second order needs the surfaces'
+    curvature), nor blocks whose rank is not clear-cut: lower bound 0.
+
+    >>> from mobility.format import loads_model
+    >>> door = loads_model('''
+    ... bodies: [ground, door]
+    ... joints:
+    ...   - {name: top, type: R, bodies: [ground, door], point: [0, 0, 2], axis: [0, 0, 1]}
+    ...   - {name: bottom, type: R, bodies: [ground, door], point: [0, 0, 0], axis: [0, 0, 1]}
+    ... ''')
+    >>> f = finite_mobility(door)
+    >>> f.mobility, f.decided, f.instantaneous, f.order
+    (1, True, 1, 1)
+    """
+    return analyze(model, rtol=rtol, finite=True, finite_seed=seed).finite_result
+
 
 
 def _one_thread(system, blocks):

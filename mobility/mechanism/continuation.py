@@ -41,7 +41,7 @@ Moore–Penrose corrector)]:
 - at a start where branches cross (a change point), the branches' tangents
   come from :mod:`mobility.mechanism.finite` and ``along`` chooses one;
   *lock-up* when no step, however small, continues;
-- a start that :func:`~mobility.mechanism.finite.finite_mobility` finds rigid
+- a start that :func:`~mobility.mechanism.analysis.finite_mobility` finds rigid
   (finite mobility 0, a shaky structure) is refused: it moves
   instantaneously only.
 
@@ -280,7 +280,7 @@ def _wrap(dq, length):
 
 def _multi_raw(ps, x, fr, p, c) -> float:
     from mobility.mechanism.constraints import joint_geometry
-    from mobility.mechanism.position import _turn_angle, log_poses
+    from mobility.mechanism.position import turn_angle, log_poses
     from mobility.screws import perpendiculars
 
     sy = ps.system
@@ -301,7 +301,7 @@ def _multi_raw(ps, x, fr, p, c) -> float:
         P1, P2 = Rp @ P + t[p], Rc @ P + t[c]
         return float(e @ (P2 - P1)) * sy.L
     if j.type in ("cylindrical", "planar"):
-        th, _ = _turn_angle(Rp[None], Rc[None], np.asarray(a, float)[None], False)
+        th, _ = turn_angle(Rp[None], Rc[None], np.asarray(a, float)[None], False)
         return float(th[0])
     Q = Rp.T @ Rc
     if j.type == "universal":
@@ -319,17 +319,17 @@ def _multi_raw(ps, x, fr, p, c) -> float:
 
 class _Idle:
     """The idle freedoms of the model (bodies and how many each, found once by
-    :func:`mobility.mechanism.motions._idle_motions`, the rule of ``analyze``)
+    :func:`mobility.mechanism.motions.idle_motions`, the rule of ``analyze``)
     and their directions at a configuration: the null space of the body's own
     columns of J there, carried from the previous basis without flipping."""
 
     def __init__(self, ps: PositionSystem, J0, rtol):
-        from mobility.mechanism.motions import _idle_motions
+        from mobility.mechanism.motions import idle_motions
 
         sy = ps.system
         d = ps.d
         self.d = d
-        vecs = _idle_motions(sy, sy.blocks()[0], rtol)
+        vecs = idle_motions(sy, sy.blocks()[0], rtol)
         counts: dict = {}
         for v in vecs:
             k = int(np.argmax([np.linalg.norm(v[d * b:d * b + d]) for b in range(ps.nb)]))
@@ -459,13 +459,13 @@ def _effective_basis(ps, K, idle: _Idle, rtol) -> tuple:
     """(E, N): an orthonormal basis E of the effective motions (the instantaneous
     motions K orthogonal to the idle directions G0) and the readable basis N of
     them that ``along`` counts (as ``analyze`` lists the effective motions:
-    :func:`mobility.mechanism.motions._without_idle` when idle freedoms exist,
+    :func:`mobility.mechanism.motions.without_idle` when idle freedoms exist,
     else the canonical basis), each projected orthogonal to G0."""
     k = K.shape[1]
     if idle.count == 0:
         N = canonical_basis(K) if k > 1 else K
         return K, N
-    from mobility.mechanism.motions import _without_idle
+    from mobility.mechanism.motions import without_idle
 
     G0 = np.array(idle.vectors).T
     Gq, _ = np.linalg.qr(G0)
@@ -473,7 +473,7 @@ def _effective_basis(ps, K, idle: _Idle, rtol) -> tuple:
     u, s, _ = np.linalg.svd(P, full_matrices=False)
     ke = k - idle.count
     E = u[:, :ke]
-    N = _without_idle(ps.system, list(K.T), idle.vectors, ke) if ke > 0 else E
+    N = without_idle(ps.system, list(K.T), idle.vectors, ke) if ke > 0 else E
     N = N - Gq @ (Gq.T @ N)
     N = N / np.maximum(np.linalg.norm(N, axis=0), 1e-300)
     return E, N
@@ -656,7 +656,7 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
             raise InputError(model.file, "--range", f"a range containing the start value of "
                              f"{dj.label} (0: values are relative to the file's)",
                              f"[{lo:g}, {hi:g}]")
-    from mobility.mechanism.finite import finite_mobility
+    from mobility.mechanism.analysis import finite_mobility
 
     fin = finite_mobility(model, rtol=rtol)      # once: rigidity and the branches at the start
     if fin.decided and fin.mobility == 0:

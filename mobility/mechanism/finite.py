@@ -49,8 +49,9 @@ dimensions meet at x₀.
 The core (:func:`bracket`) works on any system with ``evaluate`` (Φ, J),
 ``retract`` and ``local``: :class:`VectorSystem` for Φ: ℝⁿ → ℝᵐ, and the
 mechanism's :class:`~mobility.mechanism.position.PositionSystem` block by
-block (:func:`finite_mobility`, which takes the blocks' ranks, null spaces and
-second-order cones from :func:`mobility.mechanism.analysis.analyze`).
+block (:func:`finite_from_blocks`, which takes the blocks' ranks, null spaces and
+second-order cones from :func:`mobility.mechanism.analysis.analyze`;
+:func:`mobility.mechanism.analysis.finite_mobility` runs both).
 
 References
 ----------
@@ -102,7 +103,7 @@ from mobility.mechanism.newton import Tolerances, project
 from mobility.mechanism.second_order import Cone, real_cone
 
 __all__ = ["VectorSystem", "SubSystem", "Branch", "Bracket", "bracket", "second_order_forms",
-           "finite_mobility", "FiniteResult", "BlockLinear"]
+           "finite_from_blocks", "FiniteResult", "BlockLinear"]
 
 #: A start on a shell is pushed off the cone direction it follows by this much
 #: (relative), so that symmetric saddles of ‖Φ‖ on the sphere are left.
@@ -668,34 +669,6 @@ class FiniteResult(_Bounds):
                             "least_residual": [{"radius": e, "residual": r} for e, r in b.least]}
                            for root, bodies, b in self.blocks if b.self_stresses],
                 "summary": self.summary()}
-
-
-def finite_mobility(model, rtol: float = RTOL, seed: int = 0) -> FiniteResult:
-    """Bracket the finite mobility of a model at its file's configuration,
-    block by block (blocks couple only through cut bodies, so the
-    configuration set is locally a product and dimensions add). The blocks'
-    ranks, null spaces and second-order cones are those of
-    :func:`mobility.mechanism.analysis.analyze`, which this runs.
-
-    Blocks without self-stress are regular: their finite mobility is their
-    instantaneous one, with no sampling. Blocks with contacts and self-stress are
-    not decided beyond first order (their second order needs the surfaces'
-    curvature), nor blocks whose rank is not clear-cut: lower bound 0.
-
-    >>> from mobility.format import loads_model
-    >>> door = loads_model('''
-    ... bodies: [ground, door]
-    ... joints:
-    ...   - {name: top, type: R, bodies: [ground, door], point: [0, 0, 2], axis: [0, 0, 1]}
-    ...   - {name: bottom, type: R, bodies: [ground, door], point: [0, 0, 0], axis: [0, 0, 1]}
-    ... ''')
-    >>> f = finite_mobility(door)
-    >>> f.mobility, f.decided, f.instantaneous, f.order
-    (1, True, 1, 1)
-    """
-    from mobility.mechanism.analysis import analyze
-
-    return analyze(model, rtol=rtol, finite=True, finite_seed=seed).finite_result
 
 
 def finite_from_blocks(model, system, linear, rtol: float = RTOL, seed: int = 0) -> FiniteResult:

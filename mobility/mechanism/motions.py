@@ -19,7 +19,7 @@ from mobility.mechanism.constraints import ConstraintSystem
 from mobility.plain import json_vector
 from mobility.words import describe_twist
 
-__all__ = ["Motion", "free_motions"]
+__all__ = ["Motion", "free_motions", "idle_motions", "without_idle"]
 
 
 @dataclass(frozen=True)
@@ -169,7 +169,7 @@ def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, bloc
     d = system.d
     tree = _BlockTree(blocks)
     origin_of = {b.name: np.asarray(b.origin, dtype=float) for b in model.bodies}
-    idle_vecs = _idle_motions(system, blocks, rtol)
+    idle_vecs = idle_motions(system, blocks, rtol)
     idle = len(idle_vecs)
     motions = [_as_motion(system, "idle", list(system.columns), np.array(v).reshape(-1, d),
                           origin_of, point_names) for v in idle_vecs]
@@ -179,7 +179,7 @@ def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, bloc
             effective.append((block, N[:, m].reshape(len(block.bodies), d)))
     if idle and effective:
         eff_vecs = [_dense(system, tree, block, T) for block, T in effective]
-        E = _without_idle(system, eff_vecs, idle_vecs, len(eff_vecs) - idle)
+        E = without_idle(system, eff_vecs, idle_vecs, len(eff_vecs) - idle)
         for i in range(E.shape[1]):
             motions.append(_as_motion(system, "effective", list(system.columns),
                                       E[:, i].reshape(-1, d), origin_of, point_names))
@@ -209,7 +209,7 @@ def _dense(system, tree, block, T) -> np.ndarray:
     return vec
 
 
-def _without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.ndarray:
+def without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.ndarray:
     """A basis of the effective motions with the idle freedoms projected out.
 
     Each idle motion moves one body alone (a rod spinning about its own axis);
@@ -249,7 +249,7 @@ def _without_idle(system: ConstraintSystem, vecs, idle_vecs, keep: int) -> np.nd
     return E
 
 
-def _idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
+def idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     """Motions of one body alone inside a loop: a body with at least two
     distinct neighbours, in a block with a cycle through three or more bodies,
     held by joints only, that can move while every other body stays still. A

@@ -74,7 +74,7 @@ import numpy as np
 from mobility.linalg import cross3
 from mobility.mechanism.constraints import build_system, joint_geometry
 
-__all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "KINDS", "one_blas_thread"]
+__all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "turn_angle", "KINDS", "one_blas_thread"]
 
 
 def one_blas_thread():
@@ -380,7 +380,7 @@ class PositionSystem:
             a = np.einsum("nij,nj->ni", R1, self.e0[i])
             P1 = np.einsum("nij,nj->ni", R1, self.P1[i]) + t[self.first[i]]
             P2 = np.einsum("nij,nj->ni", R2, self.P2[i]) + t[self.second[i]]
-            theta, g = _turn_angle(R1, R2, self.e0[i], jacobian)
+            theta, g = turn_angle(R1, R2, self.e0[i], jacobian)
             phi[i] = np.einsum("ni,ni->n", a, P2 - P1) - self.h[i] * theta
             if jacobian:
                 W2[i, :3] = a
@@ -441,7 +441,7 @@ class PositionSystem:
             W2[0, :3], W2[0, 3:] = e, cross3(P2, e)
             W2 *= sy.L
         else:
-            th, g = _turn_angle(R[p][None], R[c][None], a[None], True)
+            th, g = turn_angle(R[p][None], R[c][None], a[None], True)
             q = float(th[0])
             W2[0, 3:] = g[0]
         row = np.zeros((1, self.nb + 1, 6))
@@ -464,7 +464,7 @@ class PositionSystem:
             p = [sy.col_of.get(j.parent, ground) for j in rot]
             c = [sy.col_of.get(j.child, ground) for j in rot]
             a = np.array([j.axis for j in rot], float)
-            th, _ = _turn_angle(R[p], R[c], a, False)
+            th, _ = turn_angle(R[p], R[c], a, False)
             out.update({j.name: float(v) for j, v in zip(rot, th)})
         for j in joints:
             if j.type == "prismatic":
@@ -484,7 +484,7 @@ class PositionSystem:
         return out
 
 
-def _turn_angle(R1, R2, a0, jacobian):
+def turn_angle(R1, R2, a0, jacobian):
     """θ, the rotation of R₁ᵀR₂ about a⁰ (atan2 of ½a⁰·vee(Q − Qᵀ) and
     (tr Q − 1)/2), and g (n, 3) with dθ = g·(ω₂ − ω₁) in world axes."""
     Q = np.transpose(R1, (0, 2, 1)) @ R2
