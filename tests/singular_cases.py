@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
+from fractions import Fraction as F
 from pathlib import Path
 
 import mpmath as mp
@@ -264,21 +265,21 @@ def fourth_order_platform():
                 "FIELD.md (platform on bars 1, 3/2, 3 cancels at second order, rigid at fourth); "
                 "Müller 2018 JMR (higher-order analysis)",
                 instantaneous=1, idle=0, second_order=1, finite=0, branches=0, order=4,
-                extra={"xs": (0, 1, 2), "lengths": (1, mp.mpf(3) / 2, 3), "order": 4})
+                extra={"xs": (0, 1, 2), "lengths": (F(1), F(3, 2), F(3)), "order": 4})
 
 
 def second_order_platform():
     return Case("second_order_platform", parallel_bars((1.0, 2.0, 3.0)),
                 "1/1 - 2/2 + 1/3 != 0: the drops are not affine, second-order rigid",
                 instantaneous=1, idle=0, second_order=0, finite=0, branches=0,
-                extra={"xs": (0, 1, 2), "lengths": (1, 2, 3), "order": 2})
+                extra={"xs": (0, 1, 2), "lengths": (F(1), F(2), F(3)), "order": 2})
 
 
 def parallel_motion_platform():
     return Case("parallel_motion_platform", parallel_bars((1.0, 1.0, 1.0)),
                 "equal parallel bars: the platform translates on a circle (finite 1)",
                 instantaneous=1, idle=0, second_order=1, finite=1, branches=1,
-                extra={"xs": (0, 1, 2), "lengths": (1, 1, 1), "order": None})
+                extra={"xs": (0, 1, 2), "lengths": (F(1), F(1), F(1)), "order": None})
 
 
 def fifth_order_platform():
@@ -286,7 +287,7 @@ def fifth_order_platform():
                 "our series (mpmath): x = (0,1,4), L = (1, 5/2, -5/7) cancels u^2 and u^4, "
                 "r = 0.405 u^5: residual falls like rho^5 on shrinking spheres, rigid",
                 instantaneous=1, idle=0, second_order=1, finite=0, branches=0, order=5,
-                extra={"xs": (0, 1, 4), "lengths": (1, mp.mpf(5) / 2, -mp.mpf(5) / 7), "order": 5})
+                extra={"xs": (0, 1, 4), "lengths": (F(1), F(5, 2), F(-5, 7)), "order": 5})
 
 
 # -- 7. cusps: a coupler point on the inflection circle, held by a bar to a slider -------
