@@ -118,13 +118,16 @@ BALL_FRACTION = 1 / 8
 #: of the largest (a d-manifold gives d values of order 1 and the rest of order
 #: BALL_FRACTION or less).
 SECANT_RATIO = 0.2
-#: Angle (rad) within which a point's secant from x₀ belongs to a line of the
-#: second-order cone (a cusp's secants approach their tangent as √ε: about 0.35
-#: rad on the largest shell), capped at half the smallest angle between lines.
-LINE_ANGLE = 0.5
-#: A point's secant lies in a sheet's tangent space when its distance to the
-#: space is below this (sine of the angle).
-SHEET_DISTANCE = 0.35
+#: A point's secant from x₀ belongs to a piece (line or sheet) of the
+#: second-order cone, or to a measured tangent space, when its distance to it
+#: (the sine of the angle) is below this: secants approach the tangent cone as
+#: ε (a smooth branch) or √ε (a cusp: about 0.4 on the largest shell).
+PIECE_DISTANCE = 0.45
+#: ... and it is nearer to it than to any other piece by at least this (points
+#: where two pieces meet, as two sheets through one idle spin, tell neither apart).
+PIECE_MARGIN = 0.05
+#: Starts that must all miss a branch's other side before it is called a cusp.
+HALF_STARTS = 3
 #: The least residuals m_j on the shells fit m ≈ c·εᵏ when the slopes
 #: log₂(m_j/m_{j+1}) differ from their mean by at most this.
 ORDER_SPREAD = 0.3
@@ -316,15 +319,19 @@ def bracket(system, x0, *, cone: Cone | None = None,
                        stresses, cone.samples, 2)
     upper = inst if dim2 is None else min(inst, dim2)
     dirs = _directions(cone, K.shape[1], rng)
-    lines = [K @ np.asarray(u, float) for u in cone.lines]
+    pieces = [(1, (K @ np.asarray(u, float))[None]) for u in cone.lines]
+    pieces += [(int(d), (K @ np.asarray(B, float)).T) for d, B in cone.sheets]
     # Branches are accepted on the two largest shells: sample those first, the
     # smaller ones only when no branch is there (for the order of the residual).
     radii = tol.radii[:2]
     found, least, tried = _shells(system, x0, K, dirs, radii, tol, rng)
-    branches = _branches(system, found, inst, rng, tol, lines)
+    branches = _branches(system, found, inst, rng, tol, pieces)
     if not branches:
         more, smaller, t2 = _shells(system, x0, K, dirs, tol.radii[2:], tol, rng)
         least, tried, radii = least + smaller, tried + t2, tol.radii
+    else:
+        branches, t2 = _confirm_halves(system, x0, K, branches, tol, rng)
+        tried += t2
     lower = max((b.dimension for b in branches), default=0)
     order = None
     if branches:
@@ -412,6 +419,25 @@ def _shells(system, x0, K, dirs, radii, tol: Tolerances, rng):
     return found, least, tried
 
 
+def _confirm_halves(system, x0, K, branches, tol: Tolerances, rng):
+    """A 1-dimensional branch reached on one side only is a cusp only if its
+    other side is missed again by HALF_STARTS more starts on the two largest
+    shells (a side lost to one unconverged start is not a cusp)."""
+    out, tried = [], 0
+    P = K.T   # tangent coordinates -> null-basis coordinates (K orthonormal)
+    for br in branches:
+        if br.half and br.dimension == 1:
+            c = -(P @ br.tangent[0])
+            c /= np.linalg.norm(c)
+            # more starts (each with its own noise), on the two shells branches are accepted on
+            found, _, t = _shells(system, x0, K, [c] * HALF_STARTS, tol.radii[:2], tol, rng)
+            tried += t
+            if any(float(f[3] @ br.tangent[0]) < -np.cos(np.arcsin(PIECE_DISTANCE)) for f in found):
+                br = Branch(br.dimension, br.tangent, br.points, br.shells, br.nullity, False)
+        out.append(br)
+    return out, tried
+
+
 def _order(least, tol: Tolerances) -> int | None:
     """k when the least residuals fit m ≈ c·εᵏ (halving radii) consistently on at
     least three shells above the round-off floor, else None."""
@@ -461,17 +487,18 @@ def _local_dimension(system, p, dist, nullity, rng, tol: Tolerances):
     return dim, vt[:dim]
 
 
-def _branches(system, found, inst, rng, tol: Tolerances, lines=()):
-    """Group the converged points into branches (module docstring)."""
+def _branches(system, found, inst, rng, tol: Tolerances, pieces=()):
+    """Group the converged points into branches (module docstring).
+
+    ``pieces``: the lines and sheets of the second-order cone, as (dimension,
+    orthonormal rows d x n) in tangent coordinates. The secants of a branch
+    approach its tangent cone, which lies in C₂: each point goes to the piece
+    nearest its secant (when that is clear: near one piece, not two), and a
+    piece met on the two largest shells whose measured dimension is its own is
+    one branch. Points near no piece, and pieces whose points measure another
+    dimension, are grouped by their own measured tangent spaces."""
     if not found:
         return []
-    lines = [u / np.linalg.norm(u) for u in lines]
-    angle = LINE_ANGLE
-    for a in range(len(lines)):
-        for b in range(a):
-            ab = np.arccos(min(1.0, abs(float(lines[a] @ lines[b]))))
-            angle = min(angle, 0.5 * ab)
-    cos_line = np.cos(angle)
 
     def nullity(p):
         Jp = system.evaluate(p)[1]
@@ -483,57 +510,73 @@ def _branches(system, found, inst, rng, tol: Tolerances, lines=()):
         dim, T = _local_dimension(system, p, dist, nul, rng, tol)
         return (si, s, dim, T, nul)
 
-    # Points near one cone line: measure at one point on each of the two largest
-    # shells; when both are 1-dimensional the line's other points are on the same
-    # curve (the secant test is not repeated for each).
-    near: dict = {}
-    info = []
+    def off(s, T):
+        return float(np.linalg.norm(s - T.T @ (T @ s)))
+
+    by_piece: dict = {}
+    loose = []
     for item in found:
-        cos = [abs(float(item[3] @ u)) for u in lines]
-        best = int(np.argmax(cos)) if cos else -1
-        if best >= 0 and cos[best] > cos_line:
-            near.setdefault(best, []).append(item)
-        else:
-            info.append(measured(item))
-    for li, items in near.items():
-        by_shell = sorted({it[0] for it in items})[:2]
-        reps = [measured(next(it for it in items if it[0] == sh)) for sh in by_shell]
-        if len(reps) == 2 and all(rp[2] == 1 for rp in reps):
+        d = sorted((off(item[3], T), i) for i, (_, T) in enumerate(pieces))
+        if d and d[0][0] < PIECE_DISTANCE and (len(d) == 1 or d[1][0] - d[0][0] > PIECE_MARGIN):
+            by_piece.setdefault(d[0][1], []).append(item)
+        elif not d or d[0][0] >= PIECE_DISTANCE:
+            loose.append(item)
+        # else: near two pieces at once (where they meet): it tells neither apart
+    out = []
+    for i, items in by_piece.items():
+        dim, T = pieces[i]
+        shells = sorted({it[0] for it in items})
+        if not {0, 1} <= set(shells):
+            continue
+        # measure at the point of each of the two largest shells farthest from the other pieces
+        reps = []
+        for sh in (0, 1):
+            cand = [it for it in items if it[0] == sh]
+            reps.append(measured(cand[0]))
+        if all(rp[2] == dim for rp in reps):
             nul = max(rp[4] for rp in reps)
-            info += [(si, s, 1, lines[li][None], nul, li) for si, _, _, s in items]
+            half = False
+            tangent = T
+            if dim == 1:
+                side = np.array([float(it[3] @ T[0]) for it in items])
+                half = bool(np.all(side > 0) or np.all(side < 0))
+                if half and side.mean() < 0:
+                    tangent = -T
+            out.append(Branch(dim, tangent, len(items), len(shells), int(nul), half))
         else:
-            info += [measured(it) for it in items]
-    info = [it if len(it) == 6 else it + (None,) for it in info if it[2] > 0]
+            loose += items
+    return out + _grouped(system, loose, measured)
+
+
+def _grouped(system, items, measured):
+    """Branches from points grouped by their own measured tangent spaces (no
+    piece of the second-order cone to go by)."""
+    info = [measured(it) for it in items]
+    info = [it for it in info if it[2] > 0]
     groups: list = []
     for item in sorted(info, key=lambda it: -it[2]):   # sheets first
-        si, s, dim, T, nul, li = item
+        si, s, dim, T, nul = item
         for g in groups:
-            if li is not None and g["line"] == li:
-                g["members"].append(item)
-                break
-            if g["dim"] > dim and np.linalg.norm(s - g["T"].T @ (g["T"] @ s)) < SHEET_DISTANCE:
+            inside = np.linalg.norm(s - g["T"].T @ (g["T"] @ s)) < PIECE_DISTANCE
+            if g["dim"] > dim and inside:
                 g["members"].append(item)   # a point of a sheet, measured lower: the sheet's
                 break
-            if (li is None and g["line"] is None and g["dim"] == dim
-                    and np.linalg.norm(s - g["T"].T @ (g["T"] @ s)) < SHEET_DISTANCE
-                    and np.linalg.norm(g["s"] - T.T @ (T @ g["s"])) < SHEET_DISTANCE):
+            if g["dim"] == dim and inside and np.linalg.norm(g["s"] - T.T @ (T @ g["s"])) < PIECE_DISTANCE:
                 g["members"].append(item)
                 break
         else:
-            groups.append({"s": s, "dim": dim, "T": T, "line": li, "members": [item]})
+            groups.append({"s": s, "dim": dim, "T": T, "members": [item]})
     out = []
     for g in groups:
         mem = g["members"]
         shells = {mm[0] for mm in mem}
         if not {0, 1} <= shells:   # met on the two largest shells (module docstring)
             continue
-        S = np.array([mm[1] for mm in mem])
         d = g["dim"]
-        # the secants approach the tangent cone as ε shrinks: read it on the smallest shell
-        last = max(shells)
-        S_small = np.array([mm[1] for mm in mem if mm[0] == last])
+        S = np.array([mm[1] for mm in mem])
+        small = np.array([mm[1] for mm in mem if mm[0] == max(shells)])
         if d == 1:
-            u = lines[g["line"]] if g["line"] is not None else np.linalg.svd(S_small)[2][0]
+            u = np.linalg.svd(small)[2][0]
             side = S @ u
             half = bool(np.all(side > 0) or np.all(side < 0))
             if half and side.mean() < 0:
