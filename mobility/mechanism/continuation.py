@@ -66,7 +66,7 @@ import numpy as np
 from mobility.errors import InputError
 from mobility.linalg import RTOL, canonical_basis, null_space, numeric_rank
 from mobility.mechanism.newton import ROUNDOFF_RESIDUAL, project
-from mobility.mechanism.position import PositionSystem
+from mobility.mechanism.position import PositionSystem, freedom_names, wrap_angle
 
 __all__ = ["move", "Path", "PathPoint", "Event", "Freedom", "freedoms_of", "path_text",
            "path_csv"]
@@ -74,11 +74,9 @@ __all__ = ["move", "Path", "PathPoint", "Event", "Freedom", "freedoms_of", "path
 #: Joint types whose single freedom drives or is held by the joint's name
 #: (the cylindrical joint's name alone is its rotation, as before ``NAME:I``).
 DRIVABLE = ("revolute", "prismatic", "helical", "cylindrical")
-#: Joint types with several freedoms, driven or held one at a time as ``NAME:I``.
-MULTI = {"cylindrical": ("rotation about axis", "translation along axis"),
-         "universal": ("rotation about parent axis", "rotation about child axis"),
-         "spherical": ("rotation about x", "rotation about y", "rotation about z"),
-         "planar": ("translation along u", "translation along w", "rotation about normal")}
+#: Joint types with several freedoms, driven or held one at a time as ``NAME:I``
+#: (FORMAT.md's freedom order; :meth:`PositionSystem.freedom_value`).
+MULTI = ("cylindrical", "universal", "spherical", "planar")
 
 #: A point is on the curve when its equations' residual (dimensionless) is at
 #: most this: the kernel's convergence test, 100 units of its round-off level.
@@ -116,10 +114,6 @@ BRANCH_RANK_RTOL = 10 * np.sqrt(BISECT_TOL)
 #: halfway back to the converged end) are tried before the event stays at the
 #: bracket's converged end.
 BISECT_RETRIES = 3
-#: Step (dimensionless twist) of the central differences giving the rate row of
-#: a freedom of a multi-freedom joint: error ~ε² ≈ 1e-12 against round-off
-#: 1e-16/ε ≈ 1e-10.
-RATE_STEP = 1e-6
 #: Relative step of the central differences of the algebraic bifurcation
 #: equation (second derivatives of Φ at a branch point): F ~ ε² against
 #: round-off 1e-16 leaves 8 digits.
@@ -201,9 +195,7 @@ class Freedom:
 
     def value(self, ps: PositionSystem, x) -> tuple:
         """(q, dq): the value relative to the file's and its rate row (n,)."""
-        if self.index == 0:
-            return ps.joint_value(x, self.joint)
-        return _multi_value(ps, x, self)
+        return ps.freedom_value(x, self.joint, self.index)
 
 
 def freedoms_of(model, joint) -> list:
@@ -211,9 +203,9 @@ def freedoms_of(model, joint) -> list:
     if joint.locked:
         return []
     if joint.type in MULTI and not model.planar:
-        names = MULTI[joint.type]
+        names = freedom_names(joint)
         return [Freedom(joint, i + 1, f"{joint.name}:{i + 1}",
-                        "translation" in names[i]) for i in range(len(names))]
+                        names[i].startswith("translation")) for i in range(len(names))]
     if joint.type in DRIVABLE:
         return [Freedom(joint, 0, joint.name, joint.type == "prismatic")]
     return []
@@ -239,80 +231,14 @@ def _parse_freedom(model, spec: str, place: str) -> Freedom:
     if index is None:
         if j.type == "cylindrical" or len(fr) == 1:
             return Freedom(j, 0, j.name, j.type == "prismatic")
-        listed = ", ".join(f"{f.label} ({MULTI[j.type][f.index - 1]})" for f in fr)
+        names = freedom_names(j)
+        listed = ", ".join(f"{f.label} ({names[f.index - 1]})" for f in fr)
         raise InputError(model.file, place, f"one freedom of the {j.type} joint {j.name}: {listed}",
                          repr(spec))
     if not 1 <= index <= len(fr) or fr[0].index == 0:
         have = ", ".join(f.label for f in fr)
         raise InputError(model.file, place, f"a freedom of {j.name}: {have}", repr(spec))
     return fr[index - 1]
-
-
-def _multi_value(ps: PositionSystem, x, fr: Freedom) -> tuple:
-    """A freedom of a universal, spherical, cylindrical or planar joint: its
-    value (exact angle about the parent's or child's axis of a universal joint;
-    rotation-vector component about world x, y, z of a spherical one; the slide
-    along the axis, u or w, world units; the rotation about a planar joint's
-    normal) and its rate row (central differences over the two bodies' twists)."""
-    sy = ps.system
-    j = fr.joint
-    ground = ps.nb
-    p, c = sy.col_of.get(j.parent, ground), sy.col_of.get(j.child, ground)
-    q0 = _multi_raw(ps, x, fr, p, c)
-    row = np.zeros(ps.n)
-    eps = RATE_STEP
-    d = ps.d
-    for b, sign in ((p, 1), (c, 1)):
-        if b == ground:
-            continue
-        for e in range(d):
-            dx = np.zeros(ps.n)
-            dx[d * b + e] = eps
-            qp = _multi_raw(ps, ps.retract(x, dx), fr, p, c)
-            qm = _multi_raw(ps, ps.retract(x, -dx), fr, p, c)
-            row[d * b + e] = sign * _wrap(qp - qm, fr.length) / (2 * eps)
-    return q0, row
-
-
-def _wrap(dq, length):
-    return dq if length else (dq + np.pi) % (2 * np.pi) - np.pi
-
-
-def _multi_raw(ps, x, fr, p, c) -> float:
-    from mobility.mechanism.constraints import joint_geometry
-    from mobility.mechanism.position import turn_angle, log_poses
-    from mobility.screws import perpendiculars
-
-    sy = ps.system
-    j = fr.joint
-    R, t = ps._all(x)
-    P, a, axes, _ = joint_geometry(j, sy.c0, sy.L)
-    P = np.asarray(P, float)
-    Rp, Rc = R[p], R[c]
-    kind = MULTI[j.type][fr.index - 1]
-    if "translation" in kind:
-        if j.type == "cylindrical":
-            e0 = np.asarray(a, float)
-        else:
-            u, w = (np.asarray(v, float) for v in perpendiculars(np.asarray(a, float)))
-            e0 = (u if kind.endswith("u") else w)
-            e0 = e0 / np.linalg.norm(e0)
-        e = Rp @ e0
-        P1, P2 = Rp @ P + t[p], Rc @ P + t[c]
-        return float(e @ (P2 - P1)) * sy.L
-    if j.type in ("cylindrical", "planar"):
-        th, _ = turn_angle(Rp[None], Rc[None], np.asarray(a, float)[None], False)
-        return float(th[0])
-    Q = Rp.T @ Rc
-    if j.type == "universal":
-        a1, a2 = (np.asarray(v, float) / np.linalg.norm(v) for v in axes)
-        if fr.index == 1:      # the child's axis turns about the parent's: Q a2 = Rot(a1, α) a2
-            v = Q @ a2
-            return float(np.arctan2(np.cross(a1, a2) @ v, a2 @ v - (a1 @ a2) * (a1 @ v)))
-        v = Q.T @ a1           # the parent's axis seen from the child: Rot(a2, −β) a1
-        return float(-np.arctan2(np.cross(a2, a1) @ v, a1 @ v - (a1 @ a2) * (a2 @ v)))
-    rv = log_poses(Q[None], np.zeros((1, 3)))[0, 3:]   # spherical: rotation vector
-    return float(rv[fr.index - 1])
 
 
 # -- idle freedoms: the gauge ----------------------------------------------------------
@@ -378,7 +304,7 @@ class _Curve:
         if not self.held:
             return phi, J
         vals = [f.value(self.ps, x) for f in self.held]
-        extra = np.array([_wrap(q - q0, f.length) / s
+        extra = np.array([(q - q0 if f.length else wrap_angle(q - q0)) / s
                           for (q, _), q0, f, s in zip(vals, self.q0, self.held, self.scale)])
         C = np.array([c / s for (_, c), s in zip(vals, self.scale)])
         return np.concatenate([phi, extra]), np.vstack([J, C])

@@ -74,7 +74,8 @@ import numpy as np
 from mobility.linalg import cross3
 from mobility.mechanism.constraints import build_system, joint_geometry
 
-__all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "turn_angle", "KINDS", "one_blas_thread"]
+__all__ = ["Poses", "PositionSystem", "exp_twists", "log_poses", "turn_angle", "wrap_angle", "freedom_names",
+           "KINDS", "one_blas_thread"]
 
 
 def one_blas_thread():
@@ -452,6 +453,67 @@ class PositionSystem:
             row = row[:, :, _PLANAR_COMPONENTS]
         return q, row.reshape(-1)
 
+    def freedom_value(self, x: Poses, joint, index: int) -> tuple[float, np.ndarray]:
+        """(q, dq) of one freedom of a joint, relative to the file's value:
+        ``index`` 0 the joint's one value (:meth:`joint_value`); i ≥ 1 the i-th
+        freedom of a cylindrical, universal, spherical or planar joint, in
+        FORMAT.md's order (:func:`freedom_names`): the exact angle about the
+        parent's or the child's axis of a universal joint, the rotation-vector
+        component about world x, y, z of a spherical one, the slide along the
+        axis (or u, w) in world units, the rotation about a planar joint's
+        normal. The rate row comes from central differences over the two
+        bodies' twists (step RATE_STEP: error ~1e-10)."""
+        if index == 0:
+            return self.joint_value(x, joint)
+        sy = self.system
+        ground = self.nb
+        p, c = sy.col_of.get(joint.parent, ground), sy.col_of.get(joint.child, ground)
+        length = freedom_names(joint)[index - 1].startswith("translation")
+        q0 = self._freedom_raw(x, joint, index, p, c, length)
+        row = np.zeros(self.n)
+        d = self.d
+        for b in (p, c):
+            if b == ground:
+                continue
+            for e in range(d):
+                dx = np.zeros(self.n)
+                dx[d * b + e] = RATE_STEP
+                qp = self._freedom_raw(self.retract(x, dx), joint, index, p, c, length)
+                qm = self._freedom_raw(self.retract(x, -dx), joint, index, p, c, length)
+                dq = qp - qm
+                row[d * b + e] = (dq if length else wrap_angle(dq)) / (2 * RATE_STEP)
+        return q0, row
+
+    def _freedom_raw(self, x, j, index, p, c, length) -> float:
+        from mobility.screws import perpendiculars
+
+        sy = self.system
+        R, t = self._all(x)
+        P, a, axes, _ = joint_geometry(j, sy.c0, sy.L)
+        P = np.asarray(P, float)
+        Rp, Rc = R[p], R[c]
+        if length:
+            if j.type == "cylindrical":
+                e0 = np.asarray(a, float)
+            else:   # planar: u then w, the order of FORMAT.md
+                e0 = np.asarray(perpendiculars(np.asarray(a, float))[index - 1], float)
+                e0 = e0 / np.linalg.norm(e0)
+            P1, P2 = Rp @ P + t[p], Rc @ P + t[c]
+            return float((Rp @ e0) @ (P2 - P1)) * sy.L
+        if j.type in ("cylindrical", "planar"):
+            th, _ = turn_angle(Rp[None], Rc[None], np.asarray(a, float)[None], False)
+            return float(th[0])
+        Q = Rp.T @ Rc
+        if j.type == "universal":
+            a1, a2 = (np.asarray(v, float) / np.linalg.norm(v) for v in axes)
+            if index == 1:      # the child's axis turns about the parent's: Q a2 = Rot(a1, α) a2
+                v = Q @ a2
+                return float(np.arctan2(np.cross(a1, a2) @ v, a2 @ v - (a1 @ a2) * (a1 @ v)))
+            v = Q.T @ a1           # the parent's axis seen from the child: Rot(a2, −β) a1
+            return float(-np.arctan2(np.cross(a2, a1) @ v, a1 @ v - (a1 @ a2) * (a2 @ v)))
+        rv = log_poses(Q[None], np.zeros((1, 3)))[0, 3:]   # spherical: rotation vector
+        return float(rv[index - 1])
+
     def joint_values(self, x: Poses, joints) -> dict:
         """{name: q} of several revolute/helical/cylindrical (angle) and prismatic
         (slide, world units) joints at once (see :meth:`joint_value`)."""
@@ -482,6 +544,27 @@ class PositionSystem:
             T[:3, 3] = L * x.t[k] + c0 - x.R[k] @ c0
             out[b] = T
         return out
+
+
+#: Step (dimensionless twist) of the central differences giving the rate row of
+#: a freedom of a multi-freedom joint: error ~ε² ≈ 1e-12 against round-off
+#: 1e-16/ε ≈ 1e-10.
+RATE_STEP = 1e-6
+
+
+def wrap_angle(dq):
+    """An angle difference brought into [−π, π)."""
+    return (dq + np.pi) % (2 * np.pi) - np.pi
+
+
+def freedom_names(joint) -> list:
+    """The names of a joint's freedoms in FORMAT.md's order (the joint table's,
+    :func:`mobility.joints.joint_freedoms`)."""
+    from mobility.joints import JOINT_TYPES, joint_freedoms
+
+    jt = JOINT_TYPES[joint.type]
+    P, a, axes, h = joint_geometry(joint, np.zeros(3), 1.0)
+    return [n for n, _ in joint_freedoms(jt, P, a, axes, h, False, tuple)]
 
 
 def turn_angle(R1, R2, a0, jacobian):
