@@ -44,7 +44,7 @@ from typing import Callable, Iterable, Sequence
 
 from mobility.errors import InputError
 
-__all__ = ["COMMANDS", "TARGET_SECONDS", "batch", "command_json", "file_record", "finite_supported",
+__all__ = ["COMMANDS", "TARGET_SECONDS", "batch", "command_json", "file_record", 
            "input_files", "run_tasks", "to_plain", "write_records", "records_frame", "check_out"]
 
 COMMANDS = ("analyze", "grasp", "check")
@@ -53,14 +53,6 @@ BATCH_KEYS = ("file", "ok", "error", "seconds")
 
 
 # -- one file -------------------------------------------------------------
-
-def finite_supported() -> bool:
-    """Whether this version's ``analyze`` takes ``finite=`` (issue 12)."""
-    import inspect
-
-    from mobility.mechanism.analysis import analyze
-    return "finite" in inspect.signature(analyze).parameters
-
 
 def command_json(command: str, model, *, exact: bool = False, rtol: float | None = None,
                  finite: bool = False) -> dict:
@@ -243,7 +235,7 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
         Files and folders (walked for model files).
     command : ``"analyze"``, ``"grasp"`` or ``"check"``
     exact, finite : bool
-        Passed to ``analyze``/``check`` as their flags. ``finite`` needs issue 12.
+        Passed to ``analyze``/``check`` as their flags.
     workers : int, optional
         Processes of the local cluster (default: the CPU count).
     scheduler : str, optional
@@ -267,9 +259,6 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
         raise InputError("<arguments>", "finite", "finite mobility with the analyze command", command)
     if exact and command == "grasp":
         raise InputError("<arguments>", "exact", "exact rank with the analyze or check command", command)
-    if finite and not finite_supported():
-        raise InputError("<arguments>", "finite", "a version with finite mobility (issue 12)",
-                         "finite mobility is not available in this version")
     if as_frame:
         _need("pandas", "as_frame=True")
     options = {"exact": exact} if command != "grasp" else {}

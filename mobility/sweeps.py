@@ -211,7 +211,7 @@ def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite
     ``along_motion``: sample along the traced motion instead (:func:`sweep_along_motion`).
     Raises InputError for a bad file or an unknown parameter.
     """
-    from mobility.parallel import finite_supported, run_tasks
+    from mobility.parallel import run_tasks
     from mobility.format import loads_model
 
     if along_motion is not None:
@@ -219,9 +219,6 @@ def sweep(path, vary: Sequence[Vary], *, along_motion: int | None = None, finite
             raise InputError("<command line>", "--along-motion", "either --vary or --along-motion",
                              "both")
         return sweep_along_motion(path, along_motion, finite=finite)
-    if finite and not finite_supported():
-        raise InputError("<command line>", "--finite", "a version with finite mobility (issue 12)",
-                         "finite mobility is not available in this version")
     p = Path(path)
     if p.suffix not in (".yaml", ".yml", ".json"):
         raise InputError(str(path), "", "a YAML or JSON model file (params live there)", f"suffix {p.suffix!r}")

@@ -397,3 +397,87 @@ def test_bennett_proportions_decide_the_motion(b, moves):
     assert (np.abs(Tend - np.eye(4)).max() < 1e-12) == moves
     f = finite_mobility(asm.model)
     assert f.decided and f.mobility == (1 if moves else 0)
+
+
+# -- verdicts and words follow the bracket (issue 19) ---------------------------------
+
+def _text(doc):
+    r = analyze(model(doc), finite=True)
+    return r, str(r)
+
+
+def test_two_independent_change_points_name_their_blocks_and_total_four_branches():
+    import singular_cases as sc
+
+    r, text = _text(sc.two_change_points().doc)
+    assert r.finite["branch_count"] == 4 and r.finite["mobility"] == 2
+    line = next(ln for ln in text.splitlines() if "Finite mobility" in ln)
+    assert "4 branches cross here (2 and 2 in independent loops)" in line
+    assert line.count("the loop at") == 2
+    assert "4 branches of motion cross here" in text
+
+
+def test_rigid_at_fourth_order_is_said_with_its_order():
+    """Lengths 1, 3/2, 3 on pivots 0, 1, 2: 1/1 − 2/1.5 + 1/3 = 0 cancels the
+    second-order term; the residual falls as ε⁴ (tests/singular_cases.py)."""
+    import singular_cases as sc
+
+    r, text = _text(sc.fourth_order_platform().doc)
+    f = r.finite
+    assert (r.mobility, r.second_order["mobility"], f["mobility"], f["order"]) == (1, 1, 0, 4)
+    assert "Verdict: rigid: it moves instantaneously" in text and "decided at order 4" in text
+    slopes = [b["residual"] for b in f["blocks"][0]["least_residual"]]
+    ratios = [a / b for a, b in zip(slopes, slopes[1:])]
+    assert all(12 < q < 20 for q in ratios[:3])      # halving ε divides the residual by 2⁴
+
+
+def test_a_cusp_moves_on_one_side_and_the_verdict_says_a_cusp():
+    import singular_cases as sc
+
+    r, text = _text(sc.inflection_four_bar("cusp").doc)
+    f = r.finite
+    assert f["mobility"] == 1 and f["branch_count"] == 1 and f["branches"][0]["half"]
+    assert "a cusp" in f["summary"] and "branches of motion cross" not in text
+
+
+def test_one_branch_never_says_branches_cross():
+    r, text = _text(_bennett(0.22, 0.11, np.radians(90), np.radians(150), 0.7)[0])
+    assert r.finite["branch_count"] == 1 and "cross" not in text
+
+
+def test_undecided_finite_never_says_moves():
+    """A contact loop with self-stress is not decided beyond first order: the
+    verdict says it moves instantaneously and that finite motion is not
+    established, with the bracket."""
+    r = analyze(load_model(catalog_path("closure_cylinder_seven_contacts")), finite=True)
+    assert r.finite["mobility"] is None
+    v = str(r).split("Verdict:")[1].splitlines()[0]
+    assert "finite motion not established" in v and "moves with" not in v
+    assert f"between {r.finite['lower']} and {r.finite['upper']}" in v
+
+
+def test_rank_not_clear_cut_leaves_finite_undecided():
+    """A Bennett with one axis tilted by 1e-6 rad, written to the digits the
+    file holds: the rank is not clear-cut, so the finite mobility is not
+    decided (lower 0, upper above its instantaneous count)."""
+    doc, _ = _bennett(0.22, 0.11, np.radians(90), np.radians(150), 0.7)
+    a = np.array(doc["joints"][2]["axis"])
+    u = np.cross(a, [0.3, 0.5, 0.8])
+    u /= np.linalg.norm(u)
+    doc["joints"][2]["axis"] = [float(x) for x in np.cos(1e-6) * a + np.sin(1e-6) * u]
+    r = analyze(model(doc), finite=True)
+    assert not r.clear and r.finite["decided"] is False
+    assert r.finite["lower"] == 0 and r.finite["upper"] >= 1
+
+
+def test_shaky_has_one_meaning():
+    """Shaky: a manifold of lower dimension than the instantaneous motions. The
+    shaky triad (isolated point, instantaneous 1) and the collinear S bars (the
+    spin torus, 2 against 4) are; a change point (two branches: a singular
+    point) and a Bennett (finite = instantaneous) are not."""
+    import singular_cases as sc
+
+    assert analyze(load_model(catalog_path("planar_shaky_triad")), finite=True).finite["shaky"]
+    assert analyze(model(sc.collinear_s_bars().doc), finite=True).finite["shaky"]
+    assert not analyze(load_model(catalog_path("four_bar_change_point")), finite=True).finite["shaky"]
+    assert not analyze(load_model(catalog_path("bennett")), finite=True).finite["shaky"]

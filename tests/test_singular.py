@@ -347,7 +347,7 @@ def _arm_poses(case, tau):
     A, B, C, D = four_bar_points(fb["ground"], fb["crank"], fb["coupler"], fb["rocker"], fb["theta"])
     A1, B1, C1, D1 = four_bar_points(fb["ground"], fb["crank"], fb["coupler"], fb["rocker"], fb["theta"] + tau)
     poses = _fb_poses(A, B, C, D, B1, C1)
-    a, t, rho = e["normal"], e["tangent"], e["rho"]
+    a, rho = e["normal"], e["rho"]
     ca, ta = poses["coupler"]
     P0 = np.asarray(case.doc["joints"][4]["point"])
     Q0 = P0 + rho * a

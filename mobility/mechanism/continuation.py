@@ -60,13 +60,14 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Iterable
 
 import numpy as np
 
 from mobility.errors import InputError
 from mobility.linalg import RTOL, canonical_basis, null_space, numeric_rank
 from mobility.mechanism.newton import ROUNDOFF_RESIDUAL, project
-from mobility.mechanism.position import PositionSystem, freedom_names, wrap_angle
+from mobility.mechanism.position import Poses, PositionSystem, freedom_names, wrap_angle
 
 __all__ = ["move", "Path", "PathPoint", "Event", "Freedom", "freedoms_of", "path_text",
            "path_csv"]
@@ -336,7 +337,7 @@ class _Curve:
 class _State:
     """A converged point of the curve with what the next step needs."""
 
-    x: object
+    x: Poses
     JF: np.ndarray
     G: np.ndarray
     tau: np.ndarray
@@ -372,7 +373,8 @@ def _test_value(W, st: _State) -> float:
 def _candidates(model, exclude=()) -> list:
     """Freedoms that may be held: one-freedom joints (file order) first, then
     each freedom of the multi-freedom joints."""
-    one, multi = [], []
+    one: list = []
+    multi: list = []
     for j in model.joints:
         for f in freedoms_of(model, j):
             if f.joint in exclude:
@@ -408,7 +410,8 @@ def _effective_basis(ps, K, idle: _Idle, rtol) -> tuple:
 def _hold(ps, x, E, base_rows, order, need, rtol) -> list:
     """``need`` freedoms from ``order`` whose rates on E, with ``base_rows``,
     are independent."""
-    held, rows = [], list(base_rows)
+    held: list = []
+    rows = list(base_rows)
     tol = _direction_tol(rtol)
     for f in order:
         if len(held) == need:
@@ -505,7 +508,7 @@ def _choose_idle(ps, model, x, E, idle: _Idle, t, rtol, K):
 def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
          step: float = 0.05, joint_range: tuple | None = None, rtol: float = RTOL,
          max_step: float | None = None, tangent=None, time_limit: float | None = None,
-         switch: tuple | int | None = None) -> Path:
+         switch: Iterable[int] | int | None = None) -> Path:
     """Trace the motion of ``model`` from its file's configuration.
 
     Parameters
@@ -551,7 +554,12 @@ def move(model, *, drive: str | None = None, along: int = 1, steps: int = 100,
     """
     from mobility.mechanism.position import one_blas_thread
 
-    sw = set() if switch is None else ({int(switch)} if np.isscalar(switch) else set(map(int, switch)))
+    if switch is None:
+        sw: set = set()
+    elif isinstance(switch, (int, np.integer)):
+        sw = {int(switch)}
+    else:
+        sw = {int(k) for k in switch}
     with one_blas_thread():
         return _move(model, drive=drive, along=along, steps=steps, step=step,
                      joint_range=joint_range, rtol=rtol, max_step=max_step, tangent=tangent,
@@ -804,7 +812,7 @@ def _bisect(curve, a: _State, b: _State, h, f):
     are tried, and the bracket stops shrinking if none converges."""
     lo, hi = 0.0, 1.0
     flo = f(a)
-    plo, phi_ = a, b
+    phi_ = b
     for _ in range(BISECT_ITER):
         mid = 0.5 * (lo + hi)
         z = _at(curve, a, mid * h)
@@ -819,7 +827,7 @@ def _bisect(curve, a: _State, b: _State, h, f):
         if fm * flo <= 0:
             hi, phi_ = mid, z
         else:
-            lo, flo, plo = mid, fm, z
+            lo, flo = mid, fm
     # the converged end of the bracket nearer its middle: the later one (on the far side)
     return hi, phi_
 

@@ -58,6 +58,7 @@ that distance:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -112,7 +113,7 @@ class Projection:
     ``history`` (one entry per accepted iterate, the start first), the path
     length ``moved`` (sum of step norms) and ``why`` it stopped."""
 
-    x: object
+    x: Any
     residual: float
     converged: bool
     iterations: int

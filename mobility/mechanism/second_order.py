@@ -57,7 +57,6 @@ __all__ = [
     "SecondOrder",
     "block_second_order",
     "cone_dimension",
-    "cone_points",
     "quadratic_forms",
     "real_cone",
 ]
@@ -768,29 +767,6 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
            + (" at a smooth point, the most a nonzero form allows (certified)" if cert else
               " (sampled, not certified)") + notes)
     return done(dim, cert, how, lines, sheets, starts, points)
-
-
-def cone_points(M, tol=1e-8, samples=64, seed=0, stop_early=True) -> list:
-    """Points of the real cone {c : cᵀ M_i c = 0 ∀ i} (M: s x k x k): ``(c, local dimension)``
-    pairs, c a unit vector of ℝᵏ, from :func:`real_cone` (``tol`` its absolute zero). One point
-    per line found, and for each sheet random unit vectors of its span; at most ``samples``.
-    ``stop_early`` is kept for old callers and ignored (the cone is sampled to its own rule).
-
-    >>> [d for _, d in cone_points(np.array([np.diag([1.0, -1.0])]))]
-    [1, 1]
-    """
-    M = np.asarray(M, dtype=float)
-    k = M.shape[-1]
-    if k == 0:
-        return []
-    cone = real_cone(M, tol=tol, seed=seed)
-    rng = np.random.default_rng(seed)
-    out = [(l, 1) for l in cone.lines]
-    for d, B in cone.sheets:
-        for _ in range(max(2, 2 * d)):
-            c = B @ rng.normal(size=d)
-            out.append((c / np.linalg.norm(c), d))
-    return out[:samples]
 
 
 _FORM_ZERO = 1e-8  # a form whose entries are all below this (orthonormal stresses) is zero
