@@ -601,12 +601,13 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
     Mh = 0.5 * (Mh + np.transpose(Mh, (0, 2, 1)))
     quiet_run = quiet
     full = _basis_of_forms(Mh, rtol)
-    return _solve(Mh, I, rtol, np.random.default_rng(seed), quiet_run, max_starts, [MAX_SPLITS], full)
+    return _solve(Mh, I, rtol, np.random.default_rng(seed), quiet_run, max_starts, [MAX_SPLITS, {}], full)
 
 
 MAX_SPLITS = 64
 """At most this many splits of the cone along rank-2 forms (each a product of two linear forms)
-in one :func:`real_cone` call; beyond, the remaining pieces are sampled."""
+in one :func:`real_cone` call (a subspace reached twice is solved once); beyond, the remaining
+pieces are sampled."""
 
 
 def _split(Mh, W, rtol):
@@ -650,6 +651,17 @@ def _union(parts, W, steps_how):
            f"pieces | " + " | ".join(dict.fromkeys(leaves)))
     return Cone(dim, cert, how, tuple(lines), tuple(sheets), W, sum(c.samples for c in parts),
                 tuple(pt for c in parts for pt in c.points))
+
+
+def _solve_once(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise) -> Cone:
+    """:func:`_solve` on W, or its answer when the same subspace was already solved
+    in this call (splits along products of linear forms reach one subspace by many
+    orders: the N-four-bar's N forms give 2ᴺ paths to N + 1 lines)."""
+    key = tuple(np.round(W @ W.T, 8).ravel())
+    memo = splits[1]
+    if key not in memo:
+        memo[key] = _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise)
+    return memo[key]
 
 
 def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Cone:
@@ -724,8 +736,8 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
         pq = _split(Mh, W, noise)
         if pq is not None:
             splits[0] -= 1
-            parts = [_solve(Mh, W @ null_space(v[None], 1), rtol, rng, quiet, max_starts, splits, full, noise)
-                     for v in pq]
+            parts = [_solve_once(Mh, W @ null_space(v[None], 1), rtol, rng, quiet, max_starts, splits,
+                                 full, noise) for v in pq]
             u = _union(parts, W, "; ".join(steps) or "on W")
             if u is not None:
                 if u.certified and u.dimension and dropped[0]:
