@@ -126,6 +126,8 @@ PIECE_DISTANCE = 0.45
 #: ... and it is nearer to it than to any other piece by at least this (points
 #: where two pieces meet, as two sheets through one idle spin, tell neither apart).
 PIECE_MARGIN = 0.05
+#: Starts along each line of the second-order cone, on each shell and side.
+LINE_STARTS = 2
 #: Starts that must all miss a branch's other side before it is called a cusp.
 HALF_STARTS = 3
 #: The least residuals m_j on the shells fit m ≈ c·εᵏ when the slopes
@@ -325,7 +327,7 @@ def bracket(system, x0, *, cone: Cone | None = None,
     # smaller ones only when no branch is there (for the order of the residual).
     radii = tol.radii[:2]
     found, least, tried = _shells(system, x0, K, dirs, radii, tol, rng)
-    branches = _branches(system, found, inst, rng, tol, pieces)
+    branches = _branches(system, found, inst, rng, tol, pieces, cone.certified and dim2 is not None)
     if not branches:
         more, smaller, t2 = _shells(system, x0, K, dirs, tol.radii[2:], tol, rng)
         least, tried, radii = least + smaller, tried + t2, tol.radii
@@ -373,9 +375,10 @@ def bracket(system, x0, *, cone: Cone | None = None,
 
 def _directions(cone: Cone, k: int, rng) -> list:
     """Unit vectors of ℝᵏ (null-basis coordinates) to start from: every line of
-    the cone, points spread over each sheet, and random first-order directions
-    (as many as 2k: a cone not fully sampled is still searched)."""
-    out = [np.asarray(u, float) / np.linalg.norm(u) for u in cone.lines]
+    the cone (LINE_STARTS times: each start has its own noise), points spread
+    over each sheet, and random first-order directions — 2k when the cone is
+    not certified (it may hold pieces sampling missed), k/2 + 2 when it is."""
+    out = [np.asarray(u, float) / np.linalg.norm(u) for u in cone.lines for _ in range(LINE_STARTS)]
     for d, B in cone.sheets:
         B = np.asarray(B, float)
         for _ in range(2 * int(d) + 2):
@@ -385,7 +388,7 @@ def _directions(cone: Cone, k: int, rng) -> list:
     W = np.asarray(W, float)
     if W.shape[0] != k:
         W = np.eye(k)
-    for _ in range(2 * k):
+    for _ in range(k // 2 + 2 if cone.certified else 2 * k):
         c = W @ rng.normal(size=W.shape[1]) if W.shape[1] else rng.normal(size=k)
         out.append(c / np.linalg.norm(c))
     return out
@@ -487,16 +490,20 @@ def _local_dimension(system, p, dist, nullity, rng, tol: Tolerances):
     return dim, vt[:dim]
 
 
-def _branches(system, found, inst, rng, tol: Tolerances, pieces=()):
+def _branches(system, found, inst, rng, tol: Tolerances, pieces=(), certified=False):
     """Group the converged points into branches (module docstring).
 
     ``pieces``: the lines and sheets of the second-order cone, as (dimension,
     orthonormal rows d x n) in tangent coordinates. The secants of a branch
     approach its tangent cone, which lies in C₂: each point goes to the piece
-    nearest its secant (when that is clear: near one piece, not two), and a
-    piece met on the two largest shells whose measured dimension is its own is
-    one branch. Points near no piece, and pieces whose points measure another
-    dimension, are grouped by their own measured tangent spaces."""
+    nearest its secant (when that is clear: near one piece, not two). A line
+    met on the two largest shells is a 1-dimensional branch; a sheet met there
+    whose points measure at least its dimension is a branch of that dimension
+    (more is a crossing at the point measured: the branch's tangent cone lies in
+    the sheet). Pieces whose points measure less, and points near no piece when
+    C₂ is not ``certified``, are grouped by their own measured tangent spaces;
+    with a certified C₂ a point near no piece is on no branch these shells
+    resolve."""
     if not found:
         return []
 
@@ -528,12 +535,16 @@ def _branches(system, found, inst, rng, tol: Tolerances, pieces=()):
         shells = sorted({it[0] for it in items})
         if not {0, 1} <= set(shells):
             continue
-        # measure at the point of each of the two largest shells farthest from the other pieces
-        reps = []
-        for sh in (0, 1):
-            cand = [it for it in items if it[0] == sh]
-            reps.append(measured(cand[0]))
-        if all(rp[2] == dim for rp in reps):
+        if dim == 1:
+            # real configurations along a line of C₂ on both large shells: x₀ is not
+            # isolated there, and a branch tangent to a line has dimension 1 (its points
+            # may be singular themselves, where the secant test would see crossings)
+            reps = [(0, None, 1, None, nullity(items[0][1]))]
+        else:
+            reps = [measured(next(it for it in items if it[0] == sh)) for sh in (0, 1)]
+        # a measured dimension above the piece's is a crossing at the point measured (the
+        # branch's tangent cone lies in the piece): the piece's dimension holds
+        if all(rp[2] >= dim for rp in reps):
             nul = max(rp[4] for rp in reps)
             half = False
             tangent = T
@@ -545,6 +556,10 @@ def _branches(system, found, inst, rng, tol: Tolerances, pieces=()):
             out.append(Branch(dim, tangent, len(items), len(shells), int(nul), half))
         else:
             loose += items
+    if certified:
+        # C₂ is known whole: a branch is tangent to one of its pieces, so points near none are
+        # not on a branch through x₀ that these shells can resolve (they count for nothing)
+        return out
     return out + _grouped(system, loose, measured)
 
 

@@ -604,7 +604,9 @@ def real_cone(M, *, tol: float = 0.0, rtol: float = CONE_RTOL, seed: int = 0,
     return _solve(Mh, I, rtol, np.random.default_rng(seed), quiet_run, max_starts, [MAX_SPLITS, {}], full)
 
 
-MAX_SPLITS = 64
+MAX_SPLITS = 1024
+MAX_POINTS = 256
+"""At most this many cone points are kept in a result (they are examples, not the cone)."""
 """At most this many splits of the cone along rank-2 forms (each a product of two linear forms)
 in one :func:`real_cone` call (a subspace reached twice is solved once); beyond, the remaining
 pieces are sampled."""
@@ -649,8 +651,12 @@ def _union(parts, W, steps_how):
                 for c in parts)
     how = (f"split: {steps_how}: split along products of two linear forms into {count} "
            f"pieces | " + " | ".join(dict.fromkeys(leaves)))
+    points: dict = {}   # each point once (pieces shared by several splits hold the same points)
+    for c in parts:
+        for pt in c.points:
+            points.setdefault((tuple(np.round(_canonical(pt[0]), 9)), pt[1]), pt)
     return Cone(dim, cert, how, tuple(lines), tuple(sheets), W, sum(c.samples for c in parts),
-                tuple(pt for c in parts for pt in c.points))
+                tuple(list(points.values())[:MAX_POINTS]))
 
 
 def _solve_once(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise) -> Cone:
@@ -820,15 +826,12 @@ def block_second_order(system, block, A, rank, null=None, stresses=None) -> Seco
         stresses = null_space(A.T, rank)  # the states of self-stress: left null space of A
         M = quadratic_forms(system, block, A, K, stresses)
     else:
-        # factor_rows' basis S has the identity at the dependent rows, so σ_min(S) ≥ 1 and
-        # the forms of an orthonormal basis S R⁻¹ are combinations (R⁻¹)ᵀ M of these with
-        # ‖R⁻¹‖ ≤ 1: entries at most √s times these. All below the cone test's zero: done
-        # without orthonormalising; else orthonormalise the forms themselves.
+        # factor_rows' basis S has the identity at the dependent rows (σ_min(S) ≥ 1), so these
+        # forms are at least as large as those of an orthonormal basis: the zero test holds for
+        # both. They are kept unmixed: each of S's stresses lives on few rows (one loop of a
+        # chain), so its form is often a product of two linear forms, along which the cone splits
+        # exactly; real_cone orthonormalises their span itself.
         M = quadratic_forms(system, block, A, K, stresses)
-        s = M.shape[0]
-        if M.size and np.abs(M).max() * np.sqrt(s) > _FORM_ZERO:
-            R = np.asarray(np.linalg.qr(stresses, mode="r"))
-            M = np.linalg.solve(R.T, M.reshape(s, -1)).reshape(M.shape)
     cone = real_cone(M, tol=_FORM_ZERO)
     dim = cone.dimension
     if dim is None:
