@@ -241,15 +241,21 @@ class Bracket(_Bounds):
     least: tuple = ()
 
     @property
-    def shaky(self) -> bool:
-        """x₀ is a regular point of the configuration set (one smooth branch,
-        or an isolated point) whose dimension is below the instantaneous
-        mobility [M16]."""
-        if not self.decided or self.instantaneous <= self.lower:
+    def manifold(self) -> bool:
+        """x₀ is a regular point of the configuration set: decided, and one
+        smooth branch through it (both sides), or an isolated point, or no
+        self-stress at all."""
+        if not self.decided:
             return False
-        if not self.branches:
-            return self.lower == 0
+        if self.self_stresses == 0 or not self.branches:
+            return self.self_stresses == 0 or self.lower == 0
         return len(self.branches) == 1 and not self.branches[0].half
+
+    @property
+    def shaky(self) -> bool:
+        """x₀ is a regular point of the configuration set (:attr:`manifold`)
+        whose dimension is below the instantaneous mobility [M16]."""
+        return self.manifold and self.instantaneous > self.lower
 
     @property
     def kinematotropic(self) -> bool:
@@ -641,8 +647,11 @@ class FiniteResult(_Bounds):
 
     @property
     def shaky(self) -> bool:
-        """Some block is shaky (:attr:`Bracket.shaky`) and none is undecided."""
-        return self.decided and any(b.shaky for _, _, b in self.blocks)
+        """The configurations near this one form a manifold (every block's
+        :attr:`Bracket.manifold`: blocks multiply) of lower dimension than the
+        instantaneous motions (some block :attr:`Bracket.shaky`)."""
+        return (self.decided and all(b.manifold for _, _, b in self.blocks)
+                and any(b.shaky for _, _, b in self.blocks))
 
     @property
     def kinematotropic(self) -> bool:
