@@ -63,10 +63,32 @@ def timed(f, repeat=1, cpu=False):
     return (clock() - t) / repeat, out
 
 
+def singular_collection():
+    """analyze --finite on the singular linkages of tests/singular_cases.py
+    (CPU seconds each), against plain analyze of the same file."""
+    import os
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+    import singular_cases as sc
+
+    print("analyze --finite on the singular collection (tests/singular_cases.py), CPU s")
+    total = 0.0
+    for case in sc.all_cases():
+        m = loads_model(yaml.safe_dump(case.doc))
+        ta, _ = timed(lambda: analyze(m), 3, cpu=True)
+        tf, r = timed(lambda: analyze(m, finite=True), 1, cpu=True)
+        total += tf
+        f = r.finite
+        print(f"  {case.name:32s} plain {ta * 1e3:7.1f} ms  finite {tf:6.2f} s  "
+              f"[{f['lower']}, {f['upper']}] order {f['order']}")
+    print(f"  whole collection: {total:.1f} s")
+
+
 def main():
     steps = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
     print("analyze --finite against plain analyze (catalog)")
     tot_a = tot_f = 0.0
+    ratios = []
     for p in catalog_files():
         m = load_model(p)
         ta, r = timed(lambda: analyze(m), 3)
@@ -74,9 +96,16 @@ def main():
         tot_a += ta
         tot_f += tf
         kind = "regular" if r.dependent == 0 else "self-stressed"
+        ratios.append((kind, tf / ta))
         print(f"  {p.stem:42s} {kind:13s} plain {ta * 1e3:7.1f} ms  finite {tf * 1e3:7.1f} ms  "
               f"x{tf / ta:5.1f}  finite={rf.finite['mobility']}")
     print(f"  whole catalog: plain {tot_a:.2f} s, finite {tot_f:.2f} s, x{tot_f / tot_a:.1f}")
+    for kind in ("regular", "self-stressed"):
+        q = sorted(r for k, r in ratios if k == kind)
+        if q:
+            print(f"  {kind}: {len(q)} files, ratio finite/plain median x{q[len(q) // 2]:.1f}, "
+                  f"largest x{q[-1]:.1f}")
+    singular_collection()
     for name, text, drive in (("20-loop chain", loop_chain(20), "A"),
                               ("single four-bar", loop_chain(1), "A")):
         m = loads_model(text)
