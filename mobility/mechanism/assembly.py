@@ -33,13 +33,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mobility.errors import InputError
-from mobility.mechanism.newton import project
+from mobility.mechanism.newton import PATH_RESIDUAL, project
 from mobility.mechanism.position import Poses, PositionSystem
 from mobility.model import Model
 
 __all__ = ["Configuration", "Assembly", "assemble", "configured_model", "TOL"]
 
-TOL = 1e-10   # on the dimensionless residual (lengths / L, angles)
+TOL = PATH_RESIDUAL   # on the dimensionless residual (lengths / L, angles)
 
 
 @dataclass

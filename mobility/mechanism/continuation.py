@@ -66,7 +66,7 @@ import numpy as np
 
 from mobility.errors import InputError
 from mobility.linalg import RTOL, canonical_basis, null_space, numeric_rank
-from mobility.mechanism.newton import ROUNDOFF_RESIDUAL, project
+from mobility.mechanism.newton import PATH_RESIDUAL, ROUNDOFF_RESIDUAL, project
 from mobility.mechanism.position import Poses, PositionSystem, freedom_names, wrap_angle
 
 __all__ = ["move", "Path", "PathPoint", "Event", "Freedom", "freedoms_of", "path_text",
@@ -81,7 +81,7 @@ MULTI = ("cylindrical", "universal", "spherical", "planar")
 
 #: A point is on the curve when its equations' residual (dimensionless) is at
 #: most this: the kernel's convergence test, 100 units of its round-off level.
-RESIDUAL_TOL = 100 * ROUNDOFF_RESIDUAL
+RESIDUAL_TOL = PATH_RESIDUAL
 #: Corrector iterations before a step is refused (and halved): a good predictor
 #: converges quadratically in 2–4.
 CORRECTOR_ITER = 8

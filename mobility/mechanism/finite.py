@@ -325,7 +325,9 @@ def bracket(system, x0, *, cone: Cone | None = None,
     if dim2 == 0:
         return Bracket(inst, 0, 0, 0, (), f"second-order rigid ({cone.how}; Connelly–Gortler Thm 2.6)",
                        stresses, cone.samples, 2)
-    upper = inst if dim2 is None else min(inst, dim2)
+    # only a dimension that bounds C₂ from above bounds the bracket: a sampled one may
+    # have missed a piece
+    upper = min(inst, dim2) if cone.bounds else inst
     dirs = _directions(cone, K.shape[1], rng)
     pieces = [(1, (K @ np.asarray(u, float))[None]) for u in cone.lines]
     pieces += [(int(d), (K @ np.asarray(B, float)).T) for d, B in cone.sheets]
@@ -345,7 +347,7 @@ def bracket(system, x0, *, cone: Cone | None = None,
     if branches:
         basis = f"branches reached on spheres of radius {radii[0]:.3g} and {radii[1]:.3g}"
         if lower == upper:
-            order = 1 if upper == inst else 2
+            order = 2 if cone.bounds and upper == dim2 < inst else 1
             basis += (": as many freedoms as the instantaneous ones" if order == 1
                       else ": the dimension of the second-order cone")
     else:

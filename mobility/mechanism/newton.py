@@ -64,12 +64,16 @@ import numpy as np
 
 from mobility.linalg import RTOL
 
-__all__ = ["Projection", "Tolerances", "project", "ROUNDOFF_RESIDUAL"]
+__all__ = ["Projection", "Tolerances", "project", "ROUNDOFF_RESIDUAL", "PATH_RESIDUAL"]
 
 #: The residual (dimensionless: lengths over the characteristic length L, angles
 #: as sines) below which a point is on Φ = 0: a few hundred units of round-off of
 #: equations of size ~1. Every "on the configuration set" decision uses it, scaled.
 ROUNDOFF_RESIDUAL = 1e-12
+#: The residual a configuration is accepted at when it is a point of a traced
+#: path or an assembly (100 units of round-off: a corrector's last Newton step
+#: need not be taken).
+PATH_RESIDUAL = 100 * ROUNDOFF_RESIDUAL
 #: A solve has stalled (it sits at a least-squares minimum of ‖F‖ above zero)
 #: when STALL_WINDOW accepted steps lowered the residual by less than 1 − STALL_RATIO.
 STALL_WINDOW = 6
@@ -85,7 +89,8 @@ class Tolerances:
 
     ``rtol``: rank decisions (σ > rtol·σ₁), the caller's. ``residual``: a point
     is on Φ = 0 when ‖Φ‖∞ ≤ residual (the equations are dimensionless, of
-    size ~1: lengths over the characteristic length L, angles as sines).
+    size ~1: lengths over the characteristic length L, angles as sines);
+    ``path``: the looser residual of a traced path's points and of assembly.
     ``shell``: the largest shell radius and ``shells`` how many, each half the
     last; ``widest``: the largest radius an adaptive search may add. The
     tangent coordinates are dimensionless (rotations in radians, translations
@@ -95,6 +100,7 @@ class Tolerances:
 
     rtol: float = RTOL
     residual: float = ROUNDOFF_RESIDUAL
+    path: float = PATH_RESIDUAL
     shell: float = 0.2
     shells: int = 5
     widest: float = 0.8
@@ -127,7 +133,7 @@ def _radius(system, x0, x):
     return u, float(np.linalg.norm(u))
 
 
-def project(system, x, *, tol: float = ROUNDOFF_RESIDUAL * 100, max_iter: int = 100,
+def project(system, x, *, tol: float = PATH_RESIDUAL, max_iter: int = 100,
             max_step: float = np.inf, mu: float = 1e-8, keep: int | None = None,
             sphere: tuple | None = None) -> Projection:
     """Project ``x`` onto F = 0 by damped minimum-norm Gauss–Newton (module docstring).

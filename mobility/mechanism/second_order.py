@@ -194,7 +194,9 @@ class Cone:
     (a definite or vanishing restriction after facial reduction, a single form, the exact
     two-dimensional test, or a smooth point of the largest possible dimension), not from
     sampling alone. ``how``: what decided it. ``lines``: unit vectors of ℝᵏ, one per
-    1-dimensional piece found (up to sign; the largest component positive). ``sheets``:
+    1-dimensional piece found (up to sign; the largest component positive). ``upper``: not
+    certified, yet an upper bound (forms as small as an interior-point reduction's error were
+    taken as zero: the cone may only be smaller; :attr:`bounds`). ``sheets``:
     ``(dimension, basis)`` of the pieces of dimension ≥ 2 found, basis orthonormal (k x d):
     the piece itself when it is linear, the span of the points found on it when curved (then
     ``how`` says so). ``subspace``: orthonormal basis (k x k′) of the subspace W the cone was
@@ -209,6 +211,14 @@ class Cone:
     subspace: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     samples: int = 0
     points: tuple = ()
+    upper: bool = False
+
+    @property
+    def bounds(self) -> bool:
+        """``dimension`` is an upper bound on dim C₂ (certified, or certified
+        but for forms at an interior-point reduction's error taken as zero): what
+        a finite-mobility bracket may use as its upper end."""
+        return self.dimension is not None and (self.certified or self.upper)
 
     def __repr__(self) -> str:
         return (f"Cone(dimension={self.dimension}, certified={self.certified}, "
@@ -646,17 +656,16 @@ def _union(parts, W, steps_how):
             lines.append(l)
     dim = max(c.dimension for c in parts)
     cert = all(c.certified for c in parts)
+    upper = not cert and all(c.certified or c.upper for c in parts)
     leaves = [h for c in parts for h in (c.how.split(" | ")[1:] if c.how.startswith("split:") else [c.how])]
-    count = sum(int(c.how.split(" into ", 1)[1].split(" ", 1)[0]) if c.how.startswith("split:") else 1
-                for c in parts)
-    how = (f"split: {steps_how}: split along products of two linear forms into {count} "
-           f"pieces | " + " | ".join(dict.fromkeys(leaves)))
+    how = (f"split: {steps_how}: split along products of two linear forms into {len(lines)} line(s) "
+           f"and {len(sheets)} sheet(s) | " + " | ".join(dict.fromkeys(leaves)))
     points: dict = {}   # each point once (pieces shared by several splits hold the same points)
     for c in parts:
         for pt in c.points:
             points.setdefault((tuple(np.round(_canonical(pt[0]), 9)), pt[1]), pt)
     return Cone(dim, cert, how, tuple(lines), tuple(sheets), W, sum(c.samples for c in parts),
-                tuple(list(points.values())[:MAX_POINTS]))
+                tuple(list(points.values())[:MAX_POINTS]), upper)
 
 
 def _solve_once(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise) -> Cone:
@@ -679,12 +688,14 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
 
     def done(dim, certified, how, lines=(), sheets=(), samples=0, points=()):
         reduced = f"facial reduction to dimension {W.shape[1]} ({'; '.join(steps)}); " if steps else ""
+        upper = False
         if certified and dim and dropped[0]:
             # forms below the raised floor were dropped: the cone may be smaller (never a wrong 0)
-            certified = False
+            certified, upper = False, True
             how += (f" (an upper bound only: forms below {dropped[0]:.1e}, the error of an interior-point "
                     "reduction, were taken as zero)")
-        return Cone(dim, certified, reduced + how, tuple(lines), tuple(sheets), W, samples, tuple(points))
+        return Cone(dim, certified, reduced + how, tuple(lines), tuple(sheets), W, samples, tuple(points),
+                    upper)
 
     while True:
         kk = W.shape[1]
@@ -747,7 +758,7 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
             u = _union(parts, W, "; ".join(steps) or "on W")
             if u is not None:
                 if u.certified and u.dimension and dropped[0]:
-                    u = replace(u, certified=False, how=u.how + f" (an upper bound only: forms below "
+                    u = replace(u, certified=False, upper=True, how=u.how + f" (an upper bound only: forms below "
                                 f"{dropped[0]:.1e} were taken as zero)")
                 return u
             steps.append("a split along a rank-2 form left a piece undecided: sampled instead")
