@@ -535,16 +535,12 @@ def finite_mobility(model, rtol: float = RTOL, seed: int = 0) -> FiniteResult:
     not decided beyond first order (their second order needs the surfaces'
     curvature), nor blocks whose rank is not clear-cut: lower bound 0.
 
-    >>> from mobility.format import loads_model
-    >>> door = loads_model('''
-    ... bodies: [ground, door]
-    ... joints:
-    ...   - {name: top, type: R, bodies: [ground, door], point: [0, 0, 2], axis: [0, 0, 1]}
-    ...   - {name: bottom, type: R, bodies: [ground, door], point: [0, 0, 0], axis: [0, 0, 1]}
-    ... ''')
-    >>> f = finite_mobility(door)
-    >>> f.mobility, f.decided, f.instantaneous, f.order
-    (1, True, 1, 1)
+    The shaky triad moves instantaneously but is rigid, decided at second order:
+
+    >>> from mobility.check import catalog_path
+    >>> f = finite_mobility(catalog_path("planar_shaky_triad"))
+    >>> f.instantaneous, f.mobility, f.order, f.shaky
+    (1, 0, 2, True)
     """
     return analyze(model, rtol=rtol, finite=True, finite_seed=seed).finite_result
 
