@@ -17,6 +17,7 @@ __all__ = ["main"]
 EXIT_OK, EXIT_MISMATCH, EXIT_REFUSED, EXIT_INTERNAL = 0, 1, 2, 3
 TIME_LIMIT = 60.0  # seconds a command may run (--time-limit), docs/cli.md
 _FOREVER = 1e6  # a longer limit (inf included) is no limit
+MAX_BYTES_OPTION = 2**40  # --max-bytes: at most 1 TiB (a larger number is a typo, not a budget)
 
 
 class _TimeLimit(BaseException):
@@ -174,10 +175,45 @@ def _load(path, args):
     return load_model(path, q=q, keyframe=keyframe) if (q or keyframe) else load_model(path)
 
 
+def writable_path(path, option: str) -> None:
+    """Refuse, before anything is computed, an output path that cannot be
+    written: a folder, a path in a missing folder, or one holding a NUL byte
+    (every output option: convert -o, report -o/--png/--svg, move --html,
+    batch --out)."""
+    import pathlib
+
+    if path is None:
+        return
+    text = str(path)
+    if "\0" in text or not text:
+        raise InputError("<command line>", option, "a file name", f"a name of {len(text)} characters "
+                         "holding a NUL byte" if text else "an empty name")
+    p = pathlib.Path(text)
+    if p.is_dir():
+        raise InputError("<command line>", option, "a file to write", f"{text!r}, a folder")
+    if not p.resolve().parent.is_dir():
+        raise InputError("<command line>", option, "a path in an existing folder", repr(text))
+
+
+def scheduler_address(text) -> None:
+    """Refuse a ``--scheduler`` that is not a Dask scheduler address
+    (``tcp://HOST:PORT``, ``tls://HOST:PORT`` or ``HOST:PORT``) before
+    anything is computed."""
+    import re
+
+    if text is None:
+        return
+    if not re.fullmatch(r"((tcp|tls)://)?[A-Za-z0-9._\-\[\]:]*[A-Za-z0-9.\]]:\d{1,5}", str(text)):
+        shown = repr(text) if len(str(text)) <= 60 else f"a text of {len(str(text))} characters"
+        raise InputError("<command line>", "--scheduler", "a Dask scheduler address such as "
+                         "tcp://host:8786", shown)
+
+
 def cmd_convert(args) -> int:
     from mobility.format import world_document
     from mobility.importers import parse_q_options
     from mobility.format import document_model
+    writable_path(args.output, "-o")
     doc = world_document(args.file, parse_q_options(args.q), args.keyframe)
     document_model(copy.deepcopy(doc), args.file)  # validate what is written: refuse before writing
     if args.to == "json":
@@ -393,12 +429,9 @@ def cmd_move(args) -> int:
     if args.along < 1:
         raise InputError("<command line>", "--along", "a motion number ≥ 1", str(args.along))
     if args.html is not None:
-        import pathlib
-
         from mobility.viz import require
         require("plotly")
-        if not pathlib.Path(args.html).resolve().parent.is_dir():
-            raise InputError("<command line>", "--html", "a path in an existing folder", repr(args.html))
+        writable_path(args.html, "--html")
     switch = None
     if args.switch is not None:
         try:
@@ -444,9 +477,8 @@ def cmd_report(args) -> int:
     html_out = args.output
     if html_out is None and args.png is None and args.svg is None:
         html_out = pathlib.Path(args.file).with_suffix(".html").name
-    for p in (html_out, args.png, args.svg):
-        if p is not None and not pathlib.Path(p).resolve().parent.is_dir():
-            raise InputError("<command line>", "output", "a path in an existing folder", repr(str(p)))
+    for p, option in ((html_out, "-o"), (args.png, "--png"), (args.svg, "--svg")):
+        writable_path(p, option)
     for p in write_report(model, html_out, args.png, args.svg):
         print(f"wrote {p}")
     return EXIT_OK
@@ -476,6 +508,8 @@ def cmd_batch(args) -> int:
     from mobility.parallel import batch, check_out, write_records
 
     check_out(args.out)
+    writable_path(args.out, "--out")
+    scheduler_address(args.scheduler)
     if args.workers is not None and args.workers < 1:
         raise InputError("<command line>", "--workers", "a number of processes >= 1", repr(args.workers))
     records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite,
@@ -497,6 +531,7 @@ def cmd_batch(args) -> int:
 def cmd_sweep(args) -> int:
     from mobility.sweeps import parse_vary, sweep, sweep_text
 
+    scheduler_address(args.scheduler)
     result = sweep(args.file, [parse_vary(v) for v in args.vary], along_motion=args.along_motion,
                    finite=args.finite, workers=args.workers, scheduler=args.scheduler)
     if args.json:
@@ -525,8 +560,10 @@ def main(argv=None) -> int:
         return EXIT_REFUSED
     debug = getattr(args, "debug", False)
     max_bytes = getattr(args, "max_bytes", None)
-    if max_bytes is not None and max_bytes < 1:
-        parser.error(f"--max-bytes: expected a positive number of bytes, found {max_bytes}")
+    if max_bytes is not None and not 1 <= max_bytes <= MAX_BYTES_OPTION:
+        parser.error(f"--max-bytes: expected a number of bytes from 1 to {MAX_BYTES_OPTION}, "
+                     f"found a number of {len(str(max_bytes))} digits" if max_bytes > 0 else
+                     f"--max-bytes: expected a positive number of bytes, found {max_bytes}")
     time_limit = getattr(args, "time_limit", TIME_LIMIT)
     if not time_limit >= 0:
         parser.error(f"--time-limit: expected a number of seconds >= 0, found {time_limit}")

@@ -72,7 +72,7 @@ def test_cli_report_refusals(tmp_path, capsys):
     f = str(catalog_path("bennett"))
     assert main(["report", f, "-o", str(tmp_path / "no" / "such" / "x.html")]) == 2
     err = capsys.readouterr().err
-    assert "output" in err and err.count("\n") == 2
+    assert ": -o: " in err and "existing folder" in err and err.count("\n") == 2
     with pytest.raises(SystemExit) as e:
         main(["report", f, "--png", "a.png", "--svg", "a.svg"])
     assert e.value.code == 2

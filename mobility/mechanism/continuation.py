@@ -78,6 +78,9 @@ DRIVABLE = ("revolute", "prismatic", "helical", "cylindrical")
 #: Joint types with several freedoms, driven or held one at a time as ``NAME:I``
 #: (FORMAT.md's freedom order; :meth:`PositionSystem.freedom_value`).
 MULTI = ("cylindrical", "universal", "spherical", "planar")
+#: The longest first step (dimensionless arclength, radians of a turn): a longer
+#: one is no local prediction, and is refused rather than halved a thousand times.
+LONGEST_STEP = 1.0
 
 #: A point is on the curve when its equations' residual (dimensionless) is at
 #: most this: the kernel's convergence test, 100 units of its round-off level.
@@ -572,9 +575,10 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
     import time
 
     t0 = time.perf_counter()
-    if steps < 0 or not (step > 0) or not np.isfinite(step):
-        raise InputError("<command line>", "--steps/--step", "steps ≥ 0 and a positive step",
-                         f"{steps}, {step}")
+    if steps < 0 or not (0 < step <= LONGEST_STEP):
+        raise InputError("<command line>", "--steps/--step",
+                         f"steps ≥ 0 and a step in (0, {LONGEST_STEP:g}] (dimensionless arclength: "
+                         "radians of a turn)", f"{steps}, {step:g}")
     if along < 1:
         raise InputError("<command line>", "--along", "a motion number ≥ 1", str(along))
     ps = PositionSystem(model)

@@ -1,0 +1,79 @@
+"""Hostile command lines (issue 20, item 9): every bad option is one line, exit 2,
+before anything is computed — never an internal error (exit 3)."""
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from mobility.check import catalog_path
+
+FOUR_BAR = str(catalog_path("four_bar_planar"))
+
+
+def _run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "mobility", *args], capture_output=True, text=True,
+                          cwd=cwd, timeout=120)
+
+
+def _refused(p, *words):
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("mobility: error:"), p.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+    return lines[0]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["convert", FOUR_BAR, "--to", "yaml", "-o", "{tmp}"], ["-o", "a folder"]),
+    (["convert", FOUR_BAR, "--to", "yaml", "-o", "{tmp}/missing/x.yaml"], ["-o", "existing folder"]),
+    (["report", FOUR_BAR, "-o", "{tmp}"], ["-o", "a folder"]),
+    (["report", FOUR_BAR, "-o", "{tmp}/missing/x.html"], ["-o", "existing folder"]),
+    (["report", FOUR_BAR, "--png", "{tmp}/missing/x.png"], ["--png", "existing folder"]),
+    (["report", FOUR_BAR, "--svg", "{tmp}"], ["--svg", "a folder"]),
+    (["move", FOUR_BAR, "--steps", "2", "--html", "{tmp}/missing/x.html"], ["--html", "existing folder"]),
+    (["move", FOUR_BAR, "--steps", "2", "--html", "{tmp}"], ["--html", "a folder"]),
+    (["batch", FOUR_BAR, "--out", "{tmp}/missing/x.jsonl"], ["--out", "existing folder"]),
+])
+def test_output_paths_are_refused_before_computing(tmp_path, args, words):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    _refused(_run(*args), *words)
+    assert list(tmp_path.iterdir()) == []     # nothing half-written
+
+
+@pytest.mark.parametrize("address", ["garbage", "http://localhost:8786", "tcp://", "tcp://host:",
+                                     "x" * 500, "tcp://host:8786/path"])
+def test_scheduler_addresses_that_are_not_addresses(address):
+    line = _refused(_run("batch", FOUR_BAR, "--scheduler", address), "--scheduler")
+    assert len(line) < 300    # a long address is described, not echoed
+
+
+def test_scheduler_address_forms_accepted_by_the_check():
+    from mobility.cli import scheduler_address
+
+    for ok in ("tcp://127.0.0.1:8786", "tls://scheduler.example:8786", "localhost:8786", "tcp://[::1]:8786"):
+        scheduler_address(ok)
+
+
+def test_huge_max_bytes_and_step():
+    _refused(_run("analyze", FOUR_BAR, "--max-bytes", "9" * 23), "--max-bytes", "23 digits")
+    _refused(_run("move", FOUR_BAR, "--step", "1e300", "--steps", "2"), "--step")
+    _refused(_run("move", FOUR_BAR, "--step", "nan", "--steps", "2"), "--step")
+
+
+def test_a_free_port_refuses_fast():
+    """Nothing listens: the scheduler connection fails within the connect timeout (one line)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    p = _run("batch", FOUR_BAR, "--scheduler", f"tcp://127.0.0.1:{port}")
+    assert p.returncode == 2 and "scheduler" in p.stderr.lower(), p.stderr
+    assert "Traceback" not in p.stderr
+
+
+def test_good_output_paths_still_work(tmp_path):
+    out = tmp_path / "four_bar.yaml"
+    assert _run("convert", FOUR_BAR, "--to", "yaml", "-o", str(out)).returncode == 0
+    assert Path(out).read_text().startswith("name:")
