@@ -83,13 +83,15 @@ def test_tool_on_singular_case(name, kind):
     assert not problems, "; ".join(problems)
 
 
-@pytest.mark.parametrize("name, kind", PARAMS)
+@pytest.mark.parametrize("name, kind", [(n, k) for n, k in PARAMS
+                                        if BY_NAME[n].branches is not None and BY_NAME[n].finite is not None])
 def test_tool_branches_when_decided(name, kind):
-    """When the tool decides, its branch count (and a cusp's one-sidedness) must match."""
+    """When the tool decides (right: test_tool_on_singular_case), its branch count
+    and a cusp's one-sidedness must match; undecided is checked there, not here."""
     case = BY_NAME[name]
     f = tool(name, kind).finite
-    if not f["decided"] or case.branches is None or case.finite is None or f["mobility"] != case.finite:
-        pytest.skip("not decided (or decided wrong: reported by test_tool_on_singular_case)")
+    if not f["decided"] or f["mobility"] != case.finite:
+        return
     assert f["branch_count"] == case.branches
     if case.half:
         assert any(b["half"] for b in f["branches"])
