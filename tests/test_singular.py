@@ -83,8 +83,8 @@ def test_tool_on_singular_case(name, kind):
     assert not problems, "; ".join(problems)
 
 
-@pytest.mark.parametrize("name, kind", [(n, k) for n, k in PARAMS
-                                        if BY_NAME[n].branches is not None and BY_NAME[n].finite is not None])
+@pytest.mark.parametrize("name, kind", [p for p in PARAMS if BY_NAME[p.values[0]].branches is not None
+                                        and BY_NAME[p.values[0]].finite is not None])
 def test_tool_branches_when_decided(name, kind):
     """When the tool decides (right: test_tool_on_singular_case), its branch count
     and a cusp's one-sidedness must match; undecided is checked there, not here."""
