@@ -30,6 +30,7 @@ refused naming the equality and its residual, by
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -42,48 +43,217 @@ __all__ = ["mjcf_document", "compile_mjcf", "mujoco_mobility", "mjcf_tree"]
 
 def compile_mjcf(path, keyframe=None, q=None):
     """(model, data) compiled from an MJCF file at its configuration, with
-    mesh/height-field/texture assets removed; ``mj_kinematics`` done."""
+    mesh/height-field/texture assets removed; ``mj_kinematics`` done.
+
+    The file and its includes pass :mod:`mobility.importers.mjcf_guard` first
+    (sizes, containment, the model and memory budgets, finite numbers); MuJoCo
+    then compiles exactly that text, in a child process for a large model so
+    the time limit holds; its warnings never reach the terminal raw."""
     import mujoco
+
+    from mobility import format as fmt
+    from mobility.importers import mjcf_guard as guard
+    path = Path(path)
     file = str(path)
+    data = guard._read_limited(path, file, model_dir=path.parent, what=file, max_bytes=fmt.MAX_BYTES)
+    text, counts, memory_given = guard.precheck(file, data, path.parent, fmt.MAX_BYTES)
     try:
-        spec = mujoco.MjSpec.from_file(str(path))
-    except Exception as exc:
-        raise InputError(file, "", "an MJCF file MuJoCo can read", str(exc).strip().splitlines()[0]
-                         if str(exc).strip() else type(exc).__name__) from None
-    removed = _strip_assets(spec)
-    try:
-        model = spec.compile()
-    except Exception as exc:
-        raise InputError(file, "", "an MJCF model MuJoCo can compile",
-                         str(exc).strip().replace("\n", " ")) from None
+        xml = bytes(text.data).decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(file, "", "UTF-8 text", f"byte {exc.start}: {exc.reason}") from None
+    if counts.dofs > guard.CHILD_DOFS or counts.bodies > guard.CHILD_DOFS:
+        result = _compile_in_child(xml, memory_given, file)
+    else:
+        result = _compile_text(xml, memory_given)
+    if result[0] == "error":
+        _, stage, message = result
+        raise _mujoco_error(file, text, stage, message)
+    _, model, warnings, removed = result
+    _mujoco_warnings(file, text, warnings)
     if removed:
         from mobility.importers import warn
         warn(f"{file}: {removed} mesh/height-field/texture asset(s) and their geoms left out "
              "(kinematics does not need them)")
-    data = mujoco.MjData(model)
+    _check_finite(model, file)
+    captured: list = []
+    mujoco.set_mju_user_warning(captured.append)
+    try:
+        mdata = mujoco.MjData(model)
+    except Exception as exc:  # an allocation MuJoCo refuses
+        raise InputError(file, "", "a model MuJoCo can allocate", " ".join(str(exc).split())) from None
+    finally:
+        mujoco.set_mju_user_warning(None)
     if keyframe is not None:
-        k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, str(keyframe))
+        names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_KEY, i) for i in range(model.nkey)]
+        listed = ", ".join(repr(n) for n in names if n) or "none"
+        k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, str(keyframe)) if str(keyframe) else -1
         if k < 0:
-            names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_KEY, i) for i in range(model.nkey)]
-            raise InputError(file, "--keyframe", "the name of a keyframe: " + (", ".join(map(str, names)) or "none"),
-                             repr(keyframe))
-        data.qpos[:] = model.key_qpos[k]
+            raise InputError(file, "--keyframe", "the name of a keyframe: " + listed, repr(keyframe))
+        qk = np.asarray(model.key_qpos[k], dtype=float)
+        from mobility.literals import MAGNITUDE_LIMIT
+        if not (np.all(np.isfinite(qk)) and np.all(np.abs(qk) <= MAGNITUDE_LIMIT)):
+            raise InputError(file, f"keyframe {keyframe!r} qpos",
+                             f"finite numbers of magnitude at most {MAGNITUDE_LIMIT:g}",
+                             np.array2string(qk, threshold=8)[:120])
+        mdata.qpos[:] = qk
     else:
-        data.qpos[:] = model.qpos0
+        mdata.qpos[:] = model.qpos0
     for name, v in (q or {}).items():
         j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
         if j < 0 or int(model.jnt_type[j]) not in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
-            names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
-                     if int(model.jnt_type[i]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
-            raise InputError(file, f"q.{name}", "the name of a hinge or slide joint: " + ", ".join(map(str, names))[:300],
+            jnames = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
+                      if int(model.jnt_type[i]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))]
+            raise InputError(file, f"q.{name}", "the name of a hinge or slide joint: " + ", ".join(map(str, jnames))[:300],
                              repr(name))
         from mobility.literals import NumberError, parse_number
         try:
-            data.qpos[model.jnt_qposadr[j]] = parse_number(v).value
+            mdata.qpos[model.jnt_qposadr[j]] = parse_number(v).value
         except NumberError as exc:
             raise InputError(file, f"q.{name}", "a finite number", str(exc)) from None
-    mujoco.mj_kinematics(model, data)
-    return model, data
+    mujoco.set_mju_user_warning(captured.append)
+    try:
+        mujoco.mj_kinematics(model, mdata)
+    finally:
+        mujoco.set_mju_user_warning(None)
+    _mujoco_warnings(file, text, captured)
+    return model, mdata
+
+
+def _compile_text(xml: str, memory_given: bool):
+    """("ok", model, warnings, removed) or ("error", stage, message): MuJoCo's
+    parser and compiler on a checked text, its warnings collected."""
+    import mujoco
+
+    from mobility.importers.mjcf_guard import DEFAULT_MEMORY
+    warnings: list = []
+    mujoco.set_mju_user_warning(warnings.append)
+    try:
+        try:
+            spec = mujoco.MjSpec.from_string(xml)
+        except Exception as exc:
+            return ("error", "read", str(exc) or type(exc).__name__)
+        removed = _strip_assets(spec)
+        if not memory_given:  # MuJoCo's own default grows with nv²; kinematics needs none
+            spec.memory = DEFAULT_MEMORY
+        try:
+            model = spec.compile()
+        except Exception as exc:
+            return ("error", "compile", str(exc) or type(exc).__name__)
+        return ("ok", model, warnings, removed)
+    finally:
+        mujoco.set_mju_user_warning(None)
+
+
+_CHILD = """
+import os, pickle, resource, sys
+sys.path.insert(0, {root!r})
+xml, memory_given, cpu = pickle.loads(sys.stdin.buffer.read())
+if cpu:
+    resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
+from mobility.importers.mjcf import _compile_text
+out = pickle.dumps(_compile_text(xml, memory_given))
+sys.stdout.buffer.write(out)
+sys.stdout.flush()
+os._exit(0)
+"""
+
+
+def _compile_in_child(xml: str, memory_given: bool, file: str):
+    """:func:`_compile_text` in a child process (in a temporary folder): the parent
+    waits in Python, so the time limit (SIGALRM) stops it; the child gets the
+    remaining time as its CPU limit, and is killed when the parent stops waiting."""
+    import pickle
+    import signal
+    import subprocess
+    import sys
+    import tempfile
+
+    remaining = signal.getitimer(signal.ITIMER_REAL)[0] if hasattr(signal, "getitimer") else 0.0
+    cpu = int(np.ceil(remaining)) + 1 if remaining > 0 else 0
+    root = str(Path(__file__).resolve().parents[2])
+    with tempfile.TemporaryDirectory(prefix="mobility-mjcf-") as tmp:
+        proc = subprocess.Popen([sys.executable, "-c", _CHILD.format(root=root)], cwd=tmp,
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        try:
+            out, err = proc.communicate(pickle.dumps((xml, memory_given, cpu)))
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    if proc.returncode != 0 or not out:
+        why = (f"signal {-proc.returncode}" if proc.returncode < 0 else f"exit {proc.returncode}")
+        last = err.decode("utf-8", "replace").strip().splitlines()[-1:] if err else []
+        raise InputError(file, "", "a model MuJoCo's compiler finishes within the time and memory available",
+                         f"the compiler stopped ({why}{': ' + last[0][:200] if last else ''})")
+    return pickle.loads(out)
+
+
+_LINE = re.compile(r"[Ll]ine(?: number=| )(\d+)")
+_ELEMENT = re.compile(r"Element '([^']*)'")
+_ENAME = re.compile(r"Element name '([^']*)'")
+
+
+def _mujoco_error(file: str, text, stage: str, message: str) -> InputError:
+    """One line from MuJoCo's message: the user's file and line (through the
+    spliced text's map), the element, MuJoCo's reason."""
+    lines = [ln.strip() for ln in message.strip().splitlines() if ln.strip()]
+    reason = lines[0] if lines else message
+    for prefix in ("XML Error: ", "Error: "):
+        if reason.startswith(prefix):
+            reason = reason[len(prefix):]
+    if reason.startswith("XML parse error") and len(lines) > 1:
+        reason = lines[1]
+    where, shown = "", file
+    m = _LINE.search(message)
+    if m:
+        shown, line = text.place(int(m.group(1)))
+        where = f"line {line}"
+    el = _ELEMENT.search(message)
+    name = _ENAME.search(message)
+    if el:
+        where += f", <{el.group(1)}>"
+    elif name and name.group(1):
+        where += f", element {name.group(1)!r}"
+    expected = "an MJCF file MuJoCo can read" if stage == "read" else "an MJCF model MuJoCo can compile"
+    return InputError(shown or file, where.strip(", "), expected, " ".join(reason.split())[:300])
+
+
+def _mujoco_warnings(file: str, text, warnings) -> None:
+    """MuJoCo's C-level warnings: a NaN is refused, others become one warning line each."""
+    from mobility.importers import warn
+    for w in warnings:
+        w = " ".join(str(w).split())
+        if "nan" in w.lower():
+            raise InputError(file, "", "finite numbers (MuJoCo found a NaN)", w[:200])
+        warn(f"{file}: MuJoCo: {w[:300]}")
+
+
+def _check_finite(model, file: str) -> None:
+    """Every number that places the kinematics is finite and within 1e100 after
+    compiling (defaults and frames included); refused naming the element."""
+    import mujoco
+
+    from mobility.literals import MAGNITUDE_LIMIT
+    O = mujoco.mjtObj
+    checks = ((model.body_pos, O.mjOBJ_BODY, "body", "pos"), (model.body_quat, O.mjOBJ_BODY, "body", "quat"),
+              (model.jnt_pos, O.mjOBJ_JOINT, "joint", "pos"), (model.jnt_axis, O.mjOBJ_JOINT, "joint", "axis"),
+              (model.site_pos, O.mjOBJ_SITE, "site", "pos"), (model.site_quat, O.mjOBJ_SITE, "site", "quat"),
+              (model.eq_data, O.mjOBJ_EQUALITY, "equality", "data"))
+    for arr, obj, kind, what in checks:
+        a = np.asarray(arr, dtype=float)
+        if a.size == 0:
+            continue
+        bad = ~np.all(np.isfinite(a) & (np.abs(np.where(np.isfinite(a), a, 0.0)) <= MAGNITUDE_LIMIT), axis=1)
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            name = mujoco.mj_id2name(model, obj, i) or f"#{i}"
+            raise InputError(file, f"{kind} {name!r} {what}",
+                             f"finite numbers of magnitude at most {MAGNITUDE_LIMIT:g}",
+                             np.array2string(a[i], threshold=10))
+    q0 = np.asarray(model.qpos0, dtype=float)
+    if q0.size and not np.all(np.isfinite(q0) & (np.abs(np.nan_to_num(q0)) <= MAGNITUDE_LIMIT)):
+        raise InputError(file, "qpos0", f"finite numbers of magnitude at most {MAGNITUDE_LIMIT:g}",
+                         np.array2string(q0, threshold=10))
 
 
 def _strip_assets(spec) -> int:
