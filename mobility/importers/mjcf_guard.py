@@ -111,7 +111,7 @@ def _read_limited(path: Path, shown: str, *, model_dir: Path, what: str, max_byt
     try:
         fd = os.open(real, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
     except (OSError, ValueError) as exc:
-        raise InputError(what, "", "a readable file", f"{shown!r}: {exc.strerror or exc}") from None
+        raise InputError(what, "", "a readable file", f"{shown!r}: {getattr(exc, 'strerror', None) or exc}") from None
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
