@@ -172,7 +172,7 @@ def _load(path, args):
     from mobility.importers import parse_q_options
     q = parse_q_options(getattr(args, "q", None))
     keyframe = getattr(args, "keyframe", None)
-    return load_model(path, q=q, keyframe=keyframe) if (q or keyframe) else load_model(path)
+    return load_model(path, q=q, keyframe=keyframe) if (q or keyframe is not None) else load_model(path)
 
 
 def writable_path(path, option: str) -> None:

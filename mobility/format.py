@@ -326,7 +326,7 @@ def _document_of_text(text: str, file: str, base_dir: Path, q=None, keyframe=Non
     if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):  # joint coordinates
         from mobility.importers import expand_document
         return expand_document(doc, file, base_dir, q=q, keyframe=keyframe)
-    if q or keyframe:
+    if q or keyframe is not None:
         raise InputError("<command line>", "--q" if q else "--keyframe",
                          "joint values only for model files (URDF, MJCF, DH chains, robot:)",
                          f"{Path(file).name} in world coordinates")
