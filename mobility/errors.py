@@ -8,7 +8,72 @@ flag (:meth:`ArgumentError.as_flag`).
 """
 from __future__ import annotations
 
-__all__ = ["InputError", "ArgumentError"]
+__all__ = ["InputError", "ArgumentError", "describe", "FOUND_CHARS", "FOUND_REPR"]
+
+FOUND_CHARS = 40   # a string longer than this is described, not quoted (docs/format.md, Refusals)
+FOUND_REPR = 80    # a list or mapping written out longer than this is described
+
+
+def describe(x, whole: bool = False) -> str:
+    """What a refusal says it found: the value itself when it is a short field
+    value a user typed, else only its kind and size, never its content.
+
+    A string of at most :data:`FOUND_CHARS` printable characters, a number of
+    at most that many digits, ``True``/``False``/``None``, and a list or mapping
+    of such values written in at most :data:`FOUND_REPR` characters are shown
+    as Python writes them (``'Q'``, ``[0, 0, 0]``); anything else is described
+    (``a string of 1,234 characters``, ``a list of 3 items``, ``a mapping of
+    2 keys``). ``whole=True`` (a whole document) always describes: a file that
+    is not a mechanism file is never echoed.
+
+    >>> describe("Q"), describe([0, 0, 0]), describe("x" * 41), describe([1, "y" * 50])
+    ("'Q'", '[0, 0, 0]', 'a string of 41 characters', 'a list of 2 items')
+    >>> describe({"bodies": 1}, whole=True), describe("root:x:0:0", whole=True)
+    ('a mapping of 1 key', 'a string of 10 characters')
+    """
+    if not whole and _shown(x, 0):
+        s = repr(x)
+        if len(s) <= FOUND_REPR:
+            return s
+    return kind(x)
+
+
+def kind(x) -> str:
+    """The kind and size of a value, no content: ``a string of 12 characters``."""
+    if isinstance(x, bool) or x is None:
+        return "true" if x is True else "false" if x is False else "nothing (null)"
+    if isinstance(x, int):
+        return f"an integer of {len(str(abs(x))):,} digits"
+    if isinstance(x, float):
+        return "a number"
+    if isinstance(x, str):
+        return f"a string of {_count(len(x), 'character')}"
+    if isinstance(x, (bytes, bytearray)):
+        return f"binary data of {_count(len(x), 'byte')}"
+    if isinstance(x, dict):
+        return f"a mapping of {_count(len(x), 'key')}"
+    if isinstance(x, (list, tuple)):
+        return f"a list of {_count(len(x), 'item')}"
+    return f"a value of type {type(x).__name__}"
+
+
+def _count(n: int, unit: str) -> str:
+    return f"{n:,} {unit}" + ("" if n == 1 else "s")
+
+
+def _shown(x, depth: int) -> bool:
+    """Short scalars, and short lists and mappings of them (two levels: a frame)."""
+    if isinstance(x, bool) or x is None or isinstance(x, float):
+        return True
+    if isinstance(x, int):
+        return len(str(abs(x))) <= FOUND_CHARS
+    if isinstance(x, str):
+        return len(x) <= FOUND_CHARS and x.isprintable()
+    if depth < 2 and isinstance(x, (list, tuple)):
+        return len(x) <= FOUND_REPR and all(_shown(v, depth + 1) for v in x)
+    if depth < 2 and isinstance(x, dict):
+        return len(x) <= FOUND_REPR and all(_shown(k, depth + 1) and _shown(v, depth + 1) for k, v in x.items())
+    return False
 
 
 class InputError(ValueError):

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import stat
 from fractions import Fraction
 from pathlib import Path
@@ -41,7 +42,7 @@ import numpy as np
 import yaml
 
 from mobility import contact_models
-from mobility.errors import InputError
+from mobility.errors import FOUND_CHARS, FOUND_REPR, InputError, describe
 from mobility.joints import JOINT_TYPES, canonical_type
 from mobility.linalg import cross
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
@@ -231,7 +232,7 @@ def read_document(text: str, file: str = "<string>"):
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise InputError(file, where, "valid YAML (or JSON) with no duplicate keys, within the limits "
-                         "of docs/format.md", problem) from None
+                         "of docs/format.md", _bounded(problem)) from None
     except RecursionError:  # not expected within MAX_DEPTH; kept as a clear refusal
         raise InputError(file, "", f"a document nested at most {MAX_DEPTH} levels deep",
                          "deeper nesting") from None
@@ -375,9 +376,27 @@ def loads_model(text: str, file: str = "<string>", base_dir=None) -> Model:
     return _Validator(file, base).model(_document_of_text(text, file, base))
 
 
-def _found(x) -> str:
-    s = repr(x)
-    return s if len(s) <= 80 else s[:77] + "..."
+def _found(x, whole: bool = False) -> str:
+    """How a refusal words what it found (:func:`mobility.errors.describe`): a
+    short field value as written (``'Q'``, ``[0, 0, 0]``), anything longer or
+    a whole document by its kind and size only (``a string of 1,234
+    characters``), never the file's content (docs/format.md, Refusals)."""
+    return describe(x, whole)
+
+
+_QUOTED = re.compile(r"'([^']{%d,})'" % (FOUND_CHARS + 1))
+
+
+def _bounded(text: str) -> str:
+    """A message that may quote the file (a YAML problem, a number's reason)
+    with every quoted part longer than FOUND_CHARS replaced by its length."""
+    text = _QUOTED.sub(lambda m: f"a text of {len(m.group(1)):,} characters", text)
+    return text if len(text) <= 2 * FOUND_REPR else text[:FOUND_REPR] + f"… ({len(text):,} characters)"
+
+
+def _key(k) -> str:
+    """A mapping key for a place: as written when short, else described."""
+    return str(k) if isinstance(k, str) and len(k) <= FOUND_CHARS and k.isprintable() else f"<{describe(k)}>"
 
 
 class _Validator:
@@ -404,7 +423,10 @@ class _Validator:
                 check_magnitude(n.value)
         except NumberError as exc:
             what = f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}" if bounded else "a finite number"
-            self.fail(place, what, str(exc))
+            reason = str(exc)
+            if describe(x) != repr(x):  # a long string or a list: its kind, not its text
+                reason = reason.replace(repr(x), describe(x))
+            self.fail(place, what, _bounded(reason))
         if not n.exact and n.sym is None:
             self.inexact.append(place)
         return n
@@ -447,8 +469,8 @@ class _Validator:
             self.fail(place, "a mapping", _found(x))
         for k in x:
             if k not in allowed:
-                self.fail(f"{place}.{k}" if place else str(k),
-                          "one of the keys " + ", ".join(sorted(allowed)), f"the key {k!r}")
+                self.fail(f"{place}.{_key(k)}" if place else _key(k),
+                          "one of the keys " + ", ".join(sorted(allowed)), f"the key {_found(k)}")
         for k in required:
             if k not in x:
                 self.fail(f"{place}.{k}" if place else k, "this key (required)", "nothing")
@@ -500,8 +522,9 @@ class _Validator:
     # -- sections ---------------------------------------------------------
 
     def model(self, doc) -> Model:
-        if not isinstance(doc, dict):
-            self.fail("", "a mapping with at least the key 'bodies'", _found(doc))
+        if not isinstance(doc, dict) or not TOP_KEYS & set(doc):  # not a mechanism file: never echoed
+            self.fail("", "a mapping with at least the key 'bodies'",
+                      _found(doc, whole=True) + (" without it" if isinstance(doc, dict) else ""))
         self.mapping(doc, "", TOP_KEYS, required=("bodies",))
         space = doc.get("space", "spatial")
         if space not in ("spatial", "planar"):
@@ -592,7 +615,7 @@ class _Validator:
                         self.fail(f"{place}.pose", "a pose only together with a shape", "a pose without 'shape'")
                     pose = self.pose(b["pose"], f"{place}.pose")
             if name in seen:
-                self.fail(place, "a body name not used before", f"{name!r}, also at {seen[name]}")
+                self.fail(place, "a body name not used before", f"{_found(name)}, also at {seen[name]}")
             seen[name] = place
             out.append(Body(name, len(out), origin, origin_q, shape, pose, place))
         if ground not in seen:
@@ -709,7 +732,7 @@ class _Validator:
                 if bodies_by_name[hand].shape is None or bodies_by_name[obj].shape is None:
                     self.fail(f"{place}.point", "a contact point (or shapes on both bodies to detect it)",
                               "no point, and " + ", ".join(
-                                  repr(b) for b in (hand, obj) if bodies_by_name[b].shape is None)
+                                  _found(b) for b in (hand, obj) if bodies_by_name[b].shape is None)
                               + " without a shape")
                 if "normal" in c or "frame" in c:
                     self.fail(place, "no normal or frame when the point is detected", "a normal or frame without a point")

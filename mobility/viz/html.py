@@ -34,6 +34,23 @@ def _num(a, digits: int = 4) -> list:
     return out
 
 
+def script_json(obj) -> str:
+    """``obj`` as JSON text safe inside any ``<script>`` element of a page: every
+    ``<``, ``>`` and ``&`` written ``\\u003c``, ``\\u003e``, ``\\u0026`` (the same
+    JSON to ``JSON.parse``), so no name from a file (``</script>``, ``<!--<script>``)
+    can end the element early or switch the HTML parser into a state where the
+    element never ends. Every place that embeds data in a script uses it."""
+    text = json.dumps(obj, separators=(",", ":"), allow_nan=False)
+    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+
+
+def plot_text(s) -> str:
+    """A string shown by plotly (a trace's ``name``, ``hovertext``, ``text``, a
+    title, an annotation): HTML-escaped, since plotly renders a subset of HTML
+    (``<i>``, ``<b>``, ``<br>``, entities) in these; ``A<i>`` stays ``A<i>``."""
+    return html.escape(str(s), quote=False)
+
+
 def _decimals(L: float) -> int:
     """Decimals that keep 10⁻⁴ of a drawing of size L."""
     return max(0, int(4 - np.floor(np.log10(L))))
@@ -53,7 +70,8 @@ def _trace(it: Item, planar: bool, hull=None, digits: int = 4) -> dict:
     """A plotly trace (dict) of one item."""
     x, y, z = it.xyz[:, 0], it.xyz[:, 1], it.xyz[:, 2]
     meta = {"group": it.group, "dep": it.dep, "source": it.source}
-    base = {"name": it.name, "hovertext": it.hover or it.name, "hoverinfo": "text", "showlegend": False,
+    base = {"name": plot_text(it.name), "hovertext": plot_text(it.hover or it.name), "hoverinfo": "text",
+            "showlegend": False,
             "meta": meta, "opacity": it.opacity}
     if planar:
         if it.kind == "mesh":
@@ -84,7 +102,7 @@ def _trace(it: Item, planar: bool, hull=None, digits: int = 4) -> dict:
 def _layout(scene: Scene, lo, hi, title: str, height: int = 560) -> dict:
     pad = 0.08 * scene.L
     lo, hi = np.asarray(lo) - pad, np.asarray(hi) + pad
-    lay: dict[str, Any] = {"title": {"text": html.escape(title), "font": {"size": 14}}, "height": height,
+    lay: dict[str, Any] = {"title": {"text": plot_text(title), "font": {"size": 14}}, "height": height,
            "margin": {"l": 10, "r": 10, "t": 40, "b": 10}, "paper_bgcolor": "white", "hovermode": "closest",
            "legend": {"orientation": "h", "x": 0, "y": -0.02, "yanchor": "top", "font": {"size": 11}}}
     if scene.planar:
@@ -115,7 +133,7 @@ def _legend(planar: bool, entries: list) -> list:
     out = []
     for name, colour in entries:
         t = {"type": "scatter" if planar else "scatter3d", "x": [None], "y": [None], "mode": "lines",
-             "line": {"color": colour, "width": 6}, "name": name, "showlegend": True, "hoverinfo": "skip",
+             "line": {"color": colour, "width": 6}, "name": plot_text(name), "showlegend": True, "hoverinfo": "skip",
              "meta": {"group": "legend"}}
         if not planar:
             t["z"] = [None]
@@ -171,7 +189,8 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
     for it in items:  # the file's configuration, faint, to compare with
         if it.group == "body" and it.kind == "line":
             ghost = _trace(it, scene.planar, None, _decimals(scene.L))
-            ghost.update(name=f"{it.name} at rest", hovertext=f"{it.name} in the file's configuration",
+            ghost.update(name=plot_text(f"{it.name} at rest"),
+                         hovertext=plot_text(f"{it.name} in the file's configuration"),
                          opacity=0.25, meta={"group": "ghost"})
             ghost["line"] = {**ghost["line"], "color": "#999999"}
             data.append(ghost)
@@ -206,7 +225,7 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
                                "transition": {"duration": 0}}]}]}]
     lay["sliders"] = [{
         "active": 0, "x": 0.05, "len": 0.9, "y": 0, "yanchor": "top", "pad": {"t": 10},
-        "currentvalue": {"prefix": f"{anim.parameter_name} = ", "font": {"size": 12}},
+        "currentvalue": {"prefix": plot_text(f"{anim.parameter_name} = "), "font": {"size": 12}},
         "steps": [{"label": f"{th + 0.0:.2f}" if abs(th) >= 5e-3 else "0", "method": "animate",
                    "args": [[str(k)], {"frame": {"duration": 0, "redraw": redraw}, "mode": "immediate",
                                        "transition": {"duration": 0}}]}
@@ -361,8 +380,8 @@ def path_figure(path) -> dict:
                        "line": {"color": "#d62728", "dash": "dash", "width": 1.5}})
         notes.append({"x": x, "y": 0.98, "xref": "x", "yref": "paper", "yanchor": "top", "xanchor": "right",
                       "textangle": -90, "showarrow": False,
-                      "text": html.escape(e.kind.replace("_", " ")), "font": {"size": 11, "color": "#d62728"},
-                      "hovertext": html.escape(f"step {e.at:.3f}: {e.detail}")})
+                      "text": plot_text(e.kind.replace("_", " ")), "font": {"size": 11, "color": "#d62728"},
+                      "hovertext": plot_text(f"step {e.at:.3f}: {e.detail}")})
     lay = {"title": {"text": "rank and smallest singular values along the path", "font": {"size": 14}},
            "height": 360, "margin": {"l": 60, "r": 50, "t": 50, "b": 50},
            "xaxis": {"title": {"text": "arclength s"}},
@@ -390,8 +409,7 @@ def path_html(model: Model, path, text: str = "", max_frames: int = 120) -> str:
     anim.parameter_name = "s"
     figs = [{"div": "fig-path", "fig": path_figure(path)}]
     anims = [{"label": anim.label, "fig": animation_figure(scene, anim), "words": ""}]
-    figures_json = json.dumps({"figures": figs, "animations": anims},
-                              separators=(",", ":")).replace("</", "<\\/")
+    figures_json = script_json({"figures": figs, "animations": anims})
     events = "".join(f"<li>step {e.at:.3f} (s = {_event_s(path, e.at):.4g}): {html.escape(e.kind.replace('_', ' '))}"
                      f" (rank {e.rank}): {html.escape(e.detail)}</li>" for e in path.events) or "<li>none</li>"
     last = pts[-1]
@@ -463,8 +481,7 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
                "exp(θ ξ) of its twist ξ, exact to first order only (joints open by O(θ²)).</p>"
                + "<div class='row'>" + "".join(anim_html) + "</div>") if anim_html else (
         "<h2>Motions</h2><p>No free motion: the system is rigid at this configuration.</p>")
-    figures_json = json.dumps({"figures": figs, "animations": anims},
-                              separators=(",", ":")).replace("</", "<\\/")
+    figures_json = script_json({"figures": figs, "animations": anims})
     return "\n".join([
         *_page_start(model.name, "report", head),
         "<div class='row'><div class='fig'><div id='fig-main'></div></div>",
