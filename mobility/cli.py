@@ -152,6 +152,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="an existing Dask scheduler, e.g. tcp://host:8786 (or DASK_SCHEDULER_ADDRESS)")
     b.add_argument("--out", metavar="F.jsonl|F.parquet", default=None,
                    help="write the records there (default: JSON lines on stdout)")
+    b.add_argument("--file-time-limit", type=float, metavar="SECONDS", default=None,
+                   help="stop a file running longer and write its error record (default 60 s; 0: no "
+                        "limit); the whole run has no --time-limit unless one is given")
     s = sub.add_parser("sweep", help="one file with its params varied over a grid")
     s.add_argument("file", metavar="FILE")
     s.add_argument("--vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
@@ -478,8 +481,12 @@ def cmd_batch(args) -> int:
     check_out(args.out)
     if args.workers is not None and args.workers < 1:
         raise InputError("<command line>", "--workers", "a number of processes >= 1", repr(args.workers))
+    if args.file_time_limit is not None and not args.file_time_limit >= 0:
+        raise InputError("<command line>", "--file-time-limit", "a number of seconds >= 0 (0: no limit)",
+                         repr(args.file_time_limit))
+    kw = {} if args.file_time_limit is None else {"file_time_limit": args.file_time_limit}
     records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite,
-                    workers=args.workers, scheduler=args.scheduler)
+                    workers=args.workers, scheduler=args.scheduler, **kw)
     if args.out:
         write_records(records, args.out)
     else:
@@ -527,7 +534,8 @@ def main(argv=None) -> int:
     max_bytes = getattr(args, "max_bytes", None)
     if max_bytes is not None and max_bytes < 1:
         parser.error(f"--max-bytes: expected a positive number of bytes, found {max_bytes}")
-    time_limit = getattr(args, "time_limit", TIME_LIMIT)
+    # batch: each file has its own limit (--file-time-limit); the run, only one given explicitly
+    time_limit = getattr(args, "time_limit", 0.0 if args.command == "batch" else TIME_LIMIT)
     if not time_limit >= 0:
         parser.error(f"--time-limit: expected a number of seconds >= 0, found {time_limit}")
     saved = fmt.MAX_BYTES

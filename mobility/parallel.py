@@ -21,6 +21,19 @@ worker holds one item; from their measured seconds each later chunk is sized to
 about :data:`TARGET_SECONDS` of work, but small enough that every worker gets
 several chunks (load balance), and two chunks a worker are kept in flight.
 
+Every file has its own time limit (:data:`FILE_TIME_LIMIT`, ``file_time_limit``;
+the CLI's ``--file-time-limit``): a worker thread hands its files one at a time
+to a child process of its own (started once, reused), waits for each record
+at most that long, and on a file that overruns (a FIFO that never delivers,
+an analysis that does not end) or a child that dies, ends the child, writes
+that file's record (``ok: false``, ``error`` saying it was stopped after N s)
+and starts a new child for the rest. One hanging file costs its limit, never
+the other records.
+
+A ``scheduler`` address must answer within :data:`CONNECT_TIMEOUT` seconds: a
+TCP server that accepts the connection and never sends Dask's handshake is
+refused then (Dask itself would wait for it forever).
+
 Examples
 --------
 >>> from mobility.check import catalog_path
@@ -36,7 +49,13 @@ import json
 import logging
 import math
 import os
+import pickle
+import selectors
+import socket
+import struct
+import subprocess
 import sys
+import threading
 import time
 from collections import deque
 from pathlib import Path
@@ -44,11 +63,14 @@ from typing import Callable, Iterable, Sequence
 
 from mobility.errors import InputError
 
-__all__ = ["COMMANDS", "TARGET_SECONDS", "batch", "command_json", "file_record", 
-           "input_files", "run_tasks", "to_plain", "write_records", "records_frame", "check_out"]
+__all__ = ["COMMANDS", "TARGET_SECONDS", "FILE_TIME_LIMIT", "CONNECT_TIMEOUT", "batch", "command_json",
+           "file_record", "input_files", "run_tasks", "to_plain", "write_records", "records_frame", "check_out"]
 
 COMMANDS = ("analyze", "grasp", "check")
 TARGET_SECONDS = 0.2    # work per task (≥ 50 ms: per-task overhead is a few ms)
+FILE_TIME_LIMIT = 60.0  # seconds a file may take in a batch (the single command's --time-limit default)
+CONNECT_TIMEOUT = 5.0   # seconds a --scheduler address has to answer
+_CHILD_START = 120.0    # seconds a child process may take to start (imports), not counted to a file
 BATCH_KEYS = ("file", "ok", "error", "seconds")
 
 
@@ -101,10 +123,143 @@ def file_record(path, command: str = "analyze", options: dict | None = None) -> 
     except InputError as exc:
         rec.update(ok=False, error=str(exc))
     except Exception as exc:  # noqa: BLE001 - one bad file never aborts the others
-        rec.update(ok=False, error=f"internal error: {type(exc).__name__}: {exc}".splitlines()[0])
+        rec.update(ok=False, error=_internal(f"{type(exc).__name__}: {exc}"))
     rec["file"] = str(path)
     rec["seconds"] = time.perf_counter() - t0
     return rec
+
+
+def _internal(message: str) -> str:
+    """An internal failure's one line, bounded like the command line's (300 characters)."""
+    message = " ".join(message.split())
+    return "internal error: " + (message if len(message) <= 300 else message[:297] + "...")
+
+
+def stopped_record(path, seconds: float, limit: float) -> dict:
+    """The record of a file stopped at its time limit."""
+    return {"file": str(path), "ok": False,
+            "error": f"{path}: stopped after {limit:g} s, the per-file time limit (raise it with "
+                     "--file-time-limit SECONDS, 0 for none)",
+            "seconds": seconds}
+
+
+# -- one file in a child process, with a time limit ----------------------
+
+class _ChildDied(Exception):
+    """The child process ended (or its pipe broke) before it answered."""
+
+
+class _Child:
+    """A Python process of this installation that runs ``fn(item)`` for its
+    parent, one at a time, over a pipe (length-prefixed pickles). It imports the
+    analysis before it says it is ready, so a file's time counts only the file."""
+
+    def __init__(self):
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)  # as this process imports
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", "from mobility.parallel import _child_main; _child_main()"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env,
+            start_new_session=True)
+        try:
+            if self._read(_CHILD_START) != "ready":
+                raise _ChildDied("no ready message")
+        except BaseException:
+            self.kill()
+            raise
+
+    def call(self, fn, item, limit: float | None):
+        """``fn(item)`` in the child; TimeoutError after ``limit`` seconds (the
+        child is then ended), _ChildDied if it ends."""
+        data = pickle.dumps((fn, item))
+        try:
+            assert self.proc.stdin is not None
+            self.proc.stdin.write(struct.pack("<Q", len(data)) + data)
+            self.proc.stdin.flush()
+        except (BrokenPipeError, OSError) as exc:
+            raise _ChildDied(str(exc)) from None
+        return self._read(limit)
+
+    def _read(self, limit: float | None):
+        assert self.proc.stdout is not None
+        fd = self.proc.stdout.fileno()
+        deadline = None if limit is None else time.monotonic() + limit
+        buf = bytearray()
+        need = 8
+        with selectors.DefaultSelector() as sel:
+            sel.register(fd, selectors.EVENT_READ)
+            while len(buf) < need:
+                left = None if deadline is None else deadline - time.monotonic()
+                if left is not None and left <= 0 or not sel.select(left):
+                    raise TimeoutError()
+                chunk = os.read(fd, max(need - len(buf), 1 << 16))
+                if not chunk:
+                    raise _ChildDied(f"exit status {self.proc.wait()}")
+                buf += chunk
+                if need == 8 and len(buf) >= 8:
+                    need = 8 + struct.unpack("<Q", bytes(buf[:8]))[0]
+        return pickle.loads(bytes(buf[8:need]))
+
+    def kill(self):
+        try:
+            os.killpg(self.proc.pid, 9)  # the child and anything it started
+        except OSError:
+            pass
+        self.proc.kill()
+        self.proc.wait()
+        for f in (self.proc.stdin, self.proc.stdout):
+            try:
+                f.close() if f else None
+            except OSError:
+                pass
+
+
+_CHILDREN = threading.local()  # one child a thread of a worker (or of this process)
+
+
+def _in_child(fn, item, limit: float | None):
+    """``fn(item)`` in this thread's child process within ``limit`` seconds:
+    ``("ok", result)``, ``("stopped", seconds)`` or ``("died", reason)``."""
+    child = getattr(_CHILDREN, "child", None)
+    if child is None or child.proc.poll() is not None:
+        child = _CHILDREN.child = _Child()
+    t0 = time.perf_counter()
+    try:
+        return "ok", child.call(fn, item, limit)
+    except TimeoutError:
+        child.kill()
+        _CHILDREN.child = None
+        return "stopped", time.perf_counter() - t0
+    except _ChildDied as exc:
+        child.kill()
+        _CHILDREN.child = None
+        return "died", str(exc)
+
+
+def _child_main() -> None:
+    """The child's loop: read ``(fn, item)``, write ``fn(item)``; ends at EOF."""
+    import numpy as np
+
+    inp = sys.stdin.buffer
+    out = os.fdopen(os.dup(1), "wb")
+    os.dup2(2, 1)  # a stray print cannot corrupt the pipe
+    sys.stdout = sys.stderr
+    import mobility.format  # noqa: F401 - the analysis' imports, before "ready"
+    import mobility.mechanism.analysis  # noqa: F401
+
+    def send(obj):
+        data = pickle.dumps(obj)
+        out.write(struct.pack("<Q", len(data)) + data)
+        out.flush()
+
+    send("ready")
+    with np.errstate(all="ignore"):
+        while True:
+            head = inp.read(8)
+            if len(head) < 8:
+                return
+            fn, item = pickle.loads(inp.read(struct.unpack("<Q", head)[0]))
+            send(fn(item))
 
 
 def input_files(paths: Iterable) -> list[Path]:
@@ -136,15 +291,41 @@ def _client(workers: int | None, scheduler: str | None):
 
     address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
+        expected = f"the address of a running Dask scheduler (answering within {CONNECT_TIMEOUT:g} s)"
         try:
-            return Client(address, timeout="20s"), None
-        except (OSError, TimeoutError) as exc:
-            raise InputError("<command line>", "--scheduler", "the address of a running Dask scheduler",
+            _answers(address, CONNECT_TIMEOUT)
+            return Client(address, timeout=CONNECT_TIMEOUT), None
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError("<command line>", "--scheduler", expected,
                              f"{address!r} ({type(exc).__name__}: {exc})".splitlines()[0]) from None
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
     return Client(cluster), cluster
+
+
+def _answers(address: str, timeout: float) -> None:
+    """A TCP scheduler address (``tcp://host:port`` or ``host:port``) that
+    accepts a connection and sends the first bytes of Dask's handshake (the
+    scheduler speaks first) within ``timeout`` seconds; raises TimeoutError or
+    OSError otherwise. Dask's own connect bounds the connection, not the
+    handshake, and would wait for a silent server forever. Other schemes (tls,
+    ucx, inproc) are left to Dask."""
+    from distributed.comm import parse_address, parse_host_port
+
+    scheme, loc = parse_address(address)
+    if scheme != "tcp":
+        return
+    host, port = parse_host_port(loc)
+    deadline = time.monotonic() + timeout
+    with socket.create_connection((host, port), timeout=timeout) as sock:
+        sock.settimeout(max(deadline - time.monotonic(), 0.01))
+        try:
+            if not sock.recv(1):
+                raise OSError("the server closed the connection without a word")
+        except socket.timeout:
+            raise TimeoutError(f"accepted the connection but sent nothing in {timeout:g} s "
+                               "(not a Dask scheduler?)") from None
 
 
 def run_tasks(fn: Callable, items: Sequence, *, workers: int | None = None, scheduler: str | None = None,
@@ -226,7 +407,8 @@ def _dask_loop(client, fn, items, out, bar, target_seconds):
 
 def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool = False,
           workers: int | None = None, scheduler: str | None = None, client=None,
-          progress: bool | None = None, as_frame: bool = False):
+          progress: bool | None = None, as_frame: bool = False,
+          file_time_limit: float | None = FILE_TIME_LIMIT):
     """One record a file for ``mobility COMMAND --json``, computed on Dask.
 
     Parameters
@@ -246,6 +428,10 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
         Progress bar on stderr (default: when stderr is a terminal).
     as_frame : bool
         Return a pandas DataFrame (needs pandas) instead of the list of records.
+    file_time_limit : float, optional
+        Seconds each file may take (default :data:`FILE_TIME_LIMIT`); each file
+        runs in a child process of its worker, ended at the limit, and the
+        file's record says so. 0 or None: no limit, files run in the worker.
 
     Returns
     -------
@@ -259,25 +445,38 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
         raise InputError("<arguments>", "finite", "finite mobility with the analyze command", command)
     if exact and command == "grasp":
         raise InputError("<arguments>", "exact", "exact rank with the analyze or check command", command)
+    if file_time_limit is not None and not file_time_limit >= 0:
+        raise InputError("<arguments>", "file_time_limit", "a number of seconds >= 0 (0: no limit)",
+                         repr(file_time_limit))
     if as_frame:
         _need("pandas", "as_frame=True")
     options = {"exact": exact} if command != "grasp" else {}
     if finite and command == "analyze":
         options["finite"] = True
     files = input_files(paths)
-    records = run_tasks(_FileTask(command, options), files, workers=workers, scheduler=scheduler,
+    limit = file_time_limit if file_time_limit and file_time_limit < 1e6 else None
+    records = run_tasks(_FileTask(command, options, limit), files, workers=workers, scheduler=scheduler,
                         client=client, progress=progress)
     return records_frame(records) if as_frame else records
 
 
 class _FileTask:
-    """``file_record`` with fixed command and options (picklable by value)."""
+    """``file_record`` with fixed command and options (picklable by value); with
+    a ``limit``, in this thread's child process, stopped after ``limit`` seconds."""
 
-    def __init__(self, command, options):
-        self.command, self.options = command, options
+    def __init__(self, command, options, limit: float | None = None):
+        self.command, self.options, self.limit = command, options, limit
 
     def __call__(self, path):
-        return file_record(path, self.command, self.options)
+        if self.limit is None:
+            return file_record(path, self.command, self.options)
+        status, value = _in_child(_FileTask(self.command, self.options), path, self.limit)
+        if status == "ok":
+            return value
+        if status == "stopped":
+            return stopped_record(path, value, self.limit)
+        return {"file": str(path), "ok": False, "seconds": 0.0,
+                "error": _internal(f"the process analysing {path} ended ({value})")}
 
 
 def _need(module: str, what: str):

@@ -394,3 +394,118 @@ def test_hostile_move_page_renders_in_chromium(browser, tmp_path):
         assert page.evaluate("document.querySelector('h1').textContent") == f"{m.name}: traced motion"
     finally:
         page.close()
+
+
+# =========================================================================== 8. batch keeps every good record
+
+@pytest.fixture
+def hanging(tmp_path):
+    """A YAML whose robot include is a FIFO (opening it blocks for ever), and a
+    ``.yaml`` that is itself a FIFO (refused before it is opened)."""
+    fifo = tmp_path / "fifo.urdf"
+    os.mkfifo(fifo)
+    include = tmp_path / "include_fifo.yaml"
+    include.write_text("name: waits for a writer\nrobot: {file: fifo.urdf}\n")
+    itself = tmp_path / "itself.yaml"
+    os.mkfifo(itself)
+    return include, itself
+
+
+def test_batch_inline_stops_the_hanging_file_and_keeps_the_others(hanging):
+    from mobility.parallel import batch
+
+    include, itself = hanging
+    good = [catalog_path("four_bar_planar"), catalog_path("bennett"), catalog_path("grasp_two_finger_spin")]
+    files = [good[0], include, good[1], itself, good[2]]
+    t0 = time.monotonic()
+    recs = batch(files, client="inline", file_time_limit=1.5)
+    assert time.monotonic() - t0 < 60
+    assert [r["file"] for r in recs] == [str(f) for f in files]
+    assert [r["ok"] for r in recs] == [True, False, True, False, True]
+    assert "stopped after 1.5 s, the per-file time limit" in recs[1]["error"]
+    assert recs[1]["seconds"] >= 1.5
+    assert "expected a regular file" in recs[3]["error"]
+    # the good records are the ones the files give alone
+    alone = batch(good, client="inline", file_time_limit=0)
+    for a, r in zip(alone, [recs[0], recs[2], recs[4]]):
+        assert {k: v for k, v in a.items() if k != "seconds"} == {k: v for k, v in r.items() if k != "seconds"}
+
+
+def test_batch_command_on_dask_writes_every_record_in_order(hanging, tmp_path):
+    include, itself = hanging
+    good = [catalog_path(n) for n in ("four_bar_planar", "bennett", "planar_shaky_triad")]
+    files = [good[0], include, good[1], include, itself, good[2]]
+    out = tmp_path / "records.jsonl"
+    t0 = time.monotonic()
+    p = subprocess.run([sys.executable, "-m", "mobility", "batch", *map(str, files), "--workers", "2",
+                        "--file-time-limit", "2", "--out", str(out)],
+                       capture_output=True, text=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                       timeout=240)
+    elapsed = time.monotonic() - t0
+    assert p.returncode == 2, p.stderr  # some files refused; every record written
+    recs = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["file"] for r in recs] == [str(f) for f in files]
+    assert [r["ok"] for r in recs] == [True, False, True, False, False, True]
+    for k in (1, 3):
+        assert recs[k]["error"] == f"{include}: stopped after 2 s, the per-file time limit (raise it with " \
+                                   "--file-time-limit SECONDS, 0 for none)"
+    assert [r["mobility"] for r in recs if r["ok"]] == [yaml.safe_load(f.read_text())["expect"]["mobility"]
+                                                         for f in good]
+    assert "6 files: 3 done, 3 refused" in p.stderr
+    assert elapsed < 120, elapsed
+
+
+def test_file_time_limit_refused_when_negative():
+    code, out, err = run_cli("batch", catalog_path("four_bar_planar"), "--file-time-limit", "-1")
+    assert code == 2 and not out and "--file-time-limit: expected a number of seconds >= 0" in err
+
+
+@pytest.fixture
+def silent_server():
+    """A TCP server that accepts every connection and never says a word."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    conns, stop = [], threading.Event()
+
+    def serve():
+        srv.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                conns.append(srv.accept()[0])
+            except OSError:
+                continue
+
+    t = threading.Thread(target=serve, daemon=True)
+    t.start()
+    yield srv.getsockname()[1], conns
+    stop.set()
+    t.join()
+    for c in conns:
+        c.close()
+    srv.close()
+
+
+def test_a_scheduler_that_never_answers_fails_after_the_connect_timeout(silent_server):
+    from mobility.parallel import CONNECT_TIMEOUT
+
+    port, conns = silent_server
+    t0 = time.monotonic()
+    code, out, err = run_cli("batch", catalog_path("four_bar_planar"), "--scheduler", f"tcp://127.0.0.1:{port}")
+    elapsed = time.monotonic() - t0
+    assert code == 2 and not out, err
+    assert err.startswith("mobility: error: <command line>: --scheduler: expected the address of a running "
+                          f"Dask scheduler (answering within {CONNECT_TIMEOUT:g} s)"), err
+    assert "sent nothing" in err and err.count("\n") == 1
+    assert conns, "the server was never reached"
+    assert CONNECT_TIMEOUT - 0.5 <= elapsed < CONNECT_TIMEOUT + 10, elapsed
+
+
+def test_a_scheduler_address_with_nothing_listening_is_refused():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    t0 = time.monotonic()
+    code, out, err = run_cli("batch", catalog_path("four_bar_planar"), "--scheduler", f"tcp://127.0.0.1:{port}")
+    assert code == 2 and "--scheduler" in err and time.monotonic() - t0 < 15
