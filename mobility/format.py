@@ -425,7 +425,7 @@ class _Validator:
             what = f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}" if bounded else "a finite number"
             reason = str(exc)
             if describe(x) != repr(x):  # a long string or a list: its kind, not its text
-                reason = reason.replace(repr(x), describe(x))
+                reason = reason.replace(f"{type(x).__name__} {x!r}", describe(x)).replace(repr(x), describe(x))
             self.fail(place, what, _bounded(reason))
         if not n.exact and n.sym is None:
             self.inexact.append(place)
@@ -470,7 +470,8 @@ class _Validator:
         for k in x:
             if k not in allowed:
                 self.fail(f"{place}.{_key(k)}" if place else _key(k),
-                          "one of the keys " + ", ".join(sorted(allowed)), f"the key {_found(k)}")
+                          "one of the keys " + ", ".join(sorted(allowed)),
+                          f"the key {k!r}" if _found(k) == repr(k) else f"a key that is {_found(k)}")
         for k in required:
             if k not in x:
                 self.fail(f"{place}.{k}" if place else k, "this key (required)", "nothing")

@@ -169,23 +169,23 @@ def test_batch_record_of_the_symlink_holds_no_content(passwd_link):
 # =========================================================================== 2. hostile names in pages
 
 HOSTILE = ["<!--<script>", "</script><script>alert(1)</script>", "A<i>B</i>", "&amp;", "q\"u'o`te",
-           "<!-- x", "x" * 10_000, "]]></script>"]
+           "<!-- x", "x" * 10_000, "]]></script>", "a $x^{$ b"]
 
 
 def _rename(doc: dict, names: list[str]) -> dict:
     """The document with its file name, bodies, joints and contacts renamed
-    (cycling through ``names``; each made unique by a suffix)."""
+    (cycling through ``names``, the file's name first; each made unique by a suffix)."""
     it = iter(range(10 ** 6))
 
     def fresh():
         k = next(it)
         return names[k % len(names)] + ("" if k < len(names) else f" {k}")
 
+    out = dict(doc, name=fresh())  # the file's name is names[0]
     bodies = {}
     for b in doc["bodies"]:
         n = b if isinstance(b, str) else b["name"]
         bodies[n] = "ground" if n == "ground" else fresh()
-    out = dict(doc, name=fresh())
     out["bodies"] = [bodies[b] if isinstance(b, str) else dict(b, name=bodies[b["name"]]) for b in doc["bodies"]]
     for key in ("joints", "contacts"):
         if key in doc:
@@ -309,6 +309,22 @@ def test_move_page_with_hostile_names(tmp_path):
     fig = figures["animations"][0]["fig"]
     assert all("<" not in t["name"] for t in fig["data"])
     assert html.escape(m.name) in page
+
+
+@pytest.mark.parametrize("stem", ["four_bar_planar", "bennett"])
+def test_static_pictures_with_hostile_names(tmp_path, stem):
+    """PNG and SVG (matplotlib): a name is text, never mathtext ("$x^{$" made exit 3)."""
+    import xml.etree.ElementTree as ET
+
+    pytest.importorskip("matplotlib")
+    f = hostile_file(tmp_path, stem, names=["a $x^{$ b $\\frac{$", *HOSTILE])  # the file's name first
+    assert load_model(f).name.startswith("a $x^{$")
+    png, svg = tmp_path / "r.png", tmp_path / "r.svg"
+    for flag, out in (("--png", png), ("--svg", svg)):
+        code, _, err = run_cli("report", f, flag, out, "-o", tmp_path / "r.html")
+        assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    ET.parse(svg)  # well-formed XML whatever the names
 
 
 # --------------------------------------------------------------------------- in a real browser

@@ -138,9 +138,10 @@ def figure(scene: Scene, size=(6.4, 5.2)):
         ax.set_ylabel("y")
         ax.set_zlabel("z")
         ax.view_init(elev=22, azim=-60)
-    ax.set_title(scene.name, fontsize=10)
+    ax.set_title(scene.name, fontsize=10, parse_math=False)  # a name is text: "$x^{$" is no formula
     if arrows or drawn_deps:
-        ax.legend(loc="upper left", fontsize=7, framealpha=0.8)
+        for t in ax.legend(loc="upper left", fontsize=7, framealpha=0.8).get_texts():
+            t.set_parse_math(False)
     fig.tight_layout()
     return fig
 
