@@ -308,8 +308,14 @@ def world_document(path, q=None, keyframe=None, max_bytes: int | None = None) ->
     from mobility.importers import MODEL_SUFFIXES
     p = Path(path)
     if p.suffix.lower() in MODEL_SUFFIXES:
-        read_text(p, str(path), max_bytes=max_bytes)
+        from mobility.importers import MODEL_SUFFIXES as kinds
         from mobility.importers import model_document
+        from mobility.importers.files import read_regular
+        limit = MAX_BYTES if max_bytes is None else max_bytes
+        if kinds[p.suffix.lower()] == "urdf":  # read once, here, within the budget
+            return model_document(p, q, keyframe, data=read_regular(p, what="a URDF file", file=str(path),
+                                                                    max_bytes=limit))
+        read_text(p, str(path), max_bytes=max_bytes)
         return model_document(p, q, keyframe)
     return _document_of_text(read_text(p, str(path), max_bytes=max_bytes), str(path), p.parent, q, keyframe)
 

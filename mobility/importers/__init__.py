@@ -46,14 +46,19 @@ def parse_q_options(items) -> dict:
     return out
 
 
-def model_document(path: Path, q=None, keyframe=None, ground=None, floating_base=False) -> dict:
+def model_document(path: Path, q=None, keyframe=None, ground=None, floating_base=False,
+                   data: bytes | None = None) -> dict:
+    """The world document of a model file (URDF, MJCF); ``data``: the URDF's
+    bytes when already read within the file budget
+    (:mod:`mobility.importers.files`)."""
     kind = MODEL_SUFFIXES.get(path.suffix.lower())
     if kind == "urdf":
         if keyframe:
             raise InputError("<command line>", "--keyframe", "a keyframe only for MJCF files", str(path))
         from mobility.importers.tree import world_document
         from mobility.importers.urdf import urdf_tree
-        return world_document(urdf_tree(path, q or {}, ground=ground, floating_base=floating_base))
+        return world_document(urdf_tree(path, q or {}, ground=ground, floating_base=floating_base,
+                                        data=data))
     if ground is not None or floating_base:
         raise InputError("<robot>", "robot.ground" if ground is not None else "robot.floating_base",
                          "ground/floating_base only for URDF (an MJCF's world body is its ground; "
@@ -106,18 +111,39 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
     for k in robot:
         if k not in ROBOT_KEYS:
             raise InputError(file, f"robot.{k}", "one of the keys " + ", ".join(sorted(ROBOT_KEYS)), repr(k))
-    sub = base_dir / str(robot["file"])
-    if sub.suffix.lower() not in MODEL_SUFFIXES:
-        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file", repr(robot["file"]))
-    values = dict(robot.get("q") or {})
-    if not isinstance(robot.get("q") or {}, dict):
-        raise InputError(file, "robot.q", "a mapping {joint name: value}", repr(robot.get("q"))[:80])
+    written = robot["file"]
+    if not isinstance(written, str) or not written.strip():
+        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file name (a string)", repr(written)[:80])
+    if Path(written.replace("\x00", "")).suffix.lower() not in MODEL_SUFFIXES:
+        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file", repr(written)[:80])
+    # the include stays inside the YAML's folder and within the file budget; it is
+    # read once here (a URDF) or checked before MuJoCo opens it (an MJCF)
+    from mobility.importers.files import check_regular, read_limited, resolve_inside
+    kind = MODEL_SUFFIXES[Path(written).suffix.lower()]
+    data = None
+    if kind == "urdf":
+        data = read_limited(written, model_dir=base_dir, what="a URDF file", file=file, place="robot.file")
+        sub = base_dir / written
+    else:
+        sub = resolve_inside(written, model_dir=base_dir, what="an MJCF file", file=file, place="robot.file")
+        from mobility import format as fmt
+        check_regular(sub, written=written, what="an MJCF file", file=file, place="robot.file",
+                      max_bytes=fmt.MAX_BYTES)
+    rq = robot.get("q")
+    if rq is not None and not isinstance(rq, dict):
+        raise InputError(file, "robot.q", "a mapping {joint name: value}", repr(rq)[:80])
+    values = {}
+    for name, v in (rq or {}).items():
+        if not isinstance(name, str) or isinstance(v, bool) or not isinstance(v, (int, float, str)):
+            raise InputError(file, f"robot.q.{name}", "a joint name and a number (or expression)",
+                             repr(v)[:80])
+        values[name] = v
     values.update(q or {})
     fb = robot.get("floating_base", False)
     if not isinstance(fb, bool):
         raise InputError(file, "robot.floating_base", "true or false", repr(fb))
     out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
-                          floating_base=fb)
+                         floating_base=fb, data=data)
     names = {b if isinstance(b, str) else b.get("name") for b in out["bodies"]}
     for k, v in doc.items():
         if k == "robot":

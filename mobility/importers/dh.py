@@ -40,7 +40,7 @@ import numpy as np
 
 from mobility.errors import InputError
 from mobility.importers.tree import LoopJoint, Tree, TreeJoint, rotation, transform, translation
-from mobility.literals import NumberError, parse_number
+from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 
 __all__ = ["dh_tree", "DH_KEYS", "dh_transform"]
 
@@ -74,10 +74,12 @@ class _Reader:
         raise InputError(self.file, place, expected, found)
 
     def number(self, x, place):
+        if isinstance(x, bool) or not isinstance(x, (int, float, str)):
+            self.fail(place, f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}", repr(x)[:80])
         try:
-            return parse_number(x).value
+            return check_magnitude(parse_number(x).value)
         except NumberError as exc:
-            self.fail(place, "a finite number", str(exc))
+            self.fail(place, f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}", str(exc))
 
     def keys(self, x, place, allowed):
         if not isinstance(x, dict):
@@ -108,6 +110,11 @@ def dh_tree(doc: dict, file: str) -> Tree:
     chains = doc.get("chains")
     if not isinstance(chains, list) or not chains:
         r.fail("chains", "a non-empty list of chains", repr(chains)[:80])
+    from mobility import format as fmt
+    n_rows = sum(len(ch["rows"]) for ch in chains if isinstance(ch, dict) and isinstance(ch.get("rows"), list))
+    if n_rows > fmt.MAX_BODIES:
+        r.fail("chains", f"at most {fmt.MAX_BODIES:,} DH rows in all (links: the model budget of "
+               "docs/format.md)", f"{n_rows:,} rows")
     tools = {}
     dh_frame: dict[str, np.ndarray] = {}  # link -> its DH frame in the link body's frame (where a branch starts)
     for ci, ch in enumerate(chains):
@@ -121,7 +128,7 @@ def dh_tree(doc: dict, file: str) -> Tree:
         if not isinstance(rows, list) or not rows:
             r.fail(f"{place}.rows", "a non-empty list of DH rows", repr(rows)[:80])
         parent = ch.get("parent", ground)
-        if parent != ground and parent not in tree.bodies:
+        if parent != ground and not tree.has_body(parent):
             r.fail(f"{place}.parent", "ground or a link of an earlier chain", repr(parent))
         base = r.pose(ch["base"], f"{place}.base") if "base" in ch else np.eye(4)
         pending = dh_frame.get(parent, np.eye(4)) @ base  # transform from the parent body frame to the next joint frame
@@ -168,11 +175,19 @@ def dh_tree(doc: dict, file: str) -> Tree:
         hold = [hold]
     if not isinstance(hold, list):
         r.fail("hold", "a chain name or a list of chain names", repr(hold)[:80])
+    poses: dict = {}  # forward kinematics once, for every hold and closure (joints are all added)
+
+    def world():
+        if not poses:
+            from mobility.importers.tree import forward_kinematics
+            poses.update(forward_kinematics(tree))
+        return poses
+
     for k, cname in enumerate(hold):
-        if cname not in tools:
+        if not isinstance(cname, str) or cname not in tools:
             r.fail(f"hold[{k}]", "the name of a chain", repr(cname))
         link, T = tools[cname]
-        tree.loops.append(_hold(tree, link, T, f"{cname}_held", f"hold[{k}]"))
+        tree.loops.append(_hold(tree, link, T, f"{cname}_held", f"hold[{k}]", world()))
     closures = doc.get("closures", [])
     if not isinstance(closures, list):
         r.fail("closures", "a list of loop joints", repr(closures)[:80])
@@ -191,30 +206,27 @@ def dh_tree(doc: dict, file: str) -> Tree:
         for e, end in enumerate(ends):
             if end in tools:
                 frames.append(tools[end])
-            elif end == ground or end in tree.bodies:
+            elif end == ground or tree.has_body(end):
                 frames.append((end, None))
             else:
                 r.fail(f"{cp}.bodies[{e}]", "a chain name (its tool), a link name, or ground", repr(end))
-        tree.loops.append(_closure(tree, r, c, ctype, frames, cp))
+        tree.loops.append(_closure(tree, r, c, ctype, frames, cp, world()))
     return tree
 
 
-def _hold(tree, link, T_tool, name, place) -> LoopJoint:
+def _hold(tree, link, T_tool, name, place, poses) -> LoopJoint:
     """Hold a chain's tool: a fixed loop joint from the tool frame to ground
-    where the tool is (it closes by construction)."""
-    from mobility.importers.tree import forward_kinematics
-    poses = forward_kinematics(tree)
+    where the tool is (it closes by construction); ``poses``: the tree's
+    forward kinematics."""
     world = poses[link] @ T_tool
     return LoopJoint(name, "fixed", link, tree.ground, T_tool, world, None, place)
 
 
-def _closure(tree, r, c, ctype, frames, place) -> LoopJoint:
+def _closure(tree, r, c, ctype, frames, place, poses) -> LoopJoint:
     """A loop joint between two chain ends. Its frame on each end is the tool
     frame (chain end) or, for a link or ground, the world frame ``at`` placed on
     that body at the configuration; the residual check (tree.close_loops) then
     tests that both ends meet."""
-    from mobility.importers.tree import forward_kinematics
-    poses = forward_kinematics(tree)
     at = r.pose(c["at"], f"{place}.at") if "at" in c else None
     out = []
     for body, T in frames:

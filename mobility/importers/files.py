@@ -115,23 +115,28 @@ def resolve_inside(path, *, model_dir, what: str, file: str = "<model>", place: 
     root = Path(model_dir)
     if text.startswith("package://"):
         pkg, _, rest = text[len("package://"):].partition("/")
-        tries = [(root, f"{pkg}/{rest}"), (root, rest)]
-        tries += [(Path(d), f"{pkg}/{rest}") for d in (package_path() if search is None else search)]
+        dirs = package_path() if search is None else list(search)
+        tries = [(root, f"{pkg}/{rest}"), (root, rest)] + [(Path(d), f"{pkg}/{rest}") for d in dirs]
+        escapes = not pkg or not rest
         for base, rel in tries:
-            if not rest or not pkg:
+            if escapes:
                 break
             cand = _inside(base, rel)
-            if cand is not None and os.path.lexists(cand):
+            if cand is None:
+                escapes = True
+            elif os.path.lexists(cand):
                 return cand
         if allow_outside:
             for anc in [root, *root.resolve().parents]:
                 for cand in (anc / pkg / rest, anc / rest):
                     if cand.exists():
                         return cand
-        raise OutsideModel(file, place, expected,
-                           f"{_shown(written)} (a package:// path not found in the model's folder"
-                           + (f" or {PACKAGE_PATH_ENV}" if (package_path() if search is None else search)
-                              else f"; {PACKAGE_PATH_ENV} is not set") + ")")
+        if escapes:
+            raise OutsideModel(file, place, expected, f"{_shown(written)} (a package:// path leaving the folder)")
+        raise MissingFile(file, place, f"{what} that exists (package://PKG/PATH is looked up as PKG/PATH and "
+                          f"PATH in the model's folder, and in each folder of {PACKAGE_PATH_ENV})",
+                          f"{_shown(written)} (not found" + ("" if dirs else f"; {PACKAGE_PATH_ENV} is not set")
+                          + ")")
     if text.startswith("file://"):
         text = text[len("file://"):]
     if os.path.isabs(text) or text.startswith(("\\", "~")) or (len(text) > 1 and text[1] == ":"):

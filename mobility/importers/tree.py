@@ -166,10 +166,18 @@ class Tree:
     shapes: dict = field(default_factory=dict)  # body -> (shape mapping, 4x4 pose on the body)
     free: list = field(default_factory=list)  # bodies whose floating joint was kept free
     extra_bodies: list = field(default_factory=list)  # world-document body mappings (objects)
+    _body_set: set = field(default_factory=set, repr=False, compare=False)
+
+    def has_body(self, name: str) -> bool:
+        """``name`` is a body of the tree (ground excluded); constant time."""
+        if len(self._body_set) != len(self.bodies):  # bodies appended directly
+            self._body_set = set(self.bodies)
+        return name in self._body_set
 
     def add_body(self, name: str) -> None:
-        if name != self.ground and name not in self.bodies:
+        if name != self.ground and not self.has_body(name):
             self.bodies.append(name)
+            self._body_set.add(name)
 
     def add_joint(self, j: TreeJoint) -> None:
         self.add_body(j.parent)

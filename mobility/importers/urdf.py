@@ -1,7 +1,14 @@
-"""URDF (ROS robot description) → joint-coordinate tree, parsed by yourdfpy.
+"""URDF (ROS robot description) → joint-coordinate tree.
 
-yourdfpy is used for parsing only (``build_scene_graph=False``,
-``load_meshes=False``): no ROS, no meshes needed for kinematics. Joint types
+The XML is read with lxml (no entities, no network, no DTD) from bytes read
+within the file budget (:mod:`mobility.importers.files`), and the elements
+kinematics needs are read here, each checked with its place in the URDF
+(``joint 'j3' origin xyz (line 12)``): link and joint names (unique), parent
+and child links that exist, numbers finite and within 1e100, axes of three
+numbers, not zero. The elements and defaults are those of the URDF spec and
+of yourdfpy's model (origin ``xyz``/``rpy`` as ``Rz(y) Ry(p) Rx(r)``, axis
+default x, mimic multiplier 1 and offset 0); everything else (visuals,
+inertials, materials, ``<gazebo>``, ``<transmission>``) is ignored. Joint types
 [URDF spec, wiki.ros.org/urdf/XML/joint]:
 
 | URDF | here |
@@ -15,9 +22,13 @@ yourdfpy is used for parsing only (``build_scene_graph=False``,
 ``<mimic joint="J" multiplier="k" offset="c"/>`` on joint F means
 ``q_F = k q_J + c``: a coupling ``rate(F) = k rate(J)`` (:mod:`mobility.couplings`),
 and F's value follows J's (``--q`` may not set F). The root link is the
-ground (the floating base of a URDF is ground). ``package://`` and relative
-mesh paths of collision geometry are resolved against the file's folder and
-its ancestors; a mesh that is absent is left out with a warning.
+ground (the floating base of a URDF is ground). Mesh paths of collision
+geometry stay inside the URDF's folder (:func:`mobility.importers.files.resolve_inside`:
+``package://pkg/rest`` is looked up there and in ``MOBILITY_PACKAGE_PATH``); a
+mesh that is absent or outside is left out with a warning naming it as written.
+The work is linear in the size of the file, and a URDF above the model budget
+(``mobility.format.MAX_BODIES`` links, ``MAX_ITEMS`` joints) is refused before
+anything is built.
 
 Example
 -------
@@ -32,6 +43,7 @@ Example
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -45,171 +57,284 @@ URDF_TYPES = {"revolute": "revolute", "continuous": "revolute", "prismatic": "pr
               "fixed": "fixed", "floating": "floating", "planar": "planar"}
 
 
-def _parse(path: Path):
-    import yourdfpy
+class _Mimic:
+    __slots__ = ("joint", "multiplier", "offset", "place")
+
+    def __init__(self, joint, multiplier, offset, place):
+        self.joint, self.multiplier, self.offset, self.place = joint, multiplier, offset, place
+
+
+class _Joint:
+    __slots__ = ("name", "type", "parent", "child", "origin", "axis", "mimic", "place")
+
+
+def _at(el) -> str:
+    return f" (line {el.sourceline})" if getattr(el, "sourceline", None) else ""
+
+
+class _Reader:
+    """The checks of one URDF, each naming its element."""
+
+    def __init__(self, file: str):
+        self.file = file
+
+    def fail(self, place, expected, found):
+        raise InputError(self.file, place, expected, found)
+
+    def numbers(self, el, attr, n, place, default=None, positive=False):
+        from mobility.literals import MAGNITUDE_LIMIT
+        text = el.get(attr)
+        where = f"{place} {attr}{_at(el)}"
+        if text is None:
+            if default is None:
+                self.fail(where, f"the attribute {attr}", "nothing")
+            return default
+        toks = text.replace(",", " ").split()
+        what = (f"{'one' if n == 1 else n} {'positive ' if positive else ''}number{'s' if n > 1 else ''} "
+                f"of magnitude at most {MAGNITUDE_LIMIT:g}")
+        shown = repr(text) if len(text) <= 80 else repr(text[:77]) + "..."
+        if len(toks) != n:
+            self.fail(where, what, shown)
+        out = []
+        for t in toks:
+            try:
+                x = float(t)
+            except ValueError:
+                self.fail(where, what, shown)
+            if not math.isfinite(x) or abs(x) > MAGNITUDE_LIMIT or (positive and not x > 0):
+                self.fail(where, what, shown)
+            out.append(x)
+        return out
+
+    def origin(self, el, place) -> np.ndarray:
+        o = el.find("origin")
+        if o is None:
+            return np.eye(4)
+        xyz = self.numbers(o, "xyz", 3, f"{place} origin", default=[0.0, 0.0, 0.0])
+        r, p, y = self.numbers(o, "rpy", 3, f"{place} origin", default=[0.0, 0.0, 0.0])
+        cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+        T = np.eye(4)
+        T[:3, :3] = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]]
+        T[:3, 3] = xyz
+        return T
+
+    def name(self, el, what) -> str:
+        n = el.get("name")
+        if n is None or not n.strip():
+            self.fail(f"<{what}>{_at(el)}", f"a {what} with a name attribute", "no name")
+        return n
+
+
+def _parse(data: bytes, file: str):
+    """The <robot> element of the URDF's bytes."""
     from lxml import etree
-    file = str(path)
+    parser = etree.XMLParser(remove_comments=True, resolve_entities=False, no_network=True,
+                             load_dtd=False, huge_tree=False)
     try:
-        tree = etree.parse(str(path), parser=etree.XMLParser(remove_comments=True))
-    except OSError as exc:
-        raise InputError(file, "", "a readable URDF file", str(exc)) from None
+        root = etree.fromstring(data, parser=parser)
     except etree.XMLSyntaxError as exc:
         raise InputError(file, f"line {exc.lineno}" if exc.lineno else "", "well-formed XML",
                          str(exc.msg)) from None
-    root = tree.getroot()
-    tag = str(root.tag)  # a parsed document's tags are str (the stubs also allow bytes)
+    except ValueError as exc:  # e.g. an encoding lxml refuses
+        raise InputError(file, "", "well-formed XML", str(exc)) from None
+    tag = root.tag if isinstance(root.tag, str) else repr(root.tag)
     if tag != "robot":
         raise InputError(file, f"<{tag}>", "a URDF <robot> root element", f"<{tag}>")
-    for el in root.iter("joint"):
-        if el.getparent() is not root:
-            continue  # <joint> inside <transmission> is a reference, not a joint
-        name = el.get("name")
-        t = el.get("type")
-        if t not in URDF_TYPES:
-            raise InputError(file, f"joint {name!r} type", "one of " + ", ".join(URDF_TYPES), repr(t))
-        for tag in ("parent", "child"):
-            sub = el.find(tag)
-            if sub is None or not sub.get("link"):
-                raise InputError(file, f"joint {name!r} {tag}", f"a <{tag} link=...> element", "nothing")
-    try:
-        robot = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False,
-                                   build_collision_scene_graph=False, load_collision_meshes=False)
-    except Exception as exc:  # yourdfpy raises plain exceptions on bad values
-        raise InputError(file, "", "a URDF yourdfpy can parse", f"{type(exc).__name__}: {exc}") from None
-    return robot.robot
+    return root
 
 
 def _number(value, file, place):
-    from mobility.literals import NumberError, parse_number
+    from mobility.literals import NumberError, check_magnitude, parse_number
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise InputError(file, place, "a finite number", repr(value)[:80])
     try:
-        return parse_number(value).value
+        return check_magnitude(parse_number(value).value)
     except NumberError as exc:
-        raise InputError(file, place, "a finite number", str(exc)) from None
+        raise InputError(file, place, "a finite number of magnitude at most 1e+100", str(exc)) from None
 
 
-def _mesh_path(filename: str, base: Path):
-    """Resolve ``package://pkg/rest`` (search the file's folder and its
-    ancestors for ``pkg``) or a relative path; None when absent."""
-    if filename.startswith("package://"):
-        pkg, _, rest = filename[len("package://"):].partition("/")
-        for anc in [base, *base.parents]:
-            for cand in (anc / pkg / rest, anc / rest):
-                if cand.is_file():
-                    return cand.resolve()
-        return None
-    if filename.startswith("file://"):
-        filename = filename[len("file://"):]
-    p = Path(filename)
-    p = p if p.is_absolute() else base / p
-    return p.resolve() if p.is_file() else None
-
-
-def _shape(link, base: Path, file: str):
+def _shape(r: _Reader, link_el, lname: str, base: Path):
     """(shape mapping, pose on the link) of a link's first collision geometry."""
-    for col in link.collisions or ():
-        g = col.geometry
-        origin = col.origin if col.origin is not None else np.eye(4)
-        if g is None:
+    from mobility.importers import warn
+    from mobility.importers.files import MissingFile, OutsideModel, check_regular, resolve_inside
+    for col in link_el.findall("collision"):
+        place = f"link {lname!r} collision"
+        geo = col.find("geometry")
+        kids = [] if geo is None else [k for k in geo if isinstance(k.tag, str)]
+        if not kids:
+            r.fail(f"{place}{_at(col)}", "a <geometry> with a box, sphere, cylinder or mesh", "none")
+        g = kids[0]
+        origin = r.origin(col, place)
+        if g.tag == "box":
+            return {"box": r.numbers(g, "size", 3, f"{place} box", positive=True)}, origin
+        if g.tag == "sphere":
+            return {"sphere": r.numbers(g, "radius", 1, f"{place} sphere", positive=True)[0]}, origin
+        if g.tag == "cylinder":
+            rad = r.numbers(g, "radius", 1, f"{place} cylinder", positive=True)[0]
+            length = r.numbers(g, "length", 1, f"{place} cylinder", positive=True)[0]
+            return {"cylinder": {"radius": rad, "length": length}}, origin
+        if g.tag != "mesh":
+            r.fail(f"{place} geometry{_at(g)}", "a box, sphere, cylinder or mesh", f"<{g.tag}>")
+        filename = g.get("filename")
+        mplace = f"{place} mesh filename{_at(g)}"
+        if filename is None or not filename.strip():
+            r.fail(mplace, "the mesh file's name", "nothing")
+        scale = None
+        if g.get("scale") is not None:
+            toks = g.get("scale").replace(",", " ").split()
+            scale = r.numbers(g, "scale", 1 if len(toks) == 1 else 3, f"{place} mesh")  # (mirrors: -1)
+        try:
+            p = resolve_inside(filename, model_dir=base, what="a mesh file", file=r.file, place=mplace)
+            from mobility.geometry.shapes import MESH_MAX_BYTES
+            check_regular(p, written=filename, what="a mesh file", file=r.file, place=mplace,
+                          max_bytes=MESH_MAX_BYTES)
+        except (MissingFile, OutsideModel) as exc:
+            why = "not found" if isinstance(exc, MissingFile) else "outside the model's folder"
+            warn(f"{r.file}: link {lname!r} collision mesh {filename!r} {why}; left out "
+                 "(kinematics does not need it)")
             continue
-        if g.box is not None:
-            return {"box": [float(x) for x in g.box.size]}, origin
-        if g.sphere is not None:
-            return {"sphere": float(g.sphere.radius)}, origin
-        if g.cylinder is not None:
-            return {"cylinder": {"radius": float(g.cylinder.radius), "length": float(g.cylinder.length)}}, origin
-        if g.mesh is not None:
-            p = _mesh_path(g.mesh.filename, base)
-            if p is None:
-                from mobility.importers import warn
-                warn(f"{file}: link {link.name!r} collision mesh {g.mesh.filename!r} not found; "
-                     "left out (kinematics does not need it)")
-                continue
-            if g.mesh.scale is not None and not np.allclose(np.asarray(g.mesh.scale, dtype=float), 1.0):
-                from mobility.importers import warn
-                warn(f"{file}: link {link.name!r} mesh scale {list(g.mesh.scale)} ignored")
-            return {"mesh": str(p)}, origin
+        if scale is not None and not np.allclose(scale, 1.0):
+            warn(f"{r.file}: link {lname!r} mesh scale {list(scale)} ignored")
+        return {"mesh": str(Path(p).resolve())}, origin
     return None
 
 
 def urdf_tree(path, q: dict | None = None, ground: str | None = None,
-              floating_base: bool = False) -> Tree:
+              floating_base: bool = False, data: bytes | None = None) -> Tree:
     """The joint-coordinate tree of a URDF at joint values ``q`` (default 0).
 
     The root link is the ground (named ``ground`` if given), unless
     ``floating_base``: then the ground is a new body ``world`` and the root
-    link a free body (6 freedoms more)."""
+    link a free body (6 freedoms more). ``data``: the file's bytes when
+    already read (else read here, within the file budget)."""
+    from mobility import format as fmt
     path = Path(path)
     base = path.resolve().parent
     file = str(path)
-    robot = _parse(path)
-    q = dict(q or {})
-    children = {j.child for j in robot.joints}
-    roots = [ln.name for ln in robot.links if ln.name not in children]
+    if data is None:
+        from mobility.importers.files import read_regular
+        data = read_regular(path, what="a URDF file", file=file)
+    root = _parse(data, file)
+    r = _Reader(file)
+    link_els = root.findall("link")
+    joint_els = root.findall("joint")  # direct children only (<transmission> joints are references)
+    if len(link_els) > fmt.MAX_BODIES or len(joint_els) > fmt.MAX_ITEMS:
+        what, n, limit = (("links", len(link_els), fmt.MAX_BODIES) if len(link_els) > fmt.MAX_BODIES
+                          else ("joints", len(joint_els), fmt.MAX_ITEMS))
+        r.fail("<robot>", f"at most {limit:,} {what} (the model budget of docs/format.md)", f"{n:,}")
+    links: dict = {}
+    for el in link_els:
+        n = r.name(el, "link")
+        if n in links:
+            r.fail(f"link {n!r}{_at(el)}", "a link name not used before",
+                   f"{n!r}, also at line {links[n].sourceline}")
+        links[n] = el
+    joints: dict[str, _Joint] = {}
+    children: dict[str, str] = {}
+    for el in joint_els:
+        name = r.name(el, "joint")
+        place = f"joint {name!r}"
+        if name in joints:
+            r.fail(f"{place}{_at(el)}", "a joint name not used before", f"{name!r}, also at {joints[name].place}")
+        j = _Joint()
+        j.name, j.place = name, f"{place}{_at(el)}"
+        t = el.get("type")
+        if t not in URDF_TYPES:
+            r.fail(f"{place} type", "one of " + ", ".join(URDF_TYPES), repr(t))
+        j.type = t
+        for tag in ("parent", "child"):
+            sub = el.find(tag)
+            if sub is None or not sub.get("link"):
+                r.fail(f"{place} {tag}", f"a <{tag} link=...> element", "nothing")
+            if sub.get("link") not in links:
+                r.fail(f"{place} {tag}{_at(sub)}", "the name of a <link> of the robot", repr(sub.get("link")))
+            setattr(j, tag, sub.get("link"))
+        if j.child in children:
+            r.fail(f"{place} child", "one parent joint per link (a tree)",
+                   f"{j.child!r}, also the child of {children[j.child]!r}")
+        children[j.child] = name
+        j.origin = r.origin(el, place)
+        ax = el.find("axis")
+        j.axis = (1.0, 0.0, 0.0) if ax is None else tuple(r.numbers(ax, "xyz", 3, f"{place} axis",
+                                                                    default=[1.0, 0.0, 0.0]))
+        if URDF_TYPES[t] in ("revolute", "prismatic", "planar") and not any(j.axis):
+            r.fail(f"{place} axis xyz{_at(ax)}", "a nonzero axis", repr(list(j.axis)))
+        m = el.find("mimic")
+        j.mimic = None
+        if m is not None:
+            lead = m.get("joint")
+            if not lead:
+                r.fail(f"{place} mimic{_at(m)}", "the attribute joint (the leader's name)", "nothing")
+            k = r.numbers(m, "multiplier", 1, f"{place} mimic", default=[1.0])[0]
+            c = r.numbers(m, "offset", 1, f"{place} mimic", default=[0.0])[0]
+            j.mimic = _Mimic(lead, k, c, f"{place} mimic")
+        joints[name] = j
+    roots = [n for n in links if n not in children]
     if len(roots) != 1:
-        raise InputError(file, "links", "one root link (a tree)", f"roots {roots}")
-    if floating_base:
-        tree = Tree(file=file, ground=ground or "world", name=robot.name or path.stem)
-        if tree.ground in {ln.name for ln in robot.links}:
-            raise InputError(file, "robot.ground", "a ground name that is not a link of the URDF", repr(tree.ground))
-        tree.add_joint(TreeJoint("floating_base", "floating", tree.ground, roots[0], np.eye(4)))
-    else:
-        tree = Tree(file=file, ground=ground or roots[0], name=robot.name or path.stem)
-    by_name = {j.name: j for j in robot.joints}
+        r.fail("links", "one root link (a tree)", f"roots {roots[:20]}" + (" …" if len(roots) > 20 else ""))
+    movable = ("revolute", "prismatic")
+    q = dict(q or {})
     for name in q:
-        if name not in by_name or URDF_TYPES[by_name[name].type] not in ("revolute", "prismatic"):
-            movable = [j.name for j in robot.joints if URDF_TYPES[j.type] in ("revolute", "prismatic")]
-            raise InputError(file if name not in by_name else file, f"q.{name}",
-                             "the name of a revolute, continuous or prismatic joint: " + ", ".join(movable)[:300],
-                             repr(name))
-        if by_name[name].mimic is not None:
-            raise InputError(file, f"q.{name}", "a joint without <mimic> (its value follows its leader)",
-                             f"joint {name!r} mimics {by_name[name].mimic.joint!r}")
+        jq = joints.get(name)
+        if jq is None or URDF_TYPES[jq.type] not in movable:
+            names = [jj.name for jj in joints.values() if URDF_TYPES[jj.type] in movable]
+            r.fail(f"q.{name}", "the name of a revolute, continuous or prismatic joint: "
+                   + ", ".join(names)[:300], repr(name))
+        if jq.mimic is not None:
+            r.fail(f"q.{name}", "a joint without <mimic> (its value follows its leader)",
+                   f"joint {name!r} mimics {jq.mimic.joint!r}")
     values = {n: _number(v, file, f"q.{n}") for n, v in q.items()}
-    # mimic: validate, then resolve values in dependency order
-    mimics = {}
-    for j in robot.joints:
+    # mimic: validate, then resolve values in dependency order (iteratively: chains of any length)
+    mimics: dict[str, _Mimic] = {}
+    for j in joints.values():
         if j.mimic is None:
             continue
         lead = j.mimic.joint
-        if lead not in by_name:
-            raise InputError(file, f"joint {j.name!r} mimic", "the name of a joint of the model", repr(lead))
-        for n, jj in ((j.name, j), (lead, by_name[lead])):
-            if URDF_TYPES[jj.type] not in ("revolute", "prismatic"):
-                raise InputError(file, f"joint {j.name!r} mimic",
-                                 "a revolute, continuous or prismatic joint mimicking another",
-                                 f"joint {n!r} of type {jj.type}")
+        if lead not in joints:
+            r.fail(f"joint {j.name!r} mimic", "the name of a joint of the model", repr(lead))
+        for n, jj in ((j.name, j), (lead, joints[lead])):
+            if URDF_TYPES[jj.type] not in movable:
+                r.fail(f"joint {j.name!r} mimic", "a revolute, continuous or prismatic joint mimicking another",
+                       f"joint {n!r} of type {jj.type}")
         mimics[j.name] = j.mimic
+    resolved: dict[str, float] = {}
+    from mobility.literals import MAGNITUDE_LIMIT
     for start in mimics:
-        seen, n = [start], mimics[start].joint
-        while n in mimics:
-            if n in seen:
-                raise InputError(file, f"joint {start!r} mimic", "mimic joints without a cycle",
-                                 " → ".join(seen + [n]))
-            seen.append(n)
+        path_, on_path, n = [], set(), start
+        while n in mimics and n not in resolved:
+            if n in on_path:
+                cyc = path_[path_.index(n):] + [n]
+                r.fail(f"joint {start!r} mimic", "mimic joints without a cycle",
+                       " → ".join(cyc[:10]) + (" → …" if len(cyc) > 10 else ""))
+            on_path.add(n)
+            path_.append(n)
             n = mimics[n].joint
-
-    def value(n):
-        if n in mimics:
-            m = mimics[n]
-            k = 1.0 if m.multiplier is None else float(m.multiplier)
-            c = 0.0 if m.offset is None else float(m.offset)
-            return k * value(m.joint) + c
-        return values.get(n, 0.0)
-
-    for j in robot.joints:
+        v = resolved[n] if n in resolved else values.get(n, 0.0)
+        for f in reversed(path_):
+            m = mimics[f]
+            v = m.multiplier * v + m.offset
+            if not math.isfinite(v) or abs(v) > MAGNITUDE_LIMIT:
+                r.fail(m.place, f"a joint value (multiplier × the leader's + offset) of magnitude at most "
+                       f"{MAGNITUDE_LIMIT:g}", f"{v:g}")
+            resolved[f] = v
+    if floating_base:
+        tree = Tree(file=file, ground=ground or "world", name=root.get("name") or path.stem)
+        if tree.ground in links:
+            r.fail("robot.ground", "a ground name that is not a link of the URDF", repr(tree.ground))
+        tree.add_joint(TreeJoint("floating_base", "floating", tree.ground, roots[0], np.eye(4)))
+    else:
+        tree = Tree(file=file, ground=ground or roots[0], name=root.get("name") or path.stem)
+    for j in joints.values():
         t = URDF_TYPES[j.type]
-        origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
-        axis = (1.0, 0.0, 0.0) if j.axis is None else tuple(float(x) for x in j.axis)
-        if t in ("revolute", "prismatic", "planar") and np.linalg.norm(axis) < 1e-12:
-            raise InputError(file, f"joint {j.name!r} axis", "a nonzero axis", repr(list(axis)))
-        qv = (value(j.name),) if t in ("revolute", "prismatic") else ()
-        tree.add_joint(TreeJoint(j.name, t, j.parent, j.child, origin, axis, qv, place=f"joint {j.name!r}"))
-    for ln in robot.links:
-        tree.add_body(ln.name)  # (ground is not added)
-        s = _shape(ln, base, file)
+        qv = (resolved.get(j.name, values.get(j.name, 0.0)),) if t in movable else ()
+        tree.add_joint(TreeJoint(j.name, t, j.parent, j.child, j.origin, j.axis, qv, place=f"joint {j.name!r}"))
+    for lname, el in links.items():
+        tree.add_body(lname)  # (ground is not added)
+        s = _shape(r, el, lname, base)
         if s is not None:
-            tree.shapes[ln.name] = s
+            tree.shapes[lname] = s
     for n, m in mimics.items():
-        k = 1.0 if m.multiplier is None else float(m.multiplier)
-        tree.couplings.append(Coupling(f"{n} mimics {m.joint}", n, m.joint, k, f"joint {n!r} mimic"))
+        tree.couplings.append(Coupling(f"{n} mimics {m.joint}", n, m.joint, m.multiplier, f"joint {n!r} mimic"))
     return tree
