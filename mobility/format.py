@@ -140,6 +140,7 @@ def _check_expansion(root) -> None:
         return
     counts: dict[int, int] = {}
     active: set[int] = set()
+    shared = False  # an alias met: a node counted more than once
     stack = [(root, False)]
     while stack:
         node, done = stack.pop()
@@ -151,20 +152,25 @@ def _check_expansion(root) -> None:
             children = [c for kv in node.value for c in kv]
         if not done:
             if key in counts:
+                shared = True
                 continue
             if key in active:
                 raise yaml.composer.ComposerError(None, None, "a recursive alias (a node inside itself)",
                                                   node.start_mark)
             active.add(key)
             stack.append((node, True))
+            shared = shared or any(id(c) in counts for c in children)
             stack.extend((c, False) for c in children if id(c) not in counts)
             continue
         n = 1 + sum(counts[id(c)] for c in children)
         active.discard(key)
         if n > MAX_NODES:
+            shared = shared or any(id(c) in counts and counts[id(c)] > 1 and
+                                   sum(1 for d in children if d is c) > 1 for c in children)
             raise yaml.composer.ComposerError(
-                None, None, f"more than {MAX_NODES:,} values once aliases are expanded "
-                "(an alias bomb?)", node.start_mark)
+                None, None, f"more than {MAX_NODES:,} values" + (
+                    " once aliases are expanded (an alias bomb?)" if shared else
+                    " in the document (the document budget of docs/format.md)"), node.start_mark)
         counts[key] = n
 
 

@@ -142,8 +142,14 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
     fb = robot.get("floating_base", False)
     if not isinstance(fb, bool):
         raise InputError(file, "robot.floating_base", "true or false", repr(fb))
-    out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
-                         floating_base=fb, data=data)
+    try:
+        out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
+                             floating_base=fb, data=data)
+    except InputError as exc:  # a value of robot.q is the YAML's, not the model's
+        name = exc.place[2:] if exc.place.startswith("q.") else None
+        if name is not None and name in (rq or {}) and name not in (q or {}):
+            raise InputError(file, f"robot.{exc.place}", exc.expected, exc.found) from None
+        raise
     names = {b if isinstance(b, str) else b.get("name") for b in out["bodies"]}
     for k, v in doc.items():
         if k == "robot":

@@ -65,7 +65,14 @@ class _Mimic:
 
 
 class _Joint:
-    __slots__ = ("name", "type", "parent", "child", "origin", "axis", "mimic", "place")
+    """A URDF <joint> as read (names checked, numbers parsed)."""
+
+    def __init__(self, name: str, place: str):
+        self.name, self.place = name, place
+        self.type = self.parent = self.child = ""
+        self.origin: np.ndarray = np.eye(4)
+        self.axis: tuple = (1.0, 0.0, 0.0)
+        self.mimic: _Mimic | None = None
 
 
 def _at(el) -> str:
@@ -221,9 +228,9 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
     link_els = root.findall("link")
     joint_els = root.findall("joint")  # direct children only (<transmission> joints are references)
     if len(link_els) > fmt.MAX_BODIES or len(joint_els) > fmt.MAX_ITEMS:
-        what, n, limit = (("links", len(link_els), fmt.MAX_BODIES) if len(link_els) > fmt.MAX_BODIES
-                          else ("joints", len(joint_els), fmt.MAX_ITEMS))
-        r.fail("<robot>", f"at most {limit:,} {what} (the model budget of docs/format.md)", f"{n:,}")
+        what, count, limit = (("links", len(link_els), fmt.MAX_BODIES) if len(link_els) > fmt.MAX_BODIES
+                              else ("joints", len(joint_els), fmt.MAX_ITEMS))
+        r.fail("<robot>", f"at most {limit:,} {what} (the model budget of docs/format.md)", f"{count:,}")
     links: dict = {}
     for el in link_els:
         n = r.name(el, "link")
@@ -238,8 +245,7 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
         place = f"joint {name!r}"
         if name in joints:
             r.fail(f"{place}{_at(el)}", "a joint name not used before", f"{name!r}, also at {joints[name].place}")
-        j = _Joint()
-        j.name, j.place = name, f"{place}{_at(el)}"
+        j = _Joint(name, f"{place}{_at(el)}")
         t = el.get("type")
         if t not in URDF_TYPES:
             r.fail(f"{place} type", "one of " + ", ".join(URDF_TYPES), repr(t))
@@ -302,16 +308,18 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
     resolved: dict[str, float] = {}
     from mobility.literals import MAGNITUDE_LIMIT
     for start in mimics:
-        path_, on_path, n = [], set(), start
-        while n in mimics and n not in resolved:
-            if n in on_path:
-                cyc = path_[path_.index(n):] + [n]
+        path_: list[str] = []
+        on_path: set[str] = set()
+        cur: str = start
+        while cur in mimics and cur not in resolved:
+            if cur in on_path:
+                cyc = path_[path_.index(cur):] + [cur]
                 r.fail(f"joint {start!r} mimic", "mimic joints without a cycle",
                        " → ".join(cyc[:10]) + (" → …" if len(cyc) > 10 else ""))
-            on_path.add(n)
-            path_.append(n)
-            n = mimics[n].joint
-        v = resolved[n] if n in resolved else values.get(n, 0.0)
+            on_path.add(cur)
+            path_.append(cur)
+            cur = mimics[cur].joint
+        v = resolved[cur] if cur in resolved else values.get(cur, 0.0)
         for f in reversed(path_):
             m = mimics[f]
             v = m.multiplier * v + m.offset
@@ -335,6 +343,7 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
         s = _shape(r, el, lname, base)
         if s is not None:
             tree.shapes[lname] = s
-    for n, m in mimics.items():
-        tree.couplings.append(Coupling(f"{n} mimics {m.joint}", n, m.joint, m.multiplier, f"joint {n!r} mimic"))
+    for fname, m in mimics.items():
+        tree.couplings.append(Coupling(f"{fname} mimics {m.joint}", fname, m.joint, m.multiplier,
+                                       f"joint {fname!r} mimic"))
     return tree
