@@ -165,8 +165,6 @@ def _check_expansion(root) -> None:
         n = 1 + sum(counts[id(c)] for c in children)
         active.discard(key)
         if n > MAX_NODES:
-            shared = shared or any(id(c) in counts and counts[id(c)] > 1 and
-                                   sum(1 for d in children if d is c) > 1 for c in children)
             raise yaml.composer.ComposerError(
                 None, None, f"more than {MAX_NODES:,} values" + (
                     " once aliases are expanded (an alias bomb?)" if shared else
@@ -302,7 +300,35 @@ def load_model(path, q=None, keyframe=None, max_bytes: int | None = None) -> Mod
         Unreadable file or any breach of FORMAT.md.
     """
     p = Path(path)
-    return _Validator(str(path), p.parent).model(world_document(p, q, keyframe, max_bytes))
+    doc, imported = _world_document(p, q, keyframe, max_bytes)
+    try:
+        return _Validator(str(path), p.parent).model(doc)
+    except InputError as exc:
+        if not imported:
+            raise
+        raise _imported_place(exc, doc, urdf=p.suffix.lower() == ".urdf") from None
+
+
+def _imported_place(exc: InputError, doc: dict, urdf: bool) -> InputError:
+    """A refusal of an imported model's world document (a URDF, MJCF, DH
+    chains, a ``robot:`` include) names the element by its name in the
+    user's file (``joint 'j3' point[0]``, ``link 'palm' shape``), not by its
+    index in the generated document (``joints[0].point[0]``)."""
+    import re
+    m = re.match(r"(bodies|joints|contacts)\[(\d+)\](.*)$", exc.place or "")
+    if not m:
+        return exc
+    key, i, rest = m.group(1), int(m.group(2)), m.group(3)
+    items = doc.get(key)
+    if not isinstance(items, list) or i >= len(items):
+        return exc
+    item = items[i]
+    name = item if isinstance(item, str) else item.get("name") if isinstance(item, dict) else None
+    if not isinstance(name, str):
+        return exc
+    kind = {"bodies": "link" if urdf else "body", "joints": "joint", "contacts": "contact"}[key]
+    rest = rest[1:] if rest.startswith(".") else rest
+    return InputError(exc.file, f"{kind} {name!r}" + (f" {rest}" if rest else ""), exc.expected, exc.found)
 
 
 def world_document(path, q=None, keyframe=None, max_bytes: int | None = None) -> dict:
@@ -311,8 +337,13 @@ def world_document(path, q=None, keyframe=None, max_bytes: int | None = None) ->
     (:data:`mobility.importers.MODEL_SUFFIXES`: URDF, MJCF) through :mod:`mobility.importers`,
     YAML/JSON as read (``chains:``/``robot:`` expanded). Every file passes the same
     regular-file and size checks (:func:`read_text`)."""
+    return _world_document(Path(path), q, keyframe, max_bytes)[0]
+
+
+def _world_document(p: Path, q=None, keyframe=None, max_bytes: int | None = None) -> tuple[dict, bool]:
+    """(:func:`world_document`, whether an importer made it)."""
     from mobility.importers import MODEL_SUFFIXES
-    p = Path(path)
+    path = p
     if p.suffix.lower() in MODEL_SUFFIXES:
         from mobility.importers import MODEL_SUFFIXES as kinds
         from mobility.importers import model_document
@@ -320,10 +351,19 @@ def world_document(path, q=None, keyframe=None, max_bytes: int | None = None) ->
         limit = MAX_BYTES if max_bytes is None else max_bytes
         if kinds[p.suffix.lower()] == "urdf":  # read once, here, within the budget
             return model_document(p, q, keyframe, data=read_regular(p, what="a URDF file", file=str(path),
-                                                                    max_bytes=limit))
+                                                                    max_bytes=limit),
+                                  budget=_budget(max_bytes)), True
         read_text(p, str(path), max_bytes=max_bytes)
-        return model_document(p, q, keyframe)
-    return _document_of_text(read_text(p, str(path), max_bytes=max_bytes), str(path), p.parent, q, keyframe)
+        return model_document(p, q, keyframe), True
+    raw = read_document(read_text(p, str(path), max_bytes=max_bytes), str(path))
+    imported = isinstance(raw, dict) and ("chains" in raw or "robot" in raw)
+    return _expanded(raw, str(path), p.parent, q, keyframe, _budget(max_bytes)), imported
+
+
+def _budget(max_bytes: int | None = None):
+    """The importers' budget at the current limits (``--max-bytes`` sets ``MAX_BYTES``)."""
+    from mobility.importers.files import Budget
+    return Budget(MAX_BYTES if max_bytes is None else max_bytes, MAX_BODIES, MAX_ITEMS)
 
 
 def document_model(doc: dict, file: str, base_dir=None) -> Model:
@@ -334,10 +374,13 @@ def document_model(doc: dict, file: str, base_dir=None) -> Model:
 
 
 def _document_of_text(text: str, file: str, base_dir: Path, q=None, keyframe=None):
-    doc = read_document(text, file)
+    return _expanded(read_document(text, file), file, base_dir, q, keyframe)
+
+
+def _expanded(doc, file: str, base_dir: Path, q=None, keyframe=None, budget=None):
     if isinstance(doc, dict) and ("chains" in doc or "robot" in doc):  # joint coordinates
         from mobility.importers import expand_document
-        return expand_document(doc, file, base_dir, q=q, keyframe=keyframe)
+        return expand_document(doc, file, base_dir, q=q, keyframe=keyframe, budget=budget or _budget())
     if q or keyframe:
         raise InputError("<command line>", "--q" if q else "--keyframe",
                          "joint values only for model files (URDF, MJCF, DH chains, robot:)",

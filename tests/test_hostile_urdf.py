@@ -307,3 +307,14 @@ def test_published_style_urdf_still_loads(tmp_path):
             + revolute("k", "b", "c", extra='<mimic joint="j" multiplier="-1"/>') + "</robot>")
     m = load_model(write(tmp_path, "ok.urdf", text))
     assert [j.name for j in m.joints] == ["j", "k"] and m.extra["couplings"][0].ratio == -1.0
+
+
+def test_world_document_refusals_name_the_urdf_element(tmp_path, capsys):
+    text = (HEAD + '<link name="c"/>' + revolute(extra='<origin xyz="1e100 0 0"/>')
+            + revolute("k", "b", "c", extra='<origin xyz="1e100 0 0"/>') + "</robot>")
+    err = refused(capsys, write(tmp_path, "far.urdf", text), where="joint 'k' point")
+    assert "joints[" not in err
+    text = ('<robot name="r"><link name="a"/><link name="b"><collision><geometry><box size="1e-9 1 1"/>'
+            '</geometry></collision></link>' + revolute() + '</robot>')
+    err = refused(capsys, write(tmp_path, "tiny.urdf", text), where="link 'b' shape")
+    assert "bodies[" not in err

@@ -47,10 +47,10 @@ def parse_q_options(items) -> dict:
 
 
 def model_document(path: Path, q=None, keyframe=None, ground=None, floating_base=False,
-                   data: bytes | None = None) -> dict:
+                   data: bytes | None = None, budget=None) -> dict:
     """The world document of a model file (URDF, MJCF); ``data``: the URDF's
     bytes when already read within the file budget
-    (:mod:`mobility.importers.files`)."""
+    (:mod:`mobility.importers.files`); ``budget``: a :class:`~.files.Budget`."""
     kind = MODEL_SUFFIXES.get(path.suffix.lower())
     if kind == "urdf":
         if keyframe:
@@ -58,7 +58,7 @@ def model_document(path: Path, q=None, keyframe=None, ground=None, floating_base
         from mobility.importers.tree import world_document
         from mobility.importers.urdf import urdf_tree
         return world_document(urdf_tree(path, q or {}, ground=ground, floating_base=floating_base,
-                                        data=data))
+                                        data=data, budget=budget))
     if ground is not None or floating_base:
         raise InputError("<robot>", "robot.ground" if ground is not None else "robot.floating_base",
                          "ground/floating_base only for URDF (an MJCF's world body is its ground; "
@@ -83,7 +83,7 @@ def _set_q(tree, values: dict, file: str):
             raise InputError(file, f"q.{name}", "a finite number", str(exc)) from None
 
 
-def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> dict:
+def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None, budget=None) -> dict:
     """A YAML in joint coordinates (``chains:`` or ``robot:``) → world document.
 
     ``robot: {file: hand.urdf, q: {name: value}, keyframe: K}`` includes a
@@ -97,7 +97,7 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
             raise InputError(file, "robot", "either 'chains' or 'robot', not both", "both")
         from mobility.importers.dh import dh_tree
         from mobility.importers.tree import world_document
-        tree = dh_tree(doc, file)
+        tree = dh_tree(doc, file, budget)
         if q:
             _set_q(tree, q, file)
         out = world_document(tree)
@@ -118,17 +118,18 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
         raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file", repr(written)[:80])
     # the include stays inside the YAML's folder and within the file budget; it is
     # read once here (a URDF) or checked before MuJoCo opens it (an MJCF)
-    from mobility.importers.files import check_regular, read_limited, resolve_inside
+    from mobility.importers.files import Budget, check_regular, read_limited, resolve_inside
+    budget = budget or Budget()
     kind = MODEL_SUFFIXES[Path(written).suffix.lower()]
     data = None
     if kind == "urdf":
-        data = read_limited(written, model_dir=base_dir, what="a URDF file", file=file, place="robot.file")
+        data = read_limited(written, model_dir=base_dir, what="a URDF file", file=file, place="robot.file",
+                            max_bytes=budget.max_bytes)
         sub = base_dir / written
     else:
         sub = resolve_inside(written, model_dir=base_dir, what="an MJCF file", file=file, place="robot.file")
-        from mobility import format as fmt
         check_regular(sub, written=written, what="an MJCF file", file=file, place="robot.file",
-                      max_bytes=fmt.MAX_BYTES)
+                      max_bytes=budget.max_bytes)
     rq = robot.get("q")
     if rq is not None and not isinstance(rq, dict):
         raise InputError(file, "robot.q", "a mapping {joint name: value}", repr(rq)[:80])
@@ -144,7 +145,7 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None) -> di
         raise InputError(file, "robot.floating_base", "true or false", repr(fb))
     try:
         out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
-                             floating_base=fb, data=data)
+                             floating_base=fb, data=data, budget=budget)
     except InputError as exc:  # a value of robot.q is the YAML's, not the model's
         name = exc.place[2:] if exc.place.startswith("q.") else None
         if name is not None and name in (rq or {}) and name not in (q or {}):

@@ -94,8 +94,9 @@ class _Reader:
         return p.as_matrix()
 
 
-def dh_tree(doc: dict, file: str) -> Tree:
-    """The joint-coordinate tree of a ``chains`` document (module docstring)."""
+def dh_tree(doc: dict, file: str, budget=None) -> Tree:
+    """The joint-coordinate tree of a ``chains`` document (module docstring);
+    ``budget``: a :class:`~mobility.importers.files.Budget` (its rows: bodies)."""
     r = _Reader(file)
     r.keys(doc, "", DH_KEYS)
     if "bodies" in doc or "contacts" in doc or "object" in doc:
@@ -110,10 +111,11 @@ def dh_tree(doc: dict, file: str) -> Tree:
     chains = doc.get("chains")
     if not isinstance(chains, list) or not chains:
         r.fail("chains", "a non-empty list of chains", repr(chains)[:80])
-    from mobility import format as fmt
+    from mobility.importers.files import Budget
+    max_bodies = (budget or Budget()).max_bodies
     n_rows = sum(len(ch["rows"]) for ch in chains if isinstance(ch, dict) and isinstance(ch.get("rows"), list))
-    if n_rows > fmt.MAX_BODIES:
-        r.fail("chains", f"at most {fmt.MAX_BODIES:,} DH rows in all (links: the model budget of "
+    if n_rows > max_bodies:
+        r.fail("chains", f"at most {max_bodies:,} DH rows in all (links: the model budget of "
                "docs/format.md)", f"{n_rows:,} rows")
     tools = {}
     dh_frame: dict[str, np.ndarray] = {}  # link -> its DH frame in the link body's frame (where a branch starts)

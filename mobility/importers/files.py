@@ -18,8 +18,8 @@ One boundary for every file a model names (docs/format.md, *Limits*):
   FIFOs, sockets and devices are refused without opening them (and the file is
   opened with ``O_NONBLOCK`` and checked again, so a FIFO swapped in meanwhile
   cannot block the reader).
-- **the size cap**: at most ``max_bytes`` (default ``mobility.format.MAX_BYTES``,
-  the CLI's ``--max-bytes``), from the size before reading and again while
+- **the size cap**: at most ``max_bytes`` (:class:`Budget`; the file reader passes
+  ``mobility.format.MAX_BYTES``, the CLI's ``--max-bytes``), from the size before reading and again while
   reading.
 
 Every refusal is an :class:`~mobility.errors.InputError` naming the user's
@@ -42,15 +42,29 @@ from __future__ import annotations
 
 import os
 import stat
+from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 from mobility.errors import InputError
 
-__all__ = ["read_limited", "resolve_inside", "check_regular", "package_path", "MissingFile",
-           "OutsideModel", "PACKAGE_PATH_ENV"]
+__all__ = ["read_limited", "read_regular", "resolve_inside", "check_regular", "package_path",
+           "MissingFile", "OutsideModel", "Budget", "PACKAGE_PATH_ENV"]
 
 #: Folders searched for ``package://pkg/...`` besides the model's own folder.
 PACKAGE_PATH_ENV = "MOBILITY_PACKAGE_PATH"
+
+
+@dataclass(frozen=True)
+class Budget:
+    """The budget an importer keeps (docs/format.md, *Limits*): the bytes of a
+    file read, and the model's bodies and joints. :mod:`mobility.format` passes
+    its current values (``MAX_BYTES``, set by ``--max-bytes``; ``MAX_BODIES``;
+    ``MAX_ITEMS``); the defaults are the same numbers, for direct library
+    calls (importers never import the file reader)."""
+
+    max_bytes: int = 4 * 2**20
+    max_bodies: int = 10_000
+    max_items: int = 20_000
 
 
 class MissingFile(InputError):
@@ -177,20 +191,15 @@ def check_regular(p, *, written=None, what: str, file: str = "<model>", place: s
     return st
 
 
-def _default_max_bytes() -> int:
-    from mobility import format as fmt  # read at call time: --max-bytes sets it
-    return fmt.MAX_BYTES
-
-
 def read_limited(path, *, model_dir, what: str, max_bytes: int | None = None,
                  allow_outside: bool = False, file: str = "<model>", place: str = "",
                  search=None) -> bytes:
     """The bytes of the file ``path`` (as written in ``file`` at ``place``)
     names, relative to ``model_dir``: :func:`resolve_inside`, then
     :func:`check_regular` with the cap ``max_bytes`` (default
-    ``mobility.format.MAX_BYTES``), then read with ``O_NONBLOCK`` and checked
+    :attr:`Budget.max_bytes`; :mod:`mobility.format` passes ``MAX_BYTES``), then read with ``O_NONBLOCK`` and checked
     again (a regular file, not grown past the cap)."""
-    limit = _default_max_bytes() if max_bytes is None else max_bytes
+    limit = Budget().max_bytes if max_bytes is None else max_bytes
     p = resolve_inside(path, model_dir=model_dir, what=what, file=file, place=place,
                        allow_outside=allow_outside, search=search)
     return read_regular(p, written=path, what=what, file=file, place=place, max_bytes=limit)
@@ -199,9 +208,9 @@ def read_limited(path, *, model_dir, what: str, max_bytes: int | None = None,
 def read_regular(p, *, written=None, what: str, file: str = "<model>", place: str = "",
                  max_bytes: int | None = None) -> bytes:
     """The bytes of a regular file ``p`` of at most ``max_bytes`` (default
-    ``mobility.format.MAX_BYTES``), without the folder rule (the file given on
+    :attr:`Budget.max_bytes`), without the folder rule (the file given on
     the command line)."""
-    limit = _default_max_bytes() if max_bytes is None else max_bytes
+    limit = Budget().max_bytes if max_bytes is None else max_bytes
     shown = _shown(p if written is None else written)
     check_regular(p, written=written, what=what, file=file, place=place, max_bytes=limit)
     try:

@@ -194,9 +194,9 @@ def _shape(r: _Reader, link_el, lname: str, base: Path):
             scale = r.numbers(g, "scale", 1 if len(toks) == 1 else 3, f"{place} mesh")  # (mirrors: -1)
         try:
             p = resolve_inside(filename, model_dir=base, what="a mesh file", file=r.file, place=mplace)
-            from mobility.geometry.shapes import MESH_MAX_BYTES
-            check_regular(p, written=filename, what="a mesh file", file=r.file, place=mplace,
-                          max_bytes=MESH_MAX_BYTES)
+            # a regular file before anything opens it; its size and triangles are
+            # checked by the mesh reader (geometry.shapes.MESH_MAX_BYTES, MESH_MAX_TRIANGLES)
+            check_regular(p, written=filename, what="a mesh file", file=r.file, place=mplace)
         except (MissingFile, OutsideModel) as exc:
             why = "not found" if isinstance(exc, MissingFile) else "outside the model's folder"
             warn(f"{r.file}: link {lname!r} collision mesh {filename!r} {why}; left out "
@@ -209,27 +209,29 @@ def _shape(r: _Reader, link_el, lname: str, base: Path):
 
 
 def urdf_tree(path, q: dict | None = None, ground: str | None = None,
-              floating_base: bool = False, data: bytes | None = None) -> Tree:
+              floating_base: bool = False, data: bytes | None = None, budget=None) -> Tree:
     """The joint-coordinate tree of a URDF at joint values ``q`` (default 0).
 
     The root link is the ground (named ``ground`` if given), unless
     ``floating_base``: then the ground is a new body ``world`` and the root
     link a free body (6 freedoms more). ``data``: the file's bytes when
-    already read (else read here, within the file budget)."""
-    from mobility import format as fmt
+    already read (else read here); ``budget``: a
+    :class:`~mobility.importers.files.Budget` (default its defaults)."""
+    from mobility.importers.files import Budget
+    fmt = budget or Budget()
     path = Path(path)
     base = path.resolve().parent
     file = str(path)
     if data is None:
         from mobility.importers.files import read_regular
-        data = read_regular(path, what="a URDF file", file=file)
+        data = read_regular(path, what="a URDF file", file=file, max_bytes=fmt.max_bytes)
     root = _parse(data, file)
     r = _Reader(file)
     link_els = root.findall("link")
     joint_els = root.findall("joint")  # direct children only (<transmission> joints are references)
-    if len(link_els) > fmt.MAX_BODIES or len(joint_els) > fmt.MAX_ITEMS:
-        what, count, limit = (("links", len(link_els), fmt.MAX_BODIES) if len(link_els) > fmt.MAX_BODIES
-                              else ("joints", len(joint_els), fmt.MAX_ITEMS))
+    if len(link_els) > fmt.max_bodies or len(joint_els) > fmt.max_items:
+        what, count, limit = (("links", len(link_els), fmt.max_bodies) if len(link_els) > fmt.max_bodies
+                              else ("joints", len(joint_els), fmt.max_items))
         r.fail("<robot>", f"at most {limit:,} {what} (the model budget of docs/format.md)", f"{count:,}")
     links: dict = {}
     for el in link_els:
