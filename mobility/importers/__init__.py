@@ -7,7 +7,8 @@ validates like any file. The reader is chosen by suffix in one place,
 :func:`mobility.format.world_document` (which calls :func:`model_document` here for
 model files); ``mobility convert`` writes that document.
 
-- ``.urdf`` → :mod:`.urdf` (yourdfpy, parsing only);
+- ``.urdf`` → :mod:`.urdf` (lxml; every element checked where it is);
+- files a model names (includes, meshes) → :mod:`.files` (inside the model's folder, regular, within the size cap);
 - ``.xml`` / ``.mjcf`` → :mod:`.mjcf` (``mujoco.MjSpec``, ``mj_kinematics``);
 - ``.yaml`` / ``.json`` → FORMAT.md, extended by ``chains:`` (:mod:`.dh`) and
   ``robot:`` (a URDF or MJCF included, with objects and contacts added:
