@@ -354,8 +354,7 @@ def _world_document(p: Path, q=None, keyframe=None, max_bytes: int | None = None
             return model_document(p, q, keyframe, data=read_regular(p, what="a URDF file", file=str(path),
                                                                     max_bytes=limit),
                                   budget=_budget(max_bytes)), True
-        read_text(p, str(path), max_bytes=max_bytes)
-        return model_document(p, q, keyframe), True
+        return model_document(p, q, keyframe, budget=_budget(max_bytes)), True
     raw = read_document(read_text(p, str(path), max_bytes=max_bytes), str(path))
     imported = isinstance(raw, dict) and ("chains" in raw or "robot" in raw)
     return _expanded(raw, str(path), p.parent, q, keyframe, _budget(max_bytes)), imported

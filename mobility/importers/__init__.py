@@ -65,7 +65,7 @@ def model_document(path: Path, q=None, keyframe=None, ground=None, floating_base
                          "ground/floating_base only for URDF (an MJCF's world body is its ground; "
                          "its free joints are free)", str(path))
     from mobility.importers.mjcf import mjcf_document
-    return mjcf_document(path, q or {}, keyframe)
+    return mjcf_document(path, q or {}, keyframe, budget=budget)
 
 
 def _set_q(tree, values: dict, file: str):

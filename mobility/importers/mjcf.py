@@ -41,7 +41,7 @@ from mobility.importers.tree import (Coupling, LoopJoint, Tree, TreeJoint, trans
 
 __all__ = ["mjcf_document", "compile_mjcf", "mujoco_mobility", "mjcf_tree"]
 
-def compile_mjcf(path, keyframe=None, q=None):
+def compile_mjcf(path, keyframe=None, q=None, budget=None):
     """(model, data) compiled from an MJCF file at its configuration, with
     mesh/height-field/texture assets removed; ``mj_kinematics`` done.
 
@@ -51,12 +51,13 @@ def compile_mjcf(path, keyframe=None, q=None):
     the time limit holds; its warnings never reach the terminal raw."""
     import mujoco
 
-    from mobility import format as fmt
     from mobility.importers import mjcf_guard as guard
+    from mobility.importers.files import Budget, read_regular
+    budget = budget or Budget()
     path = Path(path)
     file = str(path)
-    data = guard._read_limited(path, file, model_dir=path.parent, what=file, max_bytes=fmt.MAX_BYTES)
-    text, counts, memory_given = guard.precheck(file, data, path.parent, fmt.MAX_BYTES)
+    data = read_regular(path, written=file, what="an MJCF file", file=file, max_bytes=budget.max_bytes)
+    text, counts, memory_given = guard.precheck(file, data, path.parent, budget)
     try:
         xml = bytes(text.data).decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -392,11 +393,11 @@ def mjcf_tree(model, qpos, file: str) -> Tree:
     return tree
 
 
-def mjcf_document(path, q=None, keyframe=None) -> dict:
+def mjcf_document(path, q=None, keyframe=None, budget=None) -> dict:
     """The world-coordinate document of an MJCF file (module docstring): its
     tree at the configuration, loops checked by :func:`tree.close_loops`."""
     path = Path(path)
-    model, data = compile_mjcf(path, keyframe, q)
+    model, data = compile_mjcf(path, keyframe, q, budget=budget)
     return world_document(mjcf_tree(model, data.qpos, str(path)))
 
 

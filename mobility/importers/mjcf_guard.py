@@ -6,7 +6,7 @@ compiles, in calls that hold the GIL (no time limit interrupts them), and it
 reads ``<include>`` files itself. So the file is read here first, with the
 standard library's expat (no DTD, no entity declarations, no network):
 
-- every ``<include file>`` is read by :func:`_read_limited` (inside the main
+- every ``<include file>`` is read by :func:`mobility.importers.files.read_limited` (inside the main
   file's folder, a regular file, within the size cap) and spliced into one text,
   so MuJoCo compiles exactly the bytes checked here (``MjSpec.from_string``);
   a place in that text maps back to the user's file and line (:class:`Text`);
@@ -32,8 +32,9 @@ from pathlib import Path
 from xml.parsers import expat
 
 from mobility.errors import InputError
+from mobility.importers.files import Budget, read_limited
 
-__all__ = ["MAX_ALLOC", "MAX_ELEMENTS", "MAX_KEYS", "Text", "precheck"]
+__all__ = ["MAX_ALLOC", "MAX_ELEMENTS", "MAX_KEYS", "DEFAULT_MEMORY", "CHILD_DOFS", "Text", "precheck"]
 
 #: Bytes one MJCF attribute may make MuJoCo allocate (``<size memory=…>``,
 #: ``nuserdata``, ``nuser_*`` times their objects, ``nkey`` times the
@@ -94,45 +95,6 @@ class Counts:
     actuators: int = 0
     elements: int = 0
     of: dict = field(default_factory=dict)  # element name -> count (nuser_*)
-
-
-def _read_limited(path: Path, shown: str, *, model_dir: Path, what: str, max_bytes: int) -> bytes:
-    """The bytes of ``path``: inside ``model_dir`` (symbolic links resolved), a regular
-    file, at most ``max_bytes``; refused naming ``shown`` (the path as written).
-
-    Private stand-in for the shared ``mobility.importers.files.read_limited``."""
-    try:
-        real = Path(os.path.realpath(path))
-        root = Path(os.path.realpath(model_dir))
-    except (OSError, ValueError) as exc:
-        raise InputError(what, "", "a readable file", str(exc)) from None
-    if real != root and root not in real.parents:
-        raise InputError(what, "", f"a file inside the model's folder ({model_dir})", repr(shown))
-    try:
-        fd = os.open(real, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
-    except (OSError, ValueError) as exc:
-        raise InputError(what, "", "a readable file", f"{shown!r}: {getattr(exc, 'strerror', None) or exc}") from None
-    try:
-        st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
-            kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file (a device, FIFO or socket)"
-            raise InputError(what, "", "a regular file", f"{shown!r}: {kind}")
-        if st.st_size > max_bytes:
-            raise InputError(what, "", f"at most {max_bytes:,} bytes (raise with --max-bytes)",
-                             f"{shown!r}: {st.st_size:,} bytes")
-        chunks, n = [], 0
-        while n <= max_bytes:
-            b = os.read(fd, min(1 << 20, max_bytes + 1 - n))
-            if not b:
-                break
-            chunks.append(b)
-            n += len(b)
-        if n > max_bytes:
-            raise InputError(what, "", f"at most {max_bytes:,} bytes (raise with --max-bytes)",
-                             f"{shown!r}: a file that grew while read")
-        return b"".join(chunks)
-    finally:
-        os.close(fd)
 
 
 def _int(value: str, file: str, place: str, lo: int = -1) -> int:
@@ -238,8 +200,8 @@ class _Reader:
         if key in self.included:
             raise InputError(shown, f"{place}, <include>", "a file included once", repr(name))
         self.included.add(key)
-        data = _read_limited(path, name, model_dir=self.model_dir, what=f"{shown}: {place}, <include>",
-                             max_bytes=self.max_bytes - self.total)
+        data = read_limited(name, model_dir=self.model_dir, what="an MJCF include", file=shown,
+                            place=f"{place}, <include>", max_bytes=self.max_bytes - self.total)
         self.total += len(data)
         self.read(name, data, ctx, mult, include=True)
 
@@ -347,12 +309,11 @@ class _Reader:
     memory_given: bool
 
 
-def precheck(file: str, data: bytes, model_dir: Path, max_bytes: int) -> tuple[Text, Counts, bool]:
+def precheck(file: str, data: bytes, model_dir: Path, budget: Budget) -> tuple[Text, Counts, bool]:
     """The spliced text of an MJCF file (``data``: its bytes), its counts, and whether it
     sets MuJoCo's arena (``memory``/``njmax``/``nconmax``); refusals name the file as
     written (or the include), the line and the element."""
-    from mobility import format as fmt
-    r = _Reader(file, model_dir, max_bytes, {"bodies": fmt.MAX_BODIES, "joints": fmt.MAX_ITEMS})
+    r = _Reader(file, model_dir, budget.max_bytes, {"bodies": budget.max_bodies, "joints": budget.max_items})
     r.sizes, r.memory_given = [], False
     r.total = len(data)
     r.read(file, data, [], 1, include=False)
