@@ -45,7 +45,8 @@ OUTSIDE = "@OUTSIDE@"
 #: The known-bug shapes (main branch), excluded unless FUZZ_KNOWN_BUGS=1:
 #: - "urdf_mesh_outside": a URDF collision mesh outside the model folder
 #:   (``../``, absolute, ``package://`` found in an ancestor, a symlink) is
-#:   resolved and its absolute path printed (error message / convert output);
+#:   resolved and its absolute path printed (``convert`` output; the error
+#:   message when the mesh does not load);
 #: - "robot_outside": a ``robot:`` include outside the folder (``../``,
 #:   absolute, a symlink) is read and its content (link names) printed;
 #: - "robot_fifo": a ``robot:`` include that is a FIFO hangs (read blocks).
@@ -220,8 +221,8 @@ INSIDE_MESHES = [  # (filename, specials, subprocess_only)
 OUTSIDE_MESHES = [  # known bug "urdf_mesh_outside"
     ("../outside/secret.stl", (), False),
     (f"{OUTSIDE}/secret.obj", (), False),
-    ("package://pkg/secret.stl", (), False),  # found in the outside folder (an ancestor's child)
-    ("package://outside/secret.stl", (), False),
+    ("package://outside/secret.stl", (), False),  # "outside" found as a child of an ancestor
+    ("package://pkg/secret.stl", (("pkg", "linkdir"),), False),  # a package folder that is a symlink
     ("link.stl", (("link.stl", "link:secret.stl"),), False),
     ("ldir/secret.stl", (("ldir", "linkdir"),), False),
 ]

@@ -193,6 +193,14 @@ def test_hostile_robot_includes(case, pick, tmp_path_factory):
     run_case(case, tmp_path_factory.mktemp("robot"), _pick(fuzzxml.COMMANDS, pick))
 
 
+@settings(max_examples=4 if FAST else int(os.environ.get("FUZZ_EXAMPLES", "20000")))
+@given(case=fuzzxml.model_cases(), pick=st.integers(0, 10), report=st.integers(0, 19))
+def test_hostile_models_mixed(case, pick, report, tmp_path_factory):
+    # The long run's entry point: every family interleaved (stopped by a time box),
+    # each case through every command, one in twenty through the report too.
+    run_case(case, tmp_path_factory.mktemp("mixed"), _pick(fuzzxml.COMMANDS, pick), report=report == 0)
+
+
 def test_every_seed_is_accepted(tmp_path):
     # The strategies start from valid files: each seed is analysed unmutated.
     seeds = [fuzzxml.Case("urdf", n, "seed", "", "main.urdf", (("main.urdf", d),)) for n, d in fuzzxml.URDF_SEEDS.items()]
@@ -275,3 +283,53 @@ def test_hostile_models_report(case, tmp_path_factory):
         page = Path(argv[-1]).read_text(encoding="utf-8")
         ids = [a.get("id") for a, _ in _report_scripts(page)]
         assert ids == ["figures", "plotly-gz", None], ids
+
+
+# -- minimal reproducers of the known bugs (main branch) ------------------------------
+# Each shape is left out of the generators above unless FUZZ_KNOWN_BUGS=1
+# (fuzzxml.KNOWN_BUGS); when the fix lands, these xpass (strict: the suite then
+# fails until the mark is removed and the shape re-enabled).
+
+_ONE_LINK_MESH = ('<robot name="r"><link name="a"><collision><geometry><mesh filename="{}"/></geometry>'
+                  '</collision></link><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+                  '<child link="b"/><axis xyz="0 0 1"/></joint></robot>\n')
+KNOWN = [
+    pytest.param(fuzzxml.Case("robot", "repro", "robot_outside", "robot.file ../outside/secret.urdf", "main.yaml",
+                              (("main.yaml", b"robot: {file: ../outside/secret.urdf}\n"),)),
+                 ["analyze", "FILE"], id="robot-include-outside-read",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_outside: a robot: include outside "
+                                         "the model folder is read and its link names printed")),
+    pytest.param(fuzzxml.Case("robot", "repro", "robot_outside", "robot.file symlink", "main.yaml",
+                              (("main.yaml", b"robot: {file: link.urdf}\n"),), (("link.urdf", "link:secret.urdf"),)),
+                 ["analyze", "FILE"], id="robot-include-symlink-outside-read",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_outside: a robot: include that is a "
+                                         "symlink to a file outside the model folder is read")),
+    pytest.param(fuzzxml.Case("urdf", "repro", "urdf_mesh_outside", "mesh ../outside/secret.stl", "main.urdf",
+                              (("main.urdf", _ONE_LINK_MESH.format("../outside/secret.stl").encode()),)),
+                 ["convert", "FILE", "--to", "yaml"], id="urdf-mesh-outside-path-printed",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug urdf_mesh_outside: a URDF mesh outside "
+                                         "the model folder is resolved and its absolute path printed")),
+    pytest.param(fuzzxml.Case("urdf", "repro", "urdf_mesh_outside", "mesh package://outside/secret.stl", "main.urdf",
+                              (("main.urdf", _ONE_LINK_MESH.format("package://outside/secret.stl").encode()),)),
+                 ["convert", "FILE", "--to", "yaml"], id="urdf-mesh-package-ancestor-path-printed",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug urdf_mesh_outside: package:// is looked up "
+                                         "in the model folder's ancestors, found outside it, and printed")),
+    pytest.param(fuzzxml.Case("robot", "repro", "robot_fifo", "robot.file fifo.urdf", "main.yaml",
+                              (("main.yaml", b"robot: {file: fifo.urdf}\n"),), (("fifo.urdf", "fifo"),), False, True),
+                 ["analyze", "FILE"], id="robot-include-fifo-hangs",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_fifo: a robot: include that is a "
+                                         "FIFO is opened and read: the command blocks")),
+]
+
+
+@pytest.mark.parametrize("case, argv", KNOWN)
+def test_known_bug_reproducers(case, argv, tmp_path, monkeypatch):
+    monkeypatch.setattr(sys.modules[__name__], "TIME_BOUND", 8.0)
+    if case.subprocess_only:  # a hang: a short bound
+        main_file, forbidden = fuzzxml.materialize(case, tmp_path)
+        (tmp_path / "cwd").mkdir()
+        argv = [str(main_file) if a == "FILE" else a for a in argv]
+        r = run_subprocess(argv, tmp_path / "cwd", timeout=8.0)
+        contract(case, argv, r, forbidden, tmp_path / "cwd")
+    else:
+        run_case(case, tmp_path, [argv])

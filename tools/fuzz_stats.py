@@ -3,15 +3,18 @@
 Usage: ``python tools/fuzz_stats.py /tmp/fuzz.jsonl``. One line per run:
 inputs tried, refused (exit 2), accepted (exit 0 or 1), internal errors and
 hangs (a run that raised, printed a traceback, or hit the time bound), and the
-slowest run.
+slowest run. Rows of tests/test_fuzz_models.py also carry ``rss_kb`` (the peak
+RSS of the subprocess) and a ``family:kind`` mutation: the peak memory and the
+runs by family are printed when present. Several files may be given (parallel
+sessions): their rows are summed.
 """
 import collections
 import json
 import sys
 
 
-def main(path: str) -> None:
-    rows = [json.loads(line) for line in open(path) if line.strip()]
+def main(*paths: str) -> None:
+    rows = [json.loads(line) for path in paths for line in open(path) if line.strip()]
     inputs = {r.get("input", (r["base"], r["kind"], r["where"])) for r in rows}
     by_rc = collections.Counter(r["rc"] for r in rows)
     per_input = collections.defaultdict(set)
@@ -29,9 +32,20 @@ def main(path: str) -> None:
     if rows:
         slow = max(rows, key=lambda r: r["seconds"])
         print(f"slowest run {slow['seconds']} s ({slow['base']}, {slow['kind']} at {slow['where']}, {slow['command']})")
+    rss = [r for r in rows if r.get("rss_kb")]
+    if rss:
+        peak = max(rss, key=lambda r: r["rss_kb"])
+        print(f"peak memory {peak['rss_kb'] / 1024:.0f} MiB ({peak['base']}, {peak['kind']} at {peak['where']}, "
+              f"{peak['command']}); median {sorted(r['rss_kb'] for r in rss)[len(rss) // 2] / 1024:.0f} MiB "
+              f"over {len(rss)} subprocess runs")
+    if any(":" in str(r["kind"]) for r in rows):
+        print("by family:", dict(collections.Counter(str(r["kind"]).split(":")[0] for r in rows)))
+    contract = [r for r in rows if r["error"] and str(r["error"]).startswith("contract")]
+    if contract:
+        print(f"other contract failures (leaks, refusal lines, MUJOCO_LOG.TXT) {len(contract)}")
     for r in (errors + hangs)[:20]:
         print("  ", r["base"], r["kind"], r["where"], r["command"], r["error"])
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(*sys.argv[1:])
