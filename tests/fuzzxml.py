@@ -27,14 +27,13 @@ from __future__ import annotations
 import copy
 import os
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
+import fuzzgen
 import yaml
 from hypothesis import strategies as st
 from lxml import etree
-
-import fuzzgen
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data" / "models"
@@ -49,8 +48,13 @@ OUTSIDE = "@OUTSIDE@"
 #:   message when the mesh does not load);
 #: - "robot_outside": a ``robot:`` include outside the folder (``../``,
 #:   absolute, a symlink) is read and its content (link names) printed;
-#: - "robot_fifo": a ``robot:`` include that is a FIFO hangs (read blocks).
-KNOWN_BUGS = {"urdf_mesh_outside", "robot_outside", "robot_fifo"}
+#: - "robot_fifo": a ``robot:`` include that is a FIFO hangs (read blocks);
+#: - "robot_option_types": ``robot: {ground: [1]}`` (a list or mapping) and
+#:   ``robot: {q: x}`` (not a mapping) end in an internal error (exit 3);
+#: - "urdf_nul": a URDF (main file or ``robot:`` include, e.g. a sparse file
+#:   of NUL bytes) with a NUL byte is refused with a two-line message (lxml's
+#:   message ends in a newline).
+KNOWN_BUGS = {"urdf_mesh_outside", "robot_outside", "robot_fifo", "robot_option_types", "urdf_nul"}
 ENABLE_KNOWN = os.environ.get("FUZZ_KNOWN_BUGS", "") not in ("", "0")
 
 #: Files of the outside folder (each carries the marker).
@@ -181,7 +185,7 @@ MJCF_SEEDS = {p.name: p.read_bytes() for p in sorted(DATA.glob("*.xml"))}
 DH_SEEDS = {p.name: p.read_text() for p in sorted(DATA.glob("*.yaml"))
             if "chains:" in p.read_text()}
 ROBOT_SEEDS = {p.name: p.read_text() for p in sorted(DATA.glob("*.yaml"))
-               if re.search(r"^robot:", p.read_text(), re.M)}
+               if re.search(r"^robot:", p.read_text(), re.MULTILINE)}
 
 
 def _robot_deps(text: str) -> tuple:
@@ -242,8 +246,9 @@ def _entity_prolog(draw, root_tag: str) -> tuple[str, str]:
 
 
 @st.composite
-def _bytes_mutation(draw, data: bytes) -> tuple[bytes, str]:
-    choice = draw(st.sampled_from(["latin1", "nul", "truncate", "bom16", "control", "deep"]))
+def _bytes_mutation(draw, data: bytes, nul=True) -> tuple[bytes, str]:
+    choice = draw(st.sampled_from(["latin1", "nul", "truncate", "bom16", "control", "deep"] if nul else
+                                  ["latin1", "truncate", "bom16", "control", "deep"]))
     pos = draw(st.integers(0, max(len(data) - 1, 0)))
     if choice == "latin1":
         return data[:pos] + b"\xe9\xff\xfe" + data[pos:], f"non-UTF-8 at {pos}"
@@ -368,8 +373,8 @@ def urdf_text(draw, kinds=URDF_KINDS) -> tuple[str, bytes, str, str, tuple, bool
         prolog, ref = _entity_prolog(draw, "robot")
         text = prolog.encode() + text.replace(b'name="', ('name="' + ref).encode(), 1)
         where = prolog[:60]
-    elif kind == "bytes":
-        text, where = draw(_bytes_mutation(text))
+    elif kind == "bytes":  # a NUL in a URDF: known bug urdf_nul
+        text, where = draw(_bytes_mutation(text, nul=ENABLE_KNOWN))
     elif kind == "special_main":
         spec = draw(st.sampled_from(["fifo", "dir", "devzero", f"sparse:{SPARSE_BIG}"]))
         return base, b"", kind, spec, (("MAIN", spec),), False, True
@@ -595,7 +600,7 @@ ROBOT_FILES = [  # (file as written, specials, absolute, subprocess_only, known 
     ("dir.urdf", (("dir.urdf", "dir"),), False, False, None),
     ("zero.urdf", (("zero.urdf", "devzero"),), False, True, None),
     ("zero.xml", (("zero.xml", "devzero"),), False, True, None),
-    ("big.urdf", (("big.urdf", f"sparse:{SPARSE_BIG}"),), False, True, None),
+    ("big.urdf", (("big.urdf", f"sparse:{SPARSE_BIG}"),), False, True, "urdf_nul"),
     ("big.xml", (("big.xml", f"sparse:{SPARSE_BIG}"),), False, True, None),
     ("fifo.xml", (("fifo.xml", "fifo"),), False, True, None),
     ("robot.yaml", (), False, False, None),
@@ -629,15 +634,18 @@ def robot_cases(draw, kinds=ROBOT_KINDS) -> Case:
         where = f"robot.file {written}"
     elif kind == "q":
         robot["q"] = draw(st.sampled_from([{"nowhere": 0}, {"left": "nan"}, {"left": "1e400"}, {"right": 0.1},
-                                           [1, 2], "x", {"left": [1]}, {"left": None}, {"left": "10**400"},
-                                           {"": 0}]))
+                                           {"left": [1]}, {"left": None}, {"left": "10**400"}, {"": 0}]
+                                          + ([[1, 2], "x"] if ENABLE_KNOWN else [])))  # robot_option_types
         where = f"robot.q {robot['q']!r}"[:80]
     elif kind == "keyframe":
         robot["keyframe"] = draw(st.sampled_from(["", "nowhere", 3, None, ["a"], "open"]))
         where = f"robot.keyframe {robot['keyframe']!r}"
     elif kind == "options":
         k = draw(st.sampled_from(["floating_base", "ground", "unknown", "file"]))
-        robot[k] = draw(st.sampled_from([True, "yes", 1, None, "palm", "world", "", [1], {"a": 1}]))
+        values = [True, "yes", 1, None, "palm", "world", ""]
+        if k != "ground" or ENABLE_KNOWN:  # known bug robot_option_types
+            values += [[1], {"a": 1}]
+        robot[k] = draw(st.sampled_from(values))
         where = f"robot.{k}"
     elif kind == "bodies":
         doc["bodies"] = draw(st.sampled_from([[{"name": "palm"}], "x", [None], [{"name": "b",

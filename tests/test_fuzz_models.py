@@ -36,11 +36,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import fuzzxml
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import fuzzxml
 from mobility.cli import main
 
 FAST = os.environ.get("HYPOTHESIS_PROFILE", "default") != "fuzz"
@@ -64,7 +64,7 @@ class Run:
 def run_subprocess(argv, cwd, timeout=TIME_BOUND) -> Run:
     """``python -m mobility argv`` in ``cwd``; peak RSS from wait4 (per child)."""
     env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    out_f, err_f = open(cwd / ".stdout", "w+b"), open(cwd / ".stderr", "w+b")
+    out_f, err_f = open(cwd / ".stdout", "w+b"), open(cwd / ".stderr", "w+b")  # noqa: SIM115 - closed below
     t0 = time.perf_counter()
     p = subprocess.Popen([sys.executable, "-m", "mobility", "--time-limit", str(TIME_LIMIT)] + argv,
                          cwd=cwd, stdin=subprocess.DEVNULL, stdout=out_f, stderr=err_f, env=env,
@@ -209,7 +209,7 @@ def test_every_seed_is_accepted(tmp_path):
     seeds += [fuzzxml.Case("robot", n, "seed", "", "main.yaml", (("main.yaml", d.encode()),), fuzzxml._robot_deps(d))
               for n, d in fuzzxml.ROBOT_SEEDS.items()]
     for i, case in enumerate(seeds):
-        (r_argv, r), = run_case(case, tmp_path / str(i), [["analyze", "FILE"]])
+        (_, r), = run_case(case, tmp_path / str(i), [["analyze", "FILE"]])
         assert r.rc == 0, (case.base, r.err)
 
 
@@ -319,6 +319,23 @@ KNOWN = [
                  ["analyze", "FILE"], id="robot-include-fifo-hangs",
                  marks=pytest.mark.xfail(strict=True, reason="known bug robot_fifo: a robot: include that is a "
                                          "FIFO is opened and read: the command blocks")),
+    pytest.param(fuzzxml.Case("robot", "repro", "robot_option_types", "robot.ground [1]", "main.yaml",
+                              (("main.yaml", b"robot: {file: g.urdf, ground: [1]}\n"),),
+                              (("g.urdf", "copy:gripper_mimic.urdf"),)),
+                 ["analyze", "FILE"], id="robot-ground-list-internal-error",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_option_types: robot.ground [1] is an "
+                                         "internal error (TypeError: unhashable type: 'list'), exit 3")),
+    pytest.param(fuzzxml.Case("robot", "repro", "robot_option_types", "robot.q x", "main.yaml",
+                              (("main.yaml", b"robot: {file: g.urdf, q: x}\n"),),
+                              (("g.urdf", "copy:gripper_mimic.urdf"),)),
+                 ["analyze", "FILE"], id="robot-q-string-internal-error",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_option_types: robot.q 'x' is an "
+                                         "internal error (ValueError in expand_document), exit 3")),
+    pytest.param(fuzzxml.Case("urdf", "repro", "urdf_nul", "NUL byte", "main.urdf",
+                              (("main.urdf", b'<robot name="r">\x00<link name="a"/></robot>\n'),)),
+                 ["analyze", "FILE"], id="urdf-nul-two-line-refusal",
+                 marks=pytest.mark.xfail(strict=True, reason="known bug urdf_nul: a NUL byte in a URDF is refused "
+                                         "with a two-line message (lxml's text ends in a newline)")),
 ]
 
 

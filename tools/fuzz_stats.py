@@ -14,7 +14,10 @@ import sys
 
 
 def main(*paths: str) -> None:
-    rows = [json.loads(line) for path in paths for line in open(path) if line.strip()]
+    rows = []
+    for path in paths:
+        with open(path) as fh:
+            rows += [json.loads(line) for line in fh if line.strip()]
     inputs = {r.get("input", (r["base"], r["kind"], r["where"])) for r in rows}
     by_rc = collections.Counter(r["rc"] for r in rows)
     per_input = collections.defaultdict(set)
