@@ -95,6 +95,8 @@ class InputError(ValueError):
     >>> e = InputError("arm.yaml", "joints[3].axis", "a nonzero 3-vector", "[0, 0, 0]")
     >>> str(e)
     'arm.yaml: joints[3].axis: expected a nonzero 3-vector, found [0, 0, 0]'
+    >>> str(InputError("m.urdf", "line 1", "well-formed XML", "Char 0x0 out of range\n, line 1"))
+    'm.urdf: line 1: expected well-formed XML, found Char 0x0 out of range , line 1'
     """
 
     def __init__(self, file: str, place: str, expected: str, found: str) -> None:
@@ -103,7 +105,8 @@ class InputError(ValueError):
         self.expected = expected
         self.found = found
         where = f"{file}: {place}" if place else f"{file}"
-        super().__init__(f"{where}: expected {expected}, found {found}")
+        # one line, always: a library's message (lxml, MuJoCo) may hold line breaks
+        super().__init__(" ".join(f"{where}: expected {expected}, found {found}".split()))
 
 
 class ArgumentError(InputError):

@@ -41,20 +41,10 @@ SHARED = Path("/work/shared")
 MARKER = "FUZZMARK_OUTSIDE_9c4e1"
 OUTSIDE = "@OUTSIDE@"
 
-#: The known-bug shapes (main branch), excluded unless FUZZ_KNOWN_BUGS=1:
-#: - "urdf_mesh_outside": a URDF collision mesh outside the model folder
-#:   (``../``, absolute, ``package://`` found in an ancestor, a symlink) is
-#:   resolved and its absolute path printed (``convert`` output; the error
-#:   message when the mesh does not load);
-#: - "robot_outside": a ``robot:`` include outside the folder (``../``,
-#:   absolute, a symlink) is read and its content (link names) printed;
-#: - "robot_fifo": a ``robot:`` include that is a FIFO hangs (read blocks);
-#: - "robot_option_types": ``robot: {ground: [1]}`` (a list or mapping) and
-#:   ``robot: {q: x}`` (not a mapping) end in an internal error (exit 3);
-#: - "urdf_nul": a URDF (main file or ``robot:`` include, e.g. a sparse file
-#:   of NUL bytes) with a NUL byte is refused with a two-line message (lxml's
-#:   message ends in a newline).
-KNOWN_BUGS = {"urdf_mesh_outside", "robot_outside", "robot_fifo", "robot_option_types", "urdf_nul"}
+#: Shapes of known bugs, left out of the generators unless FUZZ_KNOWN_BUGS=1
+#: (none now: the six the model fuzz found are fixed, and their reproducers are
+#: tests of tests/test_fuzz_models.py).
+KNOWN_BUGS: set = set()
 ENABLE_KNOWN = os.environ.get("FUZZ_KNOWN_BUGS", "") not in ("", "0")
 
 #: Files of the outside folder (each carries the marker).

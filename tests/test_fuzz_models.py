@@ -19,7 +19,7 @@ real path, no ``--debug``: an internal error is exit 3), and
 them, with the peak RSS of each subprocess).
 
 Shapes of known bugs are left out of the generators unless ``FUZZ_KNOWN_BUGS=1``
-(fuzzxml.KNOWN_BUGS); their minimal reproducers are the xfail cases at the end.
+(fuzzxml.KNOWN_BUGS, empty now); the bugs it found have their minimal reproducers at the end.
 """
 from __future__ import annotations
 
@@ -285,10 +285,11 @@ def test_hostile_models_report(case, tmp_path_factory):
         assert ids == ["figures", "plotly-gz", None], ids
 
 
-# -- minimal reproducers of the known bugs (main branch) ------------------------------
-# Each shape is left out of the generators above unless FUZZ_KNOWN_BUGS=1
-# (fuzzxml.KNOWN_BUGS); when the fix lands, these xpass (strict: the suite then
-# fails until the mark is removed and the shape re-enabled).
+# -- minimal reproducers of the bugs the model fuzz found (all fixed) -------------------
+# A robot: include outside the folder or through a symlink read and printed; a URDF
+# mesh outside the folder (../, package:// found in an ancestor) printed; a FIFO
+# include blocking; robot.ground as a list and robot.q as a string ending in exit 3;
+# a NUL byte refused on two lines. Their shapes are back in the generators above.
 
 _ONE_LINK_MESH = ('<robot name="r"><link name="a"><collision><geometry><mesh filename="{}"/></geometry>'
                   '</collision></link><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
@@ -296,51 +297,35 @@ _ONE_LINK_MESH = ('<robot name="r"><link name="a"><collision><geometry><mesh fil
 KNOWN = [
     pytest.param(fuzzxml.Case("robot", "repro", "robot_outside", "robot.file ../outside/secret.urdf", "main.yaml",
                               (("main.yaml", b"robot: {file: ../outside/secret.urdf}\n"),)),
-                 ["analyze", "FILE"], id="robot-include-outside-read",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_outside: a robot: include outside "
-                                         "the model folder is read and its link names printed")),
+                 ["analyze", "FILE"], id="robot-include-outside-read"),
     pytest.param(fuzzxml.Case("robot", "repro", "robot_outside", "robot.file symlink", "main.yaml",
                               (("main.yaml", b"robot: {file: link.urdf}\n"),), (("link.urdf", "link:secret.urdf"),)),
-                 ["analyze", "FILE"], id="robot-include-symlink-outside-read",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_outside: a robot: include that is a "
-                                         "symlink to a file outside the model folder is read")),
+                 ["analyze", "FILE"], id="robot-include-symlink-outside-read"),
     pytest.param(fuzzxml.Case("urdf", "repro", "urdf_mesh_outside", "mesh ../outside/secret.stl", "main.urdf",
                               (("main.urdf", _ONE_LINK_MESH.format("../outside/secret.stl").encode()),)),
-                 ["convert", "FILE", "--to", "yaml"], id="urdf-mesh-outside-path-printed",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug urdf_mesh_outside: a URDF mesh outside "
-                                         "the model folder is resolved and its absolute path printed")),
+                 ["convert", "FILE", "--to", "yaml"], id="urdf-mesh-outside-path-printed"),
     pytest.param(fuzzxml.Case("urdf", "repro", "urdf_mesh_outside", "mesh package://outside/secret.stl", "main.urdf",
                               (("main.urdf", _ONE_LINK_MESH.format("package://outside/secret.stl").encode()),)),
-                 ["convert", "FILE", "--to", "yaml"], id="urdf-mesh-package-ancestor-path-printed",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug urdf_mesh_outside: package:// is looked up "
-                                         "in the model folder's ancestors, found outside it, and printed")),
+                 ["convert", "FILE", "--to", "yaml"], id="urdf-mesh-package-ancestor-path-printed"),
     pytest.param(fuzzxml.Case("robot", "repro", "robot_fifo", "robot.file fifo.urdf", "main.yaml",
                               (("main.yaml", b"robot: {file: fifo.urdf}\n"),), (("fifo.urdf", "fifo"),), False, True),
-                 ["analyze", "FILE"], id="robot-include-fifo-hangs",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_fifo: a robot: include that is a "
-                                         "FIFO is opened and read: the command blocks")),
+                 ["analyze", "FILE"], id="robot-include-fifo-hangs"),
     pytest.param(fuzzxml.Case("robot", "repro", "robot_option_types", "robot.ground [1]", "main.yaml",
                               (("main.yaml", b"robot: {file: g.urdf, ground: [1]}\n"),),
                               (("g.urdf", "copy:gripper_mimic.urdf"),)),
-                 ["analyze", "FILE"], id="robot-ground-list-internal-error",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_option_types: robot.ground [1] is an "
-                                         "internal error (TypeError: unhashable type: 'list'), exit 3")),
+                 ["analyze", "FILE"], id="robot-ground-list-internal-error"),
     pytest.param(fuzzxml.Case("robot", "repro", "robot_option_types", "robot.q x", "main.yaml",
                               (("main.yaml", b"robot: {file: g.urdf, q: x}\n"),),
                               (("g.urdf", "copy:gripper_mimic.urdf"),)),
-                 ["analyze", "FILE"], id="robot-q-string-internal-error",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug robot_option_types: robot.q 'x' is an "
-                                         "internal error (ValueError in expand_document), exit 3")),
+                 ["analyze", "FILE"], id="robot-q-string-internal-error"),
     pytest.param(fuzzxml.Case("urdf", "repro", "urdf_nul", "NUL byte", "main.urdf",
                               (("main.urdf", b'<robot name="r">\x00<link name="a"/></robot>\n'),)),
-                 ["analyze", "FILE"], id="urdf-nul-two-line-refusal",
-                 marks=pytest.mark.xfail(strict=True, reason="known bug urdf_nul: a NUL byte in a URDF is refused "
-                                         "with a two-line message (lxml's text ends in a newline)")),
+                 ["analyze", "FILE"], id="urdf-nul-two-line-refusal"),
 ]
 
 
 @pytest.mark.parametrize("case, argv", KNOWN)
-def test_known_bug_reproducers(case, argv, tmp_path, monkeypatch):
+def test_fuzz_found_bug_reproducers(case, argv, tmp_path, monkeypatch):
     monkeypatch.setattr(sys.modules[__name__], "TIME_BOUND", 8.0)
     if case.subprocess_only:  # a hang: a short bound
         main_file, forbidden = fuzzxml.materialize(case, tmp_path)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from mobility.errors import InputError
+from mobility.errors import InputError, describe
 
 __all__ = ["model_document", "expand_document", "parse_q_options", "warn", "MODEL_SUFFIXES"]
 
@@ -108,15 +108,15 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None, budge
     robot = doc["robot"]
     if not isinstance(robot, dict) or "file" not in robot:
         raise InputError(file, "robot", "a mapping {file: model.urdf|.xml, q: {...}, keyframe: ...}",
-                         repr(robot)[:80])
+                         describe(robot))
     for k in robot:
         if k not in ROBOT_KEYS:
             raise InputError(file, f"robot.{k}", "one of the keys " + ", ".join(sorted(ROBOT_KEYS)), repr(k))
     written = robot["file"]
     if not isinstance(written, str) or not written.strip():
-        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file name (a string)", repr(written)[:80])
+        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file name (a string)", describe(written))
     if Path(written.replace("\x00", "")).suffix.lower() not in MODEL_SUFFIXES:
-        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file", repr(written)[:80])
+        raise InputError(file, "robot.file", "a .urdf, .xml or .mjcf file", describe(written))
     # the include stays inside the YAML's folder and within the file budget; it is
     # read once here (a URDF) or checked before MuJoCo opens it (an MJCF)
     from mobility.importers.files import Budget, check_regular, read_limited, resolve_inside
@@ -133,19 +133,22 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None, budge
                       max_bytes=budget.max_bytes)
     rq = robot.get("q")
     if rq is not None and not isinstance(rq, dict):
-        raise InputError(file, "robot.q", "a mapping {joint name: value}", repr(rq)[:80])
+        raise InputError(file, "robot.q", "a mapping {joint name: value}", describe(rq))
     values = {}
     for name, v in (rq or {}).items():
         if not isinstance(name, str) or isinstance(v, bool) or not isinstance(v, (int, float, str)):
             raise InputError(file, f"robot.q.{name}", "a joint name and a number (or expression)",
-                             repr(v)[:80])
+                             describe(v))
         values[name] = v
     values.update(q or {})
+    ground = robot.get("ground")
+    if ground is not None and not (isinstance(ground, str) and ground.strip()):
+        raise InputError(file, "robot.ground", "the name of the ground body (a string)", describe(ground))
     fb = robot.get("floating_base", False)
     if not isinstance(fb, bool):
         raise InputError(file, "robot.floating_base", "true or false", repr(fb))
     try:
-        out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=robot.get("ground"),
+        out = model_document(sub, values, keyframe or robot.get("keyframe"), ground=ground,
                              floating_base=fb, data=data, budget=budget)
     except InputError as exc:  # a value of robot.q is the YAML's, not the model's
         name = exc.place[2:] if exc.place.startswith("q.") else None
@@ -158,7 +161,7 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None, budge
             continue
         if k == "bodies":
             if not isinstance(v, list):
-                raise InputError(file, "bodies", "a list of bodies to add to the robot's", repr(v)[:80])
+                raise InputError(file, "bodies", "a list of bodies to add to the robot's", describe(v))
             for i, b in enumerate(v):
                 n = b if isinstance(b, str) else (b.get("name") if isinstance(b, dict) else None)
                 if n in names:
@@ -166,7 +169,7 @@ def expand_document(doc: dict, file: str, base_dir, q=None, keyframe=None, budge
                 out["bodies"].append(b)
         elif k in ("joints", "contacts", "couplings"):
             if not isinstance(v, list):
-                raise InputError(file, k, "a list", repr(v)[:80])
+                raise InputError(file, k, "a list", describe(v))
             out[k] = list(out.get(k, [])) + v
         else:
             out[k] = v

@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mobility.errors import InputError
+from mobility.errors import InputError, describe
 from mobility.importers.tree import LoopJoint, Tree, TreeJoint, rotation, transform, translation
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 
@@ -75,7 +75,7 @@ class _Reader:
 
     def number(self, x, place):
         if isinstance(x, bool) or not isinstance(x, (int, float, str)):
-            self.fail(place, f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}", repr(x)[:80])
+            self.fail(place, f"a finite number of magnitude at most {MAGNITUDE_LIMIT:g}", describe(x))
         try:
             return check_magnitude(parse_number(x).value)
         except NumberError as exc:
@@ -83,7 +83,7 @@ class _Reader:
 
     def keys(self, x, place, allowed):
         if not isinstance(x, dict):
-            self.fail(place, "a mapping", repr(x)[:80])
+            self.fail(place, "a mapping", describe(x))
         for k in x:
             if k not in allowed:
                 self.fail(f"{place}.{k}", "one of the keys " + ", ".join(sorted(allowed)), repr(k))
@@ -110,7 +110,7 @@ def dh_tree(doc: dict, file: str, budget=None) -> Tree:
                 description=str(doc.get("description", "")), source=str(doc.get("source", "")))
     chains = doc.get("chains")
     if not isinstance(chains, list) or not chains:
-        r.fail("chains", "a non-empty list of chains", repr(chains)[:80])
+        r.fail("chains", "a non-empty list of chains", describe(chains))
     from mobility.importers.files import Budget
     max_bodies = (budget or Budget()).max_bodies
     n_rows = sum(len(ch["rows"]) for ch in chains if isinstance(ch, dict) and isinstance(ch.get("rows"), list))
@@ -128,7 +128,7 @@ def dh_tree(doc: dict, file: str, budget=None) -> Tree:
             r.fail(f"{place}.convention", "'standard' (Denavit–Hartenberg) or 'modified' (Craig)", repr(conv))
         rows = ch.get("rows")
         if not isinstance(rows, list) or not rows:
-            r.fail(f"{place}.rows", "a non-empty list of DH rows", repr(rows)[:80])
+            r.fail(f"{place}.rows", "a non-empty list of DH rows", describe(rows))
         parent = ch.get("parent", ground)
         if parent != ground and not tree.has_body(parent):
             r.fail(f"{place}.parent", "ground or a link of an earlier chain", repr(parent))
@@ -176,7 +176,7 @@ def dh_tree(doc: dict, file: str, budget=None) -> Tree:
     if isinstance(hold, str):
         hold = [hold]
     if not isinstance(hold, list):
-        r.fail("hold", "a chain name or a list of chain names", repr(hold)[:80])
+        r.fail("hold", "a chain name or a list of chain names", describe(hold))
     poses: dict = {}  # forward kinematics once, for every hold and closure (joints are all added)
 
     def world():
@@ -192,7 +192,7 @@ def dh_tree(doc: dict, file: str, budget=None) -> Tree:
         tree.loops.append(_hold(tree, link, T, f"{cname}_held", f"hold[{k}]", world()))
     closures = doc.get("closures", [])
     if not isinstance(closures, list):
-        r.fail("closures", "a list of loop joints", repr(closures)[:80])
+        r.fail("closures", "a list of loop joints", describe(closures))
     for k, c in enumerate(closures):
         cp = f"closures[{k}]"
         r.keys(c, cp, CLOSURE_KEYS)

@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mobility.errors import InputError
+from mobility.errors import InputError, describe
 from mobility.importers.tree import Coupling, Tree, TreeJoint
 
 __all__ = ["urdf_tree", "URDF_TYPES"]
@@ -155,7 +155,7 @@ def _parse(data: bytes, file: str):
 def _number(value, file, place):
     from mobility.literals import NumberError, check_magnitude, parse_number
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise InputError(file, place, "a finite number", repr(value)[:80])
+        raise InputError(file, place, "a finite number", describe(value))
     try:
         return check_magnitude(parse_number(value).value)
     except NumberError as exc:
