@@ -95,7 +95,7 @@ class InputError(ValueError):
     >>> e = InputError("arm.yaml", "joints[3].axis", "a nonzero 3-vector", "[0, 0, 0]")
     >>> str(e)
     'arm.yaml: joints[3].axis: expected a nonzero 3-vector, found [0, 0, 0]'
-    >>> str(InputError("m.urdf", "line 1", "well-formed XML", "Char 0x0 out of range\n, line 1"))
+    >>> str(InputError("m.urdf", "line 1", "well-formed XML", "Char 0x0 out of range" + chr(10) + ", line 1"))
     'm.urdf: line 1: expected well-formed XML, found Char 0x0 out of range , line 1'
     """
 

@@ -503,9 +503,10 @@ def write_records(records: list, out) -> None:
         keys: list = []
         for r in records:
             keys += [k for k in r if k not in keys]
+        from mobility.plain import text_of
         cols = {}
-        for k in keys:
-            vals = [r.get(k) for r in records]
+        for k in keys:   # file names may hold undecodable bytes: Arrow strings are UTF-8
+            vals = [text_of(v) if isinstance(v, str) else v for v in (r.get(k) for r in records)]
             if any(isinstance(v, (dict, list)) for v in vals):
                 vals = [None if v is None else json.dumps(v) for v in vals]
             try:

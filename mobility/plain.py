@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["to_plain", "PlainFields", "json_vector", "json_default"]
+__all__ = ["to_plain", "PlainFields", "json_vector", "json_default", "text_of"]
 
 
 def to_plain(x: Any) -> Any:
@@ -76,3 +76,13 @@ def json_default(x: Any) -> Any:
     if plain is x:
         raise TypeError(f"not JSON serialisable: {type(x).__name__}")
     return plain
+
+
+def text_of(s: str) -> str:
+    """A string that can be written as UTF-8: a file name's undecodable bytes
+    (kept by Python as lone surrogates, ``surrogateescape``) shown as ``\\xNN``.
+
+    >>> text_of("bad\\udcff.yaml")
+    'bad\\\\xff.yaml'
+    """
+    return s.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")

@@ -77,3 +77,35 @@ def test_good_output_paths_still_work(tmp_path):
     out = tmp_path / "four_bar.yaml"
     assert _run("convert", FOUR_BAR, "--to", "yaml", "-o", str(out)).returncode == 0
     assert Path(out).read_text().startswith("name:")
+
+
+def test_undecodable_file_names_in_report_and_parquet(tmp_path):
+    """A file name with a byte that is not UTF-8 (kept by Python as a lone
+    surrogate) is written as \\xNN in the report and the Parquet records, never
+    an internal error."""
+    import os
+    import shutil
+
+    pytest.importorskip("pyarrow")
+    name = os.fsdecode(b"bad\xff.yaml")
+    shutil.copy(FOUR_BAR, tmp_path / name)
+    env = {**os.environ}
+
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "mobility", *[os.fsencode(a) for a in args]],
+                              capture_output=True, cwd=tmp_path, env=env, timeout=120)
+
+    assert run("report", name, "-o", "out.html").returncode == 0
+    assert "bad\\xff.yaml" in (tmp_path / "out.html").read_text(encoding="utf-8")
+    assert run("batch", name, "--out", "x.parquet").returncode == 0
+    import pyarrow.parquet as pq
+    assert pq.read_table(tmp_path / "x.parquet").column("file").to_pylist() == ["bad\\xff.yaml"]
+
+
+def test_a_missing_yaml_mesh_is_named_as_written(tmp_path):
+    """The refusal names the mesh path as written, not where it resolved to."""
+    f = tmp_path / "m.yaml"
+    f.write_text("bodies: [ground, {name: a, shape: {mesh: nowhere/thing.stl}}]\n"
+                 "joints: [{type: R, bodies: [ground, a], point: [0, 0, 0], axis: [0, 0, 1]}]\n")
+    line = _refused(_run("analyze", str(f)), "'nowhere/thing.stl'")
+    assert str(tmp_path) not in line.split(", found ", 1)[1]

@@ -234,7 +234,8 @@ def _parse_mesh(value: Any, *, file: str, place: str, base_dir: pathlib.Path, nu
         raise InputError(file, where, "an existing, readable STL or OBJ file",
                          f"{_short_repr(str(value))} ({type(exc).__name__}: {exc})") from None
     if not is_file:
-        raise InputError(file, where, "an existing, readable STL or OBJ file", f"{_short_repr(str(value))} (no such file: {path})")
+        # the path as written: the resolved one would tell where the model's folder is
+        raise InputError(file, where, "an existing, readable STL or OBJ file", f"{_short_repr(str(value))} (no such file)")
     try:
         return load_mesh(path, scale=scale)
     except Exception as exc:  # trimesh raises many kinds; all mean "unreadable"

@@ -63,7 +63,8 @@ def write_report(model: Model, html_out=None, png=None, svg=None) -> list:
         from mobility.viz.html import report_html
 
         p = pathlib.Path(html_out)
-        p.write_text(report_html(model, result, grasp, text, scene), encoding="utf-8")
+        from mobility.plain import text_of
+        p.write_text(text_of(report_html(model, result, grasp, text, scene)), encoding="utf-8")
         written.append(p)
     for out, fmt in ((png, "png"), (svg, "svg")):
         if out is not None:
