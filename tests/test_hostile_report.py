@@ -416,31 +416,42 @@ def test_hostile_move_page_renders_in_chromium(browser, tmp_path):
 
 @pytest.fixture
 def hanging(tmp_path):
-    """A YAML whose robot include is a FIFO (opening it blocks for ever), and a
-    ``.yaml`` that is itself a FIFO (refused before it is opened)."""
+    """A model that takes far longer than the per-file limits below (a URDF of
+    600 joints all mimicking one: seconds of analysis, valid), a YAML whose
+    robot include is a FIFO (refused before it is opened: it would block for
+    ever), and a ``.yaml`` that is itself a FIFO (refused likewise)."""
+    n = 600
+    links = "".join(f'<link name="l{i}"/>' for i in range(n + 1))
+    joints = "".join(f'<joint name="j{i}" type="revolute"><parent link="l0"/><child link="l{i + 1}"/>'
+                     f'<origin xyz="{i * 0.01} 0 0"/><axis xyz="0 0 1"/>'
+                     + ('<mimic joint="j0" multiplier="0.5"/>' if i else "") + '</joint>' for i in range(n))
+    slow = tmp_path / "slow_star.urdf"
+    slow.write_text(f'<robot name="star">{links}{joints}</robot>')
     fifo = tmp_path / "fifo.urdf"
     os.mkfifo(fifo)
     include = tmp_path / "include_fifo.yaml"
     include.write_text("name: waits for a writer\nrobot: {file: fifo.urdf}\n")
     itself = tmp_path / "itself.yaml"
     os.mkfifo(itself)
-    return include, itself
+    return slow, include, itself
 
 
 def test_batch_inline_stops_the_hanging_file_and_keeps_the_others(hanging):
     from mobility.parallel import batch
 
-    include, itself = hanging
+    slow, include, itself = hanging
     good = [catalog_path("four_bar_planar"), catalog_path("bennett"), catalog_path("grasp_two_finger_spin")]
-    files = [good[0], include, good[1], itself, good[2]]
+    files = [good[0], slow, good[1], itself, include, good[2]]
     t0 = time.monotonic()
     recs = batch(files, client="inline", file_time_limit=1.5)
     assert time.monotonic() - t0 < 60
     assert [r["file"] for r in recs] == [str(f) for f in files]
-    assert [r["ok"] for r in recs] == [True, False, True, False, True]
+    assert [r["ok"] for r in recs] == [True, False, True, False, False, True]
     assert "stopped after 1.5 s, the per-file time limit" in recs[1]["error"]
     assert recs[1]["seconds"] >= 1.5
     assert "expected a regular file" in recs[3]["error"]
+    assert "robot.file" in recs[4]["error"] and "not a regular file" in recs[4]["error"]
+    recs = [recs[0], recs[1], recs[2], recs[3], recs[5]]
     # the good records are the ones the files give alone
     alone = batch(good, client="inline", file_time_limit=0)
     for a, r in zip(alone, [recs[0], recs[2], recs[4]]):
@@ -448,9 +459,9 @@ def test_batch_inline_stops_the_hanging_file_and_keeps_the_others(hanging):
 
 
 def test_batch_command_on_dask_writes_every_record_in_order(hanging, tmp_path):
-    include, itself = hanging
+    slow, include, itself = hanging
     good = [catalog_path(n) for n in ("four_bar_planar", "bennett", "planar_shaky_triad")]
-    files = [good[0], include, good[1], include, itself, good[2]]
+    files = [good[0], slow, good[1], slow, itself, good[2]]
     out = tmp_path / "records.jsonl"
     t0 = time.monotonic()
     p = subprocess.run([sys.executable, "-m", "mobility", "batch", *map(str, files), "--workers", "2",
@@ -463,7 +474,7 @@ def test_batch_command_on_dask_writes_every_record_in_order(hanging, tmp_path):
     assert [r["file"] for r in recs] == [str(f) for f in files]
     assert [r["ok"] for r in recs] == [True, False, True, False, False, True]
     for k in (1, 3):
-        assert recs[k]["error"] == f"{include}: stopped after 2 s, the per-file time limit (raise it with " \
+        assert recs[k]["error"] == f"{slow}: stopped after 2 s, the per-file time limit (raise it with " \
                                    "--file-time-limit SECONDS, 0 for none)"
     assert [r["mobility"] for r in recs if r["ok"]] == [yaml.safe_load(f.read_text())["expect"]["mobility"]
                                                          for f in good]
