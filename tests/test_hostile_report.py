@@ -329,32 +329,10 @@ def test_static_pictures_with_hostile_names(tmp_path, stem):
 
 # --------------------------------------------------------------------------- in a real browser
 
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--no-first-run",
-         "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+# the real Chromium of the report's browser test, started once a module (skips saying why)
+import test_viz_browser  # noqa: E402
 
-
-@pytest.fixture(scope="module")
-def browser():
-    import shutil
-    import tempfile
-
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.skip("BROWSER TEST SKIPPED: the Python package 'playwright' is not installed")
-    exe = next((e for e in (os.environ.get("MOBILITY_CHROMIUM"), shutil.which("chromium"), "/usr/bin/chromium",
-                            shutil.which("chromium-browser")) if e and Path(e).exists()), None)
-    if exe is None:
-        pytest.skip("BROWSER TEST SKIPPED: no Chromium found (apt-get install -y chromium); the hostile "
-                    "pages were checked with html.parser only")
-    profile = tempfile.mkdtemp(prefix="mobility-chromium-")
-    with sync_playwright() as p:
-        ctx = p.chromium.launch_persistent_context(profile, executable_path=exe, headless=True, args=FLAGS,
-                                                   viewport={"width": 1100, "height": 850}, offline=True)
-        yield ctx
-        ctx.close()
-    shutil.rmtree(profile, ignore_errors=True)
+browser = test_viz_browser.browser   # a pytest fixture, found by its name here
 
 
 def _open(browser, path: Path):
