@@ -235,6 +235,24 @@ def _entity_prolog(draw, root_tag: str) -> tuple[str, str]:
     return f'<!DOCTYPE {root_tag} [<!ENTITY x "base">]>\n', "&x;"
 
 
+def _confuse_attribute(draw, root) -> str:
+    """Set one attribute of one element of the XML tree to a hostile number or
+    name; returns where."""
+    els = [e for e in root.iter() if isinstance(e.tag, str) and e.attrib]
+    el = draw(st.sampled_from(els))
+    attr = draw(st.sampled_from(sorted(el.attrib)))
+    el.set(attr, draw(st.sampled_from(HOSTILE_NUMBERS + HOSTILE_NAMES[:4])))
+    return f"<{el.tag} {attr}>"
+
+
+def _delete_element(draw, root) -> str:
+    """Remove one element (not the root) of the XML tree; returns where."""
+    els = [e for e in root.iter() if isinstance(e.tag, str) and e is not root]
+    el = draw(st.sampled_from(els))
+    el.getparent().remove(el)
+    return f"<{el.tag}>"
+
+
 @st.composite
 def _bytes_mutation(draw, data: bytes, nul=True) -> tuple[bytes, str]:
     choice = draw(st.sampled_from(["latin1", "nul", "truncate", "bom16", "control", "deep"] if nul else
@@ -276,11 +294,7 @@ def urdf_text(draw, kinds=URDF_KINDS) -> tuple[str, bytes, str, str, tuple, bool
     specials, absolute, sub = (), False, False
     where = ""
     if kind == "confuse":
-        els = [e for e in root.iter() if isinstance(e.tag, str) and e.attrib]
-        el = draw(st.sampled_from(els))
-        attr = draw(st.sampled_from(sorted(el.attrib)))
-        el.set(attr, draw(st.sampled_from(HOSTILE_NUMBERS + HOSTILE_NAMES[:4])))
-        where = f"<{el.tag} {attr}>"
+        where = _confuse_attribute(draw, root)
     elif kind == "delete_attr":
         els = [e for e in root.iter() if isinstance(e.tag, str) and e.attrib]
         el = draw(st.sampled_from(els))
@@ -288,10 +302,7 @@ def urdf_text(draw, kinds=URDF_KINDS) -> tuple[str, bytes, str, str, tuple, bool
         del el.attrib[attr]
         where = f"<{el.tag} {attr}>"
     elif kind == "delete_element":
-        els = [e for e in root.iter() if isinstance(e.tag, str) and e is not root]
-        el = draw(st.sampled_from(els))
-        el.getparent().remove(el)
-        where = f"<{el.tag}>"
+        where = _delete_element(draw, root)
     elif kind == "dup_name":
         el = draw(st.sampled_from(joints + links))
         same = [e for e in (joints if el.tag == "joint" else links) if e is not el]
@@ -415,16 +426,9 @@ def mjcf_cases(draw, kinds=MJCF_KINDS) -> Case:
     bodies = root.findall(".//body")
     world = root.find("worldbody")
     if kind == "confuse":
-        els = [e for e in root.iter() if isinstance(e.tag, str) and e.attrib]
-        el = draw(st.sampled_from(els))
-        attr = draw(st.sampled_from(sorted(el.attrib)))
-        el.set(attr, draw(st.sampled_from(HOSTILE_NUMBERS + HOSTILE_NAMES[:4])))
-        where = f"<{el.tag} {attr}>"
+        where = _confuse_attribute(draw, root)
     elif kind == "delete_element":
-        els = [e for e in root.iter() if isinstance(e.tag, str) and e is not root]
-        el = draw(st.sampled_from(els))
-        el.getparent().remove(el)
-        where = f"<{el.tag}>"
+        where = _delete_element(draw, root)
     elif kind == "dup_name" and bodies:
         el = draw(st.sampled_from(bodies + root.findall(".//joint")))
         same = [e for e in root.iter(el.tag) if e is not el and e.get("name")]
