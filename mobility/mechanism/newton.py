@@ -89,8 +89,8 @@ class Tolerances:
 
     ``rtol``: rank decisions (σ > rtol·σ₁), the caller's. ``residual``: a point
     is on Φ = 0 when ‖Φ‖∞ ≤ residual (the equations are dimensionless, of
-    size ~1: lengths over the characteristic length L, angles as sines);
-    ``path``: the looser residual of a traced path's points and of assembly.
+    size ~1: lengths over the characteristic length L, angles as sines; a
+    traced path's points and assembly use the looser :data:`PATH_RESIDUAL`).
     ``shell``: the largest shell radius and ``shells`` how many, each half the
     last; ``widest``: the largest radius an adaptive search may add. The
     tangent coordinates are dimensionless (rotations in radians, translations
@@ -100,7 +100,6 @@ class Tolerances:
 
     rtol: float = RTOL
     residual: float = ROUNDOFF_RESIDUAL
-    path: float = PATH_RESIDUAL
     shell: float = 0.2
     shells: int = 5
     widest: float = 0.8
