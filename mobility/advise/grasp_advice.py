@@ -1,0 +1,616 @@
+"""Grasp advice: the contacts a closed grasp can lose, and where one added
+contact would close an open one.
+
+Every answer is *verified*: the modified grasp is rebuilt through the loading
+path (the file's world document with its ``contacts`` list changed, validated
+by :func:`mobility.validate.document_model`) and its closure is decided again
+by :func:`mobility.grasp.security.grasp_security` — form closure, frictional
+form closure and force closure in the sense of Prattichizzo & Trinkle,
+"Grasping", Springer Handbook of Robotics, §28.4 ("the Handbook"). Nothing is
+predicted from the original grasp's matrices.
+
+* :func:`removable_contacts` — for a closed grasp, the closure kept is its
+  strongest verdict (force closure, else form closure, else frictional form
+  closure). Each contact is removed alone and the reduced grasp re-tested; then
+  a minimal closed subset is found greedily (removable contacts first, the one
+  whose removal keeps the largest Ferrari–Canny ε first) and verified minimal:
+  removing any one of its contacts loses the closure.
+* :func:`closing_contacts` — for an open grasp, candidate points on the
+  object's surface from its shape (:mod:`mobility.geometry.shapes`), each with
+  the shape's inward normal and the contact model and friction of the grasp's
+  existing contacts, held by ground (a fixture or palm contact). The candidates
+  are screened by the ε of the grasp with the contact added
+  (:func:`mobility.grasp.quality.epsilon_batch`; ε > 0 iff the linearised
+  grasp is frictionally form closed, Ferrari & Canny 1992), then verified best
+  first by the closure test on the rebuilt model. When counting alone shows
+  that one contact cannot suffice — closure needs rank G = d and a nonzero
+  internal force, so at least d + 1 force components (Handbook §28.4; seven
+  frictionless contacts in space, four in the plane: Lakshminarayana 1978,
+  Markenscoff, Ni & Papadimitriou 1990) — that is said instead.
+
+The method and its references are in ``docs/advise.md`` (section *Grasps*).
+"""
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+from mobility.errors import ArgumentError
+from mobility.model import Contact, Model
+
+__all__ = ["ClosureCheck", "Removal", "RemovalAdvice", "ClosingProposal", "ClosingAdvice",
+           "removable_contacts", "closing_contacts", "removal_text", "closing_text",
+           "surface_candidates", "CLOSURE_KINDS"]
+
+#: The closure verdicts, strongest first for :func:`removable_contacts`.
+CLOSURE_KINDS = ("force", "form", "frictional_form")
+_ROUND = ("sphere", "cylinder", "capsule")   # bodies of revolution (and their planar sections: disks)
+_WORDS = {"force": "force closure", "form": "form closure", "frictional_form": "frictional form closure"}
+
+
+# --------------------------------------------------------------------------- the closure test
+
+@dataclass(frozen=True)
+class ClosureCheck:
+    """The closure test of one rebuilt grasp (:func:`grasp_security`).
+
+    ``contacts`` names its contacts; ``form``, ``frictional_form``, ``force``
+    are the three verdicts; ``margins`` the form-closure LP's ``d*`` and the
+    frictional margin; ``epsilon`` the Ferrari–Canny ε (L1, 8-edge cones, torque
+    scale the largest contact distance), the quality proposals are ranked by.
+    """
+
+    contacts: tuple
+    form: bool
+    frictional_form: bool
+    force: bool
+    margins: dict
+    epsilon: float
+
+    def closed(self, kind: str) -> bool:
+        return bool(getattr(self, kind))
+
+    def to_dict(self) -> dict:
+        return {"contacts": list(self.contacts), "form_closure": self.form,
+                "frictional_form_closure": self.frictional_form, "force_closure": self.force,
+                "margins": dict(self.margins), "epsilon": self.epsilon}
+
+
+def _check(model: Model) -> ClosureCheck:
+    """Closure of a model by the project's one closure test."""
+    from mobility.grasp.matrices import grasp_matrices
+    from mobility.grasp.security import grasp_security
+    from mobility.linalg import blas_threads
+
+    with blas_threads(0):
+        s = grasp_security(grasp_matrices(model), model)
+    return ClosureCheck(tuple(c.name for c in model.contacts), s.form_closure, s.frictional_form_closure,
+                        s.force_closure, {"form": s.form.margin, "frictional": s.frictional.margin},
+                        float(s.epsilon_l1.epsilon))
+
+
+class _Rebuilder:
+    """Variants of one grasp with its contacts changed, built by the loading path:
+    the file's world document (:func:`mobility.format.world_document`, any input
+    format) with ``contacts`` replaced by an explicit list, validated by
+    :func:`mobility.validate.document_model`. Checks are cached by contact set."""
+
+    def __init__(self, model: Model):
+        from mobility.format import world_document
+
+        if model.extra.get("close") is not None:
+            raise ArgumentError("model", "a grasp with its contacts in the file (write them out with "
+                                "`mobility contacts --write` first)",
+                                f"{model.file}: contacts found by closing the hand (close:)")
+        path = Path(model.file)
+        if not path.is_file():
+            raise ArgumentError("model", "a grasp loaded from a file (its document is rebuilt with the "
+                                "contacts changed)", repr(model.file))
+        doc = dict(world_document(path))
+        doc.pop("expect", None)   # the original's expected results are not the variant's
+        self.model, self.doc, self.path = model, doc, path
+        self.entries = {c.name: contact_entry(c, model.planar) for c in model.contacts}
+        self.cache: dict = {}
+
+    def build(self, names, added: tuple = ()) -> Model:
+        import mobility.validate as validate
+
+        doc = dict(self.doc)
+        doc["contacts"] = [self.entries[n] for n in names] + list(added)
+        return validate.document_model(doc, str(self.path), self.path.parent)
+
+    def check(self, names, added: tuple = ()) -> ClosureCheck:
+        key = (frozenset(names), tuple(repr(a) for a in added))
+        if key not in self.cache:
+            self.cache[key] = _check(self.build(tuple(names), added))
+        return self.cache[key]
+
+
+def contact_entry(c: Contact, planar: bool) -> dict:
+    """A contact as an explicit document entry (FORMAT.md): its point and its frame
+    R = [n t o] by rows, so the rebuilt contact is the same."""
+    k = 2 if planar else 3
+    R = np.asarray(c.frame, dtype=float)[:k, :k]
+    e = {"name": c.name, "model": c.model, "bodies": [c.hand, c.object],
+         "point": [float(x) + 0.0 for x in c.point[:k]], "frame": [[float(x) + 0.0 for x in r] for r in R]}
+    if c.friction is not None:
+        e["friction"] = c.friction
+    if c.torsion is not None:
+        e["torsion"] = c.torsion
+    return e
+
+
+def _as_model(model) -> Model:
+    from mobility.mechanism.analysis import as_model
+
+    m = as_model(model)
+    if m.object is None:
+        raise ArgumentError("model", "a grasp file (with `object:`)", f"{m.file}: no object")
+    return m
+
+
+# --------------------------------------------------------------------------- removal
+
+@dataclass(frozen=True)
+class Removal:
+    """One contact removed from a grasp: ``closed`` whether the closure kind kept
+    still holds, by ``check`` (the rebuilt grasp's closure test)."""
+
+    contact: str
+    closed: bool
+    check: ClosureCheck
+
+    def to_dict(self) -> dict:
+        return {"contact": self.contact, "closed": self.closed, "verified": self.check.to_dict()}
+
+
+@dataclass(frozen=True)
+class RemovalAdvice:
+    """What :func:`removable_contacts` finds.
+
+    ``closure``: the kind kept (``"force"``, ``"form"``, ``"frictional_form"``;
+    None when the grasp is not closed); ``original``: the grasp's own check;
+    ``singles``: every contact removed alone; ``minimal``: a minimal closed subset
+    (names) with ``minimal_check`` and ``minimality`` (each of its contacts
+    removed: all open); ``already_minimal``: no contact can go; ``note``.
+    """
+
+    file: str
+    object: str
+    closure: str | None
+    original: ClosureCheck
+    singles: tuple = ()
+    minimal: tuple = ()
+    minimal_check: ClosureCheck | None = None
+    minimality: tuple = ()
+    note: str = ""
+
+    @property
+    def removable(self) -> tuple:
+        """Names of the contacts that may go one at a time with the closure kept."""
+        return tuple(r.contact for r in self.singles if r.closed)
+
+    @property
+    def already_minimal(self) -> bool:
+        return self.closure is not None and not self.removable
+
+    def to_dict(self) -> dict:
+        """The JSON of ``removable_contacts`` (``mobility advise --json`` on a grasp)."""
+        return {"closure": self.closure, "closed": self.closure is not None,
+                "removable": list(self.removable), "already_minimal": self.already_minimal,
+                "minimal_subset": list(self.minimal),
+                "minimal_verified": None if self.minimal_check is None else self.minimal_check.to_dict(),
+                "minimality": [r.to_dict() for r in self.minimality],
+                "singles": [r.to_dict() for r in self.singles],
+                "original": self.original.to_dict(), "note": self.note}
+
+    def __str__(self) -> str:
+        return removal_text(self)
+
+
+def removable_contacts(model, *, max_contacts: int = 60) -> RemovalAdvice:
+    """The contacts a closed grasp can lose with its closure kept, and one minimal
+    closed subset, every answer verified by the closure test of the rebuilt grasp.
+
+    Parameters
+    ----------
+    model : Model, or the path of a grasp file
+    max_contacts : int
+        Grasps with more contacts are not searched (each test rebuilds a model):
+        the note says so.
+
+    Returns
+    -------
+    RemovalAdvice
+    """
+    m = _as_model(model)
+    original = _check(m)
+    kind = next((k for k in CLOSURE_KINDS if original.closed(k)), None)
+    base = RemovalAdvice(m.file, m.object, kind, original)
+    if kind is None:
+        return _with(base, note="not closed (no form, frictional form or force closure): no contact can be "
+                                "removed with closure kept")
+    names = tuple(c.name for c in m.contacts)
+    if len(names) > max_contacts:
+        return _with(base, note=f"{len(names)} contacts: more than {max_contacts}, not searched")
+    rb = _Rebuilder(m)
+    singles = []
+    for n in names:
+        rest = tuple(x for x in names if x != n)
+        chk = rb.check(rest) if rest else None
+        singles.append(Removal(n, bool(chk and chk.closed(kind)),
+                               chk or ClosureCheck((), False, False, False, {}, 0.0)))
+    # greedy: the removable ones, the one whose removal keeps the largest ε first
+    current = list(names)
+    for r in sorted((r for r in singles if r.closed), key=lambda r: -r.check.epsilon):
+        trial = [x for x in current if x != r.contact]
+        if trial and rb.check(trial).closed(kind):
+            current = trial
+    while True:  # verify minimality; closure need not be monotone (force closure), so loop
+        minimality = [Removal(n, rb.check(rest).closed(kind), rb.check(rest))
+                      for n in current if (rest := [x for x in current if x != n])]
+        extra = next((r.contact for r in minimality if r.closed), None)
+        if extra is None:
+            break
+        current = [x for x in current if x != extra]
+    word = _WORDS[kind]
+    if not any(r.closed for r in singles):
+        note = f"already minimal: removing any one contact loses {word}"
+    else:
+        note = (f"{len(current)} of {len(names)} contacts keep {word}; removing any one of them loses it")
+    return _with(base, singles=tuple(singles), minimal=tuple(current), minimal_check=rb.check(current),
+                 minimality=tuple(minimality), note=note)
+
+
+def _with(advice, **kw):
+    import dataclasses
+
+    return dataclasses.replace(advice, **kw)
+
+
+def removal_text(advice: RemovalAdvice) -> str:
+    """The text of :func:`removable_contacts`: a few lines."""
+    head = f"{advice.file}: contacts that may go"
+    if advice.closure is None or not advice.singles:
+        return f"{head}: {advice.note}"
+    word = _WORDS[advice.closure]
+    lines = [f"{head} with {word} kept (each verified by the closure test of the grasp without it):"]
+    for r in advice.singles:
+        lines.append(f"  - {r.contact}: {'may go' if r.closed else 'needed'}"
+                     f" (without it: {word} {'kept' if r.closed else 'lost'}, ε = {r.check.epsilon:.4g})")
+    mc = advice.minimal_check
+    lines.append(f"  minimal {word.split()[0]}-closed subset: {', '.join(advice.minimal)}"
+                 + (f" (verified: ε = {mc.epsilon:.4g}; each removal loses it)" if mc is not None else ""))
+    lines.append(f"  {advice.note}")
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------- candidate points
+
+def surface_candidates(body, planar: bool, *, n: int = 7) -> tuple[np.ndarray, np.ndarray, str]:
+    """Points on a body's surface with the inward unit normals there, in world
+    coordinates, from its shape and pose: ``(points (k, 3), normals (k, 3), note)``.
+
+    Box: an ``n × n`` grid inside every face (fractions ±1/4, ±1/2, ±3/4 and 0
+    of the half side for ``n = 7``: no edge, where the normal is undefined);
+    sphere: ``n`` latitudes × 12 longitudes and the poles; cylinder and capsule:
+    12 directions around × ``n`` heights on the side, and rings on the caps (the
+    hemispheres of a capsule); a closed mesh: its face centroids (at most 300,
+    evenly spread over the face list) with the inward face normals. Planar
+    files: the shape's section by the plane z = 0 (a rectangle's sides, a
+    circle of 24 points), normals in the plane. ``note`` says why there are
+    none (no shape, an open mesh, a planar mesh, no section).
+    """
+    from mobility.geometry.poses import Pose
+
+    shape = body.shape
+    if shape is None:
+        return np.zeros((0, 3)), np.zeros((0, 3)), f"the object {body.name!r} has no shape"
+    pose = body.pose if body.pose is not None else Pose.identity()
+    F = np.linspace(-1.0, 1.0, n + 2)[1:-1]
+    ring = 2 * np.pi * np.arange(12) / 12
+    P: list = []
+    N: list = []
+
+    def add(p, nrm):
+        P.append(np.asarray(p, float))
+        N.append(np.asarray(nrm, float))
+
+    kind = shape.kind
+    if planar:
+        if kind == "mesh":
+            return np.zeros((0, 3)), np.zeros((0, 3)), "candidate points on a mesh in a planar file are not sampled"
+        z0 = -float(pose.p[2])  # the plane z = 0 in the body frame (planar poses turn about z)
+        if kind == "box":
+            hx, hy, hz = np.asarray(shape.params) / 2
+            if abs(z0) < hz:
+                for a, h, o in ((0, hx, hy), (1, hy, hx)):
+                    for s in (1.0, -1.0):
+                        for u in F:
+                            p = np.zeros(3)
+                            p[a], p[1 - a], p[2] = s * h, u * o, z0
+                            e = np.zeros(3)
+                            e[a] = -s
+                            add(p, e)
+        else:
+            r, half = shape.params[0], (shape.params[1] / 2 if len(shape.params) > 1 else 0.0)
+            over = abs(z0) - half if kind == "capsule" else abs(z0) if kind == "sphere" else 0.0
+            inside = abs(z0) < half if kind == "cylinder" else max(over, 0.0) < r
+            rho = r if kind == "cylinder" else math.sqrt(max(r * r - max(over, 0.0) ** 2, 0.0))
+            if inside and rho > 0:
+                for t in 2 * np.pi * np.arange(24) / 24:
+                    u = np.array([math.cos(t), math.sin(t), 0.0])
+                    add(rho * u + [0, 0, z0], -u)
+    elif kind == "box":
+        h = np.asarray(shape.params) / 2
+        for a in range(3):
+            b, c = [i for i in range(3) if i != a]
+            for s in (1.0, -1.0):
+                for u in F:
+                    for v in F:
+                        p = np.zeros(3)
+                        p[a], p[b], p[c] = s * h[a], u * h[b], v * h[c]
+                        e = np.zeros(3)
+                        e[a] = -s
+                        add(p, e)
+    elif kind == "sphere":
+        r = shape.params[0]
+        dirs = [np.array([0, 0, 1.0]), np.array([0, 0, -1.0])]
+        for k in range(n):
+            th = math.pi * (k + 1) / (n + 1)
+            dirs += [np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), math.cos(th)]) for t in ring]
+        for u in dirs:
+            add(r * u, -u)
+    elif kind in ("cylinder", "capsule"):
+        r, half = shape.params[0], shape.params[1] / 2
+        for t in ring:
+            u = np.array([math.cos(t), math.sin(t), 0.0])
+            for z in F * half:
+                add(r * u + [0, 0, z], -u)
+        for s in (1.0, -1.0):
+            if kind == "cylinder":
+                add([0, 0, s * half], [0, 0, -s])
+                for frac in (1 / 3, 2 / 3):
+                    for t in ring:
+                        add([frac * r * math.cos(t), frac * r * math.sin(t), s * half], [0, 0, -s])
+            else:
+                add([0, 0, s * (half + r)], [0, 0, -s])
+                for th in (math.pi / 6, math.pi / 3):
+                    for t in ring:
+                        u = np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), s * math.cos(th)])
+                        add(r * u + [0, 0, s * half], -u)
+    else:  # mesh
+        if not shape.closed:
+            return np.zeros((0, 3)), np.zeros((0, 3)), "the object's mesh is not closed: no inward normal"
+        V, Fc = np.asarray(shape.vertices), np.asarray(shape.faces)
+        T = V[Fc]
+        cross = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
+        sign = -1.0 if float(np.einsum("ij,ij->", T[:, 0], cross)) >= 0 else 1.0  # outward winding: flip
+        pick = np.unique(np.linspace(0, len(Fc) - 1, min(len(Fc), 300)).round().astype(int))
+        for i in pick:
+            ln = np.linalg.norm(cross[i])
+            if ln > 0:
+                add(T[i].mean(axis=0), sign * cross[i] / ln)
+    if not P:
+        return np.zeros((0, 3)), np.zeros((0, 3)), "the object's shape does not meet the plane z = 0"
+    pts = pose.apply(np.array(P))
+    nrm = pose.rotate(np.array(N))
+    nrm = nrm / np.linalg.norm(nrm, axis=1)[:, None]
+    scale = max(1.0, float(np.abs(pts).max()))
+    return np.where(np.abs(pts) < 1e-12 * scale, 0.0, pts) + 0.0, np.where(np.abs(nrm) < 1e-12, 0.0, nrm) + 0.0, ""
+
+
+# --------------------------------------------------------------------------- closing
+
+@dataclass(frozen=True)
+class ClosingProposal:
+    """One added contact that closes the grasp, verified: ``name``, held by
+    ``hand`` (ground) at ``point`` with ``normal`` (into the object), ``model``,
+    ``friction``, ``torsion``; ``check`` is the rebuilt grasp's closure test and
+    ``epsilon`` its Ferrari–Canny ε (the rank key, best first)."""
+
+    name: str
+    hand: str
+    point: tuple
+    normal: tuple
+    model: str
+    friction: float | None
+    torsion: float | None
+    check: ClosureCheck
+
+    @property
+    def epsilon(self) -> float:
+        return self.check.epsilon
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "bodies": [self.hand, None], "point": list(self.point),
+                "normal": list(self.normal), "model": self.model, "friction": self.friction,
+                "torsion": self.torsion, "epsilon": self.epsilon, "verified": self.check.to_dict()}
+
+
+@dataclass(frozen=True)
+class ClosingAdvice:
+    """What :func:`closing_contacts` finds: the ``proposals`` (verified, best
+    first; the advice iterates over them like a tuple), the ``closure`` sought,
+    how many ``candidates`` were sampled, ``screened`` (ε > 0 with the contact
+    added) and ``verified`` (rebuilt and tested), ``more_needed`` (a proven
+    lower bound on the contacts still missing, when it exceeds one) and a
+    ``note``."""
+
+    file: str
+    object: str
+    closure: str
+    original: ClosureCheck
+    proposals: tuple = ()
+    candidates: int = 0
+    screened: int = 0
+    verified: int = 0
+    more_needed: int | None = None
+    note: str = ""
+
+    def __iter__(self):
+        return iter(self.proposals)
+
+    def __len__(self) -> int:
+        return len(self.proposals)
+
+    def __getitem__(self, i):
+        return self.proposals[i]
+
+    def to_dict(self) -> dict:
+        """The JSON of ``closing_contacts`` (``mobility advise --json`` on a grasp)."""
+        obj = self.object
+        props = []
+        for p in self.proposals:
+            d = p.to_dict()
+            d["bodies"] = [p.hand, obj]
+            props.append(d)
+        return {"closure": self.closure, "closed": self.original.closed(self.closure),
+                "proposals": props, "candidates": self.candidates, "screened": self.screened,
+                "verified": self.verified, "more_needed": self.more_needed, "note": self.note,
+                "original": self.original.to_dict()}
+
+    def __str__(self) -> str:
+        return closing_text(self)
+
+
+def _family(model: Model):
+    """The contact model, friction and torsion of the existing contacts (the most
+    common combination, first in file order on a tie)."""
+    combos = Counter((c.model, c.friction, c.torsion) for c in model.contacts)
+    best = max(combos.values())
+    return next(k for k in ((c.model, c.friction, c.torsion) for c in model.contacts) if combos[k] == best)
+
+
+def _components(kind: str, planar: bool) -> int:
+    """Force components a contact of this model transmits (G's columns)."""
+    from mobility.grasp.blocks import ContactBlock
+
+    return ContactBlock(kind, 0.0 if kind != "frictionless" else None,
+                        0.0 if kind == "soft_finger" else None).size(3 if planar else 6)
+
+
+def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | None = None) -> ClosingAdvice:
+    """Where one added contact would close an open grasp: proposals on the object's
+    surface, each verified by the closure test of the rebuilt grasp, best ε first.
+
+    Parameters
+    ----------
+    model : Model, or the path of a grasp file
+    limit : int
+        Proposals returned at most.
+    samples : int
+        Grid size per face/side of :func:`surface_candidates`.
+    budget : int, optional
+        Rebuilt-and-tested candidates at most (default ``4 · limit + 4``), taken in
+        the order of their screened ε.
+
+    The closure sought is force closure when the hand has joints, else form
+    closure for frictionless contacts and frictional form closure for the others
+    (a fixture cannot control internal forces: force closure is out of reach).
+    The added contact is held by ground, with the model and friction of the
+    existing contacts (:func:`_family`).
+    """
+    from mobility.grasp.blocks import ContactBlock
+    from mobility.grasp.matrices import grasp_matrices, grasp_matrix_batch
+    from mobility.grasp.quality import epsilon_batch
+    from mobility.grasp.security import _blocks
+    from mobility.screws import frame_from_normal
+
+    if not isinstance(limit, int) or limit < 1:
+        raise ArgumentError("limit", "an integer >= 1", repr(limit))
+    m = _as_model(model)
+    gm = grasp_matrices(m)
+    original = _check(m)
+    goal = ("force" if gm.n_q > 0 else "form" if all(c.model == "frictionless" for c in m.contacts)
+            else "frictional_form")
+    base = ClosingAdvice(m.file, m.object, goal, original)
+    word = _WORDS[goal]
+    if original.closed(goal):
+        return _with(base, note=f"already in {word}: no contact needs adding")
+    kind, mu, torsion = _family(m)
+    d = gm.d
+    missing = d + 1 - gm.m
+    more = math.ceil(missing / _components(kind, m.planar)) if missing > 0 else 0
+    if more >= 2:
+        return _with(base, more_needed=more, note=(
+            f"no single added contact closes it: at least {more} more {kind} contacts are needed "
+            f"({word} needs rank G = {d} and a nonzero internal force, so at least {d + 1} force "
+            f"components; the grasp has {gm.m})"))
+    shape = m.body(m.object).shape
+    if kind == "frictionless" and shape is not None and shape.kind in _ROUND:
+        return _with(base, note=(
+            f"no added frictionless contact can close it: every normal of a {shape.kind} meets its axis "
+            "(or runs along it), so no frictionless contact resists the turn about that axis — a body of "
+            "revolution is never form closed without friction"))
+    pts, nrm, why = surface_candidates(m.body(m.object), m.planar, n=samples)
+    if len(pts) == 0:
+        return _with(base, note=f"{why}: no candidate points, no proposal")
+    frames = np.array([frame_from_normal(v, tuple(Fraction(float(x)) for x in v), m.planar)[0] for v in nrm])
+    k = len(pts)
+    new = grasp_matrix_batch(pts[:, None, :], frames[:, None], gm.origin, kind, m.planar)
+    G = np.concatenate([np.broadcast_to(gm.G, (k,) + gm.G.shape), new], axis=2)
+    blocks = _blocks(gm, m, scaled=False)[0] + (ContactBlock(
+        kind, None if kind == "frictionless" else (mu or 0.0),
+        (torsion or 0.0) if kind == "soft_finger" else None),)
+    origin = np.asarray(gm.origin, dtype=float).reshape(-1)[:3]
+    rho0 = max([float(np.linalg.norm(np.asarray(c.point) - origin)) for c in m.contacts] + [0.0])
+    rho = np.maximum(np.linalg.norm(pts - origin, axis=1), rho0)
+    eps = epsilon_batch(G, blocks, torque_scale=np.where(rho > 0, rho, 1.0)).epsilon
+    order = [int(i) for i in np.argsort(-eps, kind="stable") if eps[i] > 0]
+    rb = _Rebuilder(m)
+    names = tuple(c.name for c in m.contacts)
+    used = set(names) | {j.name for j in m.joints}
+    name = next(f"added{i or ''}" for i in range(len(used) + 1) if f"added{i or ''}" not in used)
+    planar_k = 2 if m.planar else 3
+    proposals, tried = [], 0
+    for i in order[: (4 * limit + 4) if budget is None else budget]:
+        entry = {"name": name, "model": kind, "bodies": [m.ground, m.object],
+                 "point": [float(x) + 0.0 for x in pts[i][:planar_k]],
+                 "normal": [float(x) + 0.0 for x in nrm[i][:planar_k]]}
+        if kind != "frictionless" and mu is not None:
+            entry["friction"] = mu
+        if kind == "soft_finger" and torsion is not None:
+            entry["torsion"] = torsion
+        chk = rb.check(names, (entry,))
+        tried += 1
+        if chk.closed(goal):
+            proposals.append(ClosingProposal(name, m.ground, tuple(entry["point"]), tuple(entry["normal"]), kind,
+                                             entry.get("friction"), entry.get("torsion"), chk))
+            if len(proposals) == limit:
+                break
+    proposals.sort(key=lambda p: -p.epsilon)
+    if proposals:
+        note = f"{len(proposals)} verified proposal{'s' if len(proposals) != 1 else ''}, best ε first"
+    elif order:
+        note = (f"no single added contact closes it among the {tried} best of {len(order)} candidates "
+                f"that close the linearised grasp ({k} sampled): each rebuilt grasp still lacks {word}")
+    else:
+        note = (f"no single added contact closes it at any of the {k} sampled surface points "
+                f"(ε = 0 with each added); more contacts may be needed")
+    return _with(base, proposals=tuple(proposals), candidates=k, screened=len(order), verified=tried,
+                 note=note)
+
+
+def closing_text(advice: ClosingAdvice) -> str:
+    """The text of :func:`closing_contacts`: one line a proposal."""
+    word = _WORDS[advice.closure]
+    head = f"{advice.file}: one added contact for {word}"
+    if not advice.proposals:
+        return f"{head}: {advice.note}"
+
+    def nums(v):
+        return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+
+    lines = [f"{head} ({advice.candidates} surface points sampled, {advice.screened} screened, "
+             f"{advice.verified} rebuilt and tested):"]
+    for k, p in enumerate(advice.proposals, 1):
+        fr = f", μ = {p.friction:g}" if p.friction is not None else ""
+        lines.append(f"  {k}. {p.model}{fr} from {p.hand} at {nums(p.point)}, normal {nums(p.normal)}: "
+                     f"verified {word}, ε = {p.epsilon:.4g}")
+    return "\n".join(lines)
