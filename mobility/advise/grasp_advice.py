@@ -16,17 +16,12 @@ predicted from the original grasp's matrices.
   whose removal keeps the largest Ferrari–Canny ε first) and verified minimal:
   removing any one of its contacts loses the closure.
 * :func:`closing_contacts` — for an open grasp, candidate points on the
-  object's surface from its shape (:mod:`mobility.geometry.shapes`), each with
-  the shape's inward normal and the contact model and friction of the grasp's
-  existing contacts, held by ground (a fixture or palm contact). The candidates
-  are screened by the ε of the grasp with the contact added
-  (:func:`mobility.grasp.quality.epsilon_batch`; ε > 0 iff the linearised
-  grasp is frictionally form closed, Ferrari & Canny 1992), then verified best
-  first by the closure test on the rebuilt model. When counting alone shows
-  that one contact cannot suffice — closure needs rank G = d and a nonzero
-  internal force, so at least d + 1 force components (Handbook §28.4; seven
-  frictionless contacts in space, four in the plane: Lakshminarayana 1978,
-  Markenscoff, Ni & Papadimitriou 1990) — that is said instead.
+  object's surface from its shape (:func:`surface_candidates`) with the
+  shape's inward normal and the model and friction of the existing contacts,
+  held by ground; screened by the Ferrari–Canny ε with the contact added
+  (:func:`mobility.grasp.quality.epsilon_batch`), then verified best first.
+  When counting shows one contact cannot suffice (closure needs at least
+  d + 1 force components, Handbook §28.4), that is said instead.
 
 The method and its references are in ``docs/advise.md`` (section *Grasps*).
 """
@@ -34,7 +29,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from pathlib import Path
 
@@ -217,27 +212,20 @@ def removable_contacts(model, *, max_contacts: int = 60) -> RemovalAdvice:
     """The contacts a closed grasp can lose with its closure kept, and one minimal
     closed subset, every answer verified by the closure test of the rebuilt grasp.
 
-    Parameters
-    ----------
-    model : Model, or the path of a grasp file
-    max_contacts : int
-        Grasps with more contacts are not searched (each test rebuilds a model):
-        the note says so.
-
-    Returns
-    -------
-    RemovalAdvice
+    ``model``: a Model or a grasp file's path. Grasps of more than
+    ``max_contacts`` contacts are not searched (each test rebuilds a model): the
+    note says so.
     """
     m = _as_model(model)
     original = _check(m)
     kind = next((k for k in CLOSURE_KINDS if original.closed(k)), None)
     base = RemovalAdvice(m.file, m.object, kind, original)
     if kind is None:
-        return _with(base, note="not closed (no form, frictional form or force closure): no contact can be "
+        return replace(base, note="not closed (no form, frictional form or force closure): no contact can be "
                                 "removed with closure kept")
     names = tuple(c.name for c in m.contacts)
     if len(names) > max_contacts:
-        return _with(base, note=f"{len(names)} contacts: more than {max_contacts}, not searched")
+        return replace(base, note=f"{len(names)} contacts: more than {max_contacts}, not searched")
     rb = _Rebuilder(m)
     singles = []
     for n in names:
@@ -263,14 +251,8 @@ def removable_contacts(model, *, max_contacts: int = 60) -> RemovalAdvice:
         note = f"already minimal: removing any one contact loses {word}"
     else:
         note = (f"{len(current)} of {len(names)} contacts keep {word}; removing any one of them loses it")
-    return _with(base, singles=tuple(singles), minimal=tuple(current), minimal_check=rb.check(current),
+    return replace(base, singles=tuple(singles), minimal=tuple(current), minimal_check=rb.check(current),
                  minimality=tuple(minimality), note=note)
-
-
-def _with(advice, **kw):
-    import dataclasses
-
-    return dataclasses.replace(advice, **kw)
 
 
 def removal_text(advice: RemovalAdvice) -> str:
@@ -313,7 +295,6 @@ def surface_candidates(body, planar: bool, *, n: int = 7) -> tuple[np.ndarray, n
         return np.zeros((0, 3)), np.zeros((0, 3)), f"the object {body.name!r} has no shape"
     pose = body.pose if body.pose is not None else Pose.identity()
     F = np.linspace(-1.0, 1.0, n + 2)[1:-1]
-    ring = 2 * np.pi * np.arange(12) / 12
     P: list = []
     N: list = []
 
@@ -321,81 +302,66 @@ def surface_candidates(body, planar: bool, *, n: int = 7) -> tuple[np.ndarray, n
         P.append(np.asarray(p, float))
         N.append(np.asarray(nrm, float))
 
+    def box_faces(h, axes, heights):  # grid points inside the faces ±axis a, at the heights along the others
+        for a in axes:
+            b, c = [i for i in range(3) if i != a]
+            for s_, u, v in ((s_, u, v) for s_ in (1.0, -1.0) for u in F for v in heights(c)):
+                p = np.zeros(3)
+                p[a], p[b], p[c] = s_ * h[a], u * h[b], v * (h[c] if c != 2 or not planar else 1.0)
+                add(p, -s_ * np.eye(3)[a])
+
+    def around(r, z, inward, k=12):  # k points on the circle of radius r at height z
+        for t in 2 * np.pi * np.arange(k) / k:
+            u = np.array([math.cos(t), math.sin(t), 0.0])
+            add(r * u + [0, 0, z], -u if inward is None else inward)
+
     kind = shape.kind
     if planar:
         if kind == "mesh":
             return np.zeros((0, 3)), np.zeros((0, 3)), "candidate points on a mesh in a planar file are not sampled"
         z0 = -float(pose.p[2])  # the plane z = 0 in the body frame (planar poses turn about z)
-        if kind == "box":
-            hx, hy, hz = np.asarray(shape.params) / 2
-            if abs(z0) < hz:
-                for a, h, o in ((0, hx, hy), (1, hy, hx)):
-                    for s in (1.0, -1.0):
-                        for u in F:
-                            p = np.zeros(3)
-                            p[a], p[1 - a], p[2] = s * h, u * o, z0
-                            e = np.zeros(3)
-                            e[a] = -s
-                            add(p, e)
-        else:
+        if kind == "box" and abs(z0) < shape.params[2] / 2:
+            box_faces(np.asarray(shape.params) / 2, (0, 1), lambda c: F if c != 2 else [z0])
+        elif kind != "box":
             r, half = shape.params[0], (shape.params[1] / 2 if len(shape.params) > 1 else 0.0)
-            over = abs(z0) - half if kind == "capsule" else abs(z0) if kind == "sphere" else 0.0
-            inside = abs(z0) < half if kind == "cylinder" else max(over, 0.0) < r
-            rho = r if kind == "cylinder" else math.sqrt(max(r * r - max(over, 0.0) ** 2, 0.0))
-            if inside and rho > 0:
-                for t in 2 * np.pi * np.arange(24) / 24:
-                    u = np.array([math.cos(t), math.sin(t), 0.0])
-                    add(rho * u + [0, 0, z0], -u)
+            over = max(abs(z0) - half, 0.0) if kind == "capsule" else abs(z0) if kind == "sphere" else 0.0
+            rho = r if kind == "cylinder" and abs(z0) < half else math.sqrt(max(r * r - over ** 2, 0.0))
+            if rho > 0 and (kind != "cylinder" or abs(z0) < half):
+                around(rho, z0, None, 24)
     elif kind == "box":
-        h = np.asarray(shape.params) / 2
-        for a in range(3):
-            b, c = [i for i in range(3) if i != a]
-            for s in (1.0, -1.0):
-                for u in F:
-                    for v in F:
-                        p = np.zeros(3)
-                        p[a], p[b], p[c] = s * h[a], u * h[b], v * h[c]
-                        e = np.zeros(3)
-                        e[a] = -s
-                        add(p, e)
+        box_faces(np.asarray(shape.params) / 2, (0, 1, 2), lambda c: F)
     elif kind == "sphere":
         r = shape.params[0]
-        dirs = [np.array([0, 0, 1.0]), np.array([0, 0, -1.0])]
-        for k in range(n):
-            th = math.pi * (k + 1) / (n + 1)
-            dirs += [np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), math.cos(th)]) for t in ring]
-        for u in dirs:
-            add(r * u, -u)
+        for z in (1.0, -1.0):
+            add([0, 0, r * z], [0, 0, -z])
+        for th in math.pi * np.arange(1, n + 1) / (n + 1):
+            for t in 2 * np.pi * np.arange(12) / 12:
+                u = np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), math.cos(th)])
+                add(r * u, -u)
     elif kind in ("cylinder", "capsule"):
         r, half = shape.params[0], shape.params[1] / 2
-        for t in ring:
-            u = np.array([math.cos(t), math.sin(t), 0.0])
-            for z in F * half:
-                add(r * u + [0, 0, z], -u)
-        for s in (1.0, -1.0):
+        for z in F * half:
+            around(r, z, None)
+        for s_ in (1.0, -1.0):
             if kind == "cylinder":
-                add([0, 0, s * half], [0, 0, -s])
+                add([0, 0, s_ * half], [0, 0, -s_])
                 for frac in (1 / 3, 2 / 3):
-                    for t in ring:
-                        add([frac * r * math.cos(t), frac * r * math.sin(t), s * half], [0, 0, -s])
+                    around(frac * r, s_ * half, [0, 0, -s_])
             else:
-                add([0, 0, s * (half + r)], [0, 0, -s])
+                add([0, 0, s_ * (half + r)], [0, 0, -s_])
                 for th in (math.pi / 6, math.pi / 3):
-                    for t in ring:
-                        u = np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), s * math.cos(th)])
-                        add(r * u + [0, 0, s * half], -u)
+                    for t in 2 * np.pi * np.arange(12) / 12:
+                        u = np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), s_ * math.cos(th)])
+                        add(r * u + [0, 0, s_ * half], -u)
     else:  # mesh
         if not shape.closed:
             return np.zeros((0, 3)), np.zeros((0, 3)), "the object's mesh is not closed: no inward normal"
-        V, Fc = np.asarray(shape.vertices), np.asarray(shape.faces)
-        T = V[Fc]
+        T = np.asarray(shape.vertices)[np.asarray(shape.faces)]
         cross = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
         sign = -1.0 if float(np.einsum("ij,ij->", T[:, 0], cross)) >= 0 else 1.0  # outward winding: flip
-        pick = np.unique(np.linspace(0, len(Fc) - 1, min(len(Fc), 300)).round().astype(int))
-        for i in pick:
-            ln = np.linalg.norm(cross[i])
-            if ln > 0:
-                add(T[i].mean(axis=0), sign * cross[i] / ln)
+        for i in np.unique(np.linspace(0, len(T) - 1, min(len(T), 300)).round().astype(int)):
+            if np.linalg.norm(cross[i]) > 0:
+                add(T[i].mean(axis=0), sign * cross[i] / np.linalg.norm(cross[i]))
     if not P:
         return np.zeros((0, 3)), np.zeros((0, 3)), "the object's shape does not meet the plane z = 0"
     pts = pose.apply(np.array(P))
@@ -416,6 +382,7 @@ class ClosingProposal:
 
     name: str
     hand: str
+    object: str
     point: tuple
     normal: tuple
     model: str
@@ -428,7 +395,7 @@ class ClosingProposal:
         return self.check.epsilon
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "bodies": [self.hand, None], "point": list(self.point),
+        return {"name": self.name, "bodies": [self.hand, self.object], "point": list(self.point),
                 "normal": list(self.normal), "model": self.model, "friction": self.friction,
                 "torsion": self.torsion, "epsilon": self.epsilon, "verified": self.check.to_dict()}
 
@@ -461,17 +428,10 @@ class ClosingAdvice:
 
     def __getitem__(self, i):
         return self.proposals[i]
-
     def to_dict(self) -> dict:
         """The JSON of ``closing_contacts`` (``mobility advise --json`` on a grasp)."""
-        obj = self.object
-        props = []
-        for p in self.proposals:
-            d = p.to_dict()
-            d["bodies"] = [p.hand, obj]
-            props.append(d)
         return {"closure": self.closure, "closed": self.original.closed(self.closure),
-                "proposals": props, "candidates": self.candidates, "screened": self.screened,
+                "proposals": [p.to_dict() for p in self.proposals], "candidates": self.candidates, "screened": self.screened,
                 "verified": self.verified, "more_needed": self.more_needed, "note": self.note,
                 "original": self.original.to_dict()}
 
@@ -532,25 +492,25 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     base = ClosingAdvice(m.file, m.object, goal, original)
     word = _WORDS[goal]
     if original.closed(goal):
-        return _with(base, note=f"already in {word}: no contact needs adding")
+        return replace(base, note=f"already in {word}: no contact needs adding")
     kind, mu, torsion = _family(m)
     d = gm.d
     missing = d + 1 - gm.m
     more = math.ceil(missing / _components(kind, m.planar)) if missing > 0 else 0
     if more >= 2:
-        return _with(base, more_needed=more, note=(
+        return replace(base, more_needed=more, note=(
             f"no single added contact closes it: at least {more} more {kind} contacts are needed "
             f"({word} needs rank G = {d} and a nonzero internal force, so at least {d + 1} force "
             f"components; the grasp has {gm.m})"))
     shape = m.body(m.object).shape
-    if kind == "frictionless" and shape is not None and shape.kind in _ROUND:
-        return _with(base, note=(
+    if kind == "frictionless" and _free_turn(m):
+        return replace(base, note=(
             f"no added frictionless contact can close it: every normal of a {shape.kind} meets its axis "
-            "(or runs along it), so no frictionless contact resists the turn about that axis — a body of "
-            "revolution is never form closed without friction"))
+            "(or runs along it), and so do the grasp's contacts, so no frictionless contact resists the turn "
+            "about that axis (a body of revolution is never form closed without friction)"))
     pts, nrm, why = surface_candidates(m.body(m.object), m.planar, n=samples)
     if len(pts) == 0:
-        return _with(base, note=f"{why}: no candidate points, no proposal")
+        return replace(base, note=f"{why}: no candidate points, no proposal")
     frames = np.array([frame_from_normal(v, tuple(Fraction(float(x)) for x in v), m.planar)[0] for v in nrm])
     k = len(pts)
     new = grasp_matrix_batch(pts[:, None, :], frames[:, None], gm.origin, kind, m.planar)
@@ -580,11 +540,12 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
         chk = rb.check(names, (entry,))
         tried += 1
         if chk.closed(goal):
-            proposals.append(ClosingProposal(name, m.ground, tuple(entry["point"]), tuple(entry["normal"]), kind,
+            proposals.append(ClosingProposal(name, m.ground, m.object, tuple(entry["point"]), tuple(entry["normal"]), kind,
                                              entry.get("friction"), entry.get("torsion"), chk))
             if len(proposals) == limit:
                 break
-    proposals.sort(key=lambda p: -p.epsilon)
+    margin = "form" if goal == "form" else "frictional"
+    proposals.sort(key=lambda p: (-p.epsilon, -p.check.margins[margin]))
     if proposals:
         note = f"{len(proposals)} verified proposal{'s' if len(proposals) != 1 else ''}, best ε first"
     elif order:
@@ -593,8 +554,32 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     else:
         note = (f"no single added contact closes it at any of the {k} sampled surface points "
                 f"(ε = 0 with each added); more contacts may be needed")
-    return _with(base, proposals=tuple(proposals), candidates=k, screened=len(order), verified=tried,
+    return replace(base, proposals=tuple(proposals), candidates=k, screened=len(order), verified=tried,
                  note=note)
+
+
+def _free_turn(m: Model) -> bool:
+    """True when the object is a body of revolution (sphere, cylinder, capsule) and
+    a turn about an axis of it keeps every frictionless contact: each contact's
+    normal line has zero moment ``((p − c) × n)·a`` about the axis ``a`` through
+    the centre ``c``. Every normal of the shape has it too, so no frictionless
+    contact added on the surface can resist that turn (rank G_n < d)."""
+    from mobility.geometry.poses import Pose
+
+    body = m.body(m.object)
+    if body.shape is None or body.shape.kind not in _ROUND:
+        return False
+    pose = body.pose if body.pose is not None else Pose.identity()
+    c = np.asarray(pose.p, dtype=float)
+    M = np.array([np.cross(np.asarray(k.point) - c, k.normal) for k in m.contacts]).reshape(-1, 3)
+    tol = 1e-9 * max(1.0, float(np.abs(M).max(initial=0.0)), float(np.abs(c).max()))
+    if m.planar:
+        axes = np.array([[0.0, 0.0, 1.0]])
+    elif body.shape.kind == "sphere":  # any axis through the centre: a free one when rank M < 3
+        return int(np.sum(np.linalg.svd(M, compute_uv=False) > tol)) < 3 if len(M) else True
+    else:
+        axes = np.asarray(pose.R, dtype=float)[:, 2][None]
+    return bool(np.all(np.abs(M @ axes[0]) <= tol))
 
 
 def closing_text(advice: ClosingAdvice) -> str:
