@@ -108,7 +108,7 @@ class _Rebuilder:
                                 "contacts changed)", repr(model.file))
         doc = dict(world_document(path))
         doc.pop("expect", None)   # the original's expected results are not the variant's
-        self.model, self.doc, self.path = model, doc, path
+        self.doc, self.path = doc, path
         self.entries = {c.name: contact_entry(c, model.planar) for c in model.contacts}
         self.cache: dict = {}
 
@@ -133,11 +133,7 @@ def contact_entry(c: Contact, planar: bool) -> dict:
     R = np.asarray(c.frame, dtype=float)[:k, :k]
     e = {"name": c.name, "model": c.model, "bodies": [c.hand, c.object],
          "point": [float(x) + 0.0 for x in c.point[:k]], "frame": [[float(x) + 0.0 for x in r] for r in R]}
-    if c.friction is not None:
-        e["friction"] = c.friction
-    if c.torsion is not None:
-        e["torsion"] = c.torsion
-    return e
+    return e | {k: v for k, v in (("friction", c.friction), ("torsion", c.torsion)) if v is not None}
 
 
 def _as_model(model) -> Model:
@@ -443,16 +439,7 @@ def _family(model: Model):
     """The contact model, friction and torsion of the existing contacts (the most
     common combination, first in file order on a tie)."""
     combos = Counter((c.model, c.friction, c.torsion) for c in model.contacts)
-    best = max(combos.values())
-    return next(k for k in ((c.model, c.friction, c.torsion) for c in model.contacts) if combos[k] == best)
-
-
-def _components(kind: str, planar: bool) -> int:
-    """Force components a contact of this model transmits (G's columns)."""
-    from mobility.grasp.blocks import ContactBlock
-
-    return ContactBlock(kind, 0.0 if kind != "frictionless" else None,
-                        0.0 if kind == "soft_finger" else None).size(3 if planar else 6)
+    return combos.most_common(1)[0][0]  # ties: the first seen (Counter keeps insertion order)
 
 
 def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | None = None) -> ClosingAdvice:
@@ -470,9 +457,10 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
         Rebuilt-and-tested candidates at most (default ``4 · limit + 4``), taken in
         the order of their screened ε.
 
-    The closure sought is force closure when the hand has joints, else form
-    closure for frictionless contacts and frictional form closure for the others
-    (a fixture cannot control internal forces: force closure is out of reach).
+    The closure sought is force closure when the hand has joints enough for the
+    internal forces (``m + c − d ≤ n_q``, c the added contact's components),
+    else form closure for frictionless contacts and frictional form closure
+    for the others (the note says why force closure is out of reach).
     The added contact is held by ground, with the model and friction of the
     existing contacts (:func:`_family`).
     """
@@ -487,30 +475,40 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     m = _as_model(model)
     gm = grasp_matrices(m)
     original = _check(m)
-    goal = ("force" if gm.n_q > 0 else "form" if all(c.model == "frictionless" for c in m.contacts)
-            else "frictional_form")
-    base = ClosingAdvice(m.file, m.object, goal, original)
-    word = _WORDS[goal]
-    if original.closed(goal):
-        return replace(base, note=f"already in {word}: no contact needs adding")
     kind, mu, torsion = _family(m)
+    goal = "form" if all(c.model == "frictionless" for c in m.contacts) else "frictional_form"
+    comps = ContactBlock(kind, None if kind == "frictionless" else 0.0,   # the added contact's columns of G
+                         0.0 if kind == "soft_finger" else None).size(gm.d)
+    extra = gm.m + comps - gm.d   # dim N(G) with the contact added is at least this
+    reach = ""
+    if gm.n_q > 0 and extra <= gm.n_q:
+        goal = "force"
+    elif gm.n_q > 0:
+        reach = (f"force closure is out of reach with one added contact: at least {extra} internal forces "
+                 f"for {gm.n_q} joint freedoms, so one loads no joint (N(G) ∩ N(Jᵀ) ≠ 0); sought: "
+                 f"{_WORDS[goal]}. ")
+    word = _WORDS[goal]
+    if original.force or original.closed(goal):
+        return ClosingAdvice(m.file, m.object, goal, original,
+                             note=f"already in {_WORDS['force' if original.force else goal]}: no contact needs adding")
+    base = ClosingAdvice(m.file, m.object, goal, original, note=reach)
     d = gm.d
     missing = d + 1 - gm.m
-    more = math.ceil(missing / _components(kind, m.planar)) if missing > 0 else 0
+    more = math.ceil(missing / comps) if missing > 0 else 0
     if more >= 2:
-        return replace(base, more_needed=more, note=(
+        return replace(base, more_needed=more, note=reach + (
             f"no single added contact closes it: at least {more} more {kind} contacts are needed "
             f"({word} needs rank G = {d} and a nonzero internal force, so at least {d + 1} force "
             f"components; the grasp has {gm.m})"))
     shape = m.body(m.object).shape
     if kind == "frictionless" and _free_turn(m):
-        return replace(base, note=(
+        return replace(base, note=reach + (
             f"no added frictionless contact can close it: every normal of a {shape.kind} meets its axis "
             "(or runs along it), and so do the grasp's contacts, so no frictionless contact resists the turn "
             "about that axis (a body of revolution is never form closed without friction)"))
     pts, nrm, why = surface_candidates(m.body(m.object), m.planar, n=samples)
     if len(pts) == 0:
-        return replace(base, note=f"{why}: no candidate points, no proposal")
+        return replace(base, note=f"{reach}{why}: no candidate points, no proposal")
     frames = np.array([frame_from_normal(v, tuple(Fraction(float(x)) for x in v), m.planar)[0] for v in nrm])
     k = len(pts)
     new = grasp_matrix_batch(pts[:, None, :], frames[:, None], gm.origin, kind, m.planar)
@@ -555,7 +553,7 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
         note = (f"no single added contact closes it at any of the {k} sampled surface points "
                 f"(ε = 0 with each added); more contacts may be needed")
     return replace(base, proposals=tuple(proposals), candidates=k, screened=len(order), verified=tried,
-                 note=note)
+                   note=reach + note)
 
 
 def _free_turn(m: Model) -> bool:
