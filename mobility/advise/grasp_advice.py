@@ -230,14 +230,14 @@ def removable_contacts(model, *, max_contacts: int = 60) -> RemovalAdvice:
         singles.append(Removal(n, bool(chk and chk.closed(kind)),
                                chk or ClosureCheck((), False, False, False, {}, 0.0)))
     # greedy: the removable ones, the one whose removal keeps the largest ε first
-    current = list(names)
+    current: list = list(names)
     for r in sorted((r for r in singles if r.closed), key=lambda r: -r.check.epsilon):
         trial = [x for x in current if x != r.contact]
         if trial and rb.check(trial).closed(kind):
             current = trial
     while True:  # verify minimality; closure need not be monotone (force closure), so loop
-        minimality = [Removal(n, rb.check(rest).closed(kind), rb.check(rest))
-                      for n in current if (rest := [x for x in current if x != n])]
+        minimality = [Removal(n, rb.check(less).closed(kind), rb.check(less))
+                      for n in current if (less := [x for x in current if x != n])]
         extra = next((r.contact for r in minimality if r.closed), None)
         if extra is None:
             break
@@ -467,7 +467,7 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     from mobility.grasp.blocks import ContactBlock
     from mobility.grasp.matrices import grasp_matrices, grasp_matrix_batch
     from mobility.grasp.quality import epsilon_batch
-    from mobility.grasp.security import _blocks
+    from mobility.grasp.security import contact_blocks
     from mobility.screws import frame_from_normal
 
     if not isinstance(limit, int) or limit < 1:
@@ -513,7 +513,7 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     k = len(pts)
     new = grasp_matrix_batch(pts[:, None, :], frames[:, None], gm.origin, kind, m.planar)
     G = np.concatenate([np.broadcast_to(gm.G, (k,) + gm.G.shape), new], axis=2)
-    blocks = _blocks(gm, m, scaled=False)[0] + (ContactBlock(
+    blocks = contact_blocks(gm, m, scaled=False)[0] + (ContactBlock(
         kind, None if kind == "frictionless" else (mu or 0.0),
         (torsion or 0.0) if kind == "soft_finger" else None),)
     origin = np.asarray(gm.origin, dtype=float).reshape(-1)[:3]

@@ -39,7 +39,7 @@ from mobility.words import (
     frictional_closure_reasons,
 )
 
-__all__ = ["GraspSecurity", "grasp_security", "world_twist", "one_internal_force"]
+__all__ = ["GraspSecurity", "grasp_security", "contact_blocks", "world_twist", "one_internal_force"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,8 +120,9 @@ class GraspSecurity:
         }
 
 
-def _blocks(gm: GraspMatrices, model, scaled: bool):
-    """Contact blocks (model, μ, torsion) from the file's contacts."""
+def contact_blocks(gm: GraspMatrices, model, scaled: bool):
+    """Contact blocks (model, μ, torsion) from the file's contacts, with the notes
+    on the coefficients taken as 0; ``scaled``: a soft finger's torsion divided by L."""
     by_name = {c.name: c for c in model.contacts}
     blocks, notes = [], []
     for name, mod in zip(gm.contacts, gm.models):
@@ -204,8 +205,8 @@ def grasp_security(gm: GraspMatrices, model, *, edges: int = 8, tol: float = cl.
     (False, True, True)
     """
     Gs, Js = gm.dimensionless()
-    blocks_s, notes = _blocks(gm, model, scaled=True)
-    blocks_w, _ = _blocks(gm, model, scaled=False)
+    blocks_s, notes = contact_blocks(gm, model, scaled=True)
+    blocks_w, _ = contact_blocks(gm, model, scaled=False)
     form = cl.form_closure(normal_columns(Gs, blocks_s), tol=tol)
     ffc = cl.frictional_form_closure(Gs, blocks_s, method="exact", tol=tol)
     ffc_lin = cl.frictional_form_closure(Gs, blocks_s, method="linear", edges=edges, tol=tol)
