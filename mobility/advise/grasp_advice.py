@@ -89,6 +89,11 @@ def _check(model: Model) -> ClosureCheck:
                         float(s.epsilon_l1.epsilon))
 
 
+#: Why a grasp that closes its hand (``close:``) is not advised on: its contacts come from closing.
+CLOSING_HAND = ("its contacts come from closing the hand (close:), so a contact cannot be removed or added "
+                "in the file: write them out with `mobility contacts --write` and advise on that file")
+
+
 class _Rebuilder:
     """Variants of one grasp with its contacts changed, built by the loading path:
     the file's world document (:func:`mobility.format.world_document`, any input
@@ -98,10 +103,6 @@ class _Rebuilder:
     def __init__(self, model: Model):
         from mobility.format import world_document
 
-        if model.extra.get("close") is not None:
-            raise ArgumentError("model", "a grasp with its contacts in the file (write them out with "
-                                "`mobility contacts --write` first)",
-                                f"{model.file}: contacts found by closing the hand (close:)")
         path = Path(model.file)
         if not path.is_file():
             raise ArgumentError("model", "a grasp loaded from a file (its document is rebuilt with the "
@@ -220,6 +221,8 @@ def removable_contacts(model, *, max_contacts: int = 60) -> RemovalAdvice:
         return replace(base, note="not closed (no form, frictional form or force closure): no contact can be "
                                 "removed with closure kept")
     names = tuple(c.name for c in m.contacts)
+    if m.extra.get("close") is not None:
+        return replace(base, note=CLOSING_HAND)
     if len(names) > max_contacts:
         return replace(base, note=f"{len(names)} contacts: more than {max_contacts}, not searched")
     rb = _Rebuilder(m)
@@ -424,6 +427,7 @@ class ClosingAdvice:
 
     def __getitem__(self, i):
         return self.proposals[i]
+
     def to_dict(self) -> dict:
         """The JSON of ``closing_contacts`` (``mobility advise --json`` on a grasp)."""
         return {"closure": self.closure, "closed": self.original.closed(self.closure),
@@ -492,8 +496,9 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
         return ClosingAdvice(m.file, m.object, goal, original,
                              note=f"already in {_WORDS['force' if original.force else goal]}: no contact needs adding")
     base = ClosingAdvice(m.file, m.object, goal, original, note=reach)
-    d = gm.d
-    missing = d + 1 - gm.m
+    if m.extra.get("close") is not None:
+        return replace(base, note=CLOSING_HAND)
+    d, missing = gm.d, gm.d + 1 - gm.m
     more = math.ceil(missing / comps) if missing > 0 else 0
     if more >= 2:
         return replace(base, more_needed=more, note=reach + (
@@ -531,10 +536,8 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
         entry = {"name": name, "model": kind, "bodies": [m.ground, m.object],
                  "point": [float(x) + 0.0 for x in pts[i][:planar_k]],
                  "normal": [float(x) + 0.0 for x in nrm[i][:planar_k]]}
-        if kind != "frictionless" and mu is not None:
-            entry["friction"] = mu
-        if kind == "soft_finger" and torsion is not None:
-            entry["torsion"] = torsion
+        entry |= {k: v for k, v, use in (("friction", mu, kind != "frictionless"),
+                                         ("torsion", torsion, kind == "soft_finger")) if use and v is not None}
         chk = rb.check(names, (entry,))
         tried += 1
         if chk.closed(goal):
@@ -542,14 +545,12 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
                                              entry.get("friction"), entry.get("torsion"), chk))
             if len(proposals) == limit:
                 break
-    margin = "form" if goal == "form" else "frictional"
-    proposals.sort(key=lambda p: (-p.epsilon, -p.check.margins[margin]))
-    if proposals:
-        note = f"{len(proposals)} verified proposal{'s' if len(proposals) != 1 else ''}, best ε first"
-    elif order:
+    proposals.sort(key=lambda p: (-p.epsilon, -p.check.margins["form" if goal == "form" else "frictional"]))
+    note = f"{len(proposals)} verified proposal{'s' if len(proposals) != 1 else ''}, best ε first"
+    if not proposals and order:
         note = (f"no single added contact closes it among the {tried} best of {len(order)} candidates "
                 f"that close the linearised grasp ({k} sampled): each rebuilt grasp still lacks {word}")
-    else:
+    elif not proposals:
         note = (f"no single added contact closes it at any of the {k} sampled surface points "
                 f"(ε = 0 with each added); more contacts may be needed")
     return replace(base, proposals=tuple(proposals), candidates=k, screened=len(order), verified=tried,
