@@ -16,7 +16,7 @@ predicted from the original grasp's matrices.
   whose removal keeps the largest Ferrari–Canny ε first) and verified minimal:
   removing any one of its contacts loses the closure.
 * :func:`closing_contacts` — for an open grasp, candidate points on the
-  object's surface from its shape (:func:`surface_candidates`) with the
+  object's surface from its shape (:mod:`mobility.advise.surface`) with the
   shape's inward normal and the model and friction of the existing contacts,
   held by ground; screened by the Ferrari–Canny ε with the contact added
   (:func:`mobility.grasp.quality.epsilon_batch`), then verified best first.
@@ -35,12 +35,12 @@ from pathlib import Path
 
 import numpy as np
 
+from mobility.advise.surface import surface_candidates
 from mobility.errors import ArgumentError
 from mobility.model import Contact, Model
 
 __all__ = ["ClosureCheck", "Removal", "RemovalAdvice", "ClosingProposal", "ClosingAdvice",
-           "removable_contacts", "closing_contacts", "removal_text", "closing_text",
-           "surface_candidates", "CLOSURE_KINDS"]
+           "removable_contacts", "closing_contacts", "removal_text", "closing_text", "CLOSURE_KINDS"]
 
 #: The closure verdicts, strongest first for :func:`removable_contacts`.
 CLOSURE_KINDS = ("force", "form", "frictional_form")
@@ -57,7 +57,8 @@ class ClosureCheck:
     ``contacts`` names its contacts; ``form``, ``frictional_form``, ``force``
     are the three verdicts; ``margins`` the form-closure LP's ``d*`` and the
     frictional margin; ``epsilon`` the Ferrari–Canny ε (L1, 8-edge cones, torque
-    scale the largest contact distance), the quality proposals are ranked by.
+    scale the largest contact distance), the quality proposals are ranked by
+    (None for the removal checks, which rank by the margin).
     """
 
     contacts: tuple
@@ -65,10 +66,14 @@ class ClosureCheck:
     frictional_form: bool
     force: bool
     margins: dict
-    epsilon: float
+    epsilon: float | None
 
     def closed(self, kind: str) -> bool:
         return bool(getattr(self, kind))
+
+    def margin(self, kind: str) -> float:
+        """The closure margin of a kind: the form LP's d*, else the frictional margin."""
+        return float(self.margins.get("form" if kind == "form" else "frictional", 0.0))
 
     def to_dict(self) -> dict:
         return {"contacts": list(self.contacts), "form_closure": self.form,
@@ -76,17 +81,30 @@ class ClosureCheck:
                 "margins": dict(self.margins), "epsilon": self.epsilon}
 
 
-def _check(model: Model) -> ClosureCheck:
-    """Closure of a model by the project's one closure test."""
+def _check(model: Model, quality: bool = True) -> ClosureCheck:
+    """Closure of a model by the project's closure test (:func:`grasp_security`);
+    without ``quality`` its verdicts alone (the same closure functions on the same
+    dimensionless G and J, no ε: the hulls of many soft fingers cost seconds)."""
+    import mobility.grasp.closure as cl
+    from mobility.grasp.blocks import normal_columns
     from mobility.grasp.matrices import grasp_matrices
-    from mobility.grasp.security import grasp_security
+    from mobility.grasp.security import contact_blocks, grasp_security
     from mobility.linalg import blas_threads
 
+    names = tuple(c.name for c in model.contacts)
     with blas_threads(0):
-        s = grasp_security(grasp_matrices(model), model)
-    return ClosureCheck(tuple(c.name for c in model.contacts), s.form_closure, s.frictional_form_closure,
-                        s.force_closure, {"form": s.form.margin, "frictional": s.frictional.margin},
-                        float(s.epsilon_l1.epsilon))
+        gm = grasp_matrices(model)
+        if quality:
+            s = grasp_security(gm, model)
+            return ClosureCheck(names, s.form_closure, s.frictional_form_closure, s.force_closure,
+                                {"form": s.form.margin, "frictional": s.frictional.margin},
+                                float(s.epsilon_l1.epsilon))
+        Gs, Js = gm.dimensionless()
+        blocks = contact_blocks(gm, model, scaled=True)[0]
+        form = cl.form_closure(normal_columns(Gs, blocks))
+        force = cl.force_closure(Gs, Js, blocks)
+    return ClosureCheck(names, form.closed, force.frictional.closed, force.closed,
+                        {"form": form.margin, "frictional": force.frictional.margin}, None)
 
 
 #: Why a grasp that closes its hand (``close:``) is not advised on: its contacts come from closing.
@@ -120,10 +138,10 @@ class _Rebuilder:
         doc["contacts"] = [self.entries[n] for n in names] + list(added)
         return validate.document_model(doc, str(self.path), self.path.parent)
 
-    def check(self, names, added: tuple = ()) -> ClosureCheck:
-        key = (frozenset(names), tuple(repr(a) for a in added))
+    def check(self, names, added: tuple = (), quality: bool = False) -> ClosureCheck:
+        key = (frozenset(names), tuple(repr(a) for a in added), quality)
         if key not in self.cache:
-            self.cache[key] = _check(self.build(tuple(names), added))
+            self.cache[key] = _check(self.build(tuple(names), added), quality)
         return self.cache[key]
 
 
@@ -232,9 +250,9 @@ def removable_contacts(model, *, max_contacts: int = 60) -> RemovalAdvice:
         chk = rb.check(rest) if rest else None
         singles.append(Removal(n, bool(chk and chk.closed(kind)),
                                chk or ClosureCheck((), False, False, False, {}, 0.0)))
-    # greedy: the removable ones, the one whose removal keeps the largest ε first
+    # greedy: the removable ones, the one whose removal keeps the largest margin first
     current: list = list(names)
-    for r in sorted((r for r in singles if r.closed), key=lambda r: -r.check.epsilon):
+    for r in sorted((r for r in singles if r.closed), key=lambda r: -r.check.margin(kind)):
         trial = [x for x in current if x != r.contact]
         if trial and rb.check(trial).closed(kind):
             current = trial
@@ -263,111 +281,12 @@ def removal_text(advice: RemovalAdvice) -> str:
     lines = [f"{head} with {word} kept (each verified by the closure test of the grasp without it):"]
     for r in advice.singles:
         lines.append(f"  - {r.contact}: {'may go' if r.closed else 'needed'}"
-                     f" (without it: {word} {'kept' if r.closed else 'lost'}, ε = {r.check.epsilon:.4g})")
+                     f" (without it: {word} {'kept' if r.closed else 'lost'}, margin {r.check.margin(advice.closure):.4g})")
     mc = advice.minimal_check
-    lines.append(f"  minimal {word.split()[0]}-closed subset: {', '.join(advice.minimal)}"
-                 + (f" (verified: ε = {mc.epsilon:.4g}; each removal loses it)" if mc is not None else ""))
+    lines.append(f"  a minimal subset with {word}: {', '.join(advice.minimal)}"
+                 + (f" (verified: margin {mc.margin(advice.closure):.4g}; each removal loses it)" if mc is not None else ""))
     lines.append(f"  {advice.note}")
     return "\n".join(lines)
-
-
-# --------------------------------------------------------------------------- candidate points
-
-def surface_candidates(body, planar: bool, *, n: int = 7) -> tuple[np.ndarray, np.ndarray, str]:
-    """Points on a body's surface with the inward unit normals there, in world
-    coordinates, from its shape and pose: ``(points (k, 3), normals (k, 3), note)``.
-
-    Box: an ``n × n`` grid inside every face (fractions ±1/4, ±1/2, ±3/4 and 0
-    of the half side for ``n = 7``: no edge, where the normal is undefined);
-    sphere: ``n`` latitudes × 12 longitudes and the poles; cylinder and capsule:
-    12 directions around × ``n`` heights on the side, and rings on the caps (the
-    hemispheres of a capsule); a closed mesh: its face centroids (at most 300,
-    evenly spread over the face list) with the inward face normals. Planar
-    files: the shape's section by the plane z = 0 (a rectangle's sides, a
-    circle of 24 points), normals in the plane. ``note`` says why there are
-    none (no shape, an open mesh, a planar mesh, no section).
-    """
-    from mobility.geometry.poses import Pose
-
-    shape = body.shape
-    if shape is None:
-        return np.zeros((0, 3)), np.zeros((0, 3)), f"the object {body.name!r} has no shape"
-    pose = body.pose if body.pose is not None else Pose.identity()
-    F = np.linspace(-1.0, 1.0, n + 2)[1:-1]
-    P: list = []
-    N: list = []
-
-    def add(p, nrm):
-        P.append(np.asarray(p, float))
-        N.append(np.asarray(nrm, float))
-
-    def box_faces(h, axes, heights):  # grid points inside the faces ±axis a, at the heights along the others
-        for a in axes:
-            b, c = [i for i in range(3) if i != a]
-            for s_, u, v in ((s_, u, v) for s_ in (1.0, -1.0) for u in F for v in heights(c)):
-                p = np.zeros(3)
-                p[a], p[b], p[c] = s_ * h[a], u * h[b], v * (h[c] if c != 2 or not planar else 1.0)
-                add(p, -s_ * np.eye(3)[a])
-
-    def around(r, z, inward, k=12):  # k points on the circle of radius r at height z
-        for t in 2 * np.pi * np.arange(k) / k:
-            u = np.array([math.cos(t), math.sin(t), 0.0])
-            add(r * u + [0, 0, z], -u if inward is None else inward)
-
-    kind = shape.kind
-    if planar:
-        if kind == "mesh":
-            return np.zeros((0, 3)), np.zeros((0, 3)), "candidate points on a mesh in a planar file are not sampled"
-        z0 = -float(pose.p[2])  # the plane z = 0 in the body frame (planar poses turn about z)
-        if kind == "box" and abs(z0) < shape.params[2] / 2:
-            box_faces(np.asarray(shape.params) / 2, (0, 1), lambda c: F if c != 2 else [z0])
-        elif kind != "box":
-            r, half = shape.params[0], (shape.params[1] / 2 if len(shape.params) > 1 else 0.0)
-            over = max(abs(z0) - half, 0.0) if kind == "capsule" else abs(z0) if kind == "sphere" else 0.0
-            rho = r if kind == "cylinder" and abs(z0) < half else math.sqrt(max(r * r - over ** 2, 0.0))
-            if rho > 0 and (kind != "cylinder" or abs(z0) < half):
-                around(rho, z0, None, 24)
-    elif kind == "box":
-        box_faces(np.asarray(shape.params) / 2, (0, 1, 2), lambda c: F)
-    elif kind == "sphere":
-        r = shape.params[0]
-        for z in (1.0, -1.0):
-            add([0, 0, r * z], [0, 0, -z])
-        for th in math.pi * np.arange(1, n + 1) / (n + 1):
-            for t in 2 * np.pi * np.arange(12) / 12:
-                u = np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), math.cos(th)])
-                add(r * u, -u)
-    elif kind in ("cylinder", "capsule"):
-        r, half = shape.params[0], shape.params[1] / 2
-        for z in F * half:
-            around(r, z, None)
-        for s_ in (1.0, -1.0):
-            if kind == "cylinder":
-                add([0, 0, s_ * half], [0, 0, -s_])
-                for frac in (1 / 3, 2 / 3):
-                    around(frac * r, s_ * half, [0, 0, -s_])
-            else:
-                add([0, 0, s_ * (half + r)], [0, 0, -s_])
-                for th in (math.pi / 6, math.pi / 3):
-                    for t in 2 * np.pi * np.arange(12) / 12:
-                        u = np.array([math.sin(th) * math.cos(t), math.sin(th) * math.sin(t), s_ * math.cos(th)])
-                        add(r * u + [0, 0, s_ * half], -u)
-    else:  # mesh
-        if not shape.closed:
-            return np.zeros((0, 3)), np.zeros((0, 3)), "the object's mesh is not closed: no inward normal"
-        T = np.asarray(shape.vertices)[np.asarray(shape.faces)]
-        cross = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
-        sign = -1.0 if float(np.einsum("ij,ij->", T[:, 0], cross)) >= 0 else 1.0  # outward winding: flip
-        for i in np.unique(np.linspace(0, len(T) - 1, min(len(T), 300)).round().astype(int)):
-            if np.linalg.norm(cross[i]) > 0:
-                add(T[i].mean(axis=0), sign * cross[i] / np.linalg.norm(cross[i]))
-    if not P:
-        return np.zeros((0, 3)), np.zeros((0, 3)), "the object's shape does not meet the plane z = 0"
-    pts = pose.apply(np.array(P))
-    nrm = pose.rotate(np.array(N))
-    nrm = nrm / np.linalg.norm(nrm, axis=1)[:, None]
-    scale = max(1.0, float(np.abs(pts).max()))
-    return np.where(np.abs(pts) < 1e-12 * scale, 0.0, pts) + 0.0, np.where(np.abs(nrm) < 1e-12, 0.0, nrm) + 0.0, ""
 
 
 # --------------------------------------------------------------------------- closing
@@ -391,7 +310,7 @@ class ClosingProposal:
 
     @property
     def epsilon(self) -> float:
-        return self.check.epsilon
+        return float(self.check.epsilon or 0.0)
 
     def to_dict(self) -> dict:
         return {"name": self.name, "bodies": [self.hand, self.object], "point": list(self.point),
@@ -538,14 +457,14 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
                  "normal": [float(x) + 0.0 for x in nrm[i][:planar_k]]}
         entry |= {k: v for k, v, use in (("friction", mu, kind != "frictionless"),
                                          ("torsion", torsion, kind == "soft_finger")) if use and v is not None}
-        chk = rb.check(names, (entry,))
+        chk = rb.check(names, (entry,), quality=True)
         tried += 1
         if chk.closed(goal):
             proposals.append(ClosingProposal(name, m.ground, m.object, tuple(entry["point"]), tuple(entry["normal"]), kind,
                                              entry.get("friction"), entry.get("torsion"), chk))
             if len(proposals) == limit:
                 break
-    proposals.sort(key=lambda p: (-p.epsilon, -p.check.margins["form" if goal == "form" else "frictional"]))
+    proposals.sort(key=lambda p: (-p.epsilon, -p.check.margin(goal)))
     note = f"{len(proposals)} verified proposal{'s' if len(proposals) != 1 else ''}, best ε first"
     if not proposals and order:
         note = (f"no single added contact closes it among the {tried} best of {len(order)} candidates "
