@@ -295,3 +295,69 @@ def test_catalog_grasp_advice_is_verified(name):
     for p in close:
         assert p.check.closed(close.closure) and p.name in p.check.contacts
         assert abs(np.linalg.norm(p.normal) - 1) < 1e-9
+
+
+# --------------------------------------------------------------------------- candidate points
+
+def _posed(shape, planar=False):
+    from mobility.format import loads_model
+    pose = "{position: [0.3, -0.2], rotation: [[0.6, -0.8], [0.8, 0.6]]}" if planar else \
+        "{position: [0.3, -0.2, 0.5], rpy: [0.4, -0.3, 1.1]}"
+    m = loads_model(f"space: {'planar' if planar else 'spatial'}\n"
+                    f"bodies: [ground, {{name: b, shape: {shape}, pose: {pose}}}]\n")
+    return m.body("b")
+
+
+@pytest.mark.parametrize("shape, planar", [
+    ("{box: [2, 1, 0.5]}", False), ("{sphere: 0.7}", False), ("{cylinder: {radius: 0.5, length: 2}}", False),
+    ("{capsule: {radius: 0.4, length: 1}}", False), ("{box: [2, 1, 0.5]}", True), ("{sphere: 0.7}", True),
+    ("{cylinder: {radius: 0.5, length: 2}}", True)])
+def test_surface_points_lie_on_the_shape_with_inward_normals(shape, planar):
+    # the body frame: x_local = R^T (x - p); each shape's implicit surface and gradient written here
+    from mobility.advise.surface import surface_candidates
+    body = _posed(shape, planar)
+    pts, nrm, note = surface_candidates(body, planar)
+    assert len(pts) >= 12 and note == ""
+    R, p = body.pose.R, body.pose.p
+    kind = body.shape.kind
+    for x, n in zip(pts, nrm):
+        xl, nl = R.T @ (x - p), R.T @ n
+        if planar:
+            assert abs(x[2]) < 1e-12 and abs(n[2]) < 1e-12
+        if kind == "box":
+            h = np.array(body.shape.params) / 2
+            k = int(np.argmax(np.abs(xl) / h))
+            assert abs(abs(xl[k]) - h[k]) < 1e-9 and np.all(np.abs(xl) < h + 1e-9)
+            assert np.allclose(nl, -np.sign(xl[k]) * np.eye(3)[k])
+            assert np.all(np.delete(np.abs(xl) / h, k) < 1 - 1e-9)   # off the edges
+        elif kind == "sphere":
+            assert abs(np.linalg.norm(xl) - body.shape.params[0]) < 1e-9 and np.allclose(nl, -xl / np.linalg.norm(xl))
+        elif kind == "cylinder":
+            r, half = body.shape.params[0], body.shape.params[1] / 2
+            rho = np.hypot(xl[0], xl[1])
+            if abs(abs(xl[2]) - half) < 1e-9:       # a cap, off its rim
+                assert rho < r - 1e-9 and np.allclose(nl, [0, 0, -np.sign(xl[2])])
+            else:                                   # the side, off the rims
+                assert abs(rho - r) < 1e-9 and abs(xl[2]) < half - 1e-9
+                assert np.allclose(nl, -np.r_[xl[:2], 0] / rho)
+        else:  # capsule: at distance r from the axis segment, normal towards its nearest point
+            r, half = body.shape.params[0], body.shape.params[1] / 2
+            q = np.array([0, 0, np.clip(xl[2], -half, half)])
+            assert abs(np.linalg.norm(xl - q) - r) < 1e-9 and np.allclose(nl, (q - xl) / r)
+
+
+def test_mesh_cube_on_table_proposals_on_its_faces():
+    # the catalog's mesh cube [-1/2, 1/2]^3 turned 30 degrees about z and lifted by 1/2, on a table
+    # held by one detected contact (a face: its four corners); a clamp from above closes it
+    adv = closing_contacts(catalog_path("geo_mesh_cube_on_table"))
+    assert adv.closure == "frictional_form" and len(adv) >= 1
+    c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)
+    R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    for p in adv:
+        xl, nl = R.T @ (np.asarray(p.point) - [0, 0, 0.5]), R.T @ np.asarray(p.normal)
+        assert on_box_surface(xl, nl, np.full(3, 0.5)), p
+    from mobility.advise.surface import surface_candidates
+    pts, nrm, _ = surface_candidates(load_model(catalog_path("geo_mesh_cube_on_table")).body("cube"), False)
+    assert len(pts) == 48   # 12 triangles, four points each
+    for x, n in zip(pts, nrm):
+        assert on_box_surface(R.T @ (x - [0, 0, 0.5]), R.T @ n, np.full(3, 0.5))

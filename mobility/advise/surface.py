@@ -24,8 +24,9 @@ def surface_candidates(body, planar: bool, *, n: int = 7) -> tuple[np.ndarray, n
     of the half side for ``n = 7``: no edge, where the normal is undefined);
     sphere: ``n`` latitudes × 12 longitudes and the poles; cylinder and capsule:
     12 directions around × ``n`` heights on the side, and rings on the caps (the
-    hemispheres of a capsule); a closed mesh: its face centroids (at most 300,
-    evenly spread over the face list) with the inward face normals. Planar
+    hemispheres of a capsule); a closed mesh: four points inside each face (its
+    centroid and three towards its corners; at most 100 faces, evenly spread
+    over the face list) with the inward face normals. Planar
     files: the shape's section by the plane z = 0 (a rectangle's sides, a
     circle of 24 points), normals in the plane. ``note`` says why there are
     none (no shape, an open mesh, a planar mesh, no section).
@@ -101,9 +102,11 @@ def surface_candidates(body, planar: bool, *, n: int = 7) -> tuple[np.ndarray, n
         T = np.asarray(shape.vertices)[np.asarray(shape.faces)]
         cross = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
         sign = -1.0 if float(np.einsum("ij,ij->", T[:, 0], cross)) >= 0 else 1.0  # outward winding: flip
-        for i in np.unique(np.linspace(0, len(T) - 1, min(len(T), 300)).round().astype(int)):
+        bary = np.array([[2, 2, 2], [4, 1, 1], [1, 4, 1], [1, 1, 4]]) / 6  # the centroid, three towards the corners
+        for i in np.unique(np.linspace(0, len(T) - 1, min(len(T), 100)).round().astype(int)):
             if np.linalg.norm(cross[i]) > 0:
-                add(T[i].mean(axis=0), sign * cross[i] / np.linalg.norm(cross[i]))
+                for b in bary:
+                    add(b @ T[i], sign * cross[i] / np.linalg.norm(cross[i]))
     if not P:
         return np.zeros((0, 3)), np.zeros((0, 3)), "the object's shape does not meet the plane z = 0"
     pts = pose.apply(np.array(P))
