@@ -361,3 +361,22 @@ def test_mesh_cube_on_table_proposals_on_its_faces():
     assert len(pts) == 48   # 12 triangles, four points each
     for x, n in zip(pts, nrm):
         assert on_box_surface(R.T @ (x - [0, 0, 0.5]), R.T @ n, np.full(3, 0.5))
+
+
+def test_hand_closed_by_close_gets_a_note():
+    # its contacts come from closing the hand: they cannot be removed or added in the file
+    from pathlib import Path
+    path = Path(__file__).parent / "data" / "models" / "three_finger_close.yaml"
+    adv = removable_contacts(path)
+    assert adv.singles == () and "close:" in adv.note
+    json.dumps(adv.to_dict(), allow_nan=False)
+
+
+def test_model_without_a_file_is_refused():
+    from mobility.errors import ArgumentError
+    from mobility.format import loads_model
+    text = open(catalog_path("closure_cube_seven_contacts"), encoding="utf-8").read()
+    with pytest.raises(ArgumentError, match="loaded from a file"):
+        removable_contacts(loads_model(text))
+    with pytest.raises(ArgumentError, match="grasp file"):
+        closing_contacts(catalog_path("four_bar_spatial_parallel"))
