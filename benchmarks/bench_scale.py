@@ -277,8 +277,8 @@ def bench_grasp(sizes, repeat=1):
             t_m, gm = cpu(lambda: grasp_matrices(m), repeat)
             t_c, _ = cpu(lambda: grasp_classes(gm), repeat)
             Gs, Js = gm.dimensionless()
-            bs, _ = se._blocks(gm, m, scaled=True)
-            bw, _ = se._blocks(gm, m, scaled=False)
+            bs, _ = se.contact_blocks(gm, m, scaled=True)
+            bw, _ = se.contact_blocks(gm, m, scaled=False)
             t_f, _ = cpu(lambda: cl.form_closure(normal_columns(Gs, bs)), repeat)
             t_ffc, _ = cpu(lambda: (cl.frictional_form_closure(Gs, bs, method="exact"),
                                     cl.frictional_form_closure(Gs, bs, method="linear")), repeat)
@@ -338,8 +338,8 @@ def bench_hand(sizes, repeat=1):
         with blas_threads(0):
             t_mc, gm = cpu(lambda: (lambda g: (grasp_classes(g), g)[1])(grasp_matrices(m)), repeat)
             Gs, Js = gm.dimensionless()
-            bs, _ = se._blocks(gm, m, scaled=True)
-            bw, _ = se._blocks(gm, m, scaled=False)
+            bs, _ = se.contact_blocks(gm, m, scaled=True)
+            bw, _ = se.contact_blocks(gm, m, scaled=False)
             t_cl, _ = cpu(lambda: (cl.form_closure(normal_columns(Gs, bs)),
                                    cl.frictional_form_closure(Gs, bs, method="exact"),
                                    cl.frictional_form_closure(Gs, bs, method="linear"),
