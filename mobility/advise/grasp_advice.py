@@ -375,7 +375,7 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     limit : int
         Proposals returned at most.
     samples : int
-        Grid size per face/side of :func:`surface_candidates`.
+        Grid size per face/side of :func:`mobility.advise.surface.surface_candidates`.
     budget : int, optional
         Rebuilt-and-tested candidates at most (default ``4 · limit + 4``), taken in
         the order of their screened ε.
@@ -385,7 +385,8 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     else form closure for frictionless contacts and frictional form closure
     for the others (the note says why force closure is out of reach).
     The added contact is held by ground, with the model and friction of the
-    existing contacts (:func:`_family`).
+    existing contacts (:func:`_family`). Returns a :class:`ClosingAdvice`: its
+    proposals as a tuple, with the note that says why there are none.
     """
     from mobility.grasp.blocks import ContactBlock
     from mobility.grasp.matrices import grasp_matrices, grasp_matrix_batch
