@@ -133,11 +133,11 @@ class ConstraintSystem:
     c0, L : the scaling.
     """
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model, scale: tuple | None = None):
         self.model = model
         self.d = model.body_dof
         self.planar = model.planar
-        self.c0, self.L = scaling(model)
+        self.c0, self.L = scaling(model) if scale is None else scale
         self.columns = model.moving_bodies
         self.col_of = {b: k for k, b in enumerate(self.columns)}
         self.rows: list[ConstraintRow] = []
@@ -513,6 +513,9 @@ def biconnected_components(adj: dict) -> list:
     return out
 
 
-def build_system(model: Model) -> ConstraintSystem:
-    """The constraint system of a model (see :class:`ConstraintSystem`)."""
-    return ConstraintSystem(model)
+def build_system(model: Model, scale: tuple | None = None) -> ConstraintSystem:
+    """The constraint system of a model (see :class:`ConstraintSystem`);
+    ``scale`` = (c0, L) sets the centre and length of the dimensionless
+    coordinates (default :func:`scaling`: the model's own), so two models'
+    Jacobians compare on one scale."""
+    return ConstraintSystem(model, scale)

@@ -1,0 +1,584 @@
+"""Which geometry a mechanism's motion depends on: the conditions found by
+generic perturbation.
+
+A mechanism that moves more than its count allows (``dependent > 0`` beyond
+what counting forces) moves because of special geometry: parallel hinges,
+coaxial or concurrent axes, collinear pivots, Bennett's proportions. Which
+geometry exactly is found here by breaking it, one joint at a time:
+
+1. every unlocked joint's geometry is perturbed generically, one kind of
+   perturbation at a time — its axis tilted by a small random angle ε about its
+   point (a universal joint's cross, a planar joint's normal; in a planar model a
+   slide turns in the plane), its point moved by ε·L in a random direction across
+   its axis (L the model's characteristic length; a point on the axis would move
+   nothing) — and, for a file with ``params``, each number-valued parameter by the
+   relative amount ε (:func:`mobility.sweeps.with_params` re-builds the file);
+2. each perturbed model is analysed again (:func:`mobility.mechanism.analysis.analyze`):
+   a perturbation that raises the rank lowers the mobility by as much, and it
+   is a *condition's* perturbation; one that keeps the mobility (moving a hinge
+   along its own axis, moving a ball of a pair that still makes a revolute) is
+   no condition and is not reported;
+3. the perturbations that lower the mobility are grouped by the causes of the
+   dependencies they remove (:mod:`mobility.mechanism.causes`: parallel, coaxial,
+   concurrent, collinear, Bennett, …): a condition is a cause, its members the
+   cause's joints whose perturbation breaks it, worded as what must stay true;
+   joints whose perturbation breaks the mobility and that no cause names form a
+   ``special`` condition (found by perturbation alone);
+4. the *order* at which the motion is lost: the singular value that becomes
+   non-zero grows as σ ∝ εᵏ; k is fitted from σ at ε, ε/2 and ε/4 (slope of
+   log σ against log ε). k = 1 (first order): the perturbation gives the
+   self-stress work on the motion, uᵀ (∂J/∂ε) v ≠ 0 (first-order perturbation
+   of a zero singular value, [S] §IV.2; [PC] the products of states of
+   self-stress and mechanisms); k = 2: that product vanishes and the motion is
+   lost at second order only.
+
+For a 4R loop the Bennett condition [B; Ba] is stated from the geometry: the
+common normals of consecutive axes give the link lengths aᵢ and twists αᵢ and
+the offsets dᵢ along each axis; the condition is a₁ = a₃, a₂ = a₄, α₁ = α₃,
+α₂ = α₄, dᵢ = 0 and a₁/sin α₁ = a₂/sin α₂, each checked numerically.
+
+World-coordinate models are assembled by construction: a joint is a line (or a
+point) between two bodies at the configuration, and the constraint Jacobian
+reads only those lines, so a model with one joint moved is again a valid model
+at its configuration (the same as the file written with that joint moved).
+Models built from DH chains are perturbed through their world-coordinate joints,
+which every DH parameter moves.
+
+References
+----------
+.. [B] G. T. Bennett, "A new mechanism", Engineering 76 (1903) 777–778.
+.. [Ba] J. E. Baker, "The Bennett, Goldberg and Myard linkages — in perspective",
+   Mech. Mach. Theory 14 (1979) 239–253.
+.. [PC] S. Pellegrino, C. R. Calladine, "Matrix analysis of statically and
+   kinematically indeterminate frameworks", Int. J. Solids Struct. 22 (1986) 409–428.
+.. [S] G. W. Stewart, J.-G. Sun, *Matrix Perturbation Theory*, Academic Press
+   1990, §IV.2 (perturbation of singular values).
+.. [H] K. H. Hunt, *Kinematic Geometry of Mechanisms*, Oxford 1978, §12.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+
+import numpy as np
+
+from mobility.mechanism.analysis import MobilityResult, analyze
+from mobility.mechanism.block_rank import block_jacobian
+from mobility.mechanism.causes import bennett_parameters, describe_point
+from mobility.mechanism.constraints import build_system, scaling
+from mobility.model import Joint, Model
+from mobility.tolerances import GEOMETRY, parallel
+from mobility.words import describe_direction, describe_line, join_names, plural
+
+__all__ = ["Condition", "Perturbation", "geometric_conditions", "conditions_lines", "EPSILON",
+           "bennett_condition"]
+
+#: the size of a perturbation: a tilt of EPSILON radians, a shift of EPSILON · L, a
+#: parameter changed by EPSILON of its value
+EPSILON = 1e-2
+#: the ε fractions at which the new singular value is measured for the order
+ORDER_STEPS = (1.0, 0.5, 0.25)
+_AXIAL = ("revolute", "helical", "cylindrical")
+_WORDS = {"tilt": "a tilt", "shift": "a shift across its axis", "move": "a move",
+          "param": "a change"}
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """One generic perturbation that lowered the mobility: ``member`` (a joint,
+    or ``params.NAME``), ``kind`` (``tilt``, ``shift``, ``move``, ``param``),
+    the re-analysis' ``rank``, ``mobility`` and ``dependent``, and ``order``
+    (the fitted power of ε of the new singular value, None when the fit is not
+    near an integer) with its ``slope``."""
+
+    member: str
+    kind: str
+    rank: int
+    mobility: int
+    dependent: int
+    order: int | None
+    slope: float | None
+
+    def to_dict(self) -> dict:
+        return {"member": self.member, "kind": self.kind, "rank": self.rank, "mobility": self.mobility,
+                "dependent": self.dependent, "order": self.order,
+                "slope": None if self.slope is None else round(self.slope, 3)}
+
+
+@dataclass(frozen=True)
+class Condition:
+    """A geometric condition the mobility needs: ``kind`` (the cause's kind of
+    :mod:`mobility.mechanism.causes`, or ``special``/``param``), ``members`` the
+    joints (or ``params.NAME``) whose perturbation breaks it, ``text`` the
+    sentence; ``rank`` and ``mobility`` as (before, after a perturbation of a
+    member); ``order`` the order at which the motion is lost (None when the
+    members differ or the fit is unclear); ``explains`` the dependent equations
+    (labels) whose causes it is; ``perturbations`` each one found; ``data`` the
+    numbers checked (Bennett's lengths and twists)."""
+
+    kind: str
+    members: tuple
+    text: str
+    rank: tuple
+    mobility: tuple
+    order: int | None
+    explains: tuple
+    perturbations: tuple = ()
+    data: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        d = {"kind": self.kind, "members": list(self.members), "text": self.text,
+             "rank": {"before": self.rank[0], "after": self.rank[1]},
+             "mobility": {"before": self.mobility[0], "after": self.mobility[1]},
+             "order": self.order, "explains": list(self.explains),
+             "perturbations": [p.to_dict() for p in self.perturbations]}
+        if self.data:
+            d["data"] = self.data
+        return d
+
+    def __str__(self) -> str:
+        return self.text
+
+
+# -- perturbations ------------------------------------------------------------------------
+
+def _q(v):
+    return None if v is None else tuple(Fraction(float(x)) for x in v)
+
+
+def _rotate(v, k, angle):
+    """v turned by ``angle`` about the unit axis k (Rodrigues' formula)."""
+    v = np.asarray(v, dtype=float)
+    return v * math.cos(angle) + np.cross(k, v) * math.sin(angle) + k * (k @ v) * (1 - math.cos(angle))
+
+
+def _across(a, rng, planar):
+    """A random unit direction across ``a`` (in the plane z = 0 for a planar model)."""
+    if planar:
+        u = np.array([-a[1], a[0], 0.0]) if abs(a[2]) < 0.5 else np.array([*rng.normal(size=2), 0.0])
+        return u / np.linalg.norm(u)
+    u = rng.normal(size=3)
+    u -= (u @ a) * a
+    return u / np.linalg.norm(u)
+
+
+def _moves(j: Joint, rng, planar):
+    """The kinds of generic perturbation of joint ``j``, each as (kind, function of
+    ε giving the moved joint). Directions are drawn once, so the ε steps of the
+    order fit move the joint along one line."""
+    out = []
+    if j.locked or j.type == "fixed":
+        return out  # a rigid connection carries every component wherever it is
+    axis = None if j.axis is None else np.asarray(j.axis, dtype=float)
+    if axis is not None and not (planar and j.type in _AXIAL):
+        k = np.array([0.0, 0.0, 1.0]) if planar else _across(axis, rng, False)
+
+        def tilt(eps, j=j, axis=axis, k=k):
+            a = _rotate(axis, k, eps)
+            return replace(j, axis=a, axis_q=_q(a))
+        out.append(("tilt", tilt))
+    if j.axes is not None:
+        k = _across(np.asarray(j.axes[0], float), rng, False)
+
+        def tilt_cross(eps, j=j, k=k):
+            axes = tuple(_rotate(np.asarray(x, float), k, eps) for x in j.axes)
+            return replace(j, axes=axes, axes_q=(_q(axes[0]), _q(axes[1])))
+        out.append(("tilt", tilt_cross))
+    if j.point is not None and j.type != "prismatic":
+        if axis is not None and j.type in _AXIAL and not planar:
+            w, kind = _across(axis, rng, planar), "shift"
+        else:
+            w = rng.normal(size=3)
+            if planar:
+                w[2] = 0.0
+            w, kind = w / np.linalg.norm(w), "move"
+
+        def shift(eps, L, j=j, w=w):
+            p = np.asarray(j.point, dtype=float) + eps * L * w
+            return replace(j, point=p, point_q=_q(p))
+        out.append((kind, shift))
+    return out
+
+
+def _with_joint(model: Model, j: Joint) -> Model:
+    return replace(model, joints=tuple(j if x.name == j.name else x for x in model.joints),
+                   inexact=tuple(model.inexact) + (j.place or j.name,))
+
+
+def _new_sigma(model: Model, before: MobilityResult, scale) -> float:
+    """The largest, over blocks, of the singular value at the block's former
+    rank, relative to the block's largest: zero before, non-zero where the
+    perturbation raised the rank. ``scale`` is the unperturbed model's (c0, L),
+    so σ is measured on one scale for every ε (four axes through one point have
+    no length of their own: a shift by ε would otherwise set L)."""
+    system = build_system(model, scale)
+    blocks, _, _ = system.blocks()
+    best = 0.0
+    for block, old in zip(blocks, before.blocks):
+        if old.rank >= min(old.rows, old.columns):
+            continue
+        A = block_jacobian(system, block)
+        A = A.toarray() if hasattr(A, "toarray") else np.asarray(A)
+        s = np.linalg.svd(A, compute_uv=False)
+        if len(s) > old.rank and s[0] > 0:
+            best = max(best, float(s[old.rank] / s[0]))
+    return best
+
+
+def _order(sigmas) -> tuple[int | None, float | None]:
+    """(order, slope) of σ(ε) over :data:`ORDER_STEPS`: the least-squares slope of
+    log σ on log ε, and its integer when within 0.25 of one."""
+    if any(s <= 0 for s in sigmas):
+        return None, None
+    x = np.log(np.array(ORDER_STEPS))
+    y = np.log(np.array(sigmas))
+    slope = float(np.polyfit(x, y, 1)[0])
+    k = round(slope)
+    return (k if k >= 1 and abs(slope - k) <= 0.25 else None), slope
+
+
+def _found(member, kind, build, before: MobilityResult, scale):
+    """The :class:`Perturbation` of ``build(ε)`` when it lowers the mobility, else None."""
+    try:
+        moved = build(EPSILON)
+        after = analyze(moved)
+    except Exception:  # noqa: BLE001 - a parameter value the file cannot be built at is no answer
+        return None
+    if after.mobility >= before.mobility:
+        return None
+    sig = [_new_sigma(moved, before, scale)]
+    for f in ORDER_STEPS[1:]:
+        try:
+            sig.append(_new_sigma(build(EPSILON * f), before, scale))
+        except Exception:  # noqa: BLE001 - as above
+            sig.append(0.0)
+    order, slope = _order(sig)
+    return Perturbation(member, kind, after.rank, after.mobility, after.dependent, order, slope)
+
+
+def _param_moves(model: Model):
+    """(name, function of ε giving the model re-built with that parameter changed
+    by ε of its value) for each number-valued ``params`` entry of the model's file;
+    none when the model has no readable file with params."""
+    from pathlib import Path
+
+    from mobility.documents import read_document, read_text
+    from mobility.literals import NumberError, parse_number
+    from mobility.sweeps import with_params
+
+    path = Path(model.file)
+    try:
+        if not path.is_file() or path.suffix.lower() not in (".yaml", ".yml", ".json"):
+            return []
+        text = read_text(path, str(path))
+        params = read_document(text, str(path)).get("params")
+    except Exception:  # noqa: BLE001 - no readable file: there are no params to change
+        return []
+    if not isinstance(params, dict):
+        return []
+    out = []
+    for name, raw in params.items():
+        try:
+            v = parse_number(raw).value
+        except (NumberError, TypeError, ValueError):
+            continue  # an expression of other params: it follows them
+        step = abs(float(v)) if v else 1.0
+
+        def build(eps, name=name, v=float(v), step=step):
+            return with_params(text, str(path), path.parent, {name: v + eps * step})
+        out.append((f"params.{name}", build))
+    return out
+
+
+# -- the conditions -----------------------------------------------------------------------
+
+def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
+                         seed: int = 0) -> tuple[Condition, ...]:
+    """The geometric conditions the mobility of ``model`` depends on (see the
+    module doc), best first: those explaining the most dependencies, then file
+    order. ``result`` is ``analyze(model)`` when the caller has it; ``seed`` the
+    seed of the random perturbation directions (the conditions found must not
+    depend on it). Empty when nothing is dependent beyond what the geometry
+    cannot change (no dependency, or every one forced by counting and none a
+    perturbation removes).
+
+    >>> from mobility.format import loads_model
+    >>> door = loads_model('''
+    ... bodies: [ground, door]
+    ... joints:
+    ...   - {name: top, type: R, bodies: [ground, door], point: [0, 0, 2], axis: [0, 0, 1]}
+    ...   - {name: bottom, type: R, bodies: [ground, door], point: [0, 0, 0], axis: [0, 0, 1]}
+    ... ''')
+    >>> [(c.kind, c.members, c.mobility) for c in geometric_conditions(door)]
+    [('coaxial', ('top', 'bottom'), (1, 0))]
+    """
+    before = analyze(model) if result is None else result
+    if before.dependent == 0 or before.mobility == 0:
+        return ()
+    rng = np.random.default_rng(seed)
+    scale = scaling(model)
+    L = scale[1]
+    found: list[Perturbation] = []
+    for j in model.joints:
+        for kind, move in _moves(j, rng, model.planar):
+            def build(eps, move=move, kind=kind):
+                moved = move(eps, L) if kind in ("shift", "move") else move(eps)
+                return _with_joint(model, moved)
+            p = _found(j.name, kind, build, before, scale)
+            if p is not None:
+                found.append(p)
+    params = []
+    for name, build in _param_moves(model):
+        p = _found(name, "param", build, before, scale)
+        if p is not None:
+            params.append(p)
+    out = _grouped(model, before, found, L)
+    if params:
+        out.append(_condition("param", tuple(p.member for p in params), params, before,
+                              f"the parameters {join_names(p.member for p in params)} must keep "
+                              "their values", (), L))
+    return tuple(out)
+
+
+def _grouped(model: Model, before: MobilityResult, found: list, L: float) -> list:
+    """The perturbations grouped by the causes of the dependencies (first
+    occurrence of each cause), then those no cause names."""
+    by_member: dict = {}
+    for p in found:
+        by_member.setdefault(p.member, []).append(p)
+    causes: dict = {}
+    for dep in before.dependencies:
+        for c in dep.causes:
+            if c.kind == "count":
+                continue
+            key = (c.kind, frozenset(c.members))
+            entry = causes.setdefault(key, [c, [], dep])
+            entry[1].append(dep.row.label())
+    out = []
+    named: set = set()
+    for cause, explains, dep in causes.values():
+        members = tuple(m for m in cause.members if m in by_member)
+        if not members:
+            continue
+        named.update(members)
+        ps = [p for m in members for p in by_member[m]]
+        carried = [srcs for srcs, _, _ in dep.carried]
+        out.append(_worded(model, cause.kind, members, ps, before, tuple(explains), L, carried))
+    rest = tuple(m for m in by_member if m not in named)
+    if rest:
+        ps = [p for m in rest for p in by_member[m]]
+        explains = tuple(dep.row.label() for dep in before.dependencies)
+        out.append(_worded(model, "special", rest, ps, before, explains, L, []))
+    out.sort(key=lambda c: -len(c.explains))
+    return out
+
+
+def _worded(model, kind, members, ps, before, explains, L, carried) -> Condition:
+    """The condition of one cause (``carried``: the source groups of its first
+    dependency's self-stress, for patterns of the lines of force carried)."""
+    joints = [model.joints_by_name[m] for m in members]
+    data: dict = {}
+    what = None
+    axial = all(j.type in _AXIAL and j.axis is not None for j in joints)
+    if kind in ("parallel", "concurrent", "coplanar") and (model.planar or not axial) and len(carried) > 1:
+        lines = join_names("–".join(g) if len(g) == 2 else "the line of force of " + join_names(g)
+                           for g in carried)
+        what = {"parallel": f"the lines {lines} must stay parallel",
+                "concurrent": f"the lines {lines} must keep meeting at one point",
+                "coplanar": f"the lines {lines} must keep meeting at one point in one plane"}[kind]
+    elif kind == "parallel":
+        what = _parallel_words(joints)
+    elif kind == "coaxial":
+        what = (f"the axes of {join_names(members)} must stay on one line "
+                f"({describe_line(joints[0].point, joints[0].axis, _names(joints))})")
+    elif kind in ("concurrent", "coplanar"):
+        x = _meeting_point(joints)
+        at = "" if x is None else f" {describe_point(x, _names(joints), model.planar)}"
+        what = (f"the axes of {join_names(members)} must keep meeting at one point{at}"
+                + (" and lying in one plane" if kind == "coplanar" else ""))
+    elif kind == "collinear":
+        what = (f"the {'pivots' if model.planar else 'centres'} of {join_names(members)} "
+                "must stay on one line")
+    elif kind == "repeated":
+        what = f"{join_names(members)} must stay one and the same joint (one point, one axis)"
+    elif kind == "bennett":
+        got = bennett_condition(joints, L)
+        if got is not None:
+            data = got
+            what = _bennett_words(got)
+    if what is None:
+        what = (f"the special geometry of {join_names(members)} must be kept (found by "
+                f"perturbation{'' if kind == 'special' else f'; the cause: {kind}'})")
+    return _condition(kind, members, ps, before, what, explains, L, data)
+
+
+def _condition(kind, members, ps, before, what, explains, L, data=None) -> Condition:
+    after_m = max(p.mobility for p in ps)
+    after_r = min(p.rank for p in ps)
+    orders = {p.order for p in ps}
+    order = orders.pop() if len(orders) == 1 else None
+    text = f"{what}: {_breakers(ps, len(members), L)} {_effect(before, after_r, after_m)}{_order_words(ps)}"
+    return Condition(kind, tuple(members), text, (before.rank, after_r), (before.mobility, after_m),
+                     order, tuple(explains), tuple(ps), data or {})
+
+
+def _amount(kinds, L: float) -> str:
+    """How big ε is for the kinds of perturbation named."""
+    sizes = []
+    if "tilt" in kinds:
+        sizes.append("rad for a tilt")
+    if kinds & {"shift", "move"}:
+        sizes.append(f"× the size L = {L:.3g} for a move")
+    if "param" in kinds:
+        sizes.append("of the value for a parameter")
+    return f"ε = {EPSILON:g} ({', '.join(sizes)})"
+
+
+def _breakers(ps, n: int, L: float) -> str:
+    """``a tilt of any of them by ε`` / ``a tilt of A or C, a shift across its axis of B by ε``."""
+    kinds: dict = {}
+    for p in ps:
+        kinds.setdefault(p.member, set()).add(p.kind)
+    groups: dict = {}
+    for m, ks in kinds.items():
+        groups.setdefault(" or ".join(_WORDS[k] for k in sorted(ks, key=list(_WORDS).index)), []).append(m)
+    eps = _amount({p.kind for p in ps}, L)
+    if len(groups) == 1:
+        words, ms = next(iter(groups.items()))
+        who = "of it" if n == 1 else ("of any of them" if len(ms) == n else f"of {join_names(ms)}")
+        return f"{words} {who} by {eps}"
+    return ", ".join(f"{w} of {join_names(ms)}" for w, ms in groups.items()) + f" by {eps}"
+
+
+def _effect(before, rank, mobility) -> str:
+    nums = f"(rank {before.rank} → {rank}, mobility {before.mobility} → {mobility})"
+    if mobility == 0:
+        return f"locks it {nums}"
+    lost = before.mobility - mobility
+    return f"takes {plural(lost, 'freedom')} away {nums}"
+
+
+def _order_words(ps) -> str:
+    orders = {p.order for p in ps}
+    if orders == {1}:
+        return ", at first order (the new singular value grows as ε)"
+    if len(orders) == 1 and None not in orders:
+        k = orders.pop()
+        return f", at order {k} only (the new singular value grows as ε^{k})"
+    known = sorted({p.order for p in ps if p.order is not None})
+    if known:
+        return ", at order " + " or ".join(map(str, known)) + " depending on the perturbation"
+    return ""
+
+
+def _names(joints):
+    from mobility.words import NamedPoints
+
+    return NamedPoints({j.name: j.point for j in joints if j.point is not None})
+
+
+def _parallel_words(joints) -> str:
+    """The parallel classes of the members' axes, as what must stay."""
+    classes: list = []
+    for j in joints:
+        if j.axis is None:
+            continue
+        for g in classes:
+            if parallel(g[0].axis, j.axis):
+                g.append(j)
+                break
+        else:
+            classes.append([j])
+    if len(classes) == 1:
+        g = classes[0]
+        return f"the axes of {join_names(j.name for j in g)} must stay parallel (along {describe_direction(g[0].axis)})"
+    parts = "; ".join(f"{join_names(j.name for j in g)} along {describe_direction(g[0].axis)}"
+                      for g in classes)
+    return f"the axes of each chain must stay parallel ({parts})"
+
+
+def _meeting_point(joints):
+    """The point nearest every member's axis (least squares), or None."""
+    A = np.zeros((3, 3))
+    b = np.zeros(3)
+    for j in joints:
+        if j.axis is None or j.point is None:
+            continue
+        d = np.asarray(j.axis, float) / np.linalg.norm(j.axis)
+        P = np.eye(3) - np.outer(d, d)
+        A += P
+        b += P @ np.asarray(j.point, float)
+    if np.linalg.matrix_rank(A) < 3:
+        return None
+    return np.linalg.solve(A, b)
+
+
+# -- Bennett ------------------------------------------------------------------------------
+
+def bennett_condition(joints, L: float) -> dict | None:
+    """The Bennett parameters of a 4R loop [B; Ba] and the checks of its condition:
+    ``order`` the joints in loop order, ``a`` the common normals' lengths (link
+    i from joint i to joint i+1), ``alpha`` their twists (degrees, in [0, 180)),
+    ``d`` the offsets along each axis between the feet of its two common normals,
+    ``ratio`` aᵢ/sin αᵢ, and ``holds`` each equality (a₁ = a₃, a₂ = a₄, α₁ = α₃,
+    α₂ = α₄, d = 0, a₁/sin α₁ = a₂/sin α₂) within :data:`GEOMETRY` relative. None
+    when the joints are not a loop of four revolutes with no two axes parallel."""
+    if len(joints) != 4 or any(j.type != "revolute" for j in joints):
+        return None
+    got = bennett_parameters(joints, L)
+    if got is None:
+        return None
+    loop, a, _ = got
+    alpha, feet = [], []
+    for i in range(4):
+        j, k = loop[i], loop[(i + 1) % 4]
+        u, w = np.asarray(j.axis, float), np.asarray(k.axis, float)
+        u, w = u / np.linalg.norm(u), w / np.linalg.norm(w)
+        n = np.cross(u, w)
+        alpha.append(math.degrees(math.atan2(np.linalg.norm(n), float(u @ w))) % 180.0)
+        # feet of the common normal: p + s u and q + t w with (p + s u - q - t w) ⟂ u, w
+        r = np.asarray(k.point, float) - np.asarray(j.point, float)
+        M = np.array([[u @ u, -(u @ w)], [u @ w, -(w @ w)]])
+        s, t = np.linalg.solve(M, np.array([r @ u, r @ w]))
+        feet.append((float(s), float(t)))  # on axis i at s, on axis i+1 at t
+    d = [feet[i][0] - feet[i - 1][1] for i in range(4)]  # along axis i: from normal i-1 to normal i
+    ratio = [a[i] / math.sin(math.radians(alpha[i])) for i in range(4)]
+    tol = GEOMETRY
+
+    def same(x, y, scale):
+        return abs(x - y) <= tol * max(abs(x), abs(y), scale)
+
+    holds = {"a1 = a3": same(a[0], a[2], L), "a2 = a4": same(a[1], a[3], L),
+             "alpha1 = alpha3": same(alpha[0], alpha[2], 1.0), "alpha2 = alpha4": same(alpha[1], alpha[3], 1.0),
+             "d = 0": all(abs(x) <= tol * L for x in d),
+             "a1/sin alpha1 = a2/sin alpha2": same(ratio[0], ratio[1], L)}
+    return {"order": [j.name for j in loop], "a": a, "alpha": alpha, "d": d, "ratio": ratio, "holds": holds}
+
+
+def _bennett_words(b: dict) -> str:
+    a, al, r = b["a"], b["alpha"], b["ratio"]
+    names = join_names(b["order"])
+    ok = all(b["holds"].values())
+    checked = "checked" if ok else "not all within tolerance: " + ", ".join(k for k, v in b["holds"].items() if not v)
+    return (f"{names} must stay a Bennett linkage: opposite links equal (a₁ = a₃ = {a[0]:.4g}, "
+            f"a₂ = a₄ = {a[1]:.4g}), opposite twists equal (α₁ = α₃ = {al[0]:.4g}°, α₂ = α₄ = {al[1]:.4g}°), "
+            f"no offsets along the axes (d = 0), and a₁/sin α₁ = a₂/sin α₂ (= {r[0]:.4g}; {checked})")
+
+
+# -- text ---------------------------------------------------------------------------------
+
+def conditions_lines(conditions) -> list[str]:
+    """The conditions as text lines: each sentence, then the dependent equations
+    it explains."""
+    lines = []
+    if not conditions:
+        return lines
+    lines.append("Geometric conditions (the mobility needs them):")
+    for c in conditions:
+        lines.append(f"  - {c.text}")
+        if c.explains:
+            shown = list(c.explains[:4]) + ([f"{len(c.explains) - 4} more"] if len(c.explains) > 4 else [])
+            lines.append(f"    explains the dependent {'equation' if len(c.explains) == 1 else 'equations'} "
+                         f"{join_names(shown)}")
+    return lines
