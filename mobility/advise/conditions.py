@@ -58,11 +58,13 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
 import numpy as np
 
+from mobility.errors import InputError
 from mobility.mechanism.analysis import MobilityResult, analyze
 from mobility.mechanism.block_rank import block_jacobian
 from mobility.mechanism.causes import bennett_parameters, describe_point
@@ -158,30 +160,32 @@ def _across(a, rng, planar):
     if planar:
         u = np.array([-a[1], a[0], 0.0]) if abs(a[2]) < 0.5 else np.array([*rng.normal(size=2), 0.0])
         return u / np.linalg.norm(u)
-    u = rng.normal(size=3)
-    u -= (u @ a) * a
-    return u / np.linalg.norm(u)
+    while True:  # a draw along a (or nearly) is drawn again
+        u = rng.normal(size=3)
+        u -= (u @ a) * a
+        if np.linalg.norm(u) > 1e-3:
+            return u / np.linalg.norm(u)
 
 
 def _moves(j: Joint, rng, planar):
     """The kinds of generic perturbation of joint ``j``, each as (kind, function of
-    ε giving the moved joint). Directions are drawn once, so the ε steps of the
-    order fit move the joint along one line."""
-    out = []
+    ε and the length L giving the moved joint). Directions are drawn once, so the
+    ε steps of the order fit move the joint along one line."""
+    out: list[tuple[str, Callable]] = []
     if j.locked or j.type == "fixed":
         return out  # a rigid connection carries every component wherever it is
     axis = None if j.axis is None else np.asarray(j.axis, dtype=float)
     if axis is not None and not (planar and j.type in _AXIAL):
         k = np.array([0.0, 0.0, 1.0]) if planar else _across(axis, rng, False)
 
-        def tilt(eps, j=j, axis=axis, k=k):
+        def tilt(eps, L, j=j, axis=axis, k=k):
             a = _rotate(axis, k, eps)
             return replace(j, axis=a, axis_q=_q(a))
         out.append(("tilt", tilt))
     if j.axes is not None:
         k = _across(np.asarray(j.axes[0], float), rng, False)
 
-        def tilt_cross(eps, j=j, k=k):
+        def tilt_cross(eps, L, j=j, k=k):
             axes = tuple(_rotate(np.asarray(x, float), k, eps) for x in j.axes)
             return replace(j, axes=axes, axes_q=(_q(axes[0]), _q(axes[1])))
         out.append(("tilt", tilt_cross))
@@ -242,16 +246,16 @@ def _found(member, kind, build, before: MobilityResult, scale):
     """The :class:`Perturbation` of ``build(ε)`` when it lowers the mobility, else None."""
     try:
         moved = build(EPSILON)
-        after = analyze(moved)
-    except Exception:  # noqa: BLE001 - a parameter value the file cannot be built at is no answer
+    except InputError:  # a parameter value the file cannot be built at is no answer
         return None
+    after = analyze(moved)
     if after.mobility >= before.mobility:
         return None
     sig = [_new_sigma(moved, before, scale)]
     for f in ORDER_STEPS[1:]:
         try:
             sig.append(_new_sigma(build(EPSILON * f), before, scale))
-        except Exception:  # noqa: BLE001 - as above
+        except InputError:  # as above
             sig.append(0.0)
     order, slope = _order(sig)
     return Perturbation(member, kind, after.rank, after.mobility, after.dependent, order, slope)
@@ -273,7 +277,7 @@ def _param_moves(model: Model):
             return []
         text = read_text(path, str(path))
         params = read_document(text, str(path)).get("params")
-    except Exception:  # noqa: BLE001 - no readable file: there are no params to change
+    except (InputError, OSError):  # no readable file: there are no params to change
         return []
     if not isinstance(params, dict):
         return []
@@ -322,9 +326,8 @@ def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
     found: list[Perturbation] = []
     for j in model.joints:
         for kind, move in _moves(j, rng, model.planar):
-            def build(eps, move=move, kind=kind):
-                moved = move(eps, L) if kind in ("shift", "move") else move(eps)
-                return _with_joint(model, moved)
+            def build(eps, move=move):
+                return _with_joint(model, move(eps, L))
             p = _found(j.name, kind, build, before, scale)
             if p is not None:
                 found.append(p)
@@ -571,7 +574,7 @@ def _bennett_words(b: dict) -> str:
 def conditions_lines(conditions) -> list[str]:
     """The conditions as text lines: each sentence, then the dependent equations
     it explains."""
-    lines = []
+    lines: list[str] = []
     if not conditions:
         return lines
     lines.append("Geometric conditions (the mobility needs them):")

@@ -69,7 +69,8 @@ from mobility.vectors import cross3
 from mobility.words import (describe_direction, describe_line, describe_wrench, format_vector, join_names,
                             join_some)
 
-__all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern"]
+__all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern", "bennett_parameters",
+           "describe_point"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
                "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")

@@ -1,0 +1,281 @@
+"""The geometric conditions a mechanism's mobility needs (mobility.advise.conditions),
+checked against geometry built or read here: which axes are parallel or coaxial,
+Bennett's proportions computed from the file's axes, and files re-written here with
+one joint moved and analysed again."""
+from __future__ import annotations
+
+import copy
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from mobility.advise.conditions import Condition, conditions_lines, geometric_conditions
+from mobility.check import catalog_path
+from mobility.format import load_model, loads_model, world_document
+from mobility.mechanism.analysis import analyze
+
+SET = settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def catalog(name):
+    return load_model(catalog_path(name))
+
+
+def moved(name, joint, point=None, axis=None):
+    """The catalog file ``name`` written with one joint's point or axis replaced,
+    loaded as a file (the loader's every check runs) and analysed."""
+    doc = copy.deepcopy(world_document(catalog_path(name)))
+    for j in doc["joints"]:
+        if j["name"] == joint:
+            if point is not None:
+                j["point"] = [float(x) for x in point]
+            if axis is not None:
+                j["axis"] = [float(x) for x in axis]
+    return analyze(loads_model(json.dumps(doc, default=str)))
+
+
+def joint(model, name):
+    return model.joints_by_name[name]
+
+
+def tilted(axis, angle=0.01):
+    """``axis`` turned by ``angle`` about a direction across it, chosen off every
+    world axis (a tilt within a special plane may keep the motion)."""
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.cross(a, [0.31, -0.52, 0.79])
+    k /= np.linalg.norm(k)
+    return a * math.cos(angle) + np.cross(k, a) * math.sin(angle)
+
+
+def only(conds, kind):
+    got = [c for c in conds if c.kind == kind]
+    assert len(got) == 1, [c.text for c in conds]
+    return got[0]
+
+
+# -- the classic cases ------------------------------------------------------------------------
+
+def test_spatial_four_bar_parallel_axes():
+    m = catalog("four_bar_spatial_parallel")
+    conds = geometric_conditions(m)
+    assert len(conds) == 1
+    c = only(conds, "parallel")
+    assert set(c.members) == {"A", "B", "C", "D"}
+    # the four axes of the file are parallel (cross products vanish): the condition is true of it
+    axes = [joint(m, n).axis for n in "ABCD"]
+    assert all(np.linalg.norm(np.cross(axes[0], a)) < 1e-12 for a in axes)
+    assert c.mobility == (1, 0) and c.rank == (17, 18) and c.order == 1
+    assert {p.kind for p in c.perturbations} == {"tilt"}
+    assert "must stay parallel" in c.text and "locks it" in c.text
+    # independent re-analysis of the file with one hinge tilted: it locks
+    assert moved("four_bar_spatial_parallel", "C", axis=tilted(joint(m, "C").axis)).mobility == 0
+    # a hinge moved sideways stays parallel: it still moves, and no shift is reported
+    assert moved("four_bar_spatial_parallel", "C", point=joint(m, "C").point + [0.01, -0.02, 0.3]).mobility == 1
+
+
+def test_door_on_two_coaxial_hinges():
+    m = catalog("door_two_hinges")
+    c = only(geometric_conditions(m), "coaxial")
+    assert set(c.members) == {"lower", "upper"}
+    assert {p.kind for p in c.perturbations} == {"tilt", "shift"}
+    assert c.mobility == (1, 0) and c.order == 1
+    # the common axis: both hinges on the z axis of the file
+    for n in ("lower", "upper"):
+        j = joint(m, n)
+        assert np.linalg.norm(np.cross(j.axis, [0, 0, 1])) < 1e-12 and np.linalg.norm(j.point[:2]) < 1e-12
+    # moving one hinge off the common axis locks the door; along it, nothing changes
+    assert moved("door_two_hinges", "upper", point=[0.01, 0, 2]).mobility == 0
+    assert moved("door_two_hinges", "upper", point=[0, 0, 3.5]).mobility == 1
+    assert c.rank == (5, moved("door_two_hinges", "upper", point=[0.01, 0, 2]).rank)
+
+
+def test_sarrus_two_chains_of_parallel_hinges():
+    m = catalog("sarrus")
+    c = only(geometric_conditions(m), "parallel")
+    assert set(c.members) == {"A1", "A2", "A3", "B1", "B2", "B3"}
+    assert c.mobility == (1, 0) and {p.kind for p in c.perturbations} == {"tilt"}
+    # two limbs, each of parallel hinges, the limbs' directions across each other (built here)
+    for limb in ("A", "B"):
+        a = [joint(m, f"{limb}{i}").axis for i in (1, 2, 3)]
+        assert all(np.linalg.norm(np.cross(a[0], x)) < 1e-12 for x in a)
+    assert abs(joint(m, "A1").axis @ joint(m, "B1").axis) < 1e-12
+    assert "each chain" in c.text
+    assert moved("sarrus", "B2", axis=tilted(joint(m, "B2").axis)).mobility == 0
+
+
+def test_bennett_condition_against_the_closed_form():
+    m = catalog("bennett")
+    c = only(geometric_conditions(m), "bennett")
+    assert set(c.members) == {"J1", "J2", "J3", "J4"}
+    assert c.mobility == (1, 0) and c.order == 1
+    # the closed form from the file's axes: a_i the distance between consecutive axes along
+    # their common normal, alpha_i the angle between them [Bennett 1903]
+    loop = [joint(m, n) for n in c.data["order"]]
+    a, s = [], []
+    for i in range(4):
+        j, k = loop[i], loop[(i + 1) % 4]
+        u, w = j.axis / np.linalg.norm(j.axis), k.axis / np.linalg.norm(k.axis)
+        n = np.cross(u, w)
+        a.append(abs((k.point - j.point) @ n) / np.linalg.norm(n))
+        s.append(np.linalg.norm(n))
+    assert np.allclose(c.data["a"], a, atol=1e-12)
+    assert np.allclose([math.sin(math.radians(x)) for x in c.data["alpha"]], s, atol=1e-12)
+    # the file is Bennett's: a1 = a3, a2 = a4, sines equal, and a/sin(alpha) = b/sin(beta) = 5/4
+    assert a[0] == pytest.approx(a[2]) and a[1] == pytest.approx(a[3])
+    assert a[0] / s[0] == pytest.approx(1.25) and a[1] / s[1] == pytest.approx(1.25)
+    assert c.data["ratio"][:2] == pytest.approx([1.25, 1.25])
+    assert all(c.data["holds"].values()) and c.data["d"] == pytest.approx([0] * 4, abs=1e-9)
+    assert "a₁/sin α₁ = a₂/sin α₂" in c.text
+    # one link lengthened: the 4R loop of the file no longer moves (re-analysed here)
+    j2 = joint(m, "J2")
+    assert moved("bennett", "J2", point=j2.point + 0.01 * np.cross(j2.axis, [0, 0, 1])).mobility == 0
+
+
+def test_planar_parallelograms():
+    flat = only(geometric_conditions(catalog("parallelogram_flat")), "collinear")
+    assert set(flat.members) == {"A", "B", "C", "D"} and flat.mobility == (2, 1)
+    assert "on one line" in flat.text and "takes 1 freedom away" in flat.text
+    m = catalog("double_parallelogram")
+    c = only(geometric_conditions(m), "parallel")
+    assert set(c.members) == {"A1", "B1", "A2", "B2", "A3", "B3"} and c.mobility == (1, 0)
+    # the three bars A_i–B_i are parallel in the file (built here)
+    bars = [joint(m, f"B{i}").point - joint(m, f"A{i}").point for i in (1, 2, 3)]
+    assert all(abs(bars[0][0] * b[1] - bars[0][1] * b[0]) < 1e-12 for b in bars)
+    assert "A1–B1" in c.text
+    p = joint(m, "B3").point
+    assert moved("double_parallelogram", "B3", point=p[:2] + [0.02, 0]).mobility == 0
+
+
+def test_spherical_four_bar_concurrent_axes():
+    c = only(geometric_conditions(catalog("spherical_4r")), "concurrent")
+    assert set(c.members) == {"J1", "J2", "J3", "J4"}
+    # every point of the file is the centre: a tilt about it keeps the axes concurrent
+    assert {p.kind for p in c.perturbations} == {"shift"} and c.order == 1
+
+
+@pytest.mark.parametrize("name", ["delta", "spatial_4r_generic", "rssr", "four_bar_planar", "stewart_gough_6ups"])
+def test_exactly_constrained_or_counted_give_no_conditions(name):
+    m = catalog(name)
+    r = analyze(m)
+    # nothing beyond the count depends on geometry: no dependency, or (spatial 4R) the mobility
+    # is 0 and stays 0
+    assert r.dependent == 0 or r.mobility == 0
+    assert geometric_conditions(m, r) == ()
+
+
+# -- built here ---------------------------------------------------------------------------
+
+def _revolute(name, a, b, point, axis):
+    return {"name": name, "type": "R", "bodies": [a, b], "point": [float(x) for x in point],
+            "axis": [float(x) for x in axis]}
+
+
+def test_random_loop_with_special_geometry_names_exactly_its_joints():
+    """A planar four-bar written in space (four parallel hinges, random points and
+    direction) with a generic 7R loop hung from its coupler: the condition is on
+    the four hinges only."""
+    rng = np.random.default_rng(7)
+    d = rng.normal(size=3)
+    bodies = ["ground", "crank", "coupler", "rocker"] + [f"c{i}" for i in range(1, 7)]
+    chain = ["ground", "crank", "coupler", "rocker", "ground"]
+    joints = [_revolute(f"P{i + 1}", chain[i], chain[i + 1], rng.normal(size=3) * 2, d) for i in range(4)]
+    seven = ["coupler"] + [f"c{i}" for i in range(1, 7)] + ["ground"]
+    joints += [_revolute(f"G{i + 1}", seven[i], seven[i + 1], rng.normal(size=3) * 2, rng.normal(size=3))
+               for i in range(7)]
+    m = loads_model(yaml.safe_dump({"bodies": bodies, "joints": joints}))
+    r = analyze(m)
+    assert (r.count, r.dependent, r.mobility) == (-1, 3, 2)
+    conds = geometric_conditions(m, r)
+    assert len(conds) == 1
+    assert set(conds[0].members) == {"P1", "P2", "P3", "P4"} and conds[0].kind == "parallel"
+    assert conds[0].mobility == (2, 1)
+
+
+@SET
+@given(st.integers(4, 6), st.integers(0, 2 ** 31 - 1))
+def test_planar_loops_written_in_space_every_axis_in_a_parallel_condition(n, seed):
+    rng = np.random.default_rng(seed)
+    d = rng.normal(size=3)
+    d /= np.linalg.norm(d)
+    e1 = np.cross(d, rng.normal(size=3))
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(d, e1)
+    bodies = ["ground"] + [f"b{i}" for i in range(1, n)]
+    ring = bodies + ["ground"]
+    # points in one plane across d, then each moved along its own axis (which changes nothing)
+    pts = [rng.normal() * e1 * 2 + rng.normal() * e2 * 2 + rng.normal() * d for _ in range(n)]
+    doc = {"bodies": bodies,
+           "joints": [_revolute(f"J{i + 1}", ring[i], ring[i + 1], pts[i], d) for i in range(n)]}
+    m = loads_model(yaml.safe_dump(doc))
+    r = analyze(m)
+    assert r.dependent == 3 and r.mobility == n - 3
+    conds = geometric_conditions(m, r, seed=seed)
+    par = [c for c in conds if c.kind == "parallel"]
+    assert len(par) == 1 and set(par[0].members) == {f"J{i + 1}" for i in range(n)}
+    assert {p.kind for p in par[0].perturbations} == {"tilt"}
+    assert par[0].mobility == (n - 3, n - 4)
+
+
+def test_params_that_keep_the_bars_parallel(tmp_path):
+    """A double parallelogram written with params: its third crank has an angle of
+    its own (th3, equal to th in the file). Changing th or th3 alone turns the bars
+    apart and locks it; the lengths and places keep the bars parallel and do not."""
+    text = """
+params: {L: 1, M: 1.5, g: 2, x: 3.5, th: 0.9, th3: 0.9}
+space: planar
+bodies: [ground, k1, k2, k3, coupler]
+joints:
+  - {name: A1, type: R, bodies: [ground, k1], point: [0, 0]}
+  - {name: B1, type: R, bodies: [k1, coupler], point: [L*cos(th), L*sin(th)]}
+  - {name: A2, type: R, bodies: [ground, k2], point: [g, 0]}
+  - {name: B2, type: R, bodies: [k2, coupler], point: [g + L*cos(th), L*sin(th)]}
+  - {name: A3, type: R, bodies: [ground, k3], point: [x, 0]}
+  - {name: B3, type: R, bodies: [k3, coupler], point: [x + M*cos(th3), M*sin(th3)]}
+"""
+    f = tmp_path / "three_cranks.yaml"
+    f.write_text(text)
+    m = load_model(f)
+    conds = geometric_conditions(m)
+    c = only(conds, "param")
+    assert set(c.members) == {"params.th", "params.th3"}
+    assert c.mobility == (1, 0)
+    # independent: th3 changed in the text, loaded and analysed; M changed, not
+    assert analyze(loads_model(text.replace("th3: 0.9", "th3: 0.91"))).mobility == 0
+    assert analyze(loads_model(text.replace("M: 1.5", "M: 1.6"))).mobility == 1
+
+
+def test_perturbed_model_is_the_file_written_with_the_joint_moved():
+    """The perturbation is made on the model; the same joint moved in the file and
+    loaded gives the same rank (the model stays valid at its configuration)."""
+    from mobility.advise import conditions as C
+
+    m = catalog("four_bar_spatial_parallel")
+    rng = np.random.default_rng(3)
+    j = joint(m, "B")
+    (_, tilt), (_, shift) = C._moves(j, rng, False)
+    t = tilt(0.01, 1.0)
+    assert analyze(C._with_joint(m, t)).rank == moved("four_bar_spatial_parallel", "B", axis=t.axis).rank
+    s = shift(0.01, 1.0)
+    assert analyze(C._with_joint(m, s)).rank == moved("four_bar_spatial_parallel", "B", point=s.point).rank
+
+
+def test_the_answer_does_not_depend_on_the_seed():
+    m = catalog("goldberg_5r")
+    got = {tuple((c.kind, c.members, c.mobility) for c in geometric_conditions(m, seed=s)) for s in range(3)}
+    assert len(got) == 1
+
+
+def test_json_and_text():
+    c = geometric_conditions(catalog("door_two_hinges"))[0]
+    assert isinstance(c, Condition)
+    d = json.loads(json.dumps(c.to_dict()))
+    assert {"kind", "members", "text"} <= set(d)
+    assert d["mobility"] == {"before": 1, "after": 0} and d["order"] == 1
+    assert d["explains"] and all(p["member"] in ("lower", "upper") for p in d["perturbations"])
+    lines = conditions_lines([c])
+    assert lines[0].startswith("Geometric conditions") and c.text in lines[1]
+    assert conditions_lines([]) == []
