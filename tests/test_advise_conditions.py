@@ -279,3 +279,21 @@ def test_json_and_text():
     lines = conditions_lines([c])
     assert lines[0].startswith("Geometric conditions") and c.text in lines[1]
     assert conditions_lines([]) == []
+
+
+def test_contact_normals():
+    """A grasp's contacts are perturbed too: the cylinder's four parallel normals
+    (its flat end) and the square's opposite midpoint contacts on one line."""
+    m = catalog("closure_cylinder_seven_contacts")
+    c = only(geometric_conditions(m), "parallel")
+    assert set(c.members) == {"c1", "c2", "c3", "c4"} and c.mobility == (1, 0)
+    normals = [m.contacts_by_name[n].normal for n in c.members]
+    assert all(np.linalg.norm(np.cross(normals[0], x)) < 1e-12 for x in normals)
+    assert {p.kind for p in c.perturbations} == {"tilt"}  # moved across the normal, it stays parallel
+    sq = catalog("closure_square_face_midpoints")
+    pairs = {frozenset(c.members) for c in geometric_conditions(sq) if c.kind == "collinear"}
+    assert pairs == {frozenset({"c1", "c3"}), frozenset({"c2", "c4"})}
+    for a, b in pairs:
+        ca, cb = sq.contacts_by_name[a], sq.contacts_by_name[b]
+        d = cb.point - ca.point  # the two points on the line of the normal (built here)
+        assert np.linalg.norm(np.cross(d, ca.normal)) < 1e-12

@@ -1,48 +1,30 @@
 """Which geometry a mechanism's motion depends on: the conditions found by
 generic perturbation.
 
-A mechanism that moves more than its count allows (``dependent > 0`` beyond
-what counting forces) moves because of special geometry: parallel hinges,
-coaxial or concurrent axes, collinear pivots, Bennett's proportions. Which
-geometry exactly is found here by breaking it, one joint at a time:
+A mechanism that moves more than its count allows moves because of special
+geometry: parallel hinges, coaxial or concurrent axes, collinear pivots,
+Bennett's proportions. Which geometry is found by breaking it (the method in
+full: ``docs/advise.md``, Geometric conditions):
 
-1. every unlocked joint's geometry is perturbed generically, one kind of
-   perturbation at a time — its axis tilted by a small random angle ε about its
-   point (a universal joint's cross, a planar joint's normal; in a planar model a
-   slide turns in the plane), its point moved by ε·L in a random direction across
-   its axis (L the model's characteristic length; a point on the axis would move
-   nothing) — and, for a file with ``params``, each number-valued parameter by the
-   relative amount ε (:func:`mobility.sweeps.with_params` re-builds the file);
-2. each perturbed model is analysed again (:func:`mobility.mechanism.analysis.analyze`):
-   a perturbation that raises the rank lowers the mobility by as much, and it
-   is a *condition's* perturbation; one that keeps the mobility (moving a hinge
-   along its own axis, moving a ball of a pair that still makes a revolute) is
-   no condition and is not reported;
-3. the perturbations that lower the mobility are grouped by the causes of the
-   dependencies they remove (:mod:`mobility.mechanism.causes`: parallel, coaxial,
-   concurrent, collinear, Bennett, …): a condition is a cause, its members the
-   cause's joints whose perturbation breaks it, worded as what must stay true;
-   joints whose perturbation breaks the mobility and that no cause names form a
-   ``special`` condition (found by perturbation alone);
-4. the *order* at which the motion is lost: the singular value that becomes
-   non-zero grows as σ ∝ εᵏ; k is fitted from σ at ε, ε/2 and ε/4 (slope of
-   log σ against log ε). k = 1 (first order): the perturbation gives the
-   self-stress work on the motion, uᵀ (∂J/∂ε) v ≠ 0 (first-order perturbation
-   of a zero singular value, [S] §IV.2; [PC] the products of states of
-   self-stress and mechanisms); k = 2: that product vanishes and the motion is
-   lost at second order only.
+1. each unlocked joint's axis is tilted by a small angle ε about a random
+   direction across it, and its point moved by ε·L across its axis (L the
+   model's length); each contact's normal tilted and its point moved across the
+   normal; for a file with ``params``, each number-valued parameter changed by ε
+   of its value (:func:`mobility.sweeps.with_params`). World-coordinate models
+   are assembled by construction (the Jacobian reads only the joints' lines and
+   points at the configuration), so a perturbed model is again valid; models
+   from DH chains are perturbed through their world-coordinate joints;
+2. each perturbed model is analysed again: one that raises the rank (lowers the
+   mobility) belongs to a condition; one that keeps it is no condition;
+3. they are grouped by the causes of the dependencies
+   (:mod:`mobility.mechanism.causes`), each cause worded as what must stay true,
+   and those no cause names form a ``special`` condition;
+4. the order at which the motion is lost: the singular value that becomes
+   non-zero grows as εᵏ, k fitted from σ at ε, ε/2, ε/4 (k = 1: the
+   self-stress does work on the motion, uᵀ(∂J/∂ε)v ≠ 0 [S §IV.2; PC]).
 
-For a 4R loop the Bennett condition [B; Ba] is stated from the geometry: the
-common normals of consecutive axes give the link lengths aᵢ and twists αᵢ and
-the offsets dᵢ along each axis; the condition is a₁ = a₃, a₂ = a₄, α₁ = α₃,
-α₂ = α₄, dᵢ = 0 and a₁/sin α₁ = a₂/sin α₂, each checked numerically.
-
-World-coordinate models are assembled by construction: a joint is a line (or a
-point) between two bodies at the configuration, and the constraint Jacobian
-reads only those lines, so a model with one joint moved is again a valid model
-at its configuration (the same as the file written with that joint moved).
-Models built from DH chains are perturbed through their world-coordinate joints,
-which every DH parameter moves.
+For a 4R loop Bennett's condition [B; Ba] is computed from the common normals:
+a₁ = a₃, a₂ = a₄, α₁ = α₃, α₂ = α₄, offsets dᵢ = 0, a₁/sin α₁ = a₂/sin α₂.
 
 References
 ----------
@@ -53,7 +35,6 @@ References
    kinematically indeterminate frameworks", Int. J. Solids Struct. 22 (1986) 409–428.
 .. [S] G. W. Stewart, J.-G. Sun, *Matrix Perturbation Theory*, Academic Press
    1990, §IV.2 (perturbation of singular values).
-.. [H] K. H. Hunt, *Kinematic Geometry of Mechanisms*, Oxford 1978, §12.
 """
 from __future__ import annotations
 
@@ -67,9 +48,9 @@ import numpy as np
 from mobility.errors import InputError
 from mobility.mechanism.analysis import MobilityResult, analyze
 from mobility.mechanism.block_rank import block_jacobian
-from mobility.mechanism.causes import bennett_parameters, describe_point
+from mobility.mechanism.causes import bennett_parameters, describe_point, lines_meet
 from mobility.mechanism.constraints import build_system, scaling
-from mobility.model import Joint, Model
+from mobility.model import Contact, Joint, Model
 from mobility.tolerances import GEOMETRY, parallel
 from mobility.words import describe_direction, describe_line, join_names, plural
 
@@ -205,9 +186,30 @@ def _moves(j: Joint, rng, planar):
     return out
 
 
-def _with_joint(model: Model, j: Joint) -> Model:
+def _with_joint(model: Model, j) -> Model:
+    """The model with joint (or contact) ``j`` in place of its namesake."""
+    if isinstance(j, Contact):
+        return replace(model, contacts=tuple(j if x.name == j.name else x for x in model.contacts))
     return replace(model, joints=tuple(j if x.name == j.name else x for x in model.joints),
                    inexact=tuple(model.inexact) + (j.place or j.name,))
+
+
+def _contact_moves(c: Contact, rng, planar):
+    """A contact's perturbations (as :func:`_moves`): its frame turned about a
+    direction across the normal (in a planar model, about z), its point moved
+    across the normal (along it the line of the normal force stays)."""
+    n = np.asarray(c.normal, dtype=float)
+    k = np.array([0.0, 0.0, 1.0]) if planar else _across(n, rng, False)
+    w = _across(n, rng, planar)
+
+    def tilt(eps, L, c=c, k=k):
+        F = np.column_stack([_rotate(c.frame[:, i], k, eps) for i in range(3)])
+        return replace(c, frame=F, frame_q=tuple(_q(F[:, i]) for i in range(3)))
+
+    def shift(eps, L, c=c, w=w):
+        p = np.asarray(c.point, dtype=float) + eps * L * w
+        return replace(c, point=p, point_q=_q(p))
+    return [("tilt", tilt), ("move", shift)]
 
 
 def _new_sigma(model: Model, before: MobilityResult, scale) -> float:
@@ -324,8 +326,10 @@ def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
     scale = scaling(model)
     L = scale[1]
     found: list[Perturbation] = []
-    for j in model.joints:
-        for kind, move in _moves(j, rng, model.planar):
+    items = [(j, _moves(j, rng, model.planar)) for j in model.joints]
+    items += [(c, _contact_moves(c, rng, model.planar)) for c in model.contacts]
+    for j, moves in items:
+        for kind, move in moves:
             def build(eps, move=move):
                 return _with_joint(model, move(eps, L))
             p = _found(j.name, kind, build, before, scale)
@@ -380,11 +384,19 @@ def _grouped(model: Model, before: MobilityResult, found: list, L: float) -> lis
 def _worded(model, kind, members, ps, before, explains, L, carried) -> Condition:
     """The condition of one cause (``carried``: the source groups of its first
     dependency's self-stress, for patterns of the lines of force carried)."""
-    joints = [model.joints_by_name[m] for m in members]
+    joints = [model.joints_by_name[m] for m in members if m in model.joints_by_name]
     data: dict = {}
     what = None
     axial = all(j.type in _AXIAL and j.axis is not None for j in joints)
-    if kind in ("parallel", "concurrent", "coplanar") and (model.planar or not axial) and len(carried) > 1:
+    if not joints:  # contacts only
+        what = {"parallel": f"the normals of {join_names(members)} must stay parallel",
+                "concurrent": f"the normals of {join_names(members)} must keep meeting at one point",
+                "coplanar": f"the normals of {join_names(members)} must keep meeting at one point in one plane",
+                "collinear": f"the normals of {join_names(members)} must stay on one line",
+                "meet_line": f"the normals of {join_names(members)} must keep meeting one line"}.get(kind)
+    elif len(joints) < len(members):
+        what = None  # joints and contacts together: the words of special geometry below
+    elif kind in ("parallel", "concurrent", "coplanar") and (model.planar or not axial) and len(carried) > 1:
         lines = join_names("–".join(g) if len(g) == 2 else "the line of force of " + join_names(g)
                            for g in carried)
         what = {"parallel": f"the lines {lines} must stay parallel",
@@ -396,7 +408,7 @@ def _worded(model, kind, members, ps, before, explains, L, carried) -> Condition
         what = (f"the axes of {join_names(members)} must stay on one line "
                 f"({describe_line(joints[0].point, joints[0].axis, _names(joints))})")
     elif kind in ("concurrent", "coplanar"):
-        x = _meeting_point(joints)
+        x = lines_meet([j.point for j in joints], [j.axis for j in joints], L)
         at = "" if x is None else f" {describe_point(x, _names(joints), model.planar)}"
         what = (f"the axes of {join_names(members)} must keep meeting at one point{at}"
                 + (" and lying in one plane" if kind == "coplanar" else ""))
@@ -499,22 +511,6 @@ def _parallel_words(joints) -> str:
     parts = "; ".join(f"{join_names(j.name for j in g)} along {describe_direction(g[0].axis)}"
                       for g in classes)
     return f"the axes of each chain must stay parallel ({parts})"
-
-
-def _meeting_point(joints):
-    """The point nearest every member's axis (least squares), or None."""
-    A = np.zeros((3, 3))
-    b = np.zeros(3)
-    for j in joints:
-        if j.axis is None or j.point is None:
-            continue
-        d = np.asarray(j.axis, float) / np.linalg.norm(j.axis)
-        P = np.eye(3) - np.outer(d, d)
-        A += P
-        b += P @ np.asarray(j.point, float)
-    if np.linalg.matrix_rank(A) < 3:
-        return None
-    return np.linalg.solve(A, b)
 
 
 # -- Bennett ------------------------------------------------------------------------------

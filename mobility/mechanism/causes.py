@@ -70,7 +70,7 @@ from mobility.words import (describe_direction, describe_line, describe_wrench, 
                             join_some)
 
 __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern", "bennett_parameters",
-           "describe_point"]
+           "describe_point", "lines_meet"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
                "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
@@ -143,7 +143,7 @@ def _force_along_moment_across(w, a, L) -> bool:
     return bool(np.linalg.norm(cross3(f, a)) <= GEOMETRY and abs(m @ a) <= GEOMETRY)
 
 
-def _lines_meet(points, dirs, L) -> np.ndarray | None:
+def lines_meet(points, dirs, L) -> np.ndarray | None:
     """The common point of lines (p_k, d_k), or None if they do not all meet."""
     A = np.zeros((3, 3))
     b = np.zeros(3)
@@ -278,7 +278,7 @@ def _line_pattern(points, dirs, L, planar):
         spread = [dirs[0] / np.linalg.norm(dirs[0])] + [(np.asarray(p) - points[0]) / L for p in points[1:]]
         flat = planar or numeric_rank(np.array(spread), GEOMETRY).rank <= 2
         return "parallel", None, 2 if flat else 3
-    x = _lines_meet(points, dirs, L)
+    x = lines_meet(points, dirs, L)
     if x is None:
         return None
     if planar:
@@ -385,7 +385,7 @@ def _axis_causes(free, wrench_of, L, point_names) -> list:
     if out:
         return out
     # concurrent axes, checked: the carried wrench is a force through the point
-    x = _lines_meet([j.point for j in ax], [j.axis for j in ax], L)
+    x = lines_meet([j.point for j in ax], [j.axis for j in ax], L)
     if x is not None and all(_force_through(wrench_of[j.name], x, L) for j in ax):
         where = describe_point(x, point_names.among(j.name for j in ax))
         out.append(Cause("concurrent", tuple(j.name for j in ax),
