@@ -297,3 +297,27 @@ def test_contact_normals():
         ca, cb = sq.contacts_by_name[a], sq.contacts_by_name[b]
         d = cb.point - ca.point  # the two points on the line of the normal (built here)
         assert np.linalg.norm(np.cross(d, ca.normal)) < 1e-12
+
+
+def test_two_balls_making_one_hinge():
+    """MuJoCo's two ``connect`` equalities for a hinge: two balls between the same
+    two bodies are a revolute wherever they are, so moving one is no condition on
+    a door; in a four-bar it tilts the hinge line, and the balls join the parallel
+    axes' condition."""
+    from pathlib import Path
+
+    data = Path(__file__).parent / "data" / "models"
+    door = load_model(data / "door_two_connects.xml")
+    r = analyze(door)
+    assert r.dependent == 1 and r.mobility == 1
+    assert geometric_conditions(door, r) == ()
+    # a ball moved, re-analysed here: still the door's one hinge
+    top = door.joints_by_name["top"]
+    from dataclasses import replace
+    shifted = replace(top, point=top.point + [0.05, -0.02, 0.01])
+    again = analyze(replace(door, joints=tuple(shifted if j.name == "top" else j for j in door.joints)))
+    assert again.mobility == 1
+    m = load_model(data / "four_bar_connect.xml")
+    c = only(geometric_conditions(m), "parallel")
+    assert set(c.members) == {"A", "B", "D", "C_front", "C_back"} and c.mobility == (1, 0)
+    assert {p.kind for p in c.perturbations if p.member.startswith("C_")} == {"move"}

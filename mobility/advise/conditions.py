@@ -63,6 +63,8 @@ EPSILON = 1e-2
 #: the ε fractions at which the new singular value is measured for the order
 ORDER_STEPS = (1.0, 0.5, 0.25)
 _AXIAL = ("revolute", "helical", "cylindrical")
+#: causes no geometry removes: counting, and two balls between two bodies (always a revolute)
+_STRUCTURAL = ("count", "spherical_pair")
 _WORDS = {"tilt": "a tilt", "shift": "a shift across its axis", "move": "a move",
           "param": "a change"}
 
@@ -82,11 +84,12 @@ class Perturbation:
     dependent: int
     order: int | None
     slope: float | None
+    broken: tuple = ()  # the kinds of cause it removed (fewer dependencies of that kind after)
 
     def to_dict(self) -> dict:
         return {"member": self.member, "kind": self.kind, "rank": self.rank, "mobility": self.mobility,
                 "dependent": self.dependent, "order": self.order,
-                "slope": None if self.slope is None else round(self.slope, 3)}
+                "slope": None if self.slope is None else round(self.slope, 3), "broken": list(self.broken)}
 
 
 @dataclass(frozen=True)
@@ -172,18 +175,19 @@ def _moves(j: Joint, rng, planar):
         out.append(("tilt", tilt_cross))
     if j.point is not None and j.type != "prismatic":
         if axis is not None and j.type in _AXIAL and not planar:
-            w, kind = _across(axis, rng, planar), "shift"
+            out.append(("shift", _point_move(j, _across(axis, rng, False))))
         else:
-            w = rng.normal(size=3)
-            if planar:
-                w[2] = 0.0
-            w, kind = w / np.linalg.norm(w), "move"
-
-        def shift(eps, L, j=j, w=w):
-            p = np.asarray(j.point, dtype=float) + eps * L * w
-            return replace(j, point=p, point_q=_q(p))
-        out.append((kind, shift))
+            w = rng.normal(size=3) * (1, 1, 0 if planar else 1)
+            out.append(("move", _point_move(j, w / np.linalg.norm(w))))
     return out
+
+
+def _point_move(x, w):
+    """The function of (ε, L) moving the point of joint or contact ``x`` by ε·L along w."""
+    def move(eps, L):
+        p = np.asarray(x.point, dtype=float) + eps * L * w
+        return replace(x, point=p, point_q=_q(p))
+    return move
 
 
 def _with_joint(model: Model, j) -> Model:
@@ -205,19 +209,13 @@ def _contact_moves(c: Contact, rng, planar):
     def tilt(eps, L, c=c, k=k):
         F = np.column_stack([_rotate(c.frame[:, i], k, eps) for i in range(3)])
         return replace(c, frame=F, frame_q=tuple(_q(F[:, i]) for i in range(3)))
-
-    def shift(eps, L, c=c, w=w):
-        p = np.asarray(c.point, dtype=float) + eps * L * w
-        return replace(c, point=p, point_q=_q(p))
-    return [("tilt", tilt), ("move", shift)]
+    return [("tilt", tilt), ("move", _point_move(c, w))]
 
 
 def _new_sigma(model: Model, before: MobilityResult, scale) -> float:
-    """The largest, over blocks, of the singular value at the block's former
-    rank, relative to the block's largest: zero before, non-zero where the
-    perturbation raised the rank. ``scale`` is the unperturbed model's (c0, L),
-    so σ is measured on one scale for every ε (four axes through one point have
-    no length of their own: a shift by ε would otherwise set L)."""
+    """The largest over blocks of σ at the block's former rank (zero before),
+    relative to its largest, on the unperturbed model's ``scale`` (c0, L): axes
+    through one point have no length of their own, a shift would set L."""
     system = build_system(model, scale)
     blocks, _, _ = system.blocks()
     best = 0.0
@@ -260,7 +258,18 @@ def _found(member, kind, build, before: MobilityResult, scale):
         except InputError:  # as above
             sig.append(0.0)
     order, slope = _order(sig)
-    return Perturbation(member, kind, after.rank, after.mobility, after.dependent, order, slope)
+    was, now = _kinds(before), _kinds(after)
+    broken = tuple(k for k in was if now.get(k, 0) < was[k])
+    return Perturbation(member, kind, after.rank, after.mobility, after.dependent, order, slope, broken)
+
+
+def _kinds(result: MobilityResult) -> dict:
+    """How many dependencies have each geometric kind of cause."""
+    out: dict = {}
+    for dep in result.dependencies:
+        for k in {c.kind for c in dep.causes if c.kind not in _STRUCTURAL}:
+            out[k] = out.get(k, 0) + 1
+    return out
 
 
 def _param_moves(model: Model):
@@ -351,57 +360,62 @@ def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
 def _grouped(model: Model, before: MobilityResult, found: list, L: float) -> list:
     """The perturbations grouped by the causes of the dependencies (first
     occurrence of each cause), then those no cause names."""
-    by_member: dict = {}
-    for p in found:
-        by_member.setdefault(p.member, []).append(p)
     causes: dict = {}
     for dep in before.dependencies:
         for c in dep.causes:
-            if c.kind == "count":
+            if c.kind in _STRUCTURAL:
                 continue
             key = (c.kind, frozenset(c.members))
             entry = causes.setdefault(key, [c, [], dep])
             entry[1].append(dep.row.label())
+    # each perturbation goes to the causes that name its member, else to the first cause of
+    # a kind it removed (a ball of a pair moved tilts the pair's hinge line)
+    assigned: dict = {key: [] for key in causes}
+    for p in found:
+        keys = [k for k, (c, _, _) in causes.items() if p.member in c.members]
+        keys = keys or [k for k, (c, _, _) in causes.items() if c.kind in p.broken][:1]
+        for k in keys:
+            assigned[k].append(p)
     out = []
     named: set = set()
-    for cause, explains, dep in causes.values():
-        members = tuple(m for m in cause.members if m in by_member)
-        if not members:
+    for key, (cause, explains, dep) in causes.items():
+        ps = assigned[key]
+        if not ps:
             continue
+        members = tuple(dict.fromkeys([m for m in cause.members if any(p.member == m for p in ps)]
+                                      + [p.member for p in ps]))
         named.update(members)
-        ps = [p for m in members for p in by_member[m]]
         carried = [srcs for srcs, _, _ in dep.carried]
-        out.append(_worded(model, cause.kind, members, ps, before, tuple(explains), L, carried))
-    rest = tuple(m for m in by_member if m not in named)
+        c = _worded(model, cause.kind, tuple(m for m in members if m in cause.members), ps, before,
+                    tuple(explains), L, carried, tuple(m for m in members if m not in cause.members))
+        out.append(c)
+    rest = tuple(dict.fromkeys(p.member for p in found if p.member not in named))
     if rest:
-        ps = [p for m in rest for p in by_member[m]]
-        explains = tuple(dep.row.label() for dep in before.dependencies)
-        out.append(_worded(model, "special", rest, ps, before, explains, L, []))
+        out.append(_worded(model, "special", rest, [p for p in found if p.member in rest], before,
+                           tuple(dep.row.label() for dep in before.dependencies), L, [], ()))
     out.sort(key=lambda c: -len(c.explains))
     return out
 
 
-def _worded(model, kind, members, ps, before, explains, L, carried) -> Condition:
+def _worded(model, kind, members, ps, before, explains, L, carried, extra) -> Condition:
     """The condition of one cause (``carried``: the source groups of its first
-    dependency's self-stress, for patterns of the lines of force carried)."""
+    dependency's self-stress, for patterns of the lines of force carried;
+    ``extra``: members the cause does not name whose perturbation removed it)."""
     joints = [model.joints_by_name[m] for m in members if m in model.joints_by_name]
     data: dict = {}
     what = None
     axial = all(j.type in _AXIAL and j.axis is not None for j in joints)
-    if not joints:  # contacts only
-        what = {"parallel": f"the normals of {join_names(members)} must stay parallel",
-                "concurrent": f"the normals of {join_names(members)} must keep meeting at one point",
-                "coplanar": f"the normals of {join_names(members)} must keep meeting at one point in one plane",
-                "collinear": f"the normals of {join_names(members)} must stay on one line",
-                "meet_line": f"the normals of {join_names(members)} must keep meeting one line"}.get(kind)
+    lines = {"parallel": "must stay parallel", "concurrent": "must keep meeting at one point",
+             "coplanar": "must keep meeting at one point in one plane", "collinear": "must stay on one line",
+             "meet_line": "must keep meeting one line"}
+    if not joints and kind in lines:  # contacts only
+        what = f"the normals of {join_names(members)} {lines[kind]}"
     elif len(joints) < len(members):
         what = None  # joints and contacts together: the words of special geometry below
     elif kind in ("parallel", "concurrent", "coplanar") and (model.planar or not axial) and len(carried) > 1:
-        lines = join_names("–".join(g) if len(g) == 2 else "the line of force of " + join_names(g)
-                           for g in carried)
-        what = {"parallel": f"the lines {lines} must stay parallel",
-                "concurrent": f"the lines {lines} must keep meeting at one point",
-                "coplanar": f"the lines {lines} must keep meeting at one point in one plane"}[kind]
+        bars = join_names("–".join(g) if len(g) == 2 else "the line of force of " + join_names(g)
+                          for g in carried)
+        what = f"the lines {bars} {lines[kind]}"
     elif kind == "parallel":
         what = _parallel_words(joints)
     elif kind == "coaxial":
@@ -425,7 +439,10 @@ def _worded(model, kind, members, ps, before, explains, L, carried) -> Condition
     if what is None:
         what = (f"the special geometry of {join_names(members)} must be kept (found by "
                 f"perturbation{'' if kind == 'special' else f'; the cause: {kind}'})")
-    return _condition(kind, members, ps, before, what, explains, L, data)
+    if extra:
+        what += (f", and {join_names(extra)} with {'it' if len(members) == 1 else 'them'} (moving "
+                 f"{'it' if len(extra) == 1 else 'either' if len(extra) == 2 else 'any'} breaks it too)")
+    return _condition(kind, members + extra, ps, before, what, explains, L, data)
 
 
 def _condition(kind, members, ps, before, what, explains, L, data=None) -> Condition:
