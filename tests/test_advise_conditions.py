@@ -321,3 +321,13 @@ def test_two_balls_making_one_hinge():
     c = only(geometric_conditions(m), "parallel")
     assert set(c.members) == {"A", "B", "D", "C_front", "C_back"} and c.mobility == (1, 0)
     assert {p.kind for p in c.perturbations if p.member.startswith("C_")} == {"move"}
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_order_fit_on_a_power_law(k):
+    """The order is the power of ε: σ = c εᵏ at the steps of the fit gives k."""
+    from mobility.advise.conditions import EPSILON, ORDER_STEPS, _order
+
+    order, slope = _order([0.37 * (EPSILON * f) ** k for f in ORDER_STEPS])
+    assert order == k and slope == pytest.approx(k)
+    assert _order([1e-3, 1e-3 * 0.5 ** 1.5, 1e-3 * 0.25 ** 1.5])[0] is None  # between orders: not said
