@@ -14,8 +14,8 @@ full: ``docs/advise.md``, Geometric conditions):
    are assembled by construction (the Jacobian reads only the joints' lines and
    points at the configuration), so a perturbed model is again valid; models
    from DH chains are perturbed through their world-coordinate joints;
-2. each perturbed model is analysed again: one that raises the rank (lowers the
-   mobility) belongs to a condition; one that keeps it is no condition;
+2. each perturbed model (of the items of blocks whose rank can rise) is analysed
+   again: one that raises the rank belongs to a condition, one that keeps it not;
 3. they are grouped by the causes of the dependencies
    (:mod:`mobility.mechanism.causes`), each cause worded as what must stay true,
    and those no cause names form a ``special`` condition;
@@ -335,8 +335,12 @@ def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
     scale = scaling(model)
     L = scale[1]
     found: list[Perturbation] = []
-    items = [(j, _moves(j, rng, model.planar)) for j in model.joints]
-    items += [(c, _contact_moves(c, rng, model.planar)) for c in model.contacts]
+    # only the joints and contacts of blocks whose rank can rise (the rest are independent)
+    system = build_system(model)
+    live = {system.rows[i].source for b, old in zip(system.blocks()[0], before.blocks)
+            if old.rank < min(old.rows, old.columns) for i in b.rows}
+    items = [(j, _moves(j, rng, model.planar)) for j in model.joints if j.name in live]
+    items += [(c, _contact_moves(c, rng, model.planar)) for c in model.contacts if c.name in live]
     for j, moves in items:
         for kind, move in moves:
             def build(eps, move=move):
@@ -533,13 +537,11 @@ def _parallel_words(joints) -> str:
 # -- Bennett ------------------------------------------------------------------------------
 
 def bennett_condition(joints, L: float) -> dict | None:
-    """The Bennett parameters of a 4R loop [B; Ba] and the checks of its condition:
-    ``order`` the joints in loop order, ``a`` the common normals' lengths (link
-    i from joint i to joint i+1), ``alpha`` their twists (degrees, in [0, 180)),
-    ``d`` the offsets along each axis between the feet of its two common normals,
-    ``ratio`` aᵢ/sin αᵢ, and ``holds`` each equality (a₁ = a₃, a₂ = a₄, α₁ = α₃,
-    α₂ = α₄, d = 0, a₁/sin α₁ = a₂/sin α₂) within :data:`GEOMETRY` relative. None
-    when the joints are not a loop of four revolutes with no two axes parallel."""
+    """A 4R loop's Bennett parameters [B; Ba] and its condition checked: ``order``
+    (the joints in loop order), ``a`` the common normals' lengths (link i: joint i
+    to i+1), ``alpha`` the twists (degrees), ``d`` each axis' offset between the
+    feet of its two common normals, ``ratio`` aᵢ/sin αᵢ, ``holds`` each equality
+    within :data:`GEOMETRY`. None unless four revolutes, no two axes parallel."""
     if len(joints) != 4 or any(j.type != "revolute" for j in joints):
         return None
     got = bennett_parameters(joints, L)
@@ -587,10 +589,7 @@ def _bennett_words(b: dict) -> str:
 def conditions_lines(conditions) -> list[str]:
     """The conditions as text lines: each sentence, then the dependent equations
     it explains."""
-    lines: list[str] = []
-    if not conditions:
-        return lines
-    lines.append("Geometric conditions (the mobility needs them):")
+    lines = ["Geometric conditions (the mobility needs them):"] if conditions else []
     for c in conditions:
         lines.append(f"  - {c.text}")
         if c.explains:
