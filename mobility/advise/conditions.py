@@ -52,7 +52,7 @@ from mobility.mechanism.causes import bennett_parameters, describe_point, lines_
 from mobility.mechanism.constraints import build_system, scaling
 from mobility.model import Contact, Joint, Model
 from mobility.tolerances import GEOMETRY, parallel
-from mobility.words import describe_direction, describe_line, join_names, plural
+from mobility.words import NamedPoints, describe_direction, describe_line, join_names, plural
 
 __all__ = ["Condition", "Perturbation", "geometric_conditions", "conditions_lines", "EPSILON",
            "bennett_condition"]
@@ -509,12 +509,10 @@ def _order_words(ps) -> str:
 
 
 def _names(joints):
-    from mobility.words import NamedPoints
-
     return NamedPoints({j.name: j.point for j in joints if j.point is not None})
 
 
-def _parallel_words(joints) -> str:
+def _parallel_words(joints) -> str | None:
     """The parallel classes of the members' axes, as what must stay."""
     classes: list = []
     for j in joints:
@@ -526,6 +524,8 @@ def _parallel_words(joints) -> str:
                 break
         else:
             classes.append([j])
+    if not classes:
+        return None
     if len(classes) == 1:
         g = classes[0]
         return f"the axes of {join_names(j.name for j in g)} must stay parallel (along {describe_direction(g[0].axis)})"
