@@ -130,6 +130,7 @@ def test_bennett_condition_against_the_closed_form():
     assert c.data["ratio"][:2] == pytest.approx([1.25, 1.25])
     assert all(c.data["holds"].values()) and c.data["d"] == pytest.approx([0] * 4, abs=1e-9)
     assert "a₁/sin α₁ = a₂/sin α₂" in c.text
+    assert json.loads(json.dumps(c.to_dict()))["data"]["holds"]["a1/sin alpha1 = a2/sin alpha2"] is True
     # one link lengthened: the 4R loop of the file no longer moves (re-analysed here)
     j2 = joint(m, "J2")
     assert moved("bennett", "J2", point=j2.point + 0.01 * np.cross(j2.axis, [0, 0, 1])).mobility == 0
@@ -331,3 +332,18 @@ def test_order_fit_on_a_power_law(k):
     order, slope = _order([0.37 * (EPSILON * f) ** k for f in ORDER_STEPS])
     assert order == k and slope == pytest.approx(k)
     assert _order([1e-3, 1e-3 * 0.5 ** 1.5, 1e-3 * 0.25 ** 1.5])[0] is None  # between orders: not said
+
+
+def test_every_catalog_file_gives_json_conditions_on_its_own_items():
+    from mobility.check import catalog_files
+
+    for path in catalog_files():
+        m = load_model(path)
+        r = analyze(m)
+        conds = geometric_conditions(m, r)
+        assert not conds or r.dependent > 0, path.name
+        names = {j.name for j in m.joints} | {c.name for c in m.contacts}
+        for c in conds:
+            d = json.loads(json.dumps(c.to_dict()))
+            assert set(d["members"]) <= names and d["members"], path.name
+            assert c.mobility[1] < c.mobility[0] == r.mobility and c.rank[1] > c.rank[0] == r.rank

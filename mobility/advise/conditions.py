@@ -565,7 +565,7 @@ def bennett_condition(joints, L: float) -> dict | None:
     tol = GEOMETRY
 
     def same(x, y, scale):
-        return abs(x - y) <= tol * max(abs(x), abs(y), scale)
+        return bool(abs(x - y) <= tol * max(abs(x), abs(y), scale))
 
     holds = {"a1 = a3": same(a[0], a[2], L), "a2 = a4": same(a[1], a[3], L),
              "alpha1 = alpha3": same(alpha[0], alpha[2], 1.0), "alpha2 = alpha4": same(alpha[1], alpha[3], 1.0),
