@@ -1,0 +1,568 @@
+"""Relaxing an over-constrained mechanism to exact constraint: joint (and
+contact) substitutions built from the states of self-stress, each proposal
+verified by re-analysis of the modified file.
+
+A substitution adds freedoms ``t`` (twists) to a joint: a revolute that becomes
+cylindrical gains the slide along its axis, a universal the rotation about a
+second axis, a spherical the two rotations about axes normal to its own. What
+it removes is, for every state of self-stress λ, the reciprocal product
+``t · w_j(λ)`` of each added twist with the wrench ``w_j`` the joint carries in
+that stress: a stress the joint carries through a removed component is no
+longer a stress of the modified mechanism [PT, BL]. With ``S`` the matrix of
+these products (one row a self-stress of the file, one column an added twist of
+the proposal), a set of substitutions removing as many components as there are
+dependent equations keeps every independent equation and frees every dependent
+one exactly when ``S`` is square and nonsingular: then no stress survives
+(the remaining equations are independent) and the rank, hence the mobility and
+its motions, is kept, while the count rises to the mobility [KG]. Candidates
+are searched in order of their number of changes; a universal joint's second
+axis (a slot's direction, a slider's) is the direction in which the stresses
+load the joint most (the leading right singular vector of its block of ``S``).
+
+Nothing predicted is offered: every candidate is rebuilt as a world-coordinate
+document (the file's own, with the changed joints rewritten), loaded, and
+analysed (:func:`verify`) at the file's configuration, at configurations along
+its motion (:func:`mobility.mechanism.continuation.move`) and with all its
+geometry perturbed generically, which is how an exactly constrained design
+differs from an over-constrained one: its mobility needs no special geometry
+[BL, HA].
+
+References
+----------
+.. [BL] D. L. Blanding, *Exact Constraint: Machine Design Using Kinematic
+   Principles*, ASME Press 1999, ch. 2–4 (constraint lines, redundancy, the
+   ball in a cylinder).
+.. [HA] L. C. Hale, *Principles and Techniques for Designing Precision
+   Machines*, PhD thesis, MIT 1999 (UCRL-LR-133066), §6 (exact constraint).
+.. [KG] X. Kong, C. M. Gosselin, *Type Synthesis of Parallel Mechanisms*,
+   Springer 2007, ch. 3–4 (constraint wrench systems, over-constraint-free
+   designs by removing redundant constraint components).
+.. [PT] S. Pellegrino, C. R. Calladine, "Matrix analysis of statically and
+   kinematically indeterminate frameworks", Int. J. Solids Struct. 22 (1986):
+   states of self-stress as the left null space.
+"""
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+
+import numpy as np
+
+from mobility.errors import InputError
+from mobility.mechanism.constraints import build_system
+from mobility.screws import perpendiculars
+from mobility.words import describe_direction
+
+__all__ = ["Change", "Proposal", "Relaxation", "relax", "verify", "perturbed", "modified_document"]
+
+#: σ_min of the normalised stress matrix below which a candidate is taken as singular
+SINGULAR = 1e-6
+MAX_NODES = 20000       # search nodes before the candidate search stops
+MAX_CANDIDATES = 40     # candidates kept from the search
+CHECKED = 8             # candidates analysed at the configuration
+OFFERED = 3             # proposals verified in full and offered
+PERTURB = 1e-3          # generic perturbation: this fraction of the characteristic length / rad
+TRIALS = 2              # perturbed copies analysed
+
+
+@dataclass(frozen=True)
+class Change:
+    """One substitution: ``item`` (a joint or contact name) from ``old`` to ``new``;
+    ``axis`` the direction that defines it (a cylindrical joint's axis, a universal
+    joint's second axis, a slider's direction), or None. ``inserted`` when the new
+    joint needs a body of its own (a ball in a cylinder: a spherical joint on a
+    prismatic one; a pin in a slot: a revolute on a prismatic one)."""
+
+    item: str
+    kind: str  # "joint" or "contact"
+    old: str
+    new: str
+    axis: tuple | None = None
+    inserted: bool = False
+    twists: np.ndarray = field(default=None, repr=False, compare=False)  # (k, 6) added freedoms
+
+    @property
+    def removes(self) -> int:
+        return 0 if self.twists is None else len(self.twists)
+
+    def to_dict(self) -> dict:
+        d: dict = {"joint": self.item, "from": self.old, "to": self.new}
+        if self.axis is not None:
+            d["axis"] = [float(x) for x in self.axis]
+        return d
+
+    def text(self, planar: bool = False) -> str:
+        """The short diff: ``C: revolute → cylindrical along z``."""
+        where = "" if self.axis is None else describe_direction(self.axis, planar=planar)
+        if self.new == "universal":
+            tail = f", second axis along {where}"
+        elif self.new == "spherical on prismatic":
+            tail = f" along {where} (a ball in a cylinder)"
+        elif self.new == "revolute on prismatic":
+            tail = f" along {where} (a pin in a slot)"
+        else:
+            tail = f" along {where}" if where else ""
+        return f"{self.item}: {self.old.replace('_', ' ')} → {self.new.replace('_', ' ')}{tail}"
+
+
+@dataclass
+class Proposal:
+    """A set of changes and what the re-analysis of the modified file found:
+    ``count``, ``rank``, ``dependent``, ``mobility``, ``idle`` at the file's
+    configuration, and ``verified`` (:func:`verify`). ``document``: the modified
+    world-coordinate document (``--write``)."""
+
+    changes: tuple
+    count: int = 0
+    rank: int = 0
+    dependent: int = 0
+    mobility: int = 0
+    idle: int = 0
+    verified: dict = field(default_factory=dict)
+    document: dict | None = field(default=None, repr=False)
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.verified.get("ok"))
+
+    def to_dict(self) -> dict:
+        return {"changes": [c.to_dict() for c in self.changes], "count": self.count, "rank": self.rank,
+                "dependent": self.dependent, "mobility": self.mobility, "idle": self.idle,
+                "verified": self.verified}
+
+
+@dataclass
+class Relaxation:
+    """What :func:`relax` found: ``proposals`` (verified, best first),
+    ``rejected`` (candidates that failed verification, with why), and
+    ``status``: ``exact`` (nothing to relax), ``relaxed`` (proposals found),
+    ``singular`` (the dependencies are of this configuration: a singular pose,
+    not the design), ``none`` (no substitution of the kinds above works);
+    ``reason`` says it in a sentence."""
+
+    status: str
+    reason: str
+    proposals: list = field(default_factory=list)
+    rejected: list = field(default_factory=list)
+    searched: int = 0
+
+
+# -- the substitutions a joint or contact allows ------------------------------------
+
+def _rot(a, p) -> np.ndarray:
+    """Unit rotation about the axis along a through p, at the world origin: [p × a; a]."""
+    return np.concatenate([np.cross(p, a), a])
+
+
+def _trans(d) -> np.ndarray:
+    return np.concatenate([np.asarray(d, float), np.zeros(3)])
+
+
+def _leading(block: np.ndarray, basis: np.ndarray) -> np.ndarray:
+    """The combination of ``basis`` (rows) the stresses load most: the leading right
+    singular vector of the stresses' products with the basis, as a unit direction."""
+    _, _, vt = np.linalg.svd(block, full_matrices=False)
+    d = vt[0] @ basis
+    return d / np.linalg.norm(d)
+
+
+def _options(model, wrench: np.ndarray, item, kind: str) -> list:
+    """The substitutions of one joint or contact, each a :class:`Change` with its
+    added twists. ``wrench``: (stresses, 6) the wrench the item carries in each
+    self-stress (world units, at the world origin)."""
+    out = []
+    planar = model.planar
+    if kind == "contact":
+        c = item
+        p, n, t, o = np.asarray(c.point, float), c.frame[:, 0], c.frame[:, 1], c.frame[:, 2]
+        if c.detected:
+            return []  # its point comes from the shapes: a change is not stated on the file
+        if c.model == "hard_finger":
+            tw = np.array([_trans(t)]) if planar else np.array([_trans(t), _trans(o)])
+            out.append(Change(c.name, kind, "hard_finger", "frictionless", twists=tw))
+        elif c.model == "soft_finger":
+            out.append(Change(c.name, kind, "soft_finger", "hard_finger", twists=np.array([_rot(n, p)])))
+            out.append(Change(c.name, kind, "soft_finger", "frictionless",
+                              twists=np.array([_rot(n, p), _trans(t), _trans(o)])))
+        return out
+    j = item
+    if j.locked:
+        return []
+    if planar:
+        if j.type == "revolute":
+            basis = np.array([[1.0, 0, 0], [0, 1.0, 0]])
+            d = _leading(wrench @ np.array([_trans(b) for b in basis]).T, basis)
+            out.append(Change(j.name, kind, "revolute", "revolute on prismatic", tuple(d), True,
+                              np.array([_trans(d)])))
+        elif j.type == "prismatic" and j.point is not None:
+            out.append(Change(j.name, kind, "prismatic", "revolute on prismatic", tuple(j.axis), True,
+                              np.array([_rot(np.array([0, 0, 1.0]), np.asarray(j.point, float))])))
+        return out
+    p = None if j.point is None else np.asarray(j.point, float)
+    if j.type == "revolute":
+        a = np.asarray(j.axis, float)
+        u, w = (np.asarray(x, float) for x in perpendiculars(a))
+        u, w = u / np.linalg.norm(u), w / np.linalg.norm(w)
+        rots = np.array([_rot(u, p), _rot(w, p)])
+        b = _leading(wrench @ rots.T, np.array([u, w]))
+        out.append(Change(j.name, kind, "revolute", "cylindrical", tuple(a), twists=np.array([_trans(a)])))
+        out.append(Change(j.name, kind, "revolute", "universal", tuple(b), twists=np.array([_rot(b, p)])))
+        out.append(Change(j.name, kind, "revolute", "spherical", twists=rots))
+        out.append(Change(j.name, kind, "revolute", "spherical on prismatic", tuple(a), True,
+                          np.vstack([rots, [_trans(a)]])))
+    elif j.type == "prismatic" and p is not None:
+        a = np.asarray(j.axis, float)
+        out.append(Change(j.name, kind, "prismatic", "cylindrical", tuple(a), twists=np.array([_rot(a, p)])))
+    elif j.type == "cylindrical":
+        a = np.asarray(j.axis, float)
+        u, w = (np.asarray(x, float) for x in perpendiculars(a))
+        rots = np.array([_rot(u / np.linalg.norm(u), p), _rot(w / np.linalg.norm(w), p)])
+        out.append(Change(j.name, kind, "cylindrical", "spherical on prismatic", tuple(a), True, rots))
+    elif j.type == "universal":
+        n = np.cross(j.axes[0], j.axes[1])
+        out.append(Change(j.name, kind, "universal", "spherical",
+                          twists=np.array([_rot(n / np.linalg.norm(n), p)])))
+    elif j.type == "spherical":
+        basis = np.eye(3)
+        d = _leading(wrench @ np.array([_trans(e) for e in basis]).T, basis)
+        out.append(Change(j.name, kind, "spherical", "spherical on prismatic", tuple(d), True,
+                          np.array([_trans(d)])))
+    return out
+
+
+# -- the stresses and the candidate search --------------------------------------------
+
+def _stress_wrenches(model, result) -> tuple[list, dict]:
+    """The self-stresses of ``result`` (one per dependent equation, λ_i = 1 on it
+    and −x on the equations it repeats): the sources in the order they first
+    carry one, and for each source its (stresses, 6) carried wrenches."""
+    system = build_system(model)
+    W = system.unscale_wrench(system.W)
+    carried: dict = {}
+    for s, dep in enumerate(result.dependencies):
+        terms = [(dep.row.index, 1.0)] + [(r.index, -c) for r, c in dep.repeats]
+        for k, lam in terms:
+            row = system.rows[k]
+            if row.kind == "coupling":
+                continue
+            m = carried.setdefault(row.source, np.zeros((len(result.dependencies), 6)))
+            m[s] += lam * W[k]
+    return list(carried), carried
+
+
+def _search(columns: list, nd: int) -> tuple[list, int]:
+    """Sets of options (one at most an item) whose added twists make the stress
+    matrix square and nonsingular, fewest changes first. ``columns``: per item a
+    list of (option, normalised (nd, k) block). Depth-first with two cuts: the
+    chosen columns must stay independent, and the items left must be able to
+    remove what is still missing. Returns (candidates, nodes visited)."""
+    found: list = []
+    nodes = 0
+    caps = [max((b.shape[1] for _, b in opts), default=0) for opts in columns]
+    rest = np.concatenate([np.cumsum(caps[::-1])[::-1], [0]])
+
+    def walk(i, chosen, blocks, width, depth):
+        nonlocal nodes
+        spent = sum(_cost(c) for c in chosen)
+        nodes += 1
+        if nodes > MAX_NODES or len(found) >= MAX_CANDIDATES:
+            return
+        if width == nd:
+            S = np.hstack(blocks)
+            if np.linalg.svd(S, compute_uv=False)[-1] > SINGULAR:
+                found.append(tuple(chosen))
+            return
+        if spent >= depth or i == len(columns) or width + rest[i] < nd:
+            return
+        for opt, b in columns[i]:
+            k = b.shape[1]
+            if width + k > nd or spent + _cost(opt) > depth:
+                continue
+            M = np.hstack(blocks + [b])
+            if np.linalg.svd(M, compute_uv=False)[-1] <= SINGULAR:
+                continue  # dependent columns stay dependent
+            walk(i + 1, chosen + [opt], blocks + [b], width + k, depth)
+        walk(i + 1, chosen, blocks, width, depth)
+
+    top = max(caps, default=0)
+    first = max(1, math.ceil(nd / top)) if top else nd + 1
+    for depth in range(first, 2 * len(columns) + 1):
+        walk(0, [], [], 0, depth)
+        found = list(dict.fromkeys(found))
+        if found or nodes > MAX_NODES:
+            break
+    return found, nodes
+
+
+def _cost(change: Change) -> int:
+    """A change counts once, twice when it adds a body and a joint."""
+    return 1 + int(change.inserted)
+
+
+def _rank_key(changes: tuple, order: dict) -> tuple:
+    """Fewest changes (:func:`_cost`), then fewest added bodies, then the most
+    symmetric (fewest kinds of change), then file order."""
+    return (sum(_cost(c) for c in changes), sum(c.inserted for c in changes), len({(c.old, c.new) for c in changes}),
+            sorted(order[c.item] for c in changes))
+
+
+# -- the modified document ------------------------------------------------------------
+
+def _vec(v, planar: bool) -> list:
+    v = [float(x) for x in v]
+    return v[:2] if planar else v
+
+
+def modified_document(doc: dict, model, changes) -> dict:
+    """The world-coordinate document ``doc`` (the file's, :func:`mobility.format.world_document`)
+    with ``changes`` made: a changed joint's or contact's entry rewritten in place
+    (its name kept), an inserted slider body added after the bodies and its prismatic
+    joint just before the changed joint. ``expect`` is left out (it states the
+    original design)."""
+    out = copy.deepcopy(doc)
+    out.pop("expect", None)
+    joints = list(out.get("joints") or [])
+    contacts = list(out.get("contacts") or [])
+    names = {b if isinstance(b, str) else b.get("name") for b in out.get("bodies") or []}
+    by_joint, by_contact = model.joints_by_name, model.contacts_by_name
+    planar = model.planar
+    inserts: dict = {}
+    for c in changes:
+        if c.kind == "contact":
+            k = int(by_contact[c.item].place[len("contacts["):-1])
+            e = dict(contacts[k])
+            e["model"] = c.new
+            for key in ("torsion",) + (("friction",) if c.new == "frictionless" else ()):
+                e.pop(key, None)
+            contacts[k] = e
+            continue
+        j = by_joint[c.item]
+        k = int(j.place[len("joints["):-1])
+        e = dict(joints[k])
+        e["name"] = j.name
+        if c.new == "cylindrical":
+            e["type"] = "cylindrical"
+            if j.type == "prismatic":
+                e["point"] = _vec(j.point, planar)
+        elif c.new == "universal":
+            e["type"] = "universal"
+            e.pop("axis", None)
+            e["axes"] = [_vec(j.axis, planar), _vec(c.axis, planar)]
+        elif c.new == "spherical":
+            e["type"] = "spherical"
+            e.pop("axis", None)
+            e.pop("axes", None)
+        else:  # a joint on an inserted slider
+            slider = f"{j.name}_slider"
+            while slider in names:
+                slider += "_"
+            names.add(slider)
+            out["bodies"] = list(out["bodies"]) + [slider]
+            inserts[k] = {"name": f"{j.name}_slide", "type": "prismatic", "bodies": [j.parent, slider],
+                          "point": _vec(j.point, planar), "axis": _vec(c.axis, planar)}
+            e["bodies"] = [slider, j.child]
+            e["point"] = _vec(j.point, planar)
+            e.pop("axes", None)
+            if c.new == "spherical on prismatic":
+                e["type"] = "spherical"
+                e.pop("axis", None)
+            else:
+                e["type"] = "revolute"
+                if planar:
+                    e.pop("axis", None)
+        joints[k] = e
+    if joints:
+        out["joints"] = [x for k, e in enumerate(joints) for x in ([inserts[k]] if k in inserts else []) + [e]]
+    if contacts:
+        out["contacts"] = contacts
+    return out
+
+
+# -- verification --------------------------------------------------------------------------
+
+def _q(v):
+    return None if v is None else tuple(Fraction(repr(float(x))) for x in v)
+
+
+def _unit(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+def perturbed(model, seed: int, eps: float = PERTURB):
+    """The model with every joint point and axis, contact point and normal moved at
+    random by ``eps`` (relative to the characteristic length; radians for directions).
+    World-coordinate data describe an assembled configuration whatever the numbers,
+    so the copy is assembled too (:func:`verify` checks the residual)."""
+    from mobility.mechanism.constraints import scaling
+
+    rng = np.random.default_rng(seed)
+    L = scaling(model)[1]
+    mask = np.array([1.0, 1.0, 0.0]) if model.planar else np.ones(3)
+
+    def point(p):
+        return None if p is None else np.asarray(p, float) + eps * L * mask * rng.standard_normal(3)
+
+    def direction(a):
+        return None if a is None else _unit(np.asarray(a, float) + eps * mask * rng.standard_normal(3))
+
+    joints = []
+    for j in model.joints:
+        P = point(j.point)
+        a = j.axis if (model.planar and j.type == "revolute") else direction(j.axis)
+        axes = None if j.axes is None else tuple(direction(x) for x in j.axes)
+        joints.append(replace(j, point=P, axis=a, axes=axes, point_q=_q(P), axis_q=_q(a),
+                              axes_q=None if axes is None else tuple(_q(x) for x in axes)))
+    contacts = []
+    for c in model.contacts:
+        P = point(c.point)
+        n = direction(c.frame[:, 0])
+        t = _unit(c.frame[:, 1] - (c.frame[:, 1] @ n) * n)
+        F = np.column_stack([n, t, np.cross(n, t)])
+        contacts.append(replace(c, point=P, frame=F, point_q=_q(P),
+                                frame_q=tuple(_q(F[:, k]) for k in range(3))))
+    return replace(model, joints=tuple(joints), contacts=tuple(contacts))
+
+
+def _figures(r) -> dict:
+    return {"count": r.count, "rank": r.rank, "dependent": r.dependent, "mobility": r.mobility,
+            "idle": r.idle}
+
+
+def _exact(r, mobility: int) -> bool:
+    return r.dependent == 0 and r.mobility == mobility and r.count == mobility
+
+
+def verify(model, mobility: int, steps: int = 6, seed: int = 0) -> dict:
+    """Re-analysis of a modified model (:func:`mobility.mechanism.analysis.analyze`):
+    ``configuration`` (count, rank, dependent, mobility, idle at the file's
+    configuration), ``motion`` (the same at configurations along its first motion,
+    :func:`~mobility.mechanism.continuation.move`; none when it cannot move),
+    ``perturbed`` (the same with the geometry perturbed generically,
+    :func:`perturbed`, with the assembly residual), and ``ok``: at each, no
+    dependent equation and the mobility ``mobility`` equal to the count. Idle
+    freedoms are recorded, not refused: a door on a ball and a ball in a cylinder
+    turns about the line through the two centres, which is its motion [BL §4]."""
+    from mobility.mechanism.analysis import analyze
+    from mobility.mechanism.assembly import Configuration, configured_model
+    from mobility.mechanism.continuation import move
+    from mobility.mechanism.position import PositionSystem
+
+    r = analyze(model)
+    out: dict = {"configuration": _figures(r)}
+    ok = _exact(r, mobility)
+    motion: dict = {"configurations": 0}
+    if ok and mobility > 0:
+        try:
+            path = move(model, steps=steps, time_limit=5.0)
+            rows = []
+            for p in path.path[2::2]:
+                rows.append(analyze(configured_model(Configuration.from_world_poses(model, p.poses))))
+            motion = {"configurations": len(rows), "steps": len(path.path) - 1,
+                      "dependent": max((x.dependent for x in rows), default=0),
+                      "mobility": sorted({x.mobility for x in rows}),
+                      "idle": max((x.idle for x in rows), default=0)}
+            ok = ok and all(_exact(x, mobility) for x in rows)
+        except InputError as exc:
+            motion = {"configurations": 0, "note": f"not traced: {exc}"}
+    elif mobility == 0:
+        motion["note"] = "mobility 0: no motion to follow"
+    out["motion"] = motion
+    trials = []
+    if ok:
+        for t in range(TRIALS):
+            m = perturbed(model, seed + t)
+            ps = PositionSystem(m)
+            res = float(np.abs(ps.residual(ps.identity())).max())
+            x = analyze(m)
+            trials.append(dict(_figures(x), residual=res))
+            ok = ok and _exact(x, mobility) and res < 1e-9
+    out["perturbed"] = {"trials": len(trials), "size": PERTURB, "results": trials}
+    out["ok"] = bool(ok)
+    return out
+
+
+# -- the whole ------------------------------------------------------------------------------
+
+def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxation:
+    """Proposals that make ``model`` exactly constrained (see the module's
+    docstring): candidates from its self-stresses, the best :data:`CHECKED`
+    analysed at the configuration and ranked (fewest changes, no new idle
+    freedom, fewest added bodies, most symmetric), then verified in full
+    (:func:`verify`) until ``offered`` pass. ``document``: the model's
+    world-coordinate document (:func:`mobility.format.world_document`);
+    ``result``: its analysis, when already computed."""
+    from mobility.mechanism.analysis import analyze
+    from mobility.validate import document_model
+
+    r = analyze(model) if result is None else result
+    if r.dependent == 0:
+        return Relaxation("exact", "no dependent constraint: nothing to relax")
+    so = (r.second_order or {}).get("mobility")
+    if so is not None and so < r.mobility:
+        return Relaxation("singular", (
+            f"the {r.dependent} dependent equation{'s' if r.dependent > 1 else ''} belong to this "
+            f"configuration: its mobility {r.mobility} is {so} at second order (a singular pose, not an "
+            "over-constrained design), so freeing a joint would add a freedom"))
+    sources, carried = _stress_wrenches(model, r)
+    nd = r.dependent
+    coupled = {x for cp in model.extra.get("couplings", ()) for x in (cp.follower, cp.leader)}
+    joints, contacts = model.joints_by_name, model.contacts_by_name
+    columns, order = [], {}
+    full = []
+    for src in sources:
+        if src in joints:
+            item, kind = joints[src], "joint"
+            if src in coupled:
+                continue
+        elif src in contacts:
+            item, kind = contacts[src], "contact"
+        else:
+            continue
+        w = carried[src]
+        opts = []
+        for opt in _options(model, w, item, kind):
+            opts.append((opt, w @ opt.twists.T))
+        if opts:
+            order[src] = len(order)
+            columns.append(opts)
+            full.extend(b for _, b in opts)
+    if not columns or np.linalg.matrix_rank(np.hstack(full)) < nd:
+        return Relaxation("none", "no substitution of a revolute, prismatic, cylindrical, universal or "
+                          "spherical joint or of a contact model frees every dependent equation")
+    # normalise: each stress (row) by its largest product, then each column to unit length
+    scale = np.abs(np.hstack(full)).max(axis=1)
+    scale[scale == 0] = 1.0
+    normed = []
+    for opts in columns:
+        row = []
+        for opt, b in opts:
+            b = b / scale[:, None]
+            n = np.linalg.norm(b, axis=0)
+            row.append((opt, b / np.where(n > 0, n, 1.0)))
+        normed.append(row)
+    found, nodes = _search(normed, nd)
+    found.sort(key=lambda ch: _rank_key(ch, order))
+    if not found:
+        return Relaxation("none", f"no set of substitutions found (searched {nodes} sets) frees the "
+                          f"{nd} dependent equations with the independent ones kept", searched=nodes)
+    checked = []
+    for changes in found[:CHECKED]:
+        doc = modified_document(document, model, changes)
+        m = document_model(copy.deepcopy(doc), model.file)
+        x = analyze(m)
+        checked.append((changes, doc, m, x))
+    checked.sort(key=lambda t: (_rank_key(t[0], order)[0], t[3].idle > r.idle) + _rank_key(t[0], order)[1:])
+    proposals, rejected = [], []
+    for changes, doc, m, x in checked:
+        if len(proposals) >= offered:
+            break
+        v = verify(m, r.mobility)
+        p = Proposal(changes, x.count, x.rank, x.dependent, x.mobility, x.idle, v, doc)
+        (proposals if p.ok else rejected).append(p)
+    status = "relaxed" if proposals else "none"
+    reason = (f"{len(proposals)} verified proposal{'s' if len(proposals) != 1 else ''}" if proposals else
+              f"the {len(rejected)} best candidates failed verification")
+    return Relaxation(status, reason, proposals, rejected, nodes)
