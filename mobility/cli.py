@@ -140,7 +140,14 @@ def _parser() -> argparse.ArgumentParser:
     fig.add_argument("--png", metavar="OUT.png", help="a static figure instead (matplotlib)")
     fig.add_argument("--svg", metavar="OUT.svg", help="a static figure instead (matplotlib)")
 
-    for sp in (a, c, g, cv, r, mv):
+    ad = sub.add_parser("advise", help="proposals that make an over-constrained mechanism exactly "
+                        "constrained, each verified")
+    ad.add_argument("file", metavar="FILE")
+    ad.add_argument("--json", action="store_true")
+    ad.add_argument("--write", metavar="FIXED.yaml", help="write proposal --pick K as a world-coordinate YAML")
+    ad.add_argument("--pick", type=int, default=1, metavar="K", help="the proposal --write writes (default 1)")
+
+    for sp in (a, c, g, cv, r, mv, ad):
         sp.add_argument("--q", action="append", default=[], metavar="NAME=VALUE",
                         help="a joint value of a model file (repeatable)")
         sp.add_argument("--keyframe", metavar="NAME", help="an MJCF keyframe")
@@ -224,16 +231,41 @@ def cmd_convert(args) -> int:
     writable_path(args.output, "-o")
     doc = world_document(args.file, parse_q_options(args.q), args.keyframe)
     document_model(copy.deepcopy(doc), args.file)  # validate what is written: refuse before writing
-    if args.to == "json":
-        text = json.dumps(doc, indent=2)
-    else:
-        import yaml
-        text = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
+    text = json.dumps(doc, indent=2) if args.to == "json" else _yaml_text(doc)
     if args.output:
         with open(args.output, "w", encoding="utf-8") as fh:
             fh.write(text)
     else:
         sys.stdout.write(text)
+    return EXIT_OK
+
+
+def _yaml_text(doc: dict) -> str:
+    """A world-coordinate document as YAML (``convert``, ``advise --write``)."""
+    import yaml
+    return yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
+
+
+def cmd_advise(args) -> int:
+    from mobility.advise.advice import advise
+    from mobility.format import world_document
+    from mobility.importers import parse_q_options
+    writable_path(args.write, "--write")
+    if args.pick < 1:
+        raise InputError("<command line>", "--pick", "a proposal number >= 1", str(args.pick))
+    model = _load(args.file, args)
+    result = advise(model, world_document(args.file, parse_q_options(args.q), args.keyframe))
+    if args.write:
+        with _flags(pick="--pick"):
+            doc = result.document(args.pick)
+        with open(args.write, "w", encoding="utf-8") as fh:
+            fh.write(_yaml_text(doc))
+    if args.json:
+        _emit_json([result.to_dict()], False)
+    else:
+        print(result.text())
+        if args.write:
+            print(f"wrote proposal {args.pick} to {args.write}")
     return EXIT_OK
 
 
@@ -519,7 +551,7 @@ def cmd_report(args) -> int:
 
 COMMANDS = {"analyze": cmd_analyze, "analyse": cmd_analyze, "check": cmd_check, "grasp": cmd_grasp,
             "velocity": cmd_velocity, "contacts": cmd_contacts, "catalog": cmd_catalog,
-            "move": cmd_move, "convert": cmd_convert, "report": cmd_report}
+            "move": cmd_move, "convert": cmd_convert, "report": cmd_report, "advise": cmd_advise}
 
 
 def _join_vector_options(argv: list) -> list:

@@ -1,0 +1,154 @@
+"""``mobility advise``: the diagnosis of :func:`mobility.mechanism.analysis.analyze`
+followed by what to change. :func:`advise` gives an :class:`Advice`: the
+file's figures, the verified proposals that make it exactly constrained
+(:mod:`mobility.advise.relax`), its JSON (:meth:`Advice.to_dict`, CLI.md) and
+its text (:meth:`Advice.text`); :meth:`Advice.document` the world-coordinate
+document of one proposal (``--write``). The method is in ``docs/advise.md``.
+
+Each section of the advice is one key of the JSON and one block of the text
+(:meth:`Advice.sections`), so another kind of advice is one more entry there.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+from mobility.advise.relax import Proposal, Relaxation, relax
+from mobility.errors import ArgumentError
+
+__all__ = ["Advice", "advise"]
+
+_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}
+
+
+def _n(k: int, word: str) -> str:
+    return f"{_WORDS.get(k, str(k))} {word}{'' if k == 1 else 's'}"
+
+
+@dataclass
+class Advice:
+    """What ``mobility advise`` says about one file: its figures as analysed
+    (``count``, ``rank``, ``dependent``, ``mobility``, ``idle``), ``relaxation``
+    (:class:`~mobility.advise.relax.Relaxation`: the verified proposals, best first,
+    and why there are none when there are none) and ``summary``, a sentence."""
+
+    name: str
+    file: str
+    space: str
+    count: int
+    rank: int
+    dependent: int
+    mobility: int
+    idle: int
+    relaxation: Relaxation
+
+    @property
+    def advice(self) -> list[Proposal]:
+        """The verified proposals, best first (the JSON's ``advice``)."""
+        return self.relaxation.proposals
+
+    @property
+    def exact(self) -> bool:
+        """Exactly constrained: no dependent equation (count = mobility)."""
+        return self.dependent == 0
+
+    @property
+    def summary(self) -> str:
+        figures = f"count {self.count}, rank {self.rank}, dependent {self.dependent}, mobility {self.mobility}"
+        if self.exact:
+            idle = ("no idle freedom" if not self.idle else
+                    f"{_n(self.idle, 'idle freedom')} (single bodies spinning, not over-constraint)")
+            return (f"{self.name} is already exactly constrained: count = mobility = {self.mobility}, no "
+                    f"dependent equation, {idle}; nothing to relax.")
+        head = f"{self.name} is over-constrained: {figures}"
+        r = self.relaxation
+        if r.status == "relaxed":
+            return (f"{head}; {_n(len(r.proposals), 'verified proposal')} make{'s' if len(r.proposals) == 1 else ''}"
+                    f" it exactly constrained (count = mobility = {self.mobility}).")
+        return f"{head}; no proposal: {r.reason}."
+
+    def sections(self) -> list:
+        """``(JSON key, JSON value, text lines)`` of each kind of advice, in order."""
+        lines = []
+        for k, p in enumerate(self.advice, 1):
+            lines.append(f"{k}. {_n(len(p.changes), 'change')} → count {p.count}, rank {p.rank}, dependent "
+                         f"{p.dependent}, mobility {p.mobility}, idle {p.idle}")
+            lines += [f"     {c.text(self.space == 'planar')}" for c in p.changes]
+            lines.append(f"   verified: {_verified_words(p.verified)}")
+        for p in self.relaxation.rejected:
+            lines.append("not offered (failed verification): "
+                         + "; ".join(c.text(self.space == "planar") for c in p.changes)
+                         + f" — {_verified_words(p.verified)}")
+        if self.advice:
+            lines.append("write one as a file: mobility advise FILE --write FIXED.yaml [--pick K]")
+        return [("advice", [p.to_dict() for p in self.advice], lines),
+                ("rejected", [p.to_dict() for p in self.relaxation.rejected], [])]
+
+    def to_dict(self) -> dict:
+        d = {"name": self.name, "file": self.file, "space": self.space, "count": self.count,
+             "rank": self.rank, "dependent": self.dependent, "mobility": self.mobility, "idle": self.idle,
+             "exact": self.exact, "status": self.relaxation.status, "summary": self.summary}
+        for key, value, _ in self.sections():
+            d[key] = value
+        return d
+
+    def text(self) -> str:
+        out = [self.summary]
+        for _, _, lines in self.sections():
+            if lines:
+                out += [""] + lines
+        return "\n".join(out)
+
+    def __str__(self) -> str:
+        return self.text()
+
+    def document(self, pick: int = 1) -> dict:
+        """The world-coordinate document of proposal ``pick`` (1-based), ready to be
+        written as YAML; :class:`~mobility.errors.ArgumentError` ``pick`` when there
+        is no such proposal."""
+        n = len(self.advice)
+        if not 1 <= pick <= n:
+            raise ArgumentError("pick", f"a proposal number from 1 to {n}" if n else
+                                "a proposal to write, and there is none (" + self.summary.rstrip(".") + ")",
+                                str(pick))
+        doc = self.advice[pick - 1].document
+        assert doc is not None
+        return doc
+
+
+def _verified_words(v: dict) -> str:
+    c = v.get("configuration", {})
+    parts = [f"at the configuration dependent {c.get('dependent')}, mobility {c.get('mobility')}"]
+    m = v.get("motion", {})
+    if m.get("configurations"):
+        parts.append(f"at {m['configurations']} configurations along its motion dependent {m['dependent']}, "
+                     f"mobility {', '.join(map(str, m['mobility']))}")
+    elif m.get("note"):
+        parts.append(m["note"])
+    pt = v.get("perturbed", {})
+    if pt.get("trials"):
+        res = pt["results"]
+        parts.append(f"with its geometry perturbed by {pt['size']:g} ({_n(pt['trials'], 'trial')}) dependent "
+                     f"{max(x['dependent'] for x in res)}, mobility "
+                     f"{', '.join(str(x) for x in sorted({x['mobility'] for x in res}))}")
+    return "; ".join(parts) + ("" if v.get("ok") else " (fails)")
+
+
+def advise(model, document: dict | None = None) -> Advice:
+    """The advice on a model (a :class:`~mobility.model.Model` or a path).
+    ``document``: its world-coordinate document (:func:`mobility.format.world_document`),
+    read from the model's file when not given (a model made from text has none:
+    give the document)."""
+    from mobility.mechanism.analysis import analyze, as_model
+
+    model = as_model(model)
+    if document is None:
+        if not os.path.isfile(model.file):
+            raise ArgumentError("document", "the world-coordinate document of a model not read from a file",
+                                "none")
+        from mobility.format import world_document
+
+        document = world_document(model.file)
+    r = analyze(model)
+    return Advice(model.name, model.file, model.space, r.count, r.rank, r.dependent, r.mobility, r.idle,
+                  relax(model, document, r))
