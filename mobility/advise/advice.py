@@ -60,8 +60,9 @@ class Advice:
                     f"{_n(self.idle, 'idle freedom')} (single bodies spinning, not over-constraint)")
             return (f"{self.name} is already exactly constrained: count = mobility = {self.mobility}, no "
                     f"dependent equation, {idle}; nothing to relax.")
-        head = f"{self.name} is over-constrained: {figures}"
         r = self.relaxation
+        head = (f"{self.name} is singular at this configuration: {figures}" if r.status == "singular" else
+                f"{self.name} is over-constrained: {figures}")
         if r.status == "relaxed":
             return (f"{head}; {_n(len(r.proposals), 'verified proposal')} make{'s' if len(r.proposals) == 1 else ''}"
                     f" it exactly constrained (count = mobility = {self.mobility}).")
@@ -108,9 +109,8 @@ class Advice:
         is no such proposal."""
         n = len(self.advice)
         if not 1 <= pick <= n:
-            raise ArgumentError("pick", f"a proposal number from 1 to {n}" if n else
-                                "a proposal to write, and there is none (" + self.summary.rstrip(".") + ")",
-                                str(pick))
+            raise ArgumentError("pick", f"a proposal number from 1 to {n}" if n else "a proposal to write",
+                                str(pick) if n else "none: " + self.summary.rstrip("."))
         doc = self.advice[pick - 1].document
         assert doc is not None
         return doc

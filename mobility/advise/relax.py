@@ -44,7 +44,6 @@ References
 from __future__ import annotations
 
 import copy
-import math
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
@@ -59,9 +58,9 @@ __all__ = ["Change", "Proposal", "Relaxation", "relax", "verify", "perturbed", "
 
 #: σ_min of the normalised stress matrix below which a candidate is taken as singular
 SINGULAR = 1e-6
-MAX_NODES = 20000       # search nodes before the candidate search stops
-MAX_CANDIDATES = 40     # candidates kept from the search
-CHECKED = 8             # candidates analysed at the configuration
+MAX_NODES = 2000        # search steps before the candidate search stops
+MAX_CANDIDATES = 16     # candidates kept from the search
+CHECKED = 4             # candidates analysed at the configuration
 OFFERED = 3             # proposals verified in full and offered
 PERTURB = 1e-3          # generic perturbation: this fraction of the characteristic length / rad
 TRIALS = 2              # perturbed copies analysed
@@ -254,51 +253,67 @@ def _stress_wrenches(model, result) -> tuple[list, dict]:
 
 def _search(columns: list, nd: int) -> tuple[list, int]:
     """Sets of options (one at most an item) whose added twists make the stress
-    matrix square and nonsingular, fewest changes first. ``columns``: per item a
-    list of (option, normalised (nd, k) block). Depth-first with two cuts: the
-    chosen columns must stay independent, and the items left must be able to
-    remove what is still missing. Returns (candidates, nodes visited)."""
+    matrix square and nonsingular. ``columns``: per item a list of (option,
+    normalised (nd, k) block). Best first and depth first: at each step the
+    options that keep the chosen columns independent are tried in order of
+    equations freed per change (:func:`_cost`), then without an added body, then
+    a kind of change already chosen (symmetry), then file order; a step is cut
+    when the items left cannot span the stresses still free. Returns
+    (candidates, steps taken)."""
     found: list = []
+    seen: set = set()
     nodes = 0
-    caps = [max((b.shape[1] for _, b in opts), default=0) for opts in columns]
-    rest = np.concatenate([np.cumsum(caps[::-1])[::-1], [0]])
+    whole = [np.hstack([b for _, b in opts]) for opts in columns]
 
-    def walk(i, chosen, blocks, width, depth):
+    def full(M) -> bool:
+        return M.shape[1] == 0 or bool(np.linalg.svd(M, compute_uv=False)[-1] > SINGULAR)
+
+    def walk(chosen: tuple, blocks: list, width: int) -> None:
         nonlocal nodes
-        spent = sum(_cost(c) for c in chosen)
+        key = frozenset(chosen)
+        if key in seen or nodes >= MAX_NODES or len(found) >= MAX_CANDIDATES:
+            return
+        seen.add(key)
         nodes += 1
-        if nodes > MAX_NODES or len(found) >= MAX_CANDIDATES:
-            return
         if width == nd:
-            S = np.hstack(blocks)
-            if np.linalg.svd(S, compute_uv=False)[-1] > SINGULAR:
-                found.append(tuple(chosen))
+            found.append(tuple(columns[i][k][0] for i, k in sorted(chosen)))
             return
-        if spent >= depth or i == len(columns) or width + rest[i] < nd:
-            return
-        for opt, b in columns[i]:
-            k = b.shape[1]
-            if width + k > nd or spent + _cost(opt) > depth:
-                continue
-            M = np.hstack(blocks + [b])
-            if np.linalg.svd(M, compute_uv=False)[-1] <= SINGULAR:
-                continue  # dependent columns stay dependent
-            walk(i + 1, chosen + [opt], blocks + [b], width + k, depth)
-        walk(i + 1, chosen, blocks, width, depth)
+        used = {i for i, _ in chosen}
+        rest = [i for i in range(len(columns)) if i not in used]
+        if np.linalg.matrix_rank(np.hstack(blocks + [whole[i] for i in rest])) < nd:
+            return  # the items left cannot free every stress
+        kinds = {(columns[i][k][0].old, columns[i][k][0].new) for i, k in chosen}
+        steps = []
+        for i in rest:
+            for k, (opt, b) in enumerate(columns[i]):
+                if width + b.shape[1] <= nd and full(np.hstack(blocks + [b])):
+                    steps.append(((-b.shape[1] / _cost(opt), opt.inserted, (opt.old, opt.new) not in kinds, i),
+                                  i, k, b))
+        steps.sort(key=lambda t: t[0])
+        for _, i, k, b in steps:
+            walk(chosen + ((i, k),), blocks + [b], width + b.shape[1])
 
-    top = max(caps, default=0)
-    first = max(1, math.ceil(nd / top)) if top else nd + 1
-    for depth in range(first, 2 * len(columns) + 1):
-        walk(0, [], [], 0, depth)
-        found = list(dict.fromkeys(found))
-        if found or nodes > MAX_NODES:
-            break
+    walk((), [], 0)
     return found, nodes
 
 
 def _cost(change: Change) -> int:
     """A change counts once, twice when it adds a body and a joint."""
     return 1 + int(change.inserted)
+
+
+def _unfreed(blocks: list, carried: dict, nd: int) -> list:
+    """The sources of a self-stress no option touches (a combination of the stresses
+    orthogonal to every added twist), or [] when the options span them all."""
+    M = np.hstack(blocks) if blocks else np.zeros((nd, 0))
+    u, sv, _ = np.linalg.svd(M, full_matrices=True)
+    top = sv[0] if len(sv) else 0.0
+    rank = int(np.sum(sv > 1e-9 * max(top, 1e-300))) if len(sv) else 0
+    if rank >= nd:
+        return []
+    y = u[:, rank]
+    size = max(float(np.abs(w).max()) for w in carried.values())
+    return [src for src, w in carried.items() if np.linalg.norm(y @ w) > 1e-9 * size]
 
 
 def _rank_key(changes: tuple, order: dict) -> tuple:
@@ -435,7 +450,7 @@ def _exact(r, mobility: int) -> bool:
     return r.dependent == 0 and r.mobility == mobility and r.count == mobility
 
 
-def verify(model, mobility: int, steps: int = 6, seed: int = 0) -> dict:
+def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> dict:
     """Re-analysis of a modified model (:func:`mobility.mechanism.analysis.analyze`):
     ``configuration`` (count, rank, dependent, mobility, idle at the file's
     configuration), ``motion`` (the same at configurations along its first motion,
@@ -444,13 +459,14 @@ def verify(model, mobility: int, steps: int = 6, seed: int = 0) -> dict:
     :func:`perturbed`, with the assembly residual), and ``ok``: at each, no
     dependent equation and the mobility ``mobility`` equal to the count. Idle
     freedoms are recorded, not refused: a door on a ball and a ball in a cylinder
-    turns about the line through the two centres, which is its motion [BL §4]."""
+    turns about the line through the two centres, which is its motion [BL §4].
+    ``result``: the model's analysis at its configuration, when already made."""
     from mobility.mechanism.analysis import analyze
     from mobility.mechanism.assembly import Configuration, configured_model
     from mobility.mechanism.continuation import move
     from mobility.mechanism.position import PositionSystem
 
-    r = analyze(model)
+    r = analyze(model) if result is None else result
     out: dict = {"configuration": _figures(r)}
     ok = _exact(r, mobility)
     motion: dict = {"configurations": 0}
@@ -503,15 +519,16 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
     so = (r.second_order or {}).get("mobility")
     if so is not None and so < r.mobility:
         return Relaxation("singular", (
-            f"the {r.dependent} dependent equation{'s' if r.dependent > 1 else ''} belong to this "
+            f"{'the dependent equation belongs' if r.dependent == 1 else f'the {r.dependent} dependent equations belong'} to this "
             f"configuration: its mobility {r.mobility} is {so} at second order (a singular pose, not an "
             "over-constrained design), so freeing a joint would add a freedom"))
     sources, carried = _stress_wrenches(model, r)
     nd = r.dependent
     coupled = {x for cp in model.extra.get("couplings", ()) for x in (cp.follower, cp.leader)}
     joints, contacts = model.joints_by_name, model.contacts_by_name
-    columns, order = [], {}
-    full = []
+    columns: list = []
+    order: dict = {}
+    full: list = []
     for src in sources:
         if src in joints:
             item, kind = joints[src], "joint"
@@ -529,9 +546,13 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             order[src] = len(order)
             columns.append(opts)
             full.extend(b for _, b in opts)
-    if not columns or np.linalg.matrix_rank(np.hstack(full)) < nd:
-        return Relaxation("none", "no substitution of a revolute, prismatic, cylindrical, universal or "
-                          "spherical joint or of a contact model frees every dependent equation")
+    stuck = _unfreed(full, carried, nd)
+    if stuck:
+        return Relaxation("none", f"a self-stress carried by {', '.join(stuck)} passes through no freedom a "
+                          "substitution here adds (a revolute, prismatic, cylindrical, universal or spherical "
+                          "joint loosened, a contact's friction or torsion taken away); a fixed or locked "
+                          "joint, a frictionless contact and a normal force stay, and which contact may go "
+                          "is grasp advice")
     # normalise: each stress (row) by its largest product, then each column to unit length
     scale = np.abs(np.hstack(full)).max(axis=1)
     scale[scale == 0] = 1.0
@@ -555,11 +576,12 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
         x = analyze(m)
         checked.append((changes, doc, m, x))
     checked.sort(key=lambda t: (_rank_key(t[0], order)[0], t[3].idle > r.idle) + _rank_key(t[0], order)[1:])
-    proposals, rejected = [], []
+    proposals: list = []
+    rejected: list = []
     for changes, doc, m, x in checked:
         if len(proposals) >= offered:
             break
-        v = verify(m, r.mobility)
+        v = verify(m, r.mobility, result=x)
         p = Proposal(changes, x.count, x.rank, x.dependent, x.mobility, x.idle, v, doc)
         (proposals if p.ok else rejected).append(p)
     status = "relaxed" if proposals else "none"
