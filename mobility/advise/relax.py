@@ -543,7 +543,7 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
         for opt in _options(model, w, item, kind):
             opts.append((opt, w @ opt.twists.T))
         if opts:
-            order[src] = len(order)
+            order[src] = item.index + (len(joints) if kind == "contact" else 0)  # file order
             columns.append(opts)
             full.extend(b for _, b in opts)
     stuck = _unfreed(full, carried, nd)
@@ -565,7 +565,8 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             row.append((opt, b / np.where(n > 0, n, 1.0)))
         normed.append(row)
     found, nodes = _search(normed, nd)
-    found.sort(key=lambda ch: _rank_key(ch, order))
+    found = sorted((tuple(sorted(ch, key=lambda c: order[c.item])) for ch in found),
+                   key=lambda ch: _rank_key(ch, order))
     if not found:
         return Relaxation("none", f"no set of substitutions found (searched {nodes} sets) frees the "
                           f"{nd} dependent equations with the independent ones kept", searched=nodes)
