@@ -544,7 +544,12 @@ def cmd_report(args) -> int:
             other = "svg" if kind == "png" else "png"
             raise InputError("<command line>", f"--{kind}", f"a file name ending in .{kind} (--{kind} "
                              f"writes {kind.upper()} data; --{other} writes {other.upper()})", repr(str(p)))
-    for p in write_report(model, html_out, args.png, args.svg):
+    doc = None
+    if html_out is not None and (args.q or args.keyframe is not None):  # the advice panel's document
+        from mobility.format import world_document
+        from mobility.importers import parse_q_options
+        doc = world_document(args.file, parse_q_options(args.q), args.keyframe)
+    for p in write_report(model, html_out, args.png, args.svg, doc):
         print(f"wrote {p}")
     return EXIT_OK
 

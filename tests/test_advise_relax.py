@@ -281,3 +281,26 @@ def test_bad_input_one_line_exit_2(capsys, tmp_path):
     bad.write_text("bodies: [ground, a]\njoints: [{type: Q, bodies: [ground, a]}]\n")
     rc, _, err = cli(capsys, "advise", bad)
     assert rc == 2 and "joints[0].type" in err
+
+
+def test_readme_example_is_the_real_output(capsys, tmp_path):
+    """The README's advice on the spatial four-bar is what the command prints."""
+    from pathlib import Path
+
+    readme = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
+    rc, out, _ = cli(capsys, "advise", catalog_path("four_bar_spatial_parallel"))
+    assert rc == 0
+    assert out.strip() in readme
+
+
+def test_report_has_the_advice_panel(tmp_path):
+    pytest.importorskip("plotly")
+    from mobility.format import load_model
+    from mobility.viz import write_report
+
+    out = tmp_path / "r.html"
+    write_report(load_model(catalog_path("door_two_hinges")), out)
+    page = out.read_text(encoding="utf-8")
+    assert "Design advice" in page and "ball in a cylinder" in page
+    write_report(load_model(catalog_path("four_bar_planar")), out)
+    assert "Design advice" not in out.read_text(encoding="utf-8")

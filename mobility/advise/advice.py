@@ -100,6 +100,23 @@ class Advice:
                 out += [""] + lines
         return "\n".join(out)
 
+    def html(self) -> str:
+        """The panel of the HTML report (``mobility report``): the sentence and each
+        proposal as its diff and what its re-analysis found."""
+        import html
+
+        planar = self.space == "planar"
+        out = ["<h2>Design advice (mobility advise)</h2>", f"<p>{html.escape(self.summary)}</p>"]
+        if self.advice:
+            out.append("<ol class='advice'>")
+            for p in self.advice:
+                diff = "".join(f"<div><code>{html.escape(c.text(planar))}</code></div>" for c in p.changes)
+                out.append(f"<li>{diff}<div class='note'>verified: {html.escape(_verified_words(p.verified))}"
+                           "</div></li>")
+            out.append("</ol><p class='note'>Write one as a file: <code>mobility advise FILE --write "
+                       "FIXED.yaml --pick K</code>.</p>")
+        return "\n".join(out)
+
     def __str__(self) -> str:
         return self.text()
 
@@ -117,6 +134,8 @@ class Advice:
 
 
 def _verified_words(v: dict) -> str:
+    if "error" in v:
+        return f"the modified file is refused: {v['error']}"
     c = v.get("configuration", {})
     parts = [f"at the configuration dependent {c.get('dependent')}, mobility {c.get('mobility')}"]
     m = v.get("motion", {})

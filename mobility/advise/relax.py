@@ -46,6 +46,7 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 
@@ -571,14 +572,17 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
         return Relaxation("none", f"no set of substitutions found (searched {nodes} sets) frees the "
                           f"{nd} dependent equations with the independent ones kept", searched=nodes)
     checked = []
+    rejected: list = []
     for changes in found[:CHECKED]:
         doc = modified_document(document, model, changes)
-        m = document_model(copy.deepcopy(doc), model.file)
-        x = analyze(m)
-        checked.append((changes, doc, m, x))
+        try:
+            m = document_model(copy.deepcopy(doc), model.file, Path(model.file).parent)
+        except InputError as exc:  # the rewritten file is refused (a name a `close:` needs…)
+            rejected.append(Proposal(changes, verified={"ok": False, "error": str(exc)}, document=doc))
+            continue
+        checked.append((changes, doc, m, analyze(m)))
     checked.sort(key=lambda t: (_rank_key(t[0], order)[0], t[3].idle > r.idle) + _rank_key(t[0], order)[1:])
     proposals: list = []
-    rejected: list = []
     for changes, doc, m, x in checked:
         if len(proposals) >= offered:
             break

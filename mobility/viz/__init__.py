@@ -51,9 +51,11 @@ def require(*modules) -> None:
                              f"no module {mod}")
 
 
-def write_report(model: Model, html_out=None, png=None, svg=None) -> list:
+def write_report(model: Model, html_out=None, png=None, svg=None, document=None) -> list:
     """Write the HTML report and/or static figures of a model; returns the
-    paths written."""
+    paths written. An over-constrained model's page has the panel of
+    ``mobility advise`` (:func:`mobility.advise.advice.advise`; ``document`` its
+    world-coordinate document, read from the model's file when None)."""
     from mobility.viz.scene import build_scene
 
     require("plotly" if html_out is not None else None, "matplotlib" if (png or svg) else None)
@@ -65,9 +67,14 @@ def write_report(model: Model, html_out=None, png=None, svg=None) -> list:
     if html_out is not None:
         from mobility.viz.html import report_html
 
+        advice = None
+        if result.dependent and (document is not None or pathlib.Path(model.file).is_file()):
+            from mobility.advise.advice import advise
+
+            advice = advise(model, document)
         p = pathlib.Path(html_out)
         from mobility.plain import text_of
-        p.write_text(text_of(report_html(model, result, grasp, text, scene)), encoding="utf-8")
+        p.write_text(text_of(report_html(model, result, grasp, text, scene, advice)), encoding="utf-8")
         written.append(p)
     for out, fmt in ((png, "png"), (svg, "svg")):
         if out is not None:

@@ -279,11 +279,13 @@ def _words(anim: Animation) -> str:
         f"{html.escape(b)}: {html.escape(w)}" for b, w in anim.words.items()) + "</div>"
 
 
-def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Scene | None = None) -> str:
+def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Scene | None = None,
+                advice=None) -> str:
     """The whole page for a model and its results (``result`` a
     :class:`~mobility.mechanism.analysis.MobilityResult`, ``grasp`` a
     :class:`~mobility.grasp.GraspResult` or None); ``text`` is the text
-    report shown at the end, unchanged."""
+    report shown at the end, unchanged; ``advice`` (an
+    :class:`~mobility.advise.advice.Advice`, or None) adds its panel."""
     from mobility.mechanism.report import verdict
 
     scene = scene or build_scene(model, result, grasp)
@@ -323,7 +325,7 @@ def report_html(model: Model, result=None, grasp=None, text: str = "", scene: Sc
     return "\n".join([
         *_page_start(model.name, "report", head),
         "<div class='row'><div class='fig'><div id='fig-main'></div></div>",
-        f"<div class='side'>{_dependency_panel(scene)}</div></div>",
+        f"<div class='side'>{_dependency_panel(scene)}{'' if advice is None else advice.html()}</div></div>",
         f"<div style='padding:0 16px'>{motions}",
         "<h2>The text report</h2>",
         text_html(text) + "</div>",
