@@ -197,6 +197,35 @@ def test_random_parallel_loops_every_proposal(capsys, tmp_path, n, seed):
         check_written(capsys, tmp_path, src, pick=k)
 
 
+def random_spherical_loop(n: int, seed: int) -> dict:
+    """A loop of n revolutes whose axes all pass through one point (a spherical n-bar),
+    random directions: mobility n − 3, count n − 6, three dependencies (the forces
+    through the common point)."""
+    rng = np.random.default_rng(seed)
+    centre = rng.uniform(-1, 1, 3)
+    bodies = ["ground"] + [f"b{k}" for k in range(1, n)]
+    ring = bodies + ["ground"]
+    joints = []
+    for k in range(n):
+        a = rng.standard_normal(3)
+        a /= np.linalg.norm(a)
+        joints.append({"name": f"J{k}", "type": "R", "bodies": [ring[k], ring[k + 1]],
+                       "point": (centre + rng.uniform(0.5, 2) * a).tolist(), "axis": a.tolist()})
+    return {"name": f"spherical {n}R loop", "bodies": bodies, "joints": joints}
+
+
+@pytest.mark.parametrize("n,seed", [(4, 4), (5, 5)])
+def test_random_spherical_loops_every_proposal(capsys, tmp_path, n, seed):
+    src = tmp_path / "sloop.yaml"
+    src.write_text(yaml.safe_dump(random_spherical_loop(n, seed)))
+    d = analyzed(capsys, src)
+    assert (d["count"], d["mobility"], d["dependent"]) == (n - 6, n - 3, 3)
+    adv = advise_json(capsys, src)
+    assert adv["advice"]
+    for k in range(1, len(adv["advice"]) + 1):
+        check_written(capsys, tmp_path, src, pick=k)
+
+
 def test_mjcf_connects_named_on_the_models_joints(capsys, tmp_path):
     from pathlib import Path
 

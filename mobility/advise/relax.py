@@ -526,6 +526,8 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
     sources, carried = _stress_wrenches(model, r)
     nd = r.dependent
     coupled = {x for cp in model.extra.get("couplings", ()) for x in (cp.follower, cp.leader)}
+    if model.extra.get("close"):  # the file's joints are written open, the model's are closed
+        coupled |= {j.name for j in model.joints}
     joints, contacts = model.joints_by_name, model.contacts_by_name
     columns: list = []
     order: dict = {}
