@@ -571,8 +571,10 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
     found = sorted((tuple(sorted(ch, key=lambda c: order[c.item])) for ch in found),
                    key=lambda ch: _rank_key(ch, order))
     if not found:
-        return Relaxation("none", f"no set of substitutions found (searched {nodes} sets) frees the "
-                          f"{nd} dependent equations with the independent ones kept", searched=nodes)
+        what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
+        return Relaxation("none", f"no set of substitutions frees exactly {what}: those that reach the "
+                          "self-stresses free more at once (a hard finger made frictionless frees two), "
+                          "which would add a freedom", searched=nodes)
     checked = []
     rejected: list = []
     for changes in found[:CHECKED]:
