@@ -14,29 +14,25 @@ the proposal), a set of substitutions removing as many components as there are
 dependent equations keeps every independent equation and frees every dependent
 one exactly when ``S`` is square and nonsingular: then no stress survives
 (the remaining equations are independent) and the rank, hence the mobility and
-its motions, is kept, while the count rises to the mobility [KG]. Candidates
-are searched in order of their number of changes; a universal joint's second
-axis (a slot's direction, a slider's) is the direction in which the stresses
-load the joint most (the leading right singular vector of its block of ``S``).
+its motions, is kept, while the count rises to the mobility [KG]. A universal
+joint's second axis (a slider's direction) is the direction the stresses load
+the joint most (the leading right singular vector of its block of ``S``).
 
-Nothing predicted is offered: every candidate is rebuilt as a world-coordinate
-document (the file's own, with the changed joints rewritten), loaded, and
-analysed (:func:`verify`) at the file's configuration, at configurations along
-its motion (:func:`mobility.mechanism.continuation.move`) and with all its
-geometry perturbed generically, which is how an exactly constrained design
-differs from an over-constrained one: its mobility needs no special geometry
-[BL, HA].
+Nothing predicted is offered: each candidate is rebuilt as the file's
+world-coordinate document with the changed joints rewritten, loaded, and
+analysed (:func:`verify`) at the configuration, along its motion and with its
+geometry perturbed generically: an exactly constrained design needs no special
+geometry [BL, HA].
 
 References
 ----------
 .. [BL] D. L. Blanding, *Exact Constraint: Machine Design Using Kinematic
-   Principles*, ASME Press 1999, ch. 2–4 (constraint lines, redundancy, the
-   ball in a cylinder).
+   Principles*, ASME Press 1999 (constraint lines, redundancy, the ball in a
+   cylinder).
 .. [HA] L. C. Hale, *Principles and Techniques for Designing Precision
-   Machines*, PhD thesis, MIT 1999 (UCRL-LR-133066), §6 (exact constraint).
+   Machines*, PhD thesis, MIT 1999 (UCRL-LR-133066) (exact constraint).
 .. [KG] X. Kong, C. M. Gosselin, *Type Synthesis of Parallel Mechanisms*,
-   Springer 2007, ch. 3–4 (constraint wrench systems, over-constraint-free
-   designs by removing redundant constraint components).
+   Springer 2007 (constraint wrench systems; over-constraint-free designs).
 .. [PT] S. Pellegrino, C. R. Calladine, "Matrix analysis of statically and
    kinematically indeterminate frameworks", Int. J. Solids Struct. 22 (1986):
    states of self-stress as the left null space.
@@ -160,6 +156,11 @@ def _trans(d) -> np.ndarray:
     return np.concatenate([np.asarray(d, float), np.zeros(3)])
 
 
+def _across(a) -> tuple:
+    """Two unit directions normal to a and to each other."""
+    return tuple(_unit(x) for x in perpendiculars(a))
+
+
 def _leading(block: np.ndarray, basis: np.ndarray) -> np.ndarray:
     """The combination of ``basis`` (rows) the stresses load most: the leading right
     singular vector of the stresses' products with the basis, as a unit direction."""
@@ -203,8 +204,7 @@ def _options(model, wrench: np.ndarray, item, kind: str) -> list:
     p = None if j.point is None else np.asarray(j.point, float)
     if j.type == "revolute":
         a = np.asarray(j.axis, float)
-        u, w = (np.asarray(x, float) for x in perpendiculars(a))
-        u, w = u / np.linalg.norm(u), w / np.linalg.norm(w)
+        u, w = _across(a)
         rots = np.array([_rot(u, p), _rot(w, p)])
         b = _leading(wrench @ rots.T, np.array([u, w]))
         out.append(Change(j.name, kind, "revolute", "cylindrical", tuple(a), twists=np.array([_trans(a)])))
@@ -216,14 +216,12 @@ def _options(model, wrench: np.ndarray, item, kind: str) -> list:
         a = np.asarray(j.axis, float)
         out.append(Change(j.name, kind, "prismatic", "cylindrical", tuple(a), twists=np.array([_rot(a, p)])))
     elif j.type == "cylindrical":
-        a = np.asarray(j.axis, float)
-        u, w = (np.asarray(x, float) for x in perpendiculars(a))
-        rots = np.array([_rot(u / np.linalg.norm(u), p), _rot(w / np.linalg.norm(w), p)])
-        out.append(Change(j.name, kind, "cylindrical", "spherical on prismatic", tuple(a), True, rots))
+        u, w = _across(j.axis)
+        rots = np.array([_rot(u, p), _rot(w, p)])
+        out.append(Change(j.name, kind, "cylindrical", "spherical on prismatic", tuple(j.axis), True, rots))
     elif j.type == "universal":
-        n = np.cross(j.axes[0], j.axes[1])
-        out.append(Change(j.name, kind, "universal", "spherical",
-                          twists=np.array([_rot(n / np.linalg.norm(n), p)])))
+        n = _unit(np.cross(j.axes[0], j.axes[1]))
+        out.append(Change(j.name, kind, "universal", "spherical", twists=np.array([_rot(n, p)])))
     elif j.type == "spherical":
         basis = np.eye(3)
         d = _leading(wrench @ np.array([_trans(e) for e in basis]).T, basis)
@@ -460,7 +458,7 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> 
     :func:`perturbed`, with the assembly residual), and ``ok``: at each, no
     dependent equation and the mobility ``mobility`` equal to the count. Idle
     freedoms are recorded, not refused: a door on a ball and a ball in a cylinder
-    turns about the line through the two centres, which is its motion [BL §4].
+    turns about the line through the two centres, which is its motion [BL].
     ``result``: the model's analysis at its configuration, when already made."""
     from mobility.mechanism.analysis import analyze
     from mobility.mechanism.assembly import Configuration, configured_model
