@@ -157,7 +157,18 @@ def advise(model, document: dict | None = None) -> Advice:
     """The advice on a model (a :class:`~mobility.model.Model` or a path).
     ``document``: its world-coordinate document (:func:`mobility.format.world_document`),
     read from the model's file when not given (a model made from text has none:
-    give the document)."""
+    give the document).
+
+    The door on two coaxial hinges: a spherical joint and a ball in a cylinder.
+
+    >>> from mobility.check import catalog_path
+    >>> a = advise(catalog_path("door_two_hinges"))
+    >>> a.count, a.dependent, [c.text() for c in a.advice[0].changes]
+    (-4, 5, ['lower: revolute → spherical on prismatic along z (a ball in a cylinder)', 'upper: revolute → spherical'])
+    >>> p = a.advice[0]
+    >>> p.count, p.dependent, p.mobility, p.verified["ok"]
+    (1, 0, 1, True)
+    """
     from mobility.mechanism.analysis import analyze, as_model
 
     model = as_model(model)
