@@ -115,6 +115,14 @@ def test_sarrus(capsys, tmp_path):
     assert len(adv["advice"][0]["changes"]) == 1
 
 
+def test_planar_double_parallelogram_pin_in_slot(capsys, tmp_path):
+    """The planar parallelogram with a redundant link: one pin goes into a slot (a
+    revolute on an added prismatic joint), written as a planar file."""
+    adv, doc = check_written(capsys, tmp_path, catalog_path("double_parallelogram"))
+    assert adv["advice"][0]["changes"][0]["to"] == "revolute on prismatic"
+    assert doc["space"] == "planar" and sum(j["type"] == "prismatic" for j in doc["joints"]) == 1
+
+
 def delta_with_parallelograms() -> dict:
     """A Delta robot whose parallelograms are four revolute joints each (Clavel's
     design with the balls replaced by hinges): each leg a base hinge, an elbow hinge,

@@ -339,10 +339,17 @@ def modified_document(doc: dict, model, changes) -> dict:
     out.pop("expect", None)
     joints = list(out.get("joints") or [])
     contacts = list(out.get("contacts") or [])
-    names = {b if isinstance(b, str) else b.get("name") for b in out.get("bodies") or []}
+    taken = {b.name for b in model.bodies} | set(model.joints_by_name) | set(model.contacts_by_name)
     by_joint, by_contact = model.joints_by_name, model.contacts_by_name
     planar = model.planar
     inserts: dict = {}
+
+    def fresh(name: str) -> str:
+        while name in taken:
+            name += "_"
+        taken.add(name)
+        return name
+
     for c in changes:
         if c.kind == "contact":
             k = int(by_contact[c.item].place[len("contacts["):-1])
@@ -356,36 +363,20 @@ def modified_document(doc: dict, model, changes) -> dict:
         k = int(j.place[len("joints["):-1])
         e = dict(joints[k])
         e["name"] = j.name
-        if c.new == "cylindrical":
-            e["type"] = "cylindrical"
-            if j.type == "prismatic":
-                e["point"] = _vec(j.point, planar)
-        elif c.new == "universal":
-            e["type"] = "universal"
-            e.pop("axis", None)
-            e["axes"] = [_vec(j.axis, planar), _vec(c.axis, planar)]
-        elif c.new == "spherical":
-            e["type"] = "spherical"
+        if c.new != "cylindrical":
             e.pop("axis", None)
             e.pop("axes", None)
-        else:  # a joint on an inserted slider
-            slider = f"{j.name}_slider"
-            while slider in names:
-                slider += "_"
-            names.add(slider)
+        e["type"] = {"spherical on prismatic": "spherical", "revolute on prismatic": "revolute"}.get(c.new, c.new)
+        if c.new == "universal":
+            e["axes"] = [_vec(j.axis, planar), _vec(c.axis, planar)]
+        if j.type == "prismatic" or c.inserted:
+            e["point"] = _vec(j.point, planar)
+        if c.inserted:  # the joint on a slider body of its own, the slider on a prismatic joint
+            slider = fresh(f"{j.name}_slider")
             out["bodies"] = list(out["bodies"]) + [slider]
-            inserts[k] = {"name": f"{j.name}_slide", "type": "prismatic", "bodies": [j.parent, slider],
+            inserts[k] = {"name": fresh(f"{j.name}_slide"), "type": "prismatic", "bodies": [j.parent, slider],
                           "point": _vec(j.point, planar), "axis": _vec(c.axis, planar)}
             e["bodies"] = [slider, j.child]
-            e["point"] = _vec(j.point, planar)
-            e.pop("axes", None)
-            if c.new == "spherical on prismatic":
-                e["type"] = "spherical"
-                e.pop("axis", None)
-            else:
-                e["type"] = "revolute"
-                if planar:
-                    e.pop("axis", None)
         joints[k] = e
     if joints:
         out["joints"] = [x for k, e in enumerate(joints) for x in ([inserts[k]] if k in inserts else []) + [e]]
