@@ -166,7 +166,8 @@ def _leading(block: np.ndarray, basis: np.ndarray) -> np.ndarray:
     singular vector of the stresses' products with the basis, as a unit direction."""
     _, _, vt = np.linalg.svd(block, full_matrices=False)
     d = vt[0] @ basis
-    return d / np.linalg.norm(d)
+    d = np.where(np.abs(d) < 1e-12 * np.abs(d).max(), 0.0, d)  # round-off written as 0
+    return d / np.linalg.norm(d) * np.sign(d[np.argmax(np.abs(d))])  # an axis: its sign is free
 
 
 def _options(model, wrench: np.ndarray, item, kind: str) -> list:
