@@ -1,7 +1,9 @@
 """``mobility advise``: the diagnosis of :func:`mobility.mechanism.analysis.analyze`
 followed by what to change. :func:`advise` gives an :class:`Advice`: the
 file's figures, the verified proposals that make it exactly constrained
-(:mod:`mobility.advise.relax`), its JSON (:meth:`Advice.to_dict`, CLI.md) and
+(:mod:`mobility.advise.relax`), the geometric conditions its mobility needs
+(:mod:`mobility.advise.conditions`), for a grasp the contacts it may lose and
+one added contact that would close it (:mod:`mobility.advise.grasp_advice`), its JSON (:meth:`Advice.to_dict`, CLI.md) and
 its text (:meth:`Advice.text`); :meth:`Advice.document` the world-coordinate
 document of one proposal (``--write``). The method is in ``docs/advise.md``.
 
@@ -13,6 +15,9 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from mobility.advise.conditions import Condition, conditions_lines, geometric_conditions
+from mobility.advise.grasp_advice import (ClosingAdvice, RemovalAdvice, closing_contacts, closing_text,
+                                          removable_contacts, removal_text)
 from mobility.advise.relax import Proposal, Relaxation, relax
 from mobility.errors import ArgumentError
 
@@ -30,7 +35,9 @@ class Advice:
     """What ``mobility advise`` says about one file: its figures as analysed
     (``count``, ``rank``, ``dependent``, ``mobility``, ``idle``), ``relaxation``
     (:class:`~mobility.advise.relax.Relaxation`: the verified proposals, best first,
-    and why there are none when there are none) and ``summary``, a sentence."""
+    and why there are none when there are none), ``conditions`` (the geometry the
+    mobility depends on), for a grasp file ``removal`` and ``closing``
+    (None otherwise), and ``summary``, a sentence."""
 
     name: str
     file: str
@@ -41,6 +48,9 @@ class Advice:
     mobility: int
     idle: int
     relaxation: Relaxation
+    conditions: tuple[Condition, ...] = ()
+    removal: RemovalAdvice | None = None
+    closing: ClosingAdvice | None = None
 
     @property
     def advice(self) -> list[Proposal]:
@@ -82,8 +92,14 @@ class Advice:
                          + f" — {_verified_words(p.verified)}")
         if self.advice:
             lines.append("write one as a file: mobility advise FILE --write FIXED.yaml [--pick K]")
-        return [("advice", [p.to_dict() for p in self.advice], lines),
-                ("rejected", [p.to_dict() for p in self.relaxation.rejected], [])]
+        out = [("advice", [p.to_dict() for p in self.advice], lines),
+               ("rejected", [p.to_dict() for p in self.relaxation.rejected], []),
+               ("conditions", [c.to_dict() for c in self.conditions], conditions_lines(self.conditions))]
+        if self.removal is not None:
+            out.append(("removable_contacts", self.removal.to_dict(), removal_text(self.removal).splitlines()))
+        if self.closing is not None:
+            out.append(("closing_contacts", self.closing.to_dict(), closing_text(self.closing).splitlines()))
+        return out
 
     def to_dict(self) -> dict:
         d = {"name": self.name, "file": self.file, "space": self.space, "count": self.count,
@@ -115,6 +131,10 @@ class Advice:
                            "</div></li>")
             out.append("</ol><p class='note'>Write one as a file: <code>mobility advise FILE --write "
                        "FIXED.yaml --pick K</code>.</p>")
+        if self.conditions:
+            out.append("<h3>Geometric conditions (the mobility needs them)</h3><ul class='conditions'>")
+            out += [f"<li>{html.escape(c.text)}</li>" for c in self.conditions]
+            out.append("</ul>")
         return "\n".join(out)
 
     def __str__(self) -> str:
@@ -180,5 +200,10 @@ def advise(model, document: dict | None = None) -> Advice:
 
         document = world_document(model.file)
     r = analyze(model)
+    removal = closing = None
+    if model.object is not None:
+        removal = removable_contacts(model)
+        if removal.closure is None:
+            closing = closing_contacts(model)
     return Advice(model.name, model.file, model.space, r.count, r.rank, r.dependent, r.mobility, r.idle,
-                  relax(model, document, r))
+                  relax(model, document, r), geometric_conditions(model, r), removal, closing)
