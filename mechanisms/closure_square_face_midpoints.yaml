@@ -36,5 +36,5 @@ expect:
     escape:
       keeps_contacts: true
       breaks: []
-      description: rotation about the axis through (0, 0, 0) along z
+      description: rotation about the axis through the object's centre along z
       screw: {kind: rotation, point: [0, 0, 0], direction: [0, 0, 1], pitch: 0.0}

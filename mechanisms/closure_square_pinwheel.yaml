@@ -40,5 +40,5 @@ expect:
     escape:
       keeps_contacts: false
       breaks: [c1, c2, c3, c4]
-      description: rotation about the axis through (0, 0, 0) along z
+      description: rotation about the axis through the object's centre along z
       screw: {kind: rotation, direction: [0, 0, 1], pitch: 0.0}

@@ -550,7 +550,11 @@ def cmd_batch(args) -> int:
                          repr(args.file_time_limit))
     kw = {} if args.file_time_limit is None else {"file_time_limit": args.file_time_limit}
     records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite,
-                    workers=args.workers, scheduler=args.scheduler, **kw)
+                    workers=args.workers, scheduler=args.scheduler,
+                    verbose=bool(getattr(args, "verbose", False)), **kw)
+    for r in records:  # a file's warnings, as the single-file command prints them
+        for w in r.get("warnings", ()):
+            print(f"mobility: warning: {w}", file=sys.stderr)
     if args.out:
         write_records(records, args.out)
     else:

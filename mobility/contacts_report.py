@@ -144,8 +144,11 @@ def _rebase_meshes(doc: dict, src_dir: Path, out_dir: Path) -> None:
 
     if src_dir.resolve() == out_dir.resolve():
         return
+    shapes = []
     for b in doc.get("bodies") or []:
         shape = b.get("shape") if isinstance(b, dict) else None
+        shapes += shape if isinstance(shape, list) else [shape]  # a compound: each element
+    for shape in shapes:
         if not isinstance(shape, dict) or "mesh" not in shape:
             continue
         m = shape["mesh"]

@@ -113,19 +113,37 @@ def file_record(path, command: str = "analyze", options: dict | None = None) -> 
     message in ``error``; an internal failure gets ``"internal error: ..."``.
     For ``check``, ``ok`` is the check's verdict (false on a mismatch, ``error`` null).
     """
-    from mobility.format import load_model
+    import contextlib
+    import io
 
+    from mobility.format import load_model
+    from mobility.importers import files as model_files
+
+    options = dict(options or {})
+    verbose = bool(options.pop("verbose", False))
     t0 = time.perf_counter()
     rec: dict = {"file": str(path), "ok": True, "error": None}
+    said = io.StringIO()
+    saved, model_files.VERBOSE = model_files.VERBOSE, verbose
     try:
-        rec.update(command_json(command, load_model(path), **(options or {})))
+        with contextlib.redirect_stderr(said):  # the file's warnings go in its record
+            rec.update(command_json(command, load_model(path), **options))
     except InputError as exc:
         rec.update(ok=False, error=str(exc))
     except Exception as exc:  # noqa: BLE001 - one bad file never aborts the others
         rec.update(ok=False, error=_internal(f"{type(exc).__name__}: {exc}"))
+    finally:
+        model_files.VERBOSE = saved
     rec["file"] = str(path)
     rec["seconds"] = time.perf_counter() - t0
+    lines = [ln[len(WARNING):] for ln in said.getvalue().splitlines() if ln.startswith(WARNING)]
+    if lines:
+        rec["warnings"] = lines
     return rec
+
+
+#: The prefix of a warning line (:func:`mobility.errors.warn`), left out of a record's ``warnings``.
+WARNING = "mobility: warning: "
 
 
 def _internal(message: str) -> str:
@@ -407,7 +425,7 @@ def _dask_loop(client, fn, items, out, bar, target_seconds):
 def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool = False,
           workers: int | None = None, scheduler: str | None = None, client=None,
           progress: bool | None = None, as_frame: bool = False,
-          file_time_limit: float | None = FILE_TIME_LIMIT):
+          file_time_limit: float | None = FILE_TIME_LIMIT, verbose: bool = False):
     """One record a file for ``mobility COMMAND --json``, computed on Dask.
 
     Parameters
@@ -431,6 +449,9 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
         Seconds each file may take (default :data:`FILE_TIME_LIMIT`); each file
         runs in a child process of its worker, ended at the limit, and the
         file's record says so. 0 or None: no limit, files run in the worker.
+    verbose : bool
+        The warnings of each file in full (``--verbose``: every missing mesh of a
+        URDF, one line each, besides the summary line) in its ``warnings``.
 
     Returns
     -------
@@ -452,6 +473,8 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
     options = {"exact": exact} if command != "grasp" else {}
     if finite:  # (analyze only: refused above for the others)
         options["finite"] = True
+    if verbose:
+        options["verbose"] = True
     files = input_files(paths)
     limit = file_time_limit if file_time_limit and file_time_limit < 1e6 else None
     records = run_tasks(_FileTask(command, options, limit), files, workers=workers, scheduler=scheduler,

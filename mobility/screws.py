@@ -11,6 +11,8 @@ References
 ----------
 .. [PT] D. Prattichizzo, J. C. Trinkle, "Grasping", Springer Handbook of
    Robotics, 2008, ch. 28 (2nd ed. 2016, ch. 38): eqs. 28.2–28.5.
+.. [H] K. H. Hunt, *Kinematic Geometry of Mechanisms*, Oxford 1978, § 2 (the axis and
+   pitch of a twist).
 .. [LN] The lecture notes, ``shared/seed/grasping-notes.md``, pp. 3–6.
 """
 from __future__ import annotations
@@ -235,14 +237,18 @@ class Screw:
         }
 
 
-def _screw(lin, ang, at, tol, names):
+def _screw(lin, ang, at, tol, names, length=1.0):
     """Common part of twist/wrench screws: (lin, ang) = (v, ω) or (m, f).
+    The screw has infinite pitch (a translation, a pure moment) when
+    ``|ω|·length ≤ tol·max(|ω|·length, |v|)``: over a scene of that size the
+    rotation moves no point by more than ``tol`` of the translation (the pitch
+    |v|/|ω| is beyond ``length/tol``), so the two are compared in one unit.
     (Plain floats: it runs for every wrench and twist put in words.)"""
     l0, l1, l2 = (float(x) for x in lin)
     a0, a1, a2 = (float(x) for x in ang)
     na, nl = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2), math.sqrt(l0 * l0 + l1 * l1 + l2 * l2)
-    scale = max(na, nl, 1e-300)
-    if na <= tol * scale or na < 1e-14:
+    scale = max(na * length, nl, 1e-300)
+    if na * length <= tol * scale or na < 1e-14:
         if nl < 1e-14:
             return Screw("zero", None, None, 0.0, 0.0)
         return Screw(names[1], None, np.array((l0 / nl, l1 / nl, l2 / nl)), np.inf, nl)
@@ -255,18 +261,20 @@ def _screw(lin, ang, at, tol, names):
     return Screw(kind, point, np.array((a0 / na, a1 / na, a2 / na)), pitch if kind == "screw" else 0.0, na)
 
 
-def twist_screw(twist, at=None, tol=1e-9) -> Screw:
+def twist_screw(twist, at=None, tol=1e-9, length=1.0) -> Screw:
     """The screw axis of a twist [v; ω] given at reference point ``at``.
 
     The axis passes through ``at + ω × v / |ω|²`` along ω with pitch
-    ``ω·v / |ω|²``; ω = 0 is a translation along v.
+    ``ω·v / |ω|²`` [H §2]; ω = 0 is a translation along v, and so is a twist
+    whose rotation moves points of a scene of size ``length`` by at most ``tol``
+    of its translation (``|ω|·length ≤ tol·|v|``: a pitch beyond ``length/tol``).
 
     >>> s = twist_screw([0, -1, 0, 0, 0, 1])   # spin about z through (1, 0, 0)
     >>> s.kind, s.point.round(12).tolist(), s.pitch
     ('rotation', [1.0, 0.0, 0.0], 0.0)
     """
     t = np.asarray(twist, dtype=float)
-    return _screw(t[:3], t[3:], at, tol, ("rotation", "translation"))
+    return _screw(t[:3], t[3:], at, tol, ("rotation", "translation"), float(length))
 
 
 def wrench_screw(wrench, at=None, tol=1e-9) -> Screw:

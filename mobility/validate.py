@@ -38,7 +38,7 @@ from mobility.vectors import cross
 __all__ = ["document_model", "MAX_BODIES", "MAX_ITEMS", "MAX_CONTACTS", "CONTACT_TOL"]
 
 TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object", "expect",
-            "description", "source", "couplings", "params", "close"}
+            "description", "source", "couplings", "params", "close", "joint_values"}
 BODY_KEYS = {"name", "origin", "shape", "pose"}
 JOINT_COMMON = {"name", "type", "bodies", "locked"}
 CONTACT_KEYS = {"name", "model", "bodies", "point", "normal", "frame", "friction", "torsion"}
@@ -238,6 +238,7 @@ class _Validator:
         from mobility.couplings import parse_couplings
         couplings = parse_couplings(doc.get("couplings"), joints, self.file, self.number)
         contacts_raw = doc.get("contacts") or []
+        self.joint_values = self.values_of_joints(doc.get("joint_values"), joints)
         closed = None
         if "close" in doc:  # move the fingers onto the object first (mobility.geometry.close)
             bodies, joints, contacts_raw, closed = self.close(doc["close"], bodies, joints, couplings,
@@ -270,6 +271,25 @@ class _Validator:
             extra=({"couplings": couplings} if couplings else {}) | ({"close": closed} if closed else {}),
         )
 
+    def values_of_joints(self, raw, joints) -> dict:
+        """``joint_values: {joint: value}``: the coordinates of one-freedom joints at
+        the file's configuration (written for model files; ``close:`` reports
+        absolute values from them)."""
+        if raw is None:
+            return {}
+        if not isinstance(raw, dict):
+            self.fail("joint_values", "a mapping {joint name: value}", _found(raw))
+        one = {j.name for j in joints if j.type in ("revolute", "prismatic")}
+        out = {}
+        for name, v in raw.items():
+            if name not in one:
+                self.fail(f"joint_values.{name}", "the name of a revolute or prismatic joint in 'joints'",
+                          _found(name))
+            kept = len(self.inexact)
+            out[name] = float(self.number(v, f"joint_values.{name}").value)
+            del self.inexact[kept:]  # a coordinate to report, not geometry the rank depends on
+        return out
+
     def close(self, raw, bodies, joints, couplings, contacts_raw, ground, obj):
         """``close:``: the fingers moved until they touch the object; the file's
         contacts on links of fingers that never touch are dropped, and a touching
@@ -284,7 +304,7 @@ class _Validator:
         fingers = parse_close(raw, joints, by_name, couplings, file=self.file, number=self.number, obj=obj)
         tol = DETECTION_TOL if self.contact_tol is None else self.contact_tol
         bodies, joints, result = close_hand(fingers, list(bodies), list(joints), couplings, ground=ground,
-                                            obj=obj, file=self.file, tol=tol)
+                                            obj=obj, file=self.file, tol=tol, start=self.joint_values)
         self.contact_scale = result.scale
         if not any(f.touched for f in result.fingers):
             names = ", ".join(f.name for f in result.fingers)
@@ -364,6 +384,10 @@ class _Validator:
 
     def shape(self, value, place):
         from mobility.geometry.shapes import parse_shape  # geometry is optional at load time
+        if isinstance(value, list):  # a compound: several shapes on one body
+            from mobility.geometry.compound import parse_compound
+            return parse_compound(value, file=self.file, place=place, base_dir=self.base_dir,
+                                  number=self._float, planar=self.dim == 2)
         return parse_shape(value, file=self.file, place=place, base_dir=self.base_dir,
                            number=self._float)
 

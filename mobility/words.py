@@ -38,7 +38,7 @@ from mobility.vectors import cross3
 __all__ = [
     "format_number", "format_vector", "significant", "significant_vector", "terms", "plural",
     "join_names", "join_some",
-    "describe_direction", "describe_twist", "describe_wrench", "describe_line",
+    "describe_direction", "describe_twist", "scene_twist_screw", "describe_wrench", "describe_line",
     "describe_plane_point", "NamedPoints", "FAR_AXIS",
     "form_closure_sentences", "form_closure_failing", "frictional_rank_failing", "frictional_closure_failing",
     "force_closure_failing", "form_closure_reasons", "frictional_closure_reasons",
@@ -171,7 +171,7 @@ def describe_twist(twist, at=None, point_names=None, planar: bool = False, near=
     >>> describe_twist([0, -1700, 0, 0, 0, 1], near=([0, 0, 0], 0.1))
     'nearly a translation along -y (rotation about the axis through (1700, 0, 0) along z, 1700 away)'
     """
-    s = twist_screw(twist, at)
+    s = scene_twist_screw(twist, at, point_names, near)
     if s.kind == "zero":
         return "no motion"
     if s.kind == "translation":
@@ -181,7 +181,7 @@ def describe_twist(twist, at=None, point_names=None, planar: bool = False, near=
         words = f"{sense} rotation about {describe_plane_point(s.point, point_names)}"
     else:
         line = describe_line(s.point, s.direction, point_names)
-        if s.kind == "rotation" or abs(s.pitch) <= GEOMETRY * _length(point_names):
+        if s.kind == "rotation" or abs(s.pitch) <= GEOMETRY * _scene_length(point_names, near):
             words = f"rotation about {line}"
         else:
             words = f"screw motion of pitch {_pitch(s.pitch)} about {line}"
@@ -190,6 +190,29 @@ def describe_twist(twist, at=None, point_names=None, planar: bool = False, near=
         v, away = far
         return f"nearly a translation along {describe_direction(v, planar=planar)} ({words}, {away} away)"
     return words
+
+
+def _scene_length(point_names, near) -> float:
+    """The length a twist's pitch is compared with: the size of ``near = (centre,
+    size)`` when given, else the scale of the named points."""
+    return float(near[1]) if near is not None and float(near[1]) > 0 else _length(point_names)
+
+
+def scene_twist_screw(twist, at=None, point_names=None, near=None):
+    """The screw of a twist as its words read it (:func:`describe_twist`): a
+    rotation whose pitch is below :data:`GEOMETRY` of the scene's length is a
+    rotation, and one whose rotation moves the scene's points by less than
+    :data:`GEOMETRY` of its translation (a pitch beyond the length over GEOMETRY,
+    as a null-space twist's rounding leaves it) is a translation
+    (:func:`mobility.screws.twist_screw` with that length). The one place the
+    words decide between translation, rotation and screw motion.
+
+    >>> scene_twist_screw([0, 0, 1, 0, 0, 1.2e-8], near=([0, 0, 0], 0.1)).kind
+    'translation'
+    >>> scene_twist_screw([0, 0, 1, 0, 0, 1.2e-3], near=([0, 0, 0], 0.1)).kind
+    'screw'
+    """
+    return twist_screw(twist, at, tol=GEOMETRY, length=_scene_length(point_names, near))
 
 
 def _far_axis(s, near):

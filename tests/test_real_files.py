@@ -94,18 +94,23 @@ def test_every_collision_element_is_a_shape(leap, capsys):
     the absent meshes leave out their element alone; one summary line, the list with --verbose."""
     doc = world_document_of(leap)
     err = capsys.readouterr().err
-    placed = {b["name"]: (next(iter(b["shape"].values())), b["pose"]["position"])
-              for b in doc["bodies"] if isinstance(b, dict) and "shape" in b}
-    ground = doc["bodies"][0]
-    placed[ground["name"]] = (ground["shape"]["box"], ground["pose"]["position"])
-    expected = {"palm": ([0.08, 0.04, 0.02], [0, 0, 0.01]), "palm/collision2": ([0.02, 0.04, 0.02], [0.03, 0, 0.03]),
-                "left": ([0.01, 0.02, 0.06], [-0.03, 0, 0.05]), "left/collision2": ([0.01, 0.02, 0.01], [-0.02, 0, 0.075]),
-                "right": ([0.01, 0.02, 0.06], [0.03, 0, 0.05]), "right/collision2": ([0.01, 0.02, 0.01], [0.02, 0, 0.075])}
-    assert set(placed) == set(expected)
-    for name, (size, pos) in expected.items():
-        assert np.allclose(placed[name][0], size) and np.allclose(placed[name][1], pos), name
-    welds = {j["name"]: j["bodies"] for j in doc["joints"] if j["name"].endswith("_weld")}
-    assert welds == {f"{b}/collision2_weld": [b, f"{b}/collision2"] for b in ("palm", "left", "right")}
+
+    def world(b):  # [(box size, world position)] of a body entry: one shape, or a compound's elements
+        R, p = np.array(b["pose"]["rotation"]), np.array(b["pose"]["position"])
+        if isinstance(b["shape"], dict):
+            return [(b["shape"]["box"], p)]
+        return [(e["box"], R @ np.array(e["pose"]["position"]) + p) for e in b["shape"]]
+
+    placed = {b["name"]: world(b) for b in doc["bodies"] if isinstance(b, dict) and "shape" in b}
+    expected = {"palm": [([0.08, 0.04, 0.02], [0, 0, 0.01]), ([0.02, 0.04, 0.02], [0.03, 0, 0.03])],
+                "left": [([0.01, 0.02, 0.06], [-0.03, 0, 0.05]), ([0.01, 0.02, 0.01], [-0.02, 0, 0.075])],
+                "right": [([0.01, 0.02, 0.06], [0.03, 0, 0.05]), ([0.01, 0.02, 0.01], [0.02, 0, 0.075])]}
+    assert set(placed) == set(expected)  # the links themselves: no part bodies, no welds
+    for name, elements in expected.items():
+        assert len(placed[name]) == len(elements), name
+        for (size, pos), (size_w, pos_w) in zip(elements, placed[name]):
+            assert np.allclose(size_w, size) and np.allclose(pos_w, pos), name
+    assert not [j for j in doc["joints"] if j["name"].endswith("_weld")]
     lines = [ln for ln in err.splitlines() if "collision mesh" in ln]
     assert len(lines) == 1 and "2 collision meshes left out" in lines[0]
     assert "1 keeps other collision shapes, 1 has none" in lines[0] and "--verbose" in lines[0]
@@ -118,8 +123,8 @@ def test_every_collision_element_is_a_shape(leap, capsys):
 
 
 def test_urdf_parts_do_not_change_the_answer(leap):
-    """The welded parts add 6 freedoms and 6 equations each: count, rank and mobility
-    are those of the links alone (the same file with one collision element a link)."""
+    """A link of several collision elements is one body: count, rank and mobility are
+    those of the same file with one collision element a link."""
     import re
     single = leap.with_name("single.urdf")
     single.write_text(re.sub(r"(</collision>)\s*<collision>.*?</collision>", r"\1", LEAP, flags=re.S))
@@ -263,26 +268,35 @@ def test_mjcf_geoms_are_shapes(piper, capsys):
         gid.setdefault((raw.body(int(raw.geom_bodyid[g])).name, int(raw.geom_type[g])), g)
     G = mujoco.mjtGeom
 
+    def placed(b, k=0):  # (shape, world position, world rotation) of element k of a body entry
+        R, p = np.array(b["pose"]["rotation"]), np.array(b["pose"]["position"])
+        if isinstance(b["shape"], dict):
+            return b["shape"], p, R
+        e = b["shape"][k]
+        Re, pe = np.array(e["pose"]["rotation"]), np.array(e["pose"]["position"])
+        return {key: v for key, v in e.items() if key != "pose"}, R @ pe + p, R @ Re
+
     def at(name, body, kind, shape):
         g = gid[(body, int(kind))]
-        b = bodies[name]
-        assert b["shape"] == shape, name
-        assert np.allclose(b["pose"]["position"], d.geom_xpos[g], atol=1e-12), name
-        assert np.allclose(b["pose"]["rotation"], d.geom_xmat[g].reshape(3, 3), atol=1e-12), name
+        got, p, R = placed(bodies[name])
+        assert got == shape, name
+        assert np.allclose(p, d.geom_xpos[g], atol=1e-12), name
+        assert np.allclose(R, d.geom_xmat[g].reshape(3, 3), atol=1e-12), name
 
     at("base", "base", G.mjGEOM_BOX, {"box": [0.1, 0.1, 0.04]})
     at("crank", "crank", G.mjGEOM_CAPSULE, {"capsule": {"radius": 0.01, "length": 0.1}})
     at("coupler", "coupler", G.mjGEOM_CYLINDER, {"cylinder": {"radius": 0.01, "length": pytest.approx(0.1)}})
     at("rocker", "rocker", G.mjGEOM_SPHERE, {"sphere": 0.015})
     at("finger", "finger", G.mjGEOM_BOX, {"box": [0.01, 0.02, 0.04]})
-    pad = bodies["rocker/collision2"]
-    assert pad["shape"] == {"mesh": {"path": "assets/pad.stl", "scale": 2.0}}
-    assert np.allclose(pad["pose"]["position"], [0.1, 0.02, 0.17])
-    assert np.allclose(pad["pose"]["rotation"], [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-12)
+    assert len(bodies["rocker"]["shape"]) == 2  # the rocker's sphere and pad: one compound
+    pad, p, R = placed(bodies["rocker"], 1)
+    assert pad == {"mesh": {"path": "assets/pad.stl", "scale": 2.0}}
+    assert np.allclose(p, [0.1, 0.02, 0.17])
+    assert np.allclose(R, [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-12)
     floor = doc["bodies"][0]  # the plane: a box whose top face is z = 0
     assert floor["shape"] == {"box": [1.0, 1.0, 1.0]} and np.allclose(floor["pose"]["position"], [0, 0, -0.5])
-    assert "crank/collision2" not in bodies  # the fitted capsule: left out with its mesh
-    assert set(bodies) - {"world", "base", "crank", "coupler", "rocker", "finger", "rocker/collision2"} \
+    assert isinstance(bodies["crank"]["shape"], dict)  # the fitted capsule: left out with its mesh
+    assert set(bodies) - {"world", "base", "crank", "coupler", "rocker", "finger"} \
         == {"finger/F"}  # the virtual body of the first of finger's two joints: no geom
 
 

@@ -158,10 +158,10 @@ def test_command_line_json_and_text():
     d = json.loads(p.stdout)
     assert {"form_closure", "frictional_form_closure", "force_closure", "closure", "quality"} <= set(d)
     assert d["closure"]["form"]["closed_dim"] == 5
-    assert d["closure"]["escape"]["description"] == "rotation about the axis through (0, 0, 0) along z"
+    assert d["closure"]["escape"]["description"] == "rotation about the axis through the object's centre along z"
     p = run("grasp", catalog_path("closure_sphere_two_hard_fingers"))
     assert p.returncode == 0, p.stderr
-    assert "no contact force resists rotation about the line through c1 and c2" in p.stdout
+    assert "no contact force resists rotation about the line through c1, c2 and the object's centre" in p.stdout
     p = run("check", *CLOSURE_FILES, catalog_path("grasp_three_finger_sphere"))
     assert p.returncode == 0, p.stdout + p.stderr
 
@@ -194,10 +194,10 @@ def test_square_face_midpoints_rank_fails_with_balance():
     f = d["closure"]["form"]
     assert (f["rank"], f["free_dim"]) == (2, 1) and f["margin"] == pytest.approx(1.0)
     assert d["closure"]["escape"]["keeps_contacts"] is True
-    assert d["closure"]["escape"]["description"] == "rotation about the axis through (0, 0, 0) along z"
+    assert d["closure"]["escape"]["description"] == "rotation about the axis through the object's centre along z"
     text = cli("grasp", path)
     assert "the contact normals span only 2 of the 3 wrench directions" in text
-    assert "escape: rotation about the axis through (0, 0, 0) along z, which keeps every contact" in text
+    assert "escape: rotation about the axis through the object's centre along z, which keeps every contact" in text
 
 
 def test_cube_seven_and_six_by_hand():
@@ -227,12 +227,12 @@ def test_cylinder_closed_in_five_escapes_about_its_axis(tmp_path):
     assert (f["closed"], f["closed_dim"], f["free_dim"]) == (False, 5, 1)
     assert f["margin"] == pytest.approx(35 / 36, abs=1e-9)
     assert e["keeps_contacts"] is True and e["breaks"] == []
-    assert e["description"] == "rotation about the axis through (0, 0, 0) along z"
+    assert e["description"] == "rotation about the axis through the object's centre along z"
     # moved: the escape is reported in world units, about the moved axis
     doc = yaml.safe_load(path.read_text())
     moved = rigid_copy(doc, np.eye(3), [2, -1, 3], reverse=False)
     e2 = grasp_json(write(tmp_path, "cyl_moved", moved))["closure"]["escape"]
-    assert e2["description"] == "rotation about the axis through (2, -1, 0) along z"
+    assert e2["description"] == "rotation about the axis through the object's centre along z"
 
 
 def test_sphere_hard_fingers_spin_soft_fingers_close(tmp_path):
@@ -242,7 +242,7 @@ def test_sphere_hard_fingers_spin_soft_fingers_close(tmp_path):
     assert fr["margin"] == pytest.approx(1.0, abs=1e-6)      # the squeeze is inside the cones
     assert np.allclose(fr["free_twists"], [[0, 0, 0, 1, 0, 0]], atol=1e-9)
     text = cli("grasp", catalog_path("closure_sphere_two_hard_fingers"))
-    assert "no contact force resists rotation about the line through c1 and c2" in text
+    assert "no contact force resists rotation about the line through c1, c2 and the object's centre" in text
     d = grasp_json(catalog_path("closure_sphere_two_soft_fingers"))
     assert d["frictional_form_closure"] is True and d["closure"]["frictional"]["rank"] == 6
     # torsion 0: the soft fingers are hard fingers again

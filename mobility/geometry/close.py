@@ -80,6 +80,9 @@ class CloseResult:
     fingers: list
     scale: float
     tol: float
+    #: the joints' values at the file's configuration (the document's ``joint_values``:
+    #: a model file's or a ``robot:`` include's, ``robot.q`` and ``--q`` included)
+    start: dict = field(default_factory=dict)
 
     @property
     def moved(self) -> dict:
@@ -88,12 +91,20 @@ class CloseResult:
             out.update(f.moved)
         return out
 
+    @property
+    def reached(self) -> dict:
+        """The joint values reached: the start value plus the move where the start is
+        known, else the move from the file's configuration (a world-coordinate file
+        gives its joints no coordinate)."""
+        return {k: self.start.get(k, 0.0) + v for k, v in self.moved.items()}
+
     def untouched(self) -> list:
         return [f.name for f in self.fingers if not f.touched]
 
     def to_dict(self) -> dict:
         return {
-            "closed_q": {k: float(v) for k, v in self.moved.items()},
+            "closed_q": {k: float(v) for k, v in self.reached.items()},
+            "closed_from": {k: float(self.start[k]) for k in self.moved if k in self.start},
             "fingers": [{"name": f.name, "joints": list(f.joints), "touched": f.touched,
                          "links": list(f.touching), "gap": f.gap,
                          "moved": {k: float(v) for k, v in f.moved.items()}} for f in self.fingers],
@@ -102,9 +113,12 @@ class CloseResult:
         }
 
     def text(self) -> str:
-        lines = ["Closed onto the object (joint values reached, from the file's configuration):"]
+        lines = ["Closed onto the object (joint values reached" + (
+            "; the move from the file's values in brackets):" if self.start else
+            ", moves from the file's configuration):")]
         for f in self.fingers:
-            vals = ", ".join(f"{k} {'+' if v >= 0 else ''}{v:.6g}" for k, v in f.moved.items())
+            vals = ", ".join(f"{k} {self.start[k] + v:.6g} ({'+' if v >= 0 else ''}{v:.6g})" if k in self.start
+                             else f"{k} {'+' if v >= 0 else ''}{v:.6g}" for k, v in f.moved.items())
             if f.touched:
                 lines.append(f"  {f.name}: {vals}; touches with {', '.join(f.touching)}"
                              f" (gap {f.gap:.3g})")
@@ -333,12 +347,14 @@ def _moved_joint(j: Joint, T: np.ndarray) -> Joint:
 # --------------------------------------------------------------------------- closing
 
 def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings, *, ground: str,
-               obj: str, file: str, tol: float, log: Callable[[str], None] | None = None
-               ) -> tuple[list, list, CloseResult]:
+               obj: str, file: str, tol: float, log: Callable[[str], None] | None = None,
+               start: dict | None = None) -> tuple[list, list, CloseResult]:
     """Close every finger onto the object; the moved bodies and joints and the result.
 
     ``tol`` is the contact tolerance relative to the scene scale (the scale of
-    the file's configuration, kept for the detection after closing).
+    the file's configuration, kept for the detection after closing); ``start``
+    the joints' values at that configuration, when known (``closed_q`` is then
+    absolute).
     """
     from scipy.optimize import brentq
 
@@ -437,4 +453,4 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             j.child not in hand.paths or len(hand.paths[j.parent]) < len(hand.paths[j.child])) else j.child
         T = hand.transform(prox, dq)
         moved_joints.append(j if np.array_equal(T, np.eye(4)) else _moved_joint(j, T))
-    return moved_bodies, moved_joints, CloseResult(fingers, scene.scale, tol)
+    return moved_bodies, moved_joints, CloseResult(fingers, scene.scale, tol, dict(start or {}))

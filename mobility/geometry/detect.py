@@ -44,7 +44,8 @@ from mobility.screws import complete_frame, complete_frame_2d
 from .fcl_adapter import FclScene
 from .patches import Region, contact_patch, in_normal_cone, merge_regions
 from .poses import Pose
-from .shapes import MeshBody, Piece, Shape, SpherePiece, world_aabb, world_piece
+from .compound import Compound, shape_aabb
+from .shapes import MeshBody, Piece, Shape, SpherePiece, world_piece
 
 __all__ = [
     "DEFAULT_TOL",
@@ -117,13 +118,24 @@ def scene_scale(bodies: Mapping[Hashable, tuple[Shape, Pose]]) -> float:
     """Characteristic length: half the diagonal of all bodies' world bounding box (1 if 0)."""
     los, his = [], []
     for shape, pose in bodies.values():
-        lo, hi = world_aabb(shape, pose)
+        lo, hi = shape_aabb(shape, pose)
         los.append(lo)
         his.append(hi)
     if not los:
         return 1.0
     L = float(np.linalg.norm(np.max(his, axis=0) - np.min(los, axis=0))) / 2
     return L if L > 0 and math.isfinite(L) else 1.0
+
+
+@dataclass(frozen=True)
+class Part:
+    """The key of element ``index`` of a compound body ``body`` in a scene."""
+
+    body: Hashable
+    index: int
+
+    def __repr__(self) -> str:
+        return f"{self.body!r}[{self.index}]"
 
 
 class ContactScene:
@@ -151,7 +163,20 @@ class ContactScene:
     ):
         if not (tol >= 0 and math.isfinite(tol)):
             raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-        self.bodies = dict(bodies)
+        # every element a key of its own: a compound body's shapes are Part(body, k)
+        # (docs/geometry.md, compounds); ``parts`` maps each body to its keys
+        self.bodies: dict[Hashable, tuple[Shape, Pose]] = {}
+        self.parts: dict[Hashable, list] = {}
+        self.compounds: dict[Hashable, Compound] = {}
+        for name, (shape, pose) in bodies.items():
+            if isinstance(shape, Compound):
+                self.compounds[name] = shape
+                self.parts[name] = [Part(name, k) for k in range(len(shape.parts))]
+                for key, (s, local) in zip(self.parts[name], shape.parts):
+                    self.bodies[key] = (s, pose.compose(local))
+            else:
+                self.parts[name] = [name]
+                self.bodies[name] = (shape, pose)
         self.scale = float(scale) if scale is not None else scene_scale(self.bodies)
         if not (self.scale > 0 and math.isfinite(self.scale)):
             raise ValueError(f"scale must be positive, got {scale!r}")
@@ -175,17 +200,41 @@ class ContactScene:
         return p
 
     def aabb(self, name: Hashable) -> tuple[np.ndarray, np.ndarray]:
-        return self.piece(name).aabb()
+        """World bounds of a body (of all its elements)."""
+        boxes = [self.piece(k).aabb() for k in self.parts.get(name, [name])]
+        if len(boxes) == 1:
+            return boxes[0]
+        return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
     def move(self, name: Hashable, pose: Pose) -> None:
         """Give a body a new pose (its fcl geometry is kept, its exact geometry
-        rebuilt when next needed); the scene's scale and tolerance stay."""
-        shape, _ = self.bodies[name]
-        self.bodies[name] = (shape, pose)
-        self._pieces.pop(name, None)
-        self.fcl.move(name, pose)
+        rebuilt when next needed); the scene's scale and tolerance stay. A
+        compound's elements keep their poses on the body."""
+        compound = self.compounds.get(name)
+        if compound is None:
+            self._move(name, pose)
+            return
+        for key, (_, local) in zip(self.parts[name], compound.parts):
+            self._move(key, pose.compose(local))
+
+    def _move(self, key: Hashable, pose: Pose) -> None:
+        shape, _ = self.bodies[key]
+        self.bodies[key] = (shape, pose)
+        self._pieces.pop(key, None)
+        self.fcl.move(key, pose)
+
+    def _element_pairs(self, a: Hashable, b: Hashable) -> list:
+        for k in (a, b):
+            if k not in self.parts:
+                raise KeyError(f"body {k!r} has no shape in this scene")
+        return [(ka, kb) for ka in self.parts[a] for kb in self.parts[b]]
 
     def gap(self, a: Hashable, b: Hashable) -> float:
+        """The signed gap between two bodies (:meth:`gap_elements`; compounds: the
+        smallest over their elements)."""
+        return min(self.gap_elements(ka, kb) for ka, kb in self._element_pairs(a, b))
+
+    def gap_elements(self, a: Hashable, b: Hashable) -> float:
         """The signed gap between two bodies: their distance when apart, minus the
         penetration depth when they overlap (convex pieces: the exact maximum of
         the support gap over directions, as in :meth:`detect`; a mesh: the
@@ -222,18 +271,16 @@ class ContactScene:
 
     # ------------------------------------------------------------------ queries
     def detect(self, a: Hashable, b: Hashable) -> list[DetectedContact]:
-        """Contacts between bodies ``a`` and ``b``; normals from a into b."""
+        """Contacts between bodies ``a`` and ``b``; normals from a into b. A
+        compound's elements are each tested, their regions merged where they share
+        a plane and a normal (:func:`.patches.merge_regions`: the boxes of one link
+        lying on one face are one patch) and the contacts named on the body."""
         if a == b:
             raise ValueError(f"a body cannot touch itself: {a!r}")
-        for k in (a, b):
-            if k not in self.bodies:
-                raise KeyError(f"body {k!r} has no shape in this scene")
-        A, B = self.piece(a), self.piece(b)
-        if isinstance(A, MeshBody) or isinstance(B, MeshBody):
-            regions = self._mesh_regions(a, b, A, B)
-        else:
-            r = self._convex_region(a, b, A, B)
-            regions = [] if r is None else [r]
+        pairs = self._element_pairs(a, b)
+        regions = [r for ka, kb in pairs for r in self._regions(ka, kb)]
+        if len(pairs) > 1:
+            regions = merge_regions(regions, self.tol_abs, self.scale)
         out = []
         for i, r in enumerate(regions):
             kind = "point" if len(r.points) == 1 else "line" if len(r.points) == 2 else "patch"
@@ -247,14 +294,22 @@ class ContactScene:
                 out.append(DetectedContact(p, n, float(-r.gap), F, (a, b), i, kind))
         return out
 
+    def _regions(self, a: Hashable, b: Hashable) -> list[Region]:
+        """The contact regions of two elements (one shape each)."""
+        A, B = self.piece(a), self.piece(b)
+        if isinstance(A, MeshBody) or isinstance(B, MeshBody):
+            return self._mesh_regions(a, b, A, B)
+        r = self._convex_region(a, b, A, B)
+        return [] if r is None else [r]
+
     def distance(self, a: Hashable, b: Hashable) -> float:
         """fcl's distance between two bodies (0 when they touch or overlap): for
         messages such as "contacts[2]: expected touching shapes, found a gap of 0.013"."""
-        return self.fcl.separation(a, b).distance
+        return min(self.fcl.separation(ka, kb).distance for ka, kb in self._element_pairs(a, b))
 
     def candidate_pairs(self) -> list[tuple[Hashable, Hashable]]:
         """Pairs whose bounding boxes, inflated by ``tol + margin``, overlap (fcl broadphase)."""
-        names = list(self.bodies)
+        names = list(self.parts)
         return self.fcl.broadphase_pairs(names, [self.aabb(n) for n in names], self.tol_abs + self.margin)
 
     def detect_all(

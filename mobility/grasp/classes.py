@@ -174,7 +174,7 @@ def _words_redundant(gm: GraspMatrices, B) -> tuple:
 def _words_indeterminate(gm: GraspMatrices, B) -> tuple:
     out = []
     for k in range(B.shape[1]):
-        motion = describe_twist(embed_planar(B[:, k]), at=gm.origin, point_names=gm.point_names)
+        motion = describe_twist(embed_planar(B[:, k]), at=gm.origin, point_names=gm.point_names, near=gm.near())
         out.append(f"the object can move by {motion} while the hand is held still and every "
                    f"contact is kept: the contacts neither drive nor resist it "
                    f"({terms(B[:, k], gm.twist_labels)})")
@@ -468,7 +468,7 @@ def grasp_classes(gm: GraspMatrices, rtol: float = RTOL) -> GraspClasses:
     >>> cl.flags()
     {'redundant': False, 'indeterminate': True, 'graspable': True, 'defective': True}
     >>> print(cl.indeterminate.words[0].split(" while")[0])
-    the object can move by rotation about the line through c1, c2 and the object's origin
+    the object can move by rotation about the line through c1, c2 and the object's centre
     """
     Gs, Js = gm.dimensionless()
     dc = gm.component_scale()

@@ -63,12 +63,16 @@ from mobility.joints import JOINT_TYPES, joint_freedoms, unit_float
 from mobility.model import Model
 from mobility.screws import frame_bar, twist_transform
 
-__all__ = ["GraspMatrices", "grasp_matrices", "grasp_matrix_batch", "check_grasp",
+__all__ = ["OBJECT_CENTRE", "GraspMatrices", "grasp_matrices", "grasp_matrix_batch", "check_grasp",
            "joint_columns", "TWIST_LABELS", "WRENCH_LABELS", "PLANAR_AXES"]
 
 #: The rows and columns of the 6-D quantities a planar file keeps: x, y, rot z.
 PLANAR_AXES = (0, 1, 5)
 #: Labels of the object twist components (G's rows as twists, Gᵀ's columns).
+#: The name of the object's reference point (its ``origin``, the centre the grasp matrix
+#: takes moments about) among the points the words name lines by: a rotation of the object
+#: about an axis through it is "about the axis through the object's centre".
+OBJECT_CENTRE = "the object's centre"
 TWIST_LABELS = {False: ("vx", "vy", "vz", "wx", "wy", "wz"), True: ("vx", "vy", "wz")}
 #: Labels of the object wrench components (G's rows as wrenches).
 WRENCH_LABELS = {False: ("fx", "fy", "fz", "mx", "my", "mz"), True: ("fx", "fy", "mz")}
@@ -145,6 +149,13 @@ class GraspMatrices:
     @property
     def planar(self) -> bool:
         return self.space == "planar"
+
+    def near(self) -> tuple[np.ndarray, float]:
+        """``(centre, size)`` for the words of a twist or wrench
+        (:func:`mobility.words.describe_twist`): the object's centre (3-D) and
+        the characteristic length L."""
+        p = np.asarray(self.origin, dtype=float).reshape(-1)
+        return np.r_[p, np.zeros(3 - len(p))][:3], float(self.length)
 
     @property
     def d(self) -> int:
@@ -441,7 +452,7 @@ def grasp_matrices(model: Model) -> GraspMatrices:
     # G̃'s columns and J̃'s rows (the same numbers as the products, without 2 m² n_q flops)
     sel = np.nonzero(H)[1]
     point_names = {c.name: c.point for c in model.contacts}
-    point_names["the object's origin"] = p
+    point_names[OBJECT_CENTRE] = p
     return GraspMatrices(
         name=model.name, file=model.file, space=model.space, ground=model.ground,
         object=model.object,

@@ -33,9 +33,8 @@ from mobility.grasp.blocks import ContactBlock, normal_columns
 import mobility.grasp.quality as ql
 from mobility.grasp.matrices import GraspMatrices
 from mobility.plain import to_plain
-from mobility.screws import twist_screw
 from mobility.words import (
-    NamedPoints, describe_twist, force_closure_reasons, form_closure_reasons, frictional_closure_failing,
+    NamedPoints, describe_twist, scene_twist_screw, force_closure_reasons, form_closure_reasons, frictional_closure_failing,
     frictional_closure_reasons,
 )
 
@@ -211,19 +210,19 @@ def grasp_security(gm: GraspMatrices, model, *, edges: int = 8, tol: float = cl.
     ffc_lin = cl.frictional_form_closure(Gs, blocks_s, method="linear", edges=edges, tol=tol)
     force = cl.force_closure(Gs, Js, blocks_s, tol=tol)
 
-    names = NamedPoints({c.name: c.point for c in model.contacts})
+    names, near = NamedPoints(gm.point_names), gm.near()
     escape = None
     if form.escape_twist is not None:
         t = world_twist(gm, form.escape_twist)
         escape = {"twist": t.tolist(), "keeps_contacts": form.escape_kind == "free",
                   "breaks": [gm.contacts[i] for i in form.escape_breaks],
-                  "description": describe_twist(t, point_names=names),
-                  "screw": twist_screw(t).to_dict()}
-    free = [describe_twist(world_twist(gm, v), point_names=names) for v in form.free_twists]
+                  "description": describe_twist(t, point_names=names, near=near),
+                  "screw": scene_twist_screw(t, point_names=names, near=near).to_dict()}
+    free = [describe_twist(world_twist(gm, v), point_names=names, near=near) for v in form.free_twists]
     if free:
         notes.append("free with every contact kept (frictionless): " + "; ".join(free))
 
-    frictional_free = tuple((world_twist(gm, v), describe_twist(world_twist(gm, v), point_names=names))
+    frictional_free = tuple((world_twist(gm, v), describe_twist(world_twist(gm, v), point_names=names, near=near))
                             for v in ffc.free_twists)
     # Torque scale (GraspIt's convention): the largest distance from the object's
     # origin to a contact, from the file, so ε has units of force per unit normal force.

@@ -190,7 +190,7 @@ def _scale(Gs: np.ndarray, Js: np.ndarray) -> float:
 
 def _family_words(gm: GraspMatrices, N, direction: str) -> tuple:
     if direction == "forward":
-        return tuple(describe_twist(embed_planar(N[:, k]), at=gm.origin, point_names=gm.point_names)
+        return tuple(describe_twist(embed_planar(N[:, k]), at=gm.origin, point_names=gm.point_names, near=gm.near())
                      for k in range(N.shape[1]))
     return tuple(terms(N[:, k], gm.joint_labels) for k in range(N.shape[1]))
 
@@ -216,7 +216,7 @@ def _velocity(grasp, direction: str, given, rtol: float) -> VelocityResult:
     v, q = (x, y) if direction == "forward" else (y, x)
     mismatch = gm.G.T @ v - gm.J @ q + 0.0
     if direction == "forward":
-        words = describe_twist(embed_planar(v), at=gm.origin, point_names=gm.point_names)
+        words = describe_twist(embed_planar(v), at=gm.origin, point_names=gm.point_names, near=gm.near())
     else:
         words = terms(q, gm.joint_labels) if gm.n_q else "no joints"
     return VelocityResult(direction, y, in_labels, x, out_labels, exists, unique,

@@ -54,7 +54,7 @@ from mobility.errors import InputError, warn
 from mobility.geometry.poses import rotation_from_quat
 from mobility.mechanism.position import exp_twists
 
-__all__ = ["Tree", "TreeJoint", "LoopJoint", "Coupling", "forward_kinematics", "world_document", "shape_parts",
+__all__ = ["Tree", "TreeJoint", "LoopJoint", "Coupling", "forward_kinematics", "world_document", "body_shape",
            "close_loops", "translation", "rotation", "rotations", "transform", "POSITION_TOL",
            "ANGLE_TOL", "ASSEMBLY_MAX_MOVE", "TREE_TYPES"]
 
@@ -492,50 +492,39 @@ def world_document(tree: Tree) -> dict:
     return _document(tree, close_loops(tree, forward_kinematics(tree)))
 
 
+def _pose_entry(T) -> dict:
+    return {"position": _clean(T[:3, 3]), "rotation": [_clean(r) for r in T[:3, :3]]}
+
+
 def _placed(shape, T) -> dict:
-    return {"shape": shape, "pose": {"position": _clean(T[:3, 3]), "rotation": [_clean(r) for r in T[:3, :3]]}}
+    return {"shape": shape, "pose": _pose_entry(T)}
 
 
-def shape_parts(tree: Tree) -> list:
-    """(body, part name, shape mapping, 4 x 4 pose on the body) of every shape of
-    the tree: a body's first shape is its own (part name None); each further one
-    (a URDF link with several ``<collision>`` elements, an MJCF body with several
-    geoms) is a part body ``BODY/collisionK`` (K its place among the body's
-    shapes, from 2) welded to it by a fixed joint ``BODY/collisionK_weld``:
-    FORMAT.md gives a body one shape, and a welded part adds 6 freedoms and 6
-    equations, so counts, ranks and motions are those of the body alone."""
-    taken = set(tree.bodies) | {tree.ground}
-    out = []
-    for b in [tree.ground] + list(tree.bodies):
-        for k, (shape, local) in enumerate(tree.shapes.get(b, ())):
-            part = None
-            if k:
-                part = f"{b}/collision{k + 1}"
-                while part in taken:
-                    part += "'"
-                taken.add(part)
-            out.append((b, part, shape, local))
-    return out
+def body_shape(tree: Tree, body: str, T) -> dict:
+    """The ``shape`` and ``pose`` entries of a tree body at world pose ``T``
+    (empty without shapes): one shape placed in the world, or several (a URDF
+    link with several ``<collision>`` elements, an MJCF body with several geoms)
+    as a compound, each with its pose on the body and the body's frame as the
+    ``pose`` (docs/format.md: a body's ``shape`` as a list)."""
+    shapes = tree.shapes.get(body, ())
+    if not shapes:
+        return {}
+    if len(shapes) == 1:
+        shape, local = shapes[0]
+        return _placed(shape, T @ local)
+    return {"shape": [{**shape, "pose": _pose_entry(local)} for shape, local in shapes],
+            "pose": _pose_entry(T)}
 
 
 def _document(tree: Tree, poses: dict, kinematics_only: bool = False) -> dict:
     """The world document at the body ``poses``; ``kinematics_only``: bodies,
     joints and loop joints alone (no shapes, objects, couplings, shape parts)."""
-    parts = [] if kinematics_only else shape_parts(tree)
-    own = {b: (shape, local) for b, part, shape, local in parts if part is None}
     bodies = []
     for b in tree.bodies:
         entry: dict = {"name": b}
-        if b in own:
-            shape, local = own[b]
-            entry.update(_placed(shape, poses[b] @ local))
+        if not kinematics_only:
+            entry.update(body_shape(tree, b, poses[b]))
         bodies.append(entry)
-    welds = []
-    for b, part, shape, local in parts:
-        if part is not None:
-            Tw = poses[b] @ local
-            bodies.append({"name": part, **_placed(shape, Tw)})
-            welds.append(_world_joint(f"{part}_weld", "fixed", b, part, Tw, None))
     if not kinematics_only:
         bodies += tree.extra_bodies
     joints = []
@@ -547,13 +536,13 @@ def _document(tree: Tree, poses: dict, kinematics_only: bool = False) -> dict:
     for lj in tree.loops:
         Tj = poses[lj.body_a] @ lj.frame_a
         joints.append(_world_joint(lj.name, lj.type, lj.body_a, lj.body_b, Tj, lj.axis))
-    joints += welds
     ground: str | dict = tree.ground  # a name, or the ground body's entry with its shape
     if kinematics_only:
         return {"name": tree.name or tree.file, "ground": ground, "bodies": [ground] + bodies,
                 "joints": joints}
-    if ground in own:  # e.g. a palm: contacts with it are found too
-        ground = {"name": ground, **_placed(*own[ground])}
+    placed = body_shape(tree, tree.ground, poses.get(tree.ground, np.eye(4)))
+    if placed:  # e.g. a palm: contacts with it are found too
+        ground = {"name": ground, **placed}
     doc: dict = {"name": tree.name or tree.file, "bodies": [ground] + bodies, "joints": joints}
     if tree.ground != "ground":
         doc["ground"] = tree.ground
@@ -564,4 +553,7 @@ def _document(tree: Tree, poses: dict, kinematics_only: bool = False) -> dict:
     if tree.couplings:
         doc["couplings"] = [{"name": c.name, "joints": [c.follower, c.leader], "ratio": float(c.ratio)}
                             for c in tree.couplings]
+    values = {j.name: float(j.q[0]) for j in tree.joints if j.type in ("revolute", "prismatic") and len(j.q) == 1}
+    if values and not tree.loops:  # (a closed loop's assembly moves the joints off these values)
+        doc["joint_values"] = values
     return doc

@@ -25,8 +25,8 @@ and F's value follows J's (``--q`` may not set F). The root link is the
 ground (the floating base of a URDF is ground). Mesh paths of collision
 geometry stay inside the URDF's folder (:func:`mobility.importers.files.resolve_inside`:
 ``package://pkg/rest`` is looked up there and in ``MOBILITY_PACKAGE_PATH``); every
-``<collision>`` element of a link is a shape (the first the link's, the others
-welded part bodies: :func:`mobility.importers.tree.shape_parts`), and a mesh that
+``<collision>`` element of a link is a shape (several make the link's shape a
+compound: :func:`mobility.importers.tree.body_shape`), and a mesh that
 is absent or outside leaves out its element alone, one warning line a file
 naming the first as written (``--verbose``: each). As ROS's parser does, a
 ``<mimic>`` on a fixed or floating joint is ignored (with a warning) and an XML

@@ -31,10 +31,18 @@ def model_bounds(model: Model) -> tuple:
 
 
 def shape_mesh(shape, pose) -> tuple:
-    """A shape's triangle mesh at its pose (trimesh's primitives)."""
+    """A shape's triangle mesh at its pose (trimesh's primitives; a compound's
+    elements, each at its pose on the body, in one mesh)."""
     import trimesh
 
     k = shape.kind
+    if k == "compound":
+        from mobility.geometry.compound import world_parts
+        from mobility.geometry.poses import Pose
+        meshes = [shape_mesh(s, p) for s, p in world_parts(shape, pose if pose is not None else Pose.identity())]
+        offsets = np.cumsum([0] + [len(V) for V, _ in meshes[:-1]])
+        return (np.vstack([V for V, _ in meshes]),
+                np.vstack([F + o for (_, F), o in zip(meshes, offsets)]))
     if k == "box":
         m = trimesh.creation.box(extents=shape.params)
     elif k == "sphere":
