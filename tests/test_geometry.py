@@ -489,12 +489,12 @@ def test_bad_mesh_files_refused(tmp_path):
         parse_shape({"mesh": "missing.stl"}, **f)
     assert str(e.value) == "m.yaml: bodies[0].shape.mesh: expected an STL or OBJ mesh file that exists, found 'missing.stl' (no such file)"
     (tmp_path / "empty.obj").write_text("# nothing here\n")
-    with pytest.raises(InputError) as e:
-        parse_shape({"mesh": "empty.obj"}, **f)
+    with pytest.raises(InputError) as e:  # the content is read when first used (MeshFile)
+        parse_shape({"mesh": "empty.obj"}, **f).load()
     assert str(e.value) == "m.yaml: bodies[0].shape.mesh: expected a readable, non-empty STL or OBJ mesh, found 'empty.obj' (no triangles in the file)"
     (tmp_path / "junk.stl").write_bytes(b"solid x\n garbage \x00\x01")
     with pytest.raises(InputError) as e:
-        parse_shape({"mesh": {"path": "junk.stl"}}, **f)
+        parse_shape({"mesh": {"path": "junk.stl"}}, **f).vertices
     assert e.value.place == "bodies[0].shape.mesh.path"
 
 

@@ -187,7 +187,13 @@ def test_folders_and_files_above_the_mesh_limit_are_refused_before_reading(scene
 def test_unreadable_mesh_content_is_not_quoted(scene, capsys):
     model, _ = scene
     (model / "leak.obj").write_text("v MARK:x:0:0:MARK:/MARK:/bin/bash 0 0\nf 1 2 3\n")
-    line = refused(capsys, mesh_model(model, "leak.obj"))
+    # the mesh is read when a contact is to be detected on it (MeshFile): one, without a point
+    p = mesh_model(model, "leak.obj")
+    doc = yaml.safe_load(p.read_text())
+    doc["bodies"].append({"name": "ball", "shape": {"sphere": 1}})
+    doc["contacts"] = [{"bodies": ["a", "ball"]}]
+    p.write_text(yaml.safe_dump(doc))
+    line = refused(capsys, p)
     assert "MARK" not in line and found(line) == "'leak.obj' (trimesh could not read it: ValueError)"
 
 

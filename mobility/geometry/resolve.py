@@ -126,6 +126,8 @@ def _scene(bodies_by_name, file, place, tol, scale=None):
               for name, b in bodies_by_name.items() if b.shape is not None}
     try:
         return ContactScene(shaped, tol=tol, scale=scale)
+    except InputError:  # a mesh read now (MeshFile) that cannot be: its own place
+        raise
     except ValueError as exc:  # e.g. a degenerate scene scale
         raise InputError(file, place, "shapes that make a contact scene", str(exc)) from None
 

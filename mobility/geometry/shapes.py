@@ -279,7 +279,42 @@ def _parse_mesh(value: Any, *, file: str, place: str, base_dir: pathlib.Path, nu
     path = resolve_inside(written, model_dir=base_dir, what=MESH_FILE, file=file, place=where)
     data = read_regular(path, written=written, what=MESH_FILE, file=file, place=where,
                         max_bytes=MESH_MAX_BYTES, cap=_MESH_CAP)
-    return _mesh_read(data, suffix, scale, path, written=written, file=file, where=where)
+    if suffix == ".stl":
+        try:
+            _check_stl_header(data)
+        except _Unreadable as exc:
+            raise InputError(file, where, "a readable, non-empty STL or OBJ mesh",
+                             f"{_short_repr(written)} ({exc})") from None
+    return MeshFile(data, suffix, scale, path, written, file, where)
+
+
+class MeshFile(Shape):
+    """A mesh shape of a model whose file is checked (inside the model's folder, a
+    regular file within :data:`MESH_MAX_BYTES`, an STL header's triangle count) and
+    whose triangles are read (trimesh) when first used: by contact detection or a
+    picture. Analyses that need no contact leave it unread, so a robot's collision
+    meshes cost nothing then. It is a :class:`Shape` (``kind`` ``mesh``); reading
+    it fails with the message :func:`parse_shape` would give at its place."""
+
+    def __init__(self, data: bytes, suffix: str, scale: float, path, written: str, file: str, where: str):
+        for k, v in (("kind", "mesh"), ("params", ()), ("path", path), ("_data", data),
+                     ("_read", (suffix, scale, written, file, where)), ("_shape", None)):
+            object.__setattr__(self, k, v)
+
+    def load(self) -> Shape:
+        """The mesh read from its file's bytes (once)."""
+        if self._shape is None:
+            suffix, scale, written, file, where = self._read
+            shape = _mesh_read(self._data, suffix, scale, self.path, written=written, file=file, where=where)
+            object.__setattr__(self, "_shape", shape)
+            object.__setattr__(self, "_data", b"")
+        return self._shape
+
+    vertices = property(lambda self: self.load().vertices)  # type: ignore[assignment]
+    faces = property(lambda self: self.load().faces)  # type: ignore[assignment]
+    convex = property(lambda self: self.load().convex)  # type: ignore[assignment]
+    closed = property(lambda self: self.load().closed)  # type: ignore[assignment]
+    digest = property(lambda self: self.load().digest)  # type: ignore[assignment]
 
 
 def _short_repr(x: Any) -> str:

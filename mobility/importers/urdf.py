@@ -29,7 +29,8 @@ geometry stay inside the URDF's folder (:func:`mobility.importers.files.resolve_
 compound: :func:`mobility.importers.tree.body_shape`), and a mesh that
 is absent or outside leaves out its element alone, one warning line a file
 naming the first as written (``--verbose``: each). As ROS's parser does, a
-``<mimic>`` on a fixed or floating joint is ignored (with a warning) and an XML
+``<mimic>`` on a fixed or floating joint, or naming a joint the model does not
+have, is ignored (with a warning) and an XML
 declaration of a version other than 1.x is read as 1.0; values outside a
 joint's ``<limit>`` are warned.
 The work is linear in the size of the file, and a URDF above the model budget
@@ -363,6 +364,15 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
         shown = ", ".join(repr(n) for n in idle_mimics[:6]) + (" …" if len(idle_mimics) > 6 else "")
         warn(f"{file}: <mimic> on {len(idle_mimics)} fixed or floating joint{'s' if len(idle_mimics) > 1 else ''} "
              f"ignored (a joint without a value couples nothing): {shown}")
+    # a <mimic> naming no joint of the model has no leader to follow: ROS's parser keeps it
+    # unchecked (and MoveIt drops it); the joint moves on its own, with a warning
+    lost = [(n, jj.mimic.joint) for n, jj in joints.items() if jj.mimic is not None and jj.mimic.joint not in joints]
+    if lost:
+        for n, _ in lost:
+            joints[n].mimic = None
+        shown = ", ".join(f"{n!r} mimics {lead!r}" for n, lead in lost[:4]) + (" …" if len(lost) > 4 else "")
+        warn(f"{file}: <mimic> naming a joint not in the model ignored on {len(lost)} joint"
+             f"{'s' if len(lost) > 1 else ''} (each moves on its own): {shown}")
     roots = [n for n in links if n not in children]
     if len(roots) != 1:
         r.fail("links", "one root link (a tree)", f"roots {roots[:20]}" + (" …" if len(roots) > 20 else ""))
@@ -377,8 +387,6 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
         if j.mimic is None:
             continue
         lead = j.mimic.joint
-        if lead not in joints:
-            r.fail(f"joint {j.name!r} mimic", "the name of a joint of the model", repr(lead))
         for n, jj in ((j.name, j), (lead, joints[lead])):
             if URDF_TYPES[jj.type] not in movable:
                 r.fail(f"joint {j.name!r} mimic", "a revolute, continuous or prismatic joint mimicking another",
