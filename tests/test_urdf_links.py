@@ -42,3 +42,18 @@ def test_published_hands_have_their_links_as_bodies(name):
     joints = len(re.findall(r"<joint\b", text))
     m = load_model(HANDS / name)
     assert (len(m.bodies), len(m.joints)) == (links, joints)
+
+
+def test_meshes_are_read_only_when_needed(tmp_path):
+    # a link with a mesh (a tetrahedron written here) and no contact to detect: the mesh is not read
+    (tmp_path / "t.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    (tmp_path / "m.urdf").write_text(CHAIN.replace('<link name="b"/>', '<link name="b"><collision><geometry>'
+                                                   '<mesh filename="t.obj"/></geometry></collision></link>'))
+    import subprocess
+    import sys
+    code = ("import sys; from mobility.format import load_model; from mobility.mechanism.analysis import analyze; "
+            f"m = load_model({str(tmp_path / 'm.urdf')!r}); analyze(m); print('trimesh' in sys.modules); "
+            "b = [b for b in m.bodies if b.name == 'b'][0]; print(len(b.shape.vertices))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == ["False", "4"]  # unread by the analysis; read (4 vertices) when asked

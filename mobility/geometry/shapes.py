@@ -296,6 +296,10 @@ class MeshFile(Shape):
     meshes cost nothing then. It is a :class:`Shape` (``kind`` ``mesh``); reading
     it fails with the message :func:`parse_shape` would give at its place."""
 
+    _data: bytes
+    _read: tuple
+    _shape: Shape | None
+
     def __init__(self, data: bytes, suffix: str, scale: float, path, written: str, file: str, where: str):
         for k, v in (("kind", "mesh"), ("params", ()), ("path", path), ("_data", data),
                      ("_read", (suffix, scale, written, file, where)), ("_shape", None)):
