@@ -92,9 +92,10 @@ class Advice:
                          + f" — {_verified_words(p.verified)}")
         if self.advice:
             lines.append("write one as a file: mobility advise FILE --write FIXED.yaml [--pick K]")
-        out = [("advice", [p.to_dict() for p in self.advice], lines),
-               ("rejected", [p.to_dict() for p in self.relaxation.rejected], []),
-               ("conditions", [c.to_dict() for c in self.conditions], conditions_lines(self.conditions))]
+        out: list[tuple[str, object, list[str]]] = [
+            ("advice", [p.to_dict() for p in self.advice], lines),
+            ("rejected", [p.to_dict() for p in self.relaxation.rejected], []),
+            ("conditions", [c.to_dict() for c in self.conditions], conditions_lines(self.conditions))]
         if self.removal is not None:
             out.append(("removable_contacts", self.removal.to_dict(), removal_text(self.removal).splitlines()))
         if self.closing is not None:
