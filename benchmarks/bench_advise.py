@@ -1,6 +1,7 @@
 """`mobility advise` on every catalog file: CPU seconds each (the search, the
-re-analysis at the configuration, along the motion and perturbed), the
-status, and for the over-constrained files (dependent > 0) whether a verified
+re-analysis at the configuration, along the motion and perturbed, the
+geometric conditions, a grasp's removable and closing contacts) against the
+baseline of one `analyze` of the same model in the same run, the status, and for the over-constrained files (dependent > 0) whether a verified
 proposal was found, and why not; then chains of n planar four-bars written in
 space (3n dependencies, `bench_finite.loop_chain`), CPU seconds against n.
 
@@ -13,6 +14,7 @@ import yaml
 from mobility.advise.advice import advise
 from mobility.check import catalog_files
 from mobility.format import load_model, world_document
+from mobility.mechanism.analysis import analyze
 
 
 def main() -> None:
@@ -21,11 +23,19 @@ def main() -> None:
         model = load_model(f)
         doc = world_document(f)
         t = time.process_time()
+        analyze(model)
+        base = time.process_time() - t
+        t = time.process_time()
         a = advise(model, doc)
-        rows.append((f.stem, time.process_time() - t, a))
-    print(f"{'file':44s} {'CPU s':>6s}  dep  status    proposals")
-    for name, s, a in rows:
-        print(f"{name:44s} {s:6.2f} {a.dependent:4d}  {a.relaxation.status:9s} {len(a.advice)}")
+        rows.append((f.stem, time.process_time() - t, a, base))
+    print(f"{'file':44s} {'CPU s':>6s} {'x analyze':>9s}  dep  status    proposals conditions grasp")
+    for name, s, a, base in rows:
+        grasp = ("" if a.removal is None else
+                 f"removable {len(a.removal.removable)}" + ("" if a.closing is None else
+                                                            f", closing {len(a.closing.proposals)}"))
+        print(f"{name:44s} {s:6.2f} {s / max(base, 1e-3):9.1f} {a.dependent:4d}  {a.relaxation.status:9s} "
+              f"{len(a.advice):9d} {len(a.conditions):10d} {grasp}")
+    rows = [r[:3] for r in rows]
     over = [(n, a) for n, _, a in rows if a.dependent > 0]
     done = [n for n, a in over if a.advice]
     print(f"\nover-constrained files: {len(over)}; with a verified proposal: {len(done)}")
