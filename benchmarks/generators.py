@@ -24,6 +24,10 @@ measured apart from the analysis.
   parallelogram, 3: a double parallelogram with one dependent equation). Each
   rung is a cut vertex, so N planar blocks in series (4·uprights rows each);
   mobility N, dependent (uprights − 2)·N.
+- :func:`loop` — one closed loop ground – b1 – … – b(N−1) – ground of N revolutes
+  at points on a circle: spatial (axes tilted off the loop's plane, turning with the
+  joint: mobility N − 6, no dependent equation) or planar (mobility N − 3). One
+  block of 5N rows × 6(N − 1) columns (planar 2N × 3(N − 1)).
 
 Examples
 --------
@@ -36,6 +40,8 @@ Examples
 (3, 3)
 >>> r = analyze(hand_model(4)); (r.count, r.mobility, r.dependent)
 (6, 6, 0)
+>>> r = analyze(loop_model(12)); (r.mobility, r.dependent), analyze(loop_model(12, planar=True)).mobility
+((6, 0), 9)
 """
 from __future__ import annotations
 
@@ -43,7 +49,8 @@ import yaml
 
 __all__ = ["comb", "comb_model", "chain", "chain_model", "ladder", "ladder_model", "to_model",
            "tree_model", "sphere_grasp", "sphere_grasp_model", "net_dict", "net_model", "hand_dict", "hand",
-           "hand_model"]
+           "hand_model",
+           "loop_dict", "loop", "loop_model"]
 
 
 def _R(name, a, b, point, axis=None):
@@ -257,3 +264,35 @@ def net_dict(k: int, seed: int = 0) -> dict:
 
 def net_model(k: int, seed: int = 0):
     return to_model(net_dict(k, seed))
+
+
+def loop_dict(n: int, planar: bool = False) -> dict:
+    """One closed loop of ``n`` revolutes (n − 1 moving bodies) at points on the unit
+    circle; spatial axes tilted by 0.6 rad off z, turning with the joint (12 decimals:
+    a loop of 1,000 bodies has σ_min ≈ π/1,000, which 6 decimals could not certify)."""
+    import math
+
+    bodies = ["ground"] + [f"b{i}" for i in range(1, n)]
+    joints = []
+    for i in range(n):
+        a, b = bodies[i], bodies[(i + 1) % n]
+        t = 2 * math.pi * i / n
+        if planar:
+            joints.append(_R(f"J{i}", a, b, (round(math.cos(t), 12), round(math.sin(t), 12))))
+        else:
+            u = 3.7 * i  # the axis' azimuth: generic, not periodic with the loop
+            axis = (round(math.sin(0.6) * math.cos(u), 12), round(math.sin(0.6) * math.sin(u), 12),
+                    round(math.cos(0.6), 12))
+            joints.append(_R(f"J{i}", a, b, (round(math.cos(t), 12), round(math.sin(t), 12), 0.0), axis))
+    d = {"name": f"{'planar' if planar else 'spatial'} loop of {n}", "bodies": bodies, "joints": joints}
+    if planar:
+        d["space"] = "planar"
+    return d
+
+
+def loop(n: int, planar: bool = False) -> str:
+    return to_yaml(loop_dict(n, planar))
+
+
+def loop_model(n: int, planar: bool = False):
+    return to_model(loop_dict(n, planar))

@@ -46,8 +46,8 @@ import numpy as np
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES
 from mobility.linalg import canonical_basis
-from mobility.mechanism.block_rank import (block_jacobian, one_thread, rank_block, refactor, sigma_at,
-                                           stable_choice, threads_for)
+from mobility.mechanism.block_rank import (block_jacobian, dense_null, one_thread, rank_block, refactor,
+                                           sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system
 from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
@@ -426,7 +426,9 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                 dependencies.append(self_stress(stress, keep, i, fac.coefficients[j], point_names,
                                                  counted, beyond, doubt))
                 bar.step()
-            block_motions.append((block, canonical_basis(fac.null)))
+            # a banded basis of a big motion space (network.banded_null) is readable as it is
+            block_motions.append((block, canonical_basis(fac.null) if isinstance(fac.null, np.ndarray)
+                                  else fac.null))
             if info.doubtful_dropped and len(block.rows) > r:
                 # the first-order space itself is in doubt: a second-order verdict on it would
                 # decide what the rank could not
@@ -435,11 +437,11 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                                           "decide the rank first with --exact or exact geometry"))
             else:
                 with threads_for(A):
-                    second.append(block_second_order(system, block, A, r, null=fac.null,
-                                                     stresses=fac.stresses))
+                    second.append(block_second_order(system, block, A, r, null=(
+                        dense_null(fac.null) if len(block.rows) > r else None), stresses=fac.stresses))
             if finite:
                 unclear = bool(info.doubtful_dropped or info.doubtful_kept or r != float_info.rank)
-                linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), fac.null,
+                linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), dense_null(fac.null),
                                           len(block.rows), second[-1]))
     bar.close()
     dependent_rows.sort()

@@ -27,7 +27,7 @@ from mobility.exact_rank import exact_row_profile
 from mobility.linalg import BIG_MATRIX, blas_threads, certified_rank, factor_rows, norm_bounds, numeric_rank
 
 __all__ = ["CERTIFY_ENTRIES", "one_thread", "threads_for", "block_jacobian", "rank_block", "match_rank",
-           "sigma_at", "refactor", "stable_choice", "most_carrying"]
+           "sigma_at", "refactor", "stable_choice", "most_carrying", "dense_null"]
 
 
 #: Blocks of this many entries or more (≈ 200 × 200) are factored before any
@@ -127,6 +127,16 @@ def match_rank(A, keep, r) -> list:
         keep = sorted(keep + [best])
         rest.remove(best)
     return keep
+
+
+def dense_null(null) -> np.ndarray:
+    """A block's null basis as a dense orthonormal matrix: itself, or a banded sparse
+    one (:func:`mobility.mechanism.network.banded_null`) orthonormalised, for what needs
+    an orthonormal basis (the second-order test, the finite-mobility bracket)."""
+    if isinstance(null, np.ndarray):
+        return null
+    N = null.toarray()
+    return np.linalg.qr(N)[0] if N.shape[1] else N
 
 
 def sigma_at(info, r: int) -> float | None:

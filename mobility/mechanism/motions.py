@@ -185,20 +185,22 @@ def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, bloc
                           origin_of, every) for v in idle_vecs]
     effective = []
     for block, N in block_motions:
-        N = readable_basis(system, list(block.bodies), N, origin_of)
         names = _Names(system, point_names, block.rows)
-        for m in range(N.shape[1]):
-            effective.append((block, N[:, m].reshape(len(block.bodies), d), names))
+        if isinstance(N, np.ndarray):
+            N = readable_basis(system, list(block.bodies), N, origin_of)
+            for m in range(N.shape[1]):
+                effective.append((list(block.bodies), N[:, m].reshape(len(block.bodies), d), names))
+        else:  # a banded basis (mobility.mechanism.network.banded_null): each motion on its own bodies
+            effective += [(b, T, names) for b, T in _banded(block, N, d)]
     if idle and effective:
-        eff_vecs = [_dense(system, tree, block, T) for block, T, _ in effective]
+        eff_vecs = [_dense(system, tree, bodies, T) for bodies, T, _ in effective]
         E = without_idle(system, eff_vecs, idle_vecs, len(eff_vecs) - idle, origin_of)
         for i in range(E.shape[1]):
             motions.append(_as_motion(system, "effective", list(system.columns),
                                       E[:, i].reshape(-1, d), origin_of, every))
     else:
-        for block, T, names in effective:
-            motions.append(_as_motion(system, "effective", list(block.bodies), T, origin_of,
-                                      names, tree))
+        for bodies, T, names in effective:
+            motions.append(_as_motion(system, "effective", bodies, T, origin_of, names, tree))
     for comp in floating:
         moving = [b for b in comp if b in system.col_of]
         # about the reference point of the body held still in the block analysis (the object)
@@ -233,18 +235,35 @@ class _Names:
                 self.slot.setdefault(b, len(self.slot) + 1)
         self.first = np.array([self.slot[r.first] for r in picked], dtype=np.int64)
         self.second = np.array([self.slot[r.second] for r in picked], dtype=np.int64)
+        self._touching: list | None = None  # slot -> the rows with that body, built when first asked
+
+    def _rows_of(self, slots) -> np.ndarray:
+        """The rows touching any body of ``slots``."""
+        if self._touching is None:
+            touching: list = [[] for _ in range(len(self.slot) + 1)]
+            for i, (a, b) in enumerate(zip(self.first.tolist(), self.second.tolist())):
+                touching[a].append(i)
+                if b != a:
+                    touching[b].append(i)
+            self._touching = [np.array(t, dtype=np.int64) for t in touching]
+        return np.unique(np.concatenate([self._touching[k] for k in slots]))
 
     def of_motion(self, twist_of: dict) -> "_MotionNames":
         """The names of one motion; ``twist_of``: each moving body's twist, one
-        scale (the bodies left out are still), tested on every row at once."""
+        scale (the bodies left out are still), tested on the rows touching a
+        moving body (the others join two still bodies)."""
         if not twist_of or not len(self.sources):
+            return _MotionNames(self.point_names, set())
+        slots = [self.slot[b] for b in twist_of if b in self.slot]
+        if not slots:
             return _MotionNames(self.point_names, set())
         T = np.zeros((len(self.slot) + 1, len(next(iter(twist_of.values())))))
         for b, t in twist_of.items():
             if b in self.slot:
                 T[self.slot[b]] = t
-        moving = np.abs(T[self.second] - T[self.first]).max(axis=1) > 1e-9
-        return _MotionNames(self.point_names, set(self.sources[moving].tolist()))
+        rows = self._rows_of(slots) if len(slots) < len(self.slot) // 4 else np.arange(len(self.sources))
+        moving = np.abs(T[self.second[rows]] - T[self.first[rows]]).max(axis=1) > 1e-9
+        return _MotionNames(self.point_names, set(self.sources[rows[moving]].tolist()))
 
 
 class _MotionNames:
@@ -306,13 +325,28 @@ def readable_basis(system: ConstraintSystem, bodies, N, origin_of) -> np.ndarray
                        origin_of, back=True)
 
 
-def _dense(system, tree, block, T) -> np.ndarray:
+def _banded(block, N, d: int) -> list:
+    """``[(bodies, T)]``: each column of a block's sparse motion basis ``N`` (block
+    columns, d a body) as the bodies it moves and their rows of twists."""
+    N = N.tocsc()
+    out = []
+    for m in range(N.shape[1]):
+        idx = N.indices[N.indptr[m]:N.indptr[m + 1]]
+        val = N.data[N.indptr[m]:N.indptr[m + 1]]
+        ks = np.unique(idx // d)
+        T = np.zeros((len(ks), d))
+        T[np.searchsorted(ks, idx // d), idx % d] = val
+        out.append(([block.bodies[k] for k in ks.tolist()], T))
+    return out
+
+
+def _dense(system, tree, bodies, T) -> np.ndarray:
     """A block's motion as a global vector: its bodies' rows of T, and each
     carried body the row of its carrier."""
     d = system.d
     col = system.col_of
     vec = np.zeros(len(system.columns) * d)
-    for b, t in zip(block.bodies, T):
+    for b, t in zip(bodies, T):
         vec[d * col[b]:d * col[b] + d] = t
         for u in tree.carried(b):
             vec[d * col[u]:d * col[u] + d] = t

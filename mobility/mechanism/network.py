@@ -40,6 +40,22 @@ equation and one column per tree freedom, the formulation of Davies' network met
 
 A single loop of n bodies is then a 5 × n (planar 2 × n) matrix instead of 5n × 6n.
 
+5. **A banded basis of a large motion space** (:func:`banded_null`, from
+   :data:`COMPACT_MOTIONS` motions on): a loop of n bodies moves with n − 6 freedoms,
+   and any dense basis of them (the readable one of
+   :func:`mobility.linalg.canonical_basis` moves body k and every body after it) has
+   O(n²) entries. Each motion here moves a short run of consecutive bodies (in file
+   order) with the others held still: for each body e, the motions of the bodies
+   s…e alone (the null space of J's columns of those bodies) whose part on body e is
+   not zero, s taken as close to e as gives them. The motions found at e have
+   independent parts on body e and the earlier ones none, so they are independent
+   (block triangular); a window never finds more at e than the motions of bodies
+   1…e alone that move e (ν_e − ν_{e−1}, ν_e the null dimension of J's first e
+   bodies' columns), so when they add up to the null dimension every window found
+   all of its body's, and they span the null space. A loop of n spatial revolutes
+   gets n − 6 motions of 6 bodies each (7 joints turning). When they do not add up
+   (a motion longer than :data:`_WINDOW` bodies), the dense orthonormal basis.
+
 References
 ----------
 .. [Davies 1981] T. H. Davies, "Kirchhoff's circulation law applied to multi-loop
@@ -58,7 +74,7 @@ import numpy as np
 from mobility.linalg import RankInfo, RowFactorization, factor_rows, norm_bounds
 from mobility.tolerances import ROUNDOFF
 
-__all__ = ["NETWORK_ENTRIES", "NetworkFactor", "factor_block"]
+__all__ = ["NETWORK_ENTRIES", "COMPACT_MOTIONS", "NetworkFactor", "factor_block", "banded_null"]
 
 #: Blocks whose dense Jacobian would have this many entries or more (≈ 700 × 700)
 #: take the network route (a dense greedy costs m·r·n; measured in docs/performance.md).
@@ -70,6 +86,20 @@ EDGE_MARGIN = 1e-6
 
 #: Dependent rows whose residual Δ is formed at once (bounds the memory of C·J_keep).
 _CHUNK = 256
+
+#: A block with this many motions or more gets them as a banded basis (step 5; a
+#: scipy csc matrix), not a dense orthonormal one.
+COMPACT_MOTIONS = 64
+
+#: The most consecutive bodies one banded motion may move (step 5).
+_WINDOW = 16
+
+#: A window that finds motions at body e is widened by this many bodies once, to see
+#: whether more of body e's motions need a longer run (step 5).
+_MARGIN = 2
+
+#: A body-e part of a window's null vectors below this (the vectors orthonormal) is zero.
+_PART = 1e-7
 
 #: Below this many kept rows σ_min(J_keep) comes from a dense SVD of J_keep.
 _DENSE_KEPT = 400
@@ -227,6 +257,129 @@ def _null(tree, Qn: np.ndarray) -> np.ndarray:
     return q
 
 
+class _Bodies:
+    """A sparse block Jacobian by body: the rows touching each body and their d columns
+    of that body, dense, so a window of consecutive bodies is assembled in O(its rows)."""
+
+    def __init__(self, J, d: int):
+        import scipy.sparse as sp
+
+        Jc = sp.csc_matrix(J)
+        Jc.sum_duplicates()
+        self.d = d
+        self.rows: list = []
+        self.cols: list = []
+        for b in range(J.shape[1] // d):
+            lo, hi = Jc.indptr[d * b], Jc.indptr[d * b + d]
+            r = np.unique(Jc.indices[lo:hi])
+            block = np.zeros((len(r), d))
+            for c in range(d):
+                a, z = Jc.indptr[d * b + c], Jc.indptr[d * b + c + 1]
+                block[np.searchsorted(r, Jc.indices[a:z]), c] = Jc.data[a:z]
+            self.rows.append(r)
+            self.cols.append(block)
+
+    def window(self, s: int, e: int) -> np.ndarray:
+        """J's columns of bodies s…e, on the rows touching them (dense)."""
+        d = self.d
+        rows = np.unique(np.concatenate(self.rows[s:e + 1]))
+        A = np.zeros((len(rows), d * (e - s + 1)))
+        for b in range(s, e + 1):
+            A[np.searchsorted(rows, self.rows[b]), d * (b - s):d * (b - s + 1)] = self.cols[b]
+        return A
+
+
+def _window_motions(by: _Bodies, s: int, e: int, tol: float):
+    """The motions of bodies s…e alone (the others held still) that move body e: a
+    (d·(e − s + 1)) × p matrix whose parts on body e are the readable basis
+    (:func:`mobility.linalg.canonical_basis`) of what those motions give e, each the
+    least-norm motion of the window with its part (p = 0: none)."""
+    from mobility.linalg import canonical_basis
+
+    d = by.d
+    A = by.window(s, e)
+    if A.shape[0]:
+        _, sv, vt = np.linalg.svd(A, full_matrices=True)
+        N = vt[int(np.sum(sv > tol)):].T
+    else:
+        N = np.eye(A.shape[1])
+    if N.shape[1] == 0:
+        return N
+    u, ps, pvt = np.linalg.svd(N[-d:], full_matrices=False)
+    p = int(np.sum(ps > _PART))
+    if p == 0:
+        return N[:, :0]
+    C = canonical_basis(u[:, :p])
+    return N @ (pvt[:p].T @ ((u[:, :p].T @ C) / ps[:p, None]))  # P X = C, X of least norm
+
+
+def banded_null(J, d: int, k: int, tol: float):
+    """A basis of the null space of the block Jacobian ``J`` (scipy sparse, d columns
+    a body) whose motions each move a short run of consecutive bodies (step 5 of the
+    module docstring), as a scipy csc matrix with unit columns; None when the windows
+    do not find ``k`` motions (the null dimension) or a motion is not one to ``tol``.
+    A first pass takes for each body the shortest run that moves it (starting from the
+    last body's); when that falls short of ``k``, a second widens each run by
+    :data:`_MARGIN` bodies to look for more of the body's motions."""
+    import scipy.sparse as sp
+
+    by = _Bodies(J, d)
+    for widen in (False, True):
+        N = _banded_pass(by, J.shape[1] // d, k, tol, widen)
+        if N is not None:
+            break
+    else:
+        return None
+    N = sp.csc_matrix(N, shape=(J.shape[1], k))
+    R = J @ N
+    res = np.sqrt(np.asarray(R.multiply(R).sum(axis=0)).ravel())
+    if res.size and float(res.max()) > tol:
+        return None
+    return N
+
+
+def _banded_pass(by: _Bodies, nb: int, k: int, tol: float, widen: bool):
+    """One pass of :func:`banded_null`: (values, (rows, columns)) of the motions, or None."""
+    ri: list = []
+    ci: list = []
+    vals: list = []
+    found = 0
+    length = 1
+    budget = 6 * nb + 200  # window factorisations before giving up (a mechanism not banded)
+    for e in range(nb):
+        top = min(_WINDOW, e + 1)
+        L = min(length, top)
+        M = _window_motions(by, e - L + 1, e, tol)
+        budget -= 1
+        while M.shape[1] == 0 and L < top and budget > 0:
+            L += 1
+            M = _window_motions(by, e - L + 1, e, tol)
+            budget -= 1
+        if M.shape[1] == 0:
+            continue
+        while widen and L < top and budget > 0:  # do more of body e's motions need more bodies?
+            L2 = min(L + _MARGIN, top)
+            M2 = _window_motions(by, e - L2 + 1, e, tol)
+            budget -= 1
+            if M2.shape[1] <= M.shape[1]:
+                break
+            L, M = L2, M2
+        if budget <= 0:
+            return None
+        length = L
+        M = M / np.linalg.norm(M, axis=0)
+        r0 = by.d * (e - L + 1)
+        for j in range(M.shape[1]):
+            nz = np.flatnonzero(M[:, j])
+            ri += (r0 + nz).tolist()
+            ci += [found + j] * len(nz)
+            vals += M[nz, j].tolist()
+        found += M.shape[1]
+        if found > k:
+            return None
+    return (vals, (ri, ci)) if found == k else None
+
+
 def _sigma_min_rows(J) -> float | None:
     """σ_min of a sparse matrix with more columns than rows (its rows independent), or
     None when it cannot be computed (the caller then takes the dense path)."""
@@ -250,7 +403,9 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
     sparse Jacobian ``J`` (scipy csr, block rows × block columns, as
     :meth:`ConstraintSystem.block_matrix` would give densely); None when the block must
     take the dense path (a tree edge's equations not clearly independent, a given
-    ``keep`` without every tree equation, or a rank the bounds do not certify)."""
+    ``keep`` without every tree equation, or a rank the bounds do not certify).
+    The factorisation's ``null`` is a banded scipy csc basis (:func:`banded_null`) from
+    :data:`COMPACT_MOTIONS` motions on when one is found, else dense orthonormal."""
     tree = _Tree(system, block)
     if not tree.ok:
         return None
@@ -298,7 +453,11 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
     if dependent:
         S[dependent, np.arange(len(dependent))] = 1.0
         S[keep_local, :] = -C.T
-    null = _null(tree, Qn)
+    null = None
+    if Qn.shape[1] >= COMPACT_MOTIONS:
+        null = banded_null(J, tree.d, Qn.shape[1], rtol * hi)
+    if null is None:
+        null = _null(tree, Qn)
     fac = RowFactorization(keep_local, dependent, C, S, null, None, smin)
     gap = float("inf") if rho == 0.0 else smin / rho
     info = RankInfo(r, np.zeros(0), rtol * hi, gap, True, kept_bound=smin, dropped_bound=rho,
