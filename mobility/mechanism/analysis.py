@@ -51,7 +51,7 @@ from mobility.mechanism.block_rank import (block_jacobian, dense_null, one_threa
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system
 from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
-from mobility.mechanism.motions import free_motions, origin_name
+from mobility.mechanism.motions import MOTIONS_LISTED, free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.mechanism.stresses import BlockStress, count_shares, dependency_patterns, self_stress
 from mobility.model import Model
@@ -190,6 +190,13 @@ class MobilityResult:
         """The dependencies grouped by pattern (:func:`mobility.mechanism.stresses.dependency_patterns`)."""
         return dependency_patterns(self.dependencies, self._names())
 
+    def listed_motions(self, detail: bool = False) -> tuple:
+        """(the motions a report lists, how many it leaves out): every one with
+        ``detail``, else the first :data:`mobility.mechanism.motions.MOTIONS_LISTED`."""
+        if detail or len(self.motions) <= MOTIONS_LISTED:
+            return self.motions, 0
+        return self.motions[:MOTIONS_LISTED], len(self.motions) - MOTIONS_LISTED
+
     def _names(self) -> frozenset:
         return frozenset(self._model_names)
 
@@ -198,8 +205,10 @@ class MobilityResult:
         pattern is given once, with ``count`` and ``where`` (the dependent
         equation of every occurrence), and each motion lists the bodies that
         move by themselves (see :meth:`mobility.mechanism.motions.Motion.to_dict`); ``detail=True`` gives
-        one entry per dependent equation and every body of every motion.
-        ``dependent_constraints`` is always complete."""
+        one entry per dependent equation and every body of every motion. Beyond
+        :data:`mobility.mechanism.motions.MOTIONS_LISTED` motions, the first ones are
+        listed and ``motions_left_out`` says how many more there are (all with
+        ``detail``). ``dependent_constraints`` is always complete."""
         if detail:
             deps = [dep.to_dict() for dep in self.dependencies]
         else:
@@ -225,10 +234,13 @@ class MobilityResult:
                               "blocks": [b.to_dict() for b in self.blocks],
                               "readings": self.readings},
             "dependencies": deps,
-            "motions": [m.to_dict(detail) for m in self.motions],
+            "motions": [m.to_dict(detail) for m in self.listed_motions(detail)[0]],
             "floating": [list(c) for c in self.floating],
             "notes": list(self.notes),
         }
+        left_out = self.listed_motions(detail)[1]
+        if left_out:
+            d["motions_left_out"] = left_out
         if self.exact is not None:
             d["exact"] = self.exact
         if self.finite is not None:

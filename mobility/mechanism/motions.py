@@ -20,7 +20,12 @@ from mobility.mechanism.constraints import ConstraintSystem
 from mobility.plain import json_vector
 from mobility.words import describe_twist
 
-__all__ = ["Motion", "free_motions", "idle_motions", "without_idle", "origin_name", "readable_basis"]
+__all__ = ["MOTIONS_LISTED", "Motion", "free_motions", "idle_motions", "without_idle", "origin_name", "readable_basis"]
+
+
+#: The motions a report lists (text and JSON) unless ``--detail``; it says how many more
+#: there are (a loop of 1,000 bodies moves with 994).
+MOTIONS_LISTED = 100
 
 
 @dataclass(frozen=True)

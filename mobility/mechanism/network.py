@@ -98,6 +98,9 @@ _WINDOW = 16
 #: whether more of body e's motions need a longer run (step 5).
 _MARGIN = 2
 
+#: Windows of the current length factorised at once (one batched SVD) in the first pass.
+_AHEAD = 64
+
 #: A body-e part of a window's null vectors below this (the vectors orthonormal) is zero.
 _PART = 1e-7
 
@@ -289,28 +292,55 @@ class _Bodies:
         return A
 
 
-def _window_motions(by: _Bodies, s: int, e: int, tol: float):
-    """The motions of bodies s…e alone (the others held still) that move body e: a
-    (d·(e − s + 1)) × p matrix whose parts on body e are the readable basis
-    (:func:`mobility.linalg.canonical_basis`) of what those motions give e, each the
-    least-norm motion of the window with its part (p = 0: none)."""
+def _part_motions(N: np.ndarray, d: int) -> np.ndarray:
+    """Of a window's motions ``N`` (orthonormal columns), those that move its last body:
+    their parts on it made the readable basis (:func:`mobility.linalg.canonical_basis`)
+    of what they give it, each the least-norm combination with its part (none: 0 columns)."""
     from mobility.linalg import canonical_basis
 
-    d = by.d
-    A = by.window(s, e)
-    if A.shape[0]:
-        _, sv, vt = np.linalg.svd(A, full_matrices=True)
-        N = vt[int(np.sum(sv > tol)):].T
-    else:
-        N = np.eye(A.shape[1])
     if N.shape[1] == 0:
         return N
+    if N.shape[1] == 1:  # one motion: its part's first clear entry positive, the part of unit length
+        P = N[-d:, 0]
+        pn = float(np.linalg.norm(P))
+        if pn <= _PART:
+            return N[:, :0]
+        sign = 1.0 if P[int(np.argmax(np.abs(P) > 1e-9 * np.abs(P).max()))] > 0 else -1.0
+        return N * (sign / pn)
     u, ps, pvt = np.linalg.svd(N[-d:], full_matrices=False)
     p = int(np.sum(ps > _PART))
     if p == 0:
         return N[:, :0]
     C = canonical_basis(u[:, :p])
     return N @ (pvt[:p].T @ ((u[:, :p].T @ C) / ps[:p, None]))  # P X = C, X of least norm
+
+
+def _window_motions(by: _Bodies, s: int, e: int, tol: float):
+    """The motions of bodies s…e alone (the others held still) that move body e
+    (:func:`_part_motions` of the window's null space)."""
+    A = by.window(s, e)
+    if A.shape[0]:
+        _, sv, vt = np.linalg.svd(A, full_matrices=True)
+        N = vt[int(np.sum(sv > tol)):].T
+    else:
+        N = np.eye(A.shape[1])
+    return _part_motions(N, by.d)
+
+
+def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> list:
+    """:func:`_window_motions` of the windows of L bodies ending at first, first + 1, …
+    (``count`` of them), with one batched SVD (the windows' rows padded with zero rows,
+    which change no null space)."""
+    As = [by.window(e - L + 1, e) for e in range(first, first + count)]
+    R = max(a.shape[0] for a in As)
+    if R == 0:
+        return [_part_motions(np.eye(a.shape[1]), by.d) for a in As]
+    stack = np.zeros((len(As), R, As[0].shape[1]))
+    for t, a in enumerate(As):
+        stack[t, :a.shape[0]] = a
+    _, sv, vt = np.linalg.svd(stack, full_matrices=True)
+    ranks = np.sum(sv > tol, axis=1)
+    return [_part_motions(vt[t, ranks[t]:].T, by.d) for t in range(len(As))]
 
 
 def banded_null(J, d: int, k: int, tol: float):
@@ -346,11 +376,20 @@ def _banded_pass(by: _Bodies, nb: int, k: int, tol: float, widen: bool):
     found = 0
     length = 1
     budget = 6 * nb + 200  # window factorisations before giving up (a mechanism not banded)
+    ahead: list = []  # windows of the current length, factorised ahead of their turn
     for e in range(nb):
         top = min(_WINDOW, e + 1)
         L = min(length, top)
-        M = _window_motions(by, e - L + 1, e, tol)
+        if not widen and L > 1 and L == length:
+            if not ahead:
+                ahead = _windows_ahead(by, e, min(_AHEAD, nb - e), L, tol)
+            M = ahead.pop(0)
+        else:
+            ahead = []
+            M = _window_motions(by, e - L + 1, e, tol)
         budget -= 1
+        if M.shape[1] == 0:
+            ahead = []  # the length may change: the windows ahead are factorised again
         while M.shape[1] == 0 and L < top and budget > 0:
             L += 1
             M = _window_motions(by, e - L + 1, e, tol)

@@ -156,6 +156,22 @@ def _exact_words(r) -> str:
     return f"{what} {e['rank']}: " + "; ".join(said)
 
 
+#: The joints and contacts a text report names in one list ("carried alike by …") unless
+#: ``detail``; it says how many more there are.
+NAMES_LISTED = 8
+
+
+def _first_few(names, detail: bool = False) -> str:
+    """``names`` joined, the first :data:`NAMES_LISTED` only unless ``detail``, and how many more.
+
+    >>> _first_few([f"J{i}" for i in range(11)])
+    'J0, J1, J2, J3, J4, J5, J6, J7 and 3 more (all listed with --detail)'
+    """
+    if detail or len(names) <= NAMES_LISTED:
+        return ", ".join(names)
+    return f"{', '.join(names[:NAMES_LISTED])} and {len(names) - NAMES_LISTED} more (all listed with --detail)"
+
+
 def mobility_text(r, file: str | None = None, detail: bool = False) -> str:
     """The report of ``mobility analyze``: the tally, the rank, the verdict,
     the dependent constraints with their reasons, and the motions. A pattern of
@@ -225,7 +241,7 @@ def mobility_text(r, file: str | None = None, detail: bool = False) -> str:
             if rep:
                 out.append(f"       repeats {rep}{more}")
             for srcs, _, words in dep.carried:
-                by = f"alike by {', '.join(srcs)}" if len(srcs) > 1 else f"by {srcs[0]}"
+                by = f"alike by {_first_few(srcs, detail)}" if len(srcs) > 1 else f"by {srcs[0]}"
                 out.append(f"       carried {by}: {words}")
             if k > 1 and dep.causes == groups[k - 2][0].causes:
                 out.append("       why: as above")
@@ -235,7 +251,8 @@ def mobility_text(r, file: str | None = None, detail: bool = False) -> str:
     if r.motions:
         out.append("")
         out.append("  Motions (a basis of the instantaneous motions)")
-        for k, m in enumerate(r.motions, 1):
+        listed, left_out = r.listed_motions(detail)
+        for k, m in enumerate(listed, 1):
             label = {"idle": "idle", "effective": "motion", "floating": "floating"}[m.kind]
             out.append(f"    {k}. {label}:")
             for b in (m.twists if detail else m.own()):
@@ -244,6 +261,9 @@ def mobility_text(r, file: str | None = None, detail: bool = False) -> str:
                 for c, n in m.carried_counts():
                     out.append(f"       and {n} bod{'y' if n == 1 else 'ies'} hanging from {c} "
                                "move rigidly with it")
+        if left_out:
+            out.append(f"    … and {left_out} more motion{'s' if left_out != 1 else ''} "
+                       "(all listed with --detail)")
     for n in r.notes:
         out.append(f"  note: {n}")
     return "\n".join(out)
