@@ -7,8 +7,10 @@ same run (CPU seconds of this process, medians of ``--repeat`` runs).
 
 Tables: ``chain`` (N parallelograms in series: analyze against one dense SVD of
 the whole Jacobian, growth exponents), ``ladder`` (N cells of three parallel
-uprights, the same), ``comb`` (one big block: analyze against
-one dense SVD and one pivoted QR of that block), ``threads`` (the default BLAS
+uprights, the same), ``loop`` (one closed loop of N revolutes, spatial and planar:
+analyze in process and the whole ``mobility analyze --json`` command, CPU, growth
+exponents and the command's peak memory), ``comb`` (one big block: analyze and the
+whole command against one dense SVD and one pivoted QR of that block), ``threads`` (the default BLAS
 threads against one thread and all cores), ``trees``, ``exact`` (``--exact``
 against the float analysis), ``output`` (JSON size), ``startup`` (wall time of
 ``mobility analyze`` on a small file) and ``grasp`` (form closure, frictional
@@ -33,8 +35,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.generators import (chain_model, comb_model, ladder_model, net_model, sphere_grasp_model,  # noqa: E402
-                                   tree_model)
+from benchmarks.generators import (chain_model, comb, comb_model, ladder_model, loop, loop_model,  # noqa: E402
+                                   net_model, sphere_grasp_model, tree_model)
 from mobility.mechanism.analysis import analyze  # noqa: E402
 from mobility.mechanism.constraints import build_system  # noqa: E402
 
@@ -98,8 +100,64 @@ def bench_series(title, gen, sizes, dense_upto, repeat):
            "growth exponent"], rows)
 
 
+def command_cpu(path, repeat=1):
+    """(median CPU s, peak resident MB) of ``python -m mobility analyze --json path``, one
+    BLAS thread: the child's own rusage (os.wait4), file to output."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1",
+               PYTHONPATH=str(ROOT))
+    cpus, peak = [], 0.0
+    for _ in range(repeat):
+        proc = subprocess.Popen([sys.executable, "-m", "mobility", "analyze", "--json", str(path)],
+                                stdout=subprocess.DEVNULL, env=env)
+        _, status, ru = os.wait4(proc.pid, 0)
+        assert status == 0, status
+        cpus.append(ru.ru_utime + ru.ru_stime)
+        peak = max(peak, ru.ru_maxrss / 1024.0)  # kilobytes on Linux
+    return statistics.median(cpus), peak
+
+
+def bench_loop(sizes, repeat):
+    """One closed loop of N revolutes (generators.loop), spatial and planar: analyze in
+    process (one BLAS thread) and the whole command, with growth exponents and the
+    command's peak memory. Targets: exponent ≤ 1.2, ≤ 1 s CPU and ≤ 300 MB at N = 1,000."""
+    import tempfile
+
+    rows = []
+    with one_thread():
+        analyze(loop_model(60))  # lazy imports out of the timing
+        analyze(loop_model(60, planar=True))
+    for planar in (False, True):
+        ts, tcs = [], []
+        for n in sizes:
+            m = loop_model(n, planar)
+            with one_thread():
+                t, r = cpu(lambda: analyze(m), repeat)
+            assert r.mobility == n - (3 if planar else 6) and r.dependent == 0 and r.clear, (n, r)
+            with tempfile.TemporaryDirectory() as tmp:
+                f = Path(tmp) / f"loop{n}.yaml"
+                f.write_text(loop(n, planar))
+                tc, mb = command_cpu(f, repeat)
+            ts.append(t)
+            tcs.append(tc)
+            b = r.blocks[0]
+            rows.append([f"{'planar' if planar else 'spatial'} {n}", f"{b.rows} × {b.columns}", r.mobility,
+                         b.evidence, f"{t:.2f}", "", f"{tc:.2f}", "", f"{mb:.0f}"])
+            print("  loop", " | ".join(str(x) for x in rows[-1]), file=sys.stderr, flush=True)
+        for i, (ea, ec) in enumerate(zip(exponent(sizes, ts), exponent(sizes, tcs))):
+            rows[len(rows) - len(sizes) + i + 1][5] = f"{ea:.2f}"
+            rows[len(rows) - len(sizes) + i + 1][7] = f"{ec:.2f}"
+    table("one closed loop of N revolutes (CPU s, one BLAS thread; targets: exponent ≤ 1.2, "
+          "≤ 1 s and ≤ 300 MB at N = 1,000)",
+          ["loop", "block", "mobility", "evidence", "analyze (s)", "growth exponent",
+           "`analyze --json` command (s)", "growth exponent", "command peak (MB)"], rows)
+
+
 def bench_comb(sizes, repeat):
+    """One big block: analyze and the whole command against one dense SVD and one pivoted
+    QR of the block, one BLAS thread. Targets: analyze ≤ 1× one SVD, the command ≤ 2× one
+    SVD + 0.3 s."""
     import scipy.linalg
+    import tempfile
 
     rows = []
     for n in sizes:
@@ -114,12 +172,18 @@ def bench_comb(sizes, repeat):
             t_qr, _ = cpu(lambda: scipy.linalg.qr(A, pivoting=True, mode="r"), repeat)
             t, r = cpu(lambda: analyze(m), repeat)
         assert r.dependent == n - 1 and r.mobility == 1 and len(r.dependencies) == n - 1
-        rows.append([n, f"{A.shape[0]} × {A.shape[1]}", r.dependent, f"{t:.2f}", f"{t_svd:.2f}", f"{t_qr:.2f}",
-                     f"{t / t_svd:.2f}×", f"{t / t_qr:.2f}×"])
+        with tempfile.TemporaryDirectory() as tmp:
+            f = Path(tmp) / f"comb{n}.yaml"
+            f.write_text(comb(n))
+            tc, mb = command_cpu(f, repeat)
+        rows.append([n, f"{A.shape[0]} × {A.shape[1]}", r.blocks[0].evidence, f"{t:.2f}", f"{t_svd:.2f}",
+                     f"{t_qr:.2f}", f"{t / t_svd:.2f}×", f"{t / t_qr:.2f}×", f"{tc:.2f}",
+                     f"{tc / (2 * t_svd + 0.3):.2f}×", f"{mb:.0f}"])
         print("  comb", " | ".join(str(x) for x in rows[-1]), file=sys.stderr, flush=True)
-    table("comb of N + 1 cranks: one block (one BLAS thread); analyze names every dependent and its self-stress",
-          ["N", "block", "dependent", "analyze (s)", "SVD of block (s)", "pivoted QR (s)", "analyze / SVD",
-           "analyze / QR"], rows)
+    table("comb of N + 1 cranks: one block (one BLAS thread); analyze names every dependent and its self-stress "
+          "(targets: analyze / SVD ≤ 1, command / (2 SVD + 0.3 s) ≤ 1)",
+          ["N", "block", "evidence", "analyze (s)", "SVD of block (s)", "pivoted QR (s)", "analyze / SVD",
+           "analyze / QR", "`analyze --json` command (s)", "command / (2 SVD + 0.3 s)", "command peak (MB)"], rows)
 
 
 def bench_threads(n, repeat):
@@ -365,7 +429,7 @@ def bench_hand(sizes, repeat=1):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("tables", nargs="*", default=["chain", "ladder", "comb", "threads", "trees", "exact", "output",
+    p.add_argument("tables", nargs="*", default=["chain", "ladder", "loop", "comb", "threads", "trees", "exact", "output",
                                                   "startup", "grasp", "hand"])
     p.add_argument("--quick", action="store_true")
     p.add_argument("--repeat", type=int, default=3)
@@ -380,6 +444,8 @@ def main(argv=None):
         elif name == "ladder":
             bench_series("ladder of N cells of three parallel uprights", ladder_model,
                          [50, 100, 200] if q else [100, 200, 400, 800], 100 if q else 200, a.repeat)
+        elif name == "loop":
+            bench_loop([250, 500] if q else [250, 500, 1000, 2000], 1)
         elif name == "comb":
             bench_comb(a.comb or ([100, 200] if q else [200, 400, 800, 1600]), 1 if q else a.repeat)
         elif name == "threads":

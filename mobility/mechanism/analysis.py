@@ -45,9 +45,8 @@ import numpy as np
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import canonical_basis
-from mobility.mechanism.block_rank import (block_jacobian, dense_null, one_thread, rank_block, refactor,
-                                           sigma_at, stable_choice, threads_for)
+from mobility.mechanism.block_rank import (block_jacobian, dense_null, motion_basis, one_thread, rank_block,
+                                           refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system
 from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
@@ -438,9 +437,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                 dependencies.append(self_stress(stress, keep, i, fac.coefficients[j], point_names,
                                                  counted, beyond, doubt))
                 bar.step()
-            # a banded basis of a big motion space (network.banded_null) is readable as it is
-            block_motions.append((block, canonical_basis(fac.null) if isinstance(fac.null, np.ndarray)
-                                  else fac.null))
+            block_motions.append((block, motion_basis(system, A, fac.null, rtol)))
             if info.doubtful_dropped and len(block.rows) > r:
                 # the first-order space itself is in doubt: a second-order verdict on it would
                 # decide what the rank could not

@@ -27,7 +27,7 @@ from mobility.exact_rank import exact_row_profile
 from mobility.linalg import BIG_MATRIX, blas_threads, certified_rank, factor_rows, norm_bounds, numeric_rank
 
 __all__ = ["CERTIFY_ENTRIES", "one_thread", "threads_for", "block_jacobian", "rank_block", "match_rank",
-           "sigma_at", "refactor", "stable_choice", "most_carrying", "dense_null"]
+           "sigma_at", "refactor", "stable_choice", "most_carrying", "dense_null", "motion_basis"]
 
 
 #: Blocks of this many entries or more (≈ 200 × 200) are factored before any
@@ -137,6 +137,25 @@ def dense_null(null) -> np.ndarray:
         return null
     N = null.toarray()
     return np.linalg.qr(N)[0] if N.shape[1] else N
+
+
+def motion_basis(system, A, null, rtol: float):
+    """The basis a block's motions are listed in: from
+    :data:`mobility.mechanism.network.COMPACT_MOTIONS` motions on, the banded one
+    (:func:`mobility.mechanism.network.banded_null`: each motion a short run of bodies,
+    a scipy csc matrix), whichever route decided the rank, when one is found; else the
+    readable basis of the null space (:func:`mobility.linalg.canonical_basis`)."""
+    from mobility.linalg import canonical_basis
+
+    if not isinstance(null, np.ndarray):
+        return null  # already banded (the network route)
+    if null.shape[1] >= network.COMPACT_MOTIONS:
+        import scipy.sparse as sp
+
+        banded = network.banded_null(sp.csr_matrix(A), system.d, null.shape[1], rtol * norm_bounds(A)[1])
+        if banded is not None:
+            return banded
+    return canonical_basis(null)
 
 
 def sigma_at(info, r: int) -> float | None:
