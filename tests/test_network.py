@@ -171,3 +171,25 @@ def test_a_grasped_object_does_not_loosen_the_bound():
     net = network.factor_block(system, block, J, an.RTOL, 1e-6)
     assert net is not None
     assert net.rank == np.linalg.matrix_rank(J.toarray())
+
+
+@pytest.mark.parametrize("n", [60, 400])
+def test_a_comb_certifies_despite_its_large_coefficients(n):
+    """A comb of n + 1 cranks (benchmarks.generators.comb_model): its dependent rows'
+    coefficients grow to n, and so does the round-off of J_dep − C·J_keep; the bound
+    from the loop-closure rows (network._closure_bound) still certifies the block, the
+    rank and dependent count are the closed form (mobility 1, n − 1 dependent), and
+    the bound is above the SVD's σ_{r+1} (n = 60, where the SVD is cheap)."""
+    from benchmarks.generators import comb_model
+
+    model = comb_model(n)
+    system = build_system(model)
+    (block,), _, _ = system.blocks()
+    J = system.block_sparse(block)
+    net = network.factor_block(system, block, J, an.RTOL, 1e-6)
+    assert net is not None
+    assert net.rank == J.shape[1] - 1 and len(net.fac.dependent) == n - 1
+    if n <= 60:
+        s = np.linalg.svd(J.toarray(), compute_uv=False)
+        assert s[net.rank] <= net.info.dropped_bound * (1 + 1e-9) + 1e-300
+        assert s[net.rank - 1] >= net.info.kept_bound * (1 - 1e-9)

@@ -33,7 +33,9 @@ equation and one column per tree freedom, the formulation of Davies' network met
    σ_{r+1}(J) ≤ ‖Δ‖_F (Weyl: J − Δ has rank r), and σ_r(J) ≥ σ_min(J_keep)
    (interlacing), computed by shift-invert Lanczos on the sparse Gram matrix
    J_keep J_keepᵀ (its smallest eigenvalue, accurate to ε·σ₁², far below the
-   doubt threshold's square). Clear-cut when σ_min(J_keep) > doubt·σ₁ and
+   doubt threshold's square). ‖Δ‖_F carries the round-off of large coefficients C (a
+   comb of N cranks has coefficients of N); the loop-closure rows give a second bound
+   without them (:func:`_closure_bound`), and the smaller of the two is taken. Clear-cut when σ_min(J_keep) > doubt·σ₁ and
    ‖Δ‖_F ≤ ROUNDOFF·σ₁ (σ₁ bracketed by :func:`mobility.linalg.norm_bounds`); otherwise
    :func:`factor_block` returns None and the block takes the dense path, which says
    what is in doubt.
@@ -144,6 +146,7 @@ class _Tree:
         m = len(rows)
         self.edges: list = []  # (first row, end row, first node, second node, W⁺, S)
         self.chords: list = []  # block-local rows that are not tree equations
+        self.wmax = 0.0
         self.ok = True
         i = 0
         while i < m:
@@ -166,6 +169,7 @@ class _Tree:
                     self.ok = False
                     return
                 uf[ra] = rb
+                self.wmax = max(self.wmax, float(s[0]))  # the largest ‖W_e‖₂ (step 4's bound)
                 pinv = (vt[:len(s)].T / s) @ u.T  # W⁺ (d × k)
                 S = vt[len(s):].T  # orthonormal freedoms (d × (d − k))
                 self.edges.append((i, j, a, b, pinv, S))
@@ -419,6 +423,26 @@ def _banded_pass(by: _Bodies, nb: int, k: int, tol: float, widen: bool):
     return (vals, (ri, ci)) if found == k else None
 
 
+def _closure_bound(tree, Rq: np.ndarray, kept_c: list, dep_c: list) -> float:
+    """A second bound on σ_{r+1}(J) (step 4), from the loop-closure rows: in the tree
+    coordinates J = J̃ T, T the map t ↦ (z, q); J̃'s tree rows are unit rows on z, so a
+    chord row's distance to the kept rows' span is its R_q row's distance to the kept
+    R_q rows' span (projected off an orthonormal basis of them, not through the
+    coefficients: a comb of 1,600 cranks has coefficients of 1,600, whose round-off
+    the residual J_dep − C·J_keep carries), and σ_{r+1}(J) ≤ σ_{r+1}(J̃)·‖T‖ with
+    ‖T‖ ≤ max_e max(‖W_e‖, 1)·√(2·deg) ([W_e; S_eᵀ] has norm max(‖W_e‖, 1) as
+    W_e S_e = 0; the tree's incidence matrix norm at most √(2·its largest degree))
+    [GVL §2.3.2; Horn–Johnson, Topics in Matrix Analysis, Thm 3.3.16]."""
+    if not dep_c:
+        return 0.0
+    D = Rq[dep_c]
+    if kept_c:
+        Q, _ = np.linalg.qr(Rq[kept_c].T)
+        D = D - (D @ Q) @ Q.T
+    deg = np.bincount([v for (_, _, a, b, _, _) in tree.edges for v in (a, b)], minlength=1)
+    return float(np.linalg.norm(D)) * max(tree.wmax, 1.0) * float(np.sqrt(2.0 * deg.max()))
+
+
 def _sigma_min_rows(J) -> float | None:
     """σ_min of a sparse matrix with more columns than rows (its rows independent), or
     None when it cannot be computed (the caller then takes the dense path)."""
@@ -483,7 +507,7 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
         part = dependent[s:s + _CHUNK]
         D = J[part].toarray() - (Jk.T @ C[s:s + _CHUNK].T).T
         rho2 += float(np.einsum("ij,ij->", D, D))
-    rho = float(np.sqrt(rho2))
+    rho = min(float(np.sqrt(rho2)), _closure_bound(tree, Rq, kept_c, dep_c))
     smin = _sigma_min_rows(Jk)
     if smin is None or not (smin > doubt * hi) or not (rho <= ROUNDOFF * lo):
         return None
