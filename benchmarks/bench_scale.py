@@ -100,19 +100,30 @@ def bench_series(title, gen, sizes, dense_upto, repeat):
            "growth exponent"], rows)
 
 
+#: ``python -m mobility ARGS`` that writes its peak resident memory (VmHWM, kB) to stderr at
+#: exit: the child's own rusage maxrss would include the benchmark's memory at the fork.
+_PEAK = ("import runpy, sys\nsys.argv = ['mobility'] + sys.argv[1:]\ntry:\n"
+         "    runpy.run_module('mobility', run_name='__main__')\nfinally:\n"
+         "    hwm = [l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM')]\n"
+         "    print('peak_kb', hwm[0] if hwm else 0, file=sys.stderr)\n")
+
+
 def command_cpu(path, repeat=1):
     """(median CPU s, peak resident MB) of ``python -m mobility analyze --json path``, one
-    BLAS thread: the child's own rusage (os.wait4), file to output."""
+    BLAS thread: CPU from the child's rusage (os.wait4), file to output; the peak from
+    the child's VmHWM (Linux; 0 elsewhere)."""
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1",
                PYTHONPATH=str(ROOT))
     cpus, peak = [], 0.0
     for _ in range(repeat):
-        proc = subprocess.Popen([sys.executable, "-m", "mobility", "analyze", "--json", str(path)],
-                                stdout=subprocess.DEVNULL, env=env)
+        proc = subprocess.Popen([sys.executable, "-c", _PEAK, "analyze", "--json", str(path)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, text=True)
+        err = proc.stderr.read()
         _, status, ru = os.wait4(proc.pid, 0)
-        assert status == 0, status
+        assert status == 0, (status, err[-2000:])
         cpus.append(ru.ru_utime + ru.ru_stime)
-        peak = max(peak, ru.ru_maxrss / 1024.0)  # kilobytes on Linux
+        kb = [line.split()[1] for line in err.splitlines() if line.startswith("peak_kb")]
+        peak = max(peak, float(kb[-1]) / 1024.0 if kb else 0.0)
     return statistics.median(cpus), peak
 
 
@@ -146,6 +157,11 @@ def bench_loop(sizes, repeat):
         for i, (ea, ec) in enumerate(zip(exponent(sizes, ts), exponent(sizes, tcs))):
             rows[len(rows) - len(sizes) + i + 1][5] = f"{ea:.2f}"
             rows[len(rows) - len(sizes) + i + 1][7] = f"{ec:.2f}"
+        if len(sizes) > 1:  # the least-squares exponent over all N (single steps are noisy under load)
+            fa = float(np.polyfit(np.log(sizes), np.log(ts), 1)[0])
+            fc = float(np.polyfit(np.log(sizes), np.log(tcs), 1)[0])
+            rows.append([f"{'planar' if planar else 'spatial'}: fit over all N", "", "", "", "", f"{fa:.2f}",
+                         "", f"{fc:.2f}", ""])
     table("one closed loop of N revolutes (CPU s, one BLAS thread; targets: exponent ≤ 1.2, "
           "≤ 1 s and ≤ 300 MB at N = 1,000)",
           ["loop", "block", "mobility", "evidence", "analyze (s)", "growth exponent",
