@@ -45,13 +45,12 @@ import numpy as np
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import canonical_basis
-from mobility.mechanism.block_rank import (block_jacobian, one_thread, rank_block, refactor, sigma_at,
-                                           stable_choice, threads_for)
+from mobility.mechanism.block_rank import (block_jacobian, dense_null, motion_basis, one_thread, rank_block,
+                                           refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system
 from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
-from mobility.mechanism.motions import free_motions, origin_name
+from mobility.mechanism.motions import MOTIONS_LISTED, free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.mechanism.stresses import BlockStress, count_shares, dependency_patterns, self_stress
 from mobility.model import Model
@@ -190,6 +189,13 @@ class MobilityResult:
         """The dependencies grouped by pattern (:func:`mobility.mechanism.stresses.dependency_patterns`)."""
         return dependency_patterns(self.dependencies, self._names())
 
+    def listed_motions(self, detail: bool = False) -> tuple:
+        """(the motions a report lists, how many it leaves out): every one with
+        ``detail``, else the first :data:`mobility.mechanism.motions.MOTIONS_LISTED`."""
+        if detail or len(self.motions) <= MOTIONS_LISTED:
+            return self.motions, 0
+        return self.motions[:MOTIONS_LISTED], len(self.motions) - MOTIONS_LISTED
+
     def _names(self) -> frozenset:
         return frozenset(self._model_names)
 
@@ -198,8 +204,10 @@ class MobilityResult:
         pattern is given once, with ``count`` and ``where`` (the dependent
         equation of every occurrence), and each motion lists the bodies that
         move by themselves (see :meth:`mobility.mechanism.motions.Motion.to_dict`); ``detail=True`` gives
-        one entry per dependent equation and every body of every motion.
-        ``dependent_constraints`` is always complete."""
+        one entry per dependent equation and every body of every motion. Beyond
+        :data:`mobility.mechanism.motions.MOTIONS_LISTED` motions, the first ones are
+        listed and ``motions_left_out`` says how many more there are (all with
+        ``detail``). ``dependent_constraints`` is always complete."""
         if detail:
             deps = [dep.to_dict() for dep in self.dependencies]
         else:
@@ -225,10 +233,13 @@ class MobilityResult:
                               "blocks": [b.to_dict() for b in self.blocks],
                               "readings": self.readings},
             "dependencies": deps,
-            "motions": [m.to_dict(detail) for m in self.motions],
+            "motions": [m.to_dict(detail) for m in self.listed_motions(detail)[0]],
             "floating": [list(c) for c in self.floating],
             "notes": list(self.notes),
         }
+        left_out = self.listed_motions(detail)[1]
+        if left_out:
+            d["motions_left_out"] = left_out
         if self.exact is not None:
             d["exact"] = self.exact
         if self.finite is not None:
@@ -426,7 +437,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                 dependencies.append(self_stress(stress, keep, i, fac.coefficients[j], point_names,
                                                  counted, beyond, doubt))
                 bar.step()
-            block_motions.append((block, canonical_basis(fac.null)))
+            block_motions.append((block, motion_basis(system, A, fac.null, rtol)))
             if info.doubtful_dropped and len(block.rows) > r:
                 # the first-order space itself is in doubt: a second-order verdict on it would
                 # decide what the rank could not
@@ -435,11 +446,11 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                                           "decide the rank first with --exact or exact geometry"))
             else:
                 with threads_for(A):
-                    second.append(block_second_order(system, block, A, r, null=fac.null,
-                                                     stresses=fac.stresses))
+                    second.append(block_second_order(system, block, A, r, null=(
+                        dense_null(fac.null) if len(block.rows) > r else None), stresses=fac.stresses))
             if finite:
                 unclear = bool(info.doubtful_dropped or info.doubtful_kept or r != float_info.rank)
-                linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), fac.null,
+                linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), dense_null(fac.null),
                                           len(block.rows), second[-1]))
     bar.close()
     dependent_rows.sort()

@@ -33,12 +33,30 @@ equation and one column per tree freedom, the formulation of Davies' network met
    σ_{r+1}(J) ≤ ‖Δ‖_F (Weyl: J − Δ has rank r), and σ_r(J) ≥ σ_min(J_keep)
    (interlacing), computed by shift-invert Lanczos on the sparse Gram matrix
    J_keep J_keepᵀ (its smallest eigenvalue, accurate to ε·σ₁², far below the
-   doubt threshold's square). Clear-cut when σ_min(J_keep) > doubt·σ₁ and
+   doubt threshold's square). ‖Δ‖_F carries the round-off of large coefficients C (a
+   comb of N cranks has coefficients of N); the loop-closure rows give a second bound
+   without them (:func:`_closure_bound`), and the smaller of the two is taken. Clear-cut when σ_min(J_keep) > doubt·σ₁ and
    ‖Δ‖_F ≤ ROUNDOFF·σ₁ (σ₁ bracketed by :func:`mobility.linalg.norm_bounds`); otherwise
    :func:`factor_block` returns None and the block takes the dense path, which says
    what is in doubt.
 
 A single loop of n bodies is then a 5 × n (planar 2 × n) matrix instead of 5n × 6n.
+
+5. **A banded basis of a large motion space** (:func:`banded_null`, from
+   :data:`COMPACT_MOTIONS` motions on): a loop of n bodies moves with n − 6 freedoms,
+   and any dense basis of them (the readable one of
+   :func:`mobility.linalg.canonical_basis` moves body k and every body after it) has
+   O(n²) entries. Each motion here moves a short run of consecutive bodies (in file
+   order) with the others held still: for each body e, the motions of the bodies
+   s…e alone (the null space of J's columns of those bodies) whose part on body e is
+   not zero, s taken as close to e as gives them. The motions found at e have
+   independent parts on body e and the earlier ones none, so they are independent
+   (block triangular); a window never finds more at e than the motions of bodies
+   1…e alone that move e (ν_e − ν_{e−1}, ν_e the null dimension of J's first e
+   bodies' columns), so when they add up to the null dimension every window found
+   all of its body's, and they span the null space. A loop of n spatial revolutes
+   gets n − 6 motions of 6 bodies each (7 joints turning). When they do not add up
+   (a motion longer than :data:`_WINDOW` bodies), the dense orthonormal basis.
 
 References
 ----------
@@ -58,7 +76,7 @@ import numpy as np
 from mobility.linalg import RankInfo, RowFactorization, factor_rows, norm_bounds
 from mobility.tolerances import ROUNDOFF
 
-__all__ = ["NETWORK_ENTRIES", "NetworkFactor", "factor_block"]
+__all__ = ["NETWORK_ENTRIES", "COMPACT_MOTIONS", "NetworkFactor", "factor_block", "banded_null"]
 
 #: Blocks whose dense Jacobian would have this many entries or more (≈ 700 × 700)
 #: take the network route (a dense greedy costs m·r·n; measured in docs/performance.md).
@@ -70,6 +88,23 @@ EDGE_MARGIN = 1e-6
 
 #: Dependent rows whose residual Δ is formed at once (bounds the memory of C·J_keep).
 _CHUNK = 256
+
+#: A block with this many motions or more gets them as a banded basis (step 5; a
+#: scipy csc matrix), not a dense orthonormal one.
+COMPACT_MOTIONS = 64
+
+#: The most consecutive bodies one banded motion may move (step 5).
+_WINDOW = 16
+
+#: A window that finds motions at body e is widened by this many bodies once, to see
+#: whether more of body e's motions need a longer run (step 5).
+_MARGIN = 2
+
+#: Windows of the current length factorised at once (one batched SVD) in the first pass.
+_AHEAD = 64
+
+#: A body-e part of a window's null vectors below this (the vectors orthonormal) is zero.
+_PART = 1e-7
 
 #: Below this many kept rows σ_min(J_keep) comes from a dense SVD of J_keep.
 _DENSE_KEPT = 400
@@ -111,6 +146,7 @@ class _Tree:
         m = len(rows)
         self.edges: list = []  # (first row, end row, first node, second node, W⁺, S)
         self.chords: list = []  # block-local rows that are not tree equations
+        self.wmax = 0.0
         self.ok = True
         i = 0
         while i < m:
@@ -133,6 +169,7 @@ class _Tree:
                     self.ok = False
                     return
                 uf[ra] = rb
+                self.wmax = max(self.wmax, float(s[0]))  # the largest ‖W_e‖₂ (step 4's bound)
                 pinv = (vt[:len(s)].T / s) @ u.T  # W⁺ (d × k)
                 S = vt[len(s):].T  # orthonormal freedoms (d × (d − k))
                 self.edges.append((i, j, a, b, pinv, S))
@@ -227,6 +264,185 @@ def _null(tree, Qn: np.ndarray) -> np.ndarray:
     return q
 
 
+class _Bodies:
+    """A sparse block Jacobian by body: the rows touching each body and their d columns
+    of that body, dense, so a window of consecutive bodies is assembled in O(its rows)."""
+
+    def __init__(self, J, d: int):
+        import scipy.sparse as sp
+
+        Jc = sp.csc_matrix(J)
+        Jc.sum_duplicates()
+        self.d = d
+        self.rows: list = []
+        self.cols: list = []
+        for b in range(J.shape[1] // d):
+            lo, hi = Jc.indptr[d * b], Jc.indptr[d * b + d]
+            r = np.unique(Jc.indices[lo:hi])
+            block = np.zeros((len(r), d))
+            for c in range(d):
+                a, z = Jc.indptr[d * b + c], Jc.indptr[d * b + c + 1]
+                block[np.searchsorted(r, Jc.indices[a:z]), c] = Jc.data[a:z]
+            self.rows.append(r)
+            self.cols.append(block)
+
+    def window(self, s: int, e: int) -> np.ndarray:
+        """J's columns of bodies s…e, on the rows touching them (dense)."""
+        d = self.d
+        rows = np.unique(np.concatenate(self.rows[s:e + 1]))
+        A = np.zeros((len(rows), d * (e - s + 1)))
+        for b in range(s, e + 1):
+            A[np.searchsorted(rows, self.rows[b]), d * (b - s):d * (b - s + 1)] = self.cols[b]
+        return A
+
+
+def _part_motions(N: np.ndarray, d: int) -> np.ndarray:
+    """Of a window's motions ``N`` (orthonormal columns), those that move its last body:
+    their parts on it made the readable basis (:func:`mobility.linalg.canonical_basis`)
+    of what they give it, each the least-norm combination with its part (none: 0 columns)."""
+    from mobility.linalg import canonical_basis
+
+    if N.shape[1] == 0:
+        return N
+    if N.shape[1] == 1:  # one motion: its part's first clear entry positive, the part of unit length
+        P = N[-d:, 0]
+        pn = float(np.linalg.norm(P))
+        if pn <= _PART:
+            return N[:, :0]
+        sign = 1.0 if P[int(np.argmax(np.abs(P) > 1e-9 * np.abs(P).max()))] > 0 else -1.0
+        return N * (sign / pn)
+    u, ps, pvt = np.linalg.svd(N[-d:], full_matrices=False)
+    p = int(np.sum(ps > _PART))
+    if p == 0:
+        return N[:, :0]
+    C = canonical_basis(u[:, :p])
+    return N @ (pvt[:p].T @ ((u[:, :p].T @ C) / ps[:p, None]))  # P X = C, X of least norm
+
+
+def _window_motions(by: _Bodies, s: int, e: int, tol: float):
+    """The motions of bodies s…e alone (the others held still) that move body e
+    (:func:`_part_motions` of the window's null space)."""
+    A = by.window(s, e)
+    if A.shape[0]:
+        _, sv, vt = np.linalg.svd(A, full_matrices=True)
+        N = vt[int(np.sum(sv > tol)):].T
+    else:
+        N = np.eye(A.shape[1])
+    return _part_motions(N, by.d)
+
+
+def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> list:
+    """:func:`_window_motions` of the windows of L bodies ending at first, first + 1, …
+    (``count`` of them), with one batched SVD (the windows' rows padded with zero rows,
+    which change no null space)."""
+    As = [by.window(e - L + 1, e) for e in range(first, first + count)]
+    R = max(a.shape[0] for a in As)
+    if R == 0:
+        return [_part_motions(np.eye(a.shape[1]), by.d) for a in As]
+    stack = np.zeros((len(As), R, As[0].shape[1]))
+    for t, a in enumerate(As):
+        stack[t, :a.shape[0]] = a
+    _, sv, vt = np.linalg.svd(stack, full_matrices=True)
+    ranks = np.sum(sv > tol, axis=1)
+    return [_part_motions(vt[t, ranks[t]:].T, by.d) for t in range(len(As))]
+
+
+def banded_null(J, d: int, k: int, tol: float):
+    """A basis of the null space of the block Jacobian ``J`` (scipy sparse, d columns
+    a body) whose motions each move a short run of consecutive bodies (step 5 of the
+    module docstring), as a scipy csc matrix with unit columns; None when the windows
+    do not find ``k`` motions (the null dimension) or a motion is not one to ``tol``.
+    A first pass takes for each body the shortest run that moves it (starting from the
+    last body's); when that falls short of ``k``, a second widens each run by
+    :data:`_MARGIN` bodies to look for more of the body's motions."""
+    import scipy.sparse as sp
+
+    by = _Bodies(J, d)
+    for widen in (False, True):
+        N = _banded_pass(by, J.shape[1] // d, k, tol, widen)
+        if N is not None:
+            break
+    else:
+        return None
+    N = sp.csc_matrix(N, shape=(J.shape[1], k))
+    R = J @ N
+    res = np.sqrt(np.asarray(R.multiply(R).sum(axis=0)).ravel())
+    if res.size and float(res.max()) > tol:
+        return None
+    return N
+
+
+def _banded_pass(by: _Bodies, nb: int, k: int, tol: float, widen: bool):
+    """One pass of :func:`banded_null`: (values, (rows, columns)) of the motions, or None."""
+    ri: list = []
+    ci: list = []
+    vals: list = []
+    found = 0
+    length = 1
+    budget = 6 * nb + 200  # window factorisations before giving up (a mechanism not banded)
+    ahead: list = []  # windows of the current length, factorised ahead of their turn
+    for e in range(nb):
+        top = min(_WINDOW, e + 1)
+        L = min(length, top)
+        if not widen and L > 1 and L == length:
+            if not ahead:
+                ahead = _windows_ahead(by, e, min(_AHEAD, nb - e), L, tol)
+            M = ahead.pop(0)
+        else:
+            ahead = []
+            M = _window_motions(by, e - L + 1, e, tol)
+        budget -= 1
+        if M.shape[1] == 0:
+            ahead = []  # the length may change: the windows ahead are factorised again
+        while M.shape[1] == 0 and L < top and budget > 0:
+            L += 1
+            M = _window_motions(by, e - L + 1, e, tol)
+            budget -= 1
+        if M.shape[1] == 0:
+            continue
+        while widen and L < top and budget > 0:  # do more of body e's motions need more bodies?
+            L2 = min(L + _MARGIN, top)
+            M2 = _window_motions(by, e - L2 + 1, e, tol)
+            budget -= 1
+            if M2.shape[1] <= M.shape[1]:
+                break
+            L, M = L2, M2
+        if budget <= 0:
+            return None
+        length = L
+        M = M / np.linalg.norm(M, axis=0)
+        r0 = by.d * (e - L + 1)
+        for j in range(M.shape[1]):
+            nz = np.flatnonzero(M[:, j])
+            ri += (r0 + nz).tolist()
+            ci += [found + j] * len(nz)
+            vals += M[nz, j].tolist()
+        found += M.shape[1]
+        if found > k:
+            return None
+    return (vals, (ri, ci)) if found == k else None
+
+
+def _closure_bound(tree, Rq: np.ndarray, kept_c: list, dep_c: list) -> float:
+    """A second bound on σ_{r+1}(J) (step 4), from the loop-closure rows: in the tree
+    coordinates J = J̃ T, T the map t ↦ (z, q); J̃'s tree rows are unit rows on z, so a
+    chord row's distance to the kept rows' span is its R_q row's distance to the kept
+    R_q rows' span (projected off an orthonormal basis of them, not through the
+    coefficients: a comb of 1,600 cranks has coefficients of 1,600, whose round-off
+    the residual J_dep − C·J_keep carries), and σ_{r+1}(J) ≤ σ_{r+1}(J̃)·‖T‖ with
+    ‖T‖ ≤ max_e max(‖W_e‖, 1)·√(2·deg) ([W_e; S_eᵀ] has norm max(‖W_e‖, 1) as
+    W_e S_e = 0; the tree's incidence matrix norm at most √(2·its largest degree))
+    [GVL §2.3.2; Horn–Johnson, Topics in Matrix Analysis, Thm 3.3.16]."""
+    if not dep_c:
+        return 0.0
+    D = Rq[dep_c]
+    if kept_c:
+        Q, _ = np.linalg.qr(Rq[kept_c].T)
+        D = D - (D @ Q) @ Q.T
+    deg = np.bincount([v for (_, _, a, b, _, _) in tree.edges for v in (a, b)], minlength=1)
+    return float(np.linalg.norm(D)) * max(tree.wmax, 1.0) * float(np.sqrt(2.0 * deg.max()))
+
+
 def _sigma_min_rows(J) -> float | None:
     """σ_min of a sparse matrix with more columns than rows (its rows independent), or
     None when it cannot be computed (the caller then takes the dense path)."""
@@ -250,7 +466,9 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
     sparse Jacobian ``J`` (scipy csr, block rows × block columns, as
     :meth:`ConstraintSystem.block_matrix` would give densely); None when the block must
     take the dense path (a tree edge's equations not clearly independent, a given
-    ``keep`` without every tree equation, or a rank the bounds do not certify)."""
+    ``keep`` without every tree equation, or a rank the bounds do not certify).
+    The factorisation's ``null`` is a banded scipy csc basis (:func:`banded_null`) from
+    :data:`COMPACT_MOTIONS` motions on when one is found, else dense orthonormal."""
     tree = _Tree(system, block)
     if not tree.ok:
         return None
@@ -289,7 +507,7 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
         part = dependent[s:s + _CHUNK]
         D = J[part].toarray() - (Jk.T @ C[s:s + _CHUNK].T).T
         rho2 += float(np.einsum("ij,ij->", D, D))
-    rho = float(np.sqrt(rho2))
+    rho = min(float(np.sqrt(rho2)), _closure_bound(tree, Rq, kept_c, dep_c))
     smin = _sigma_min_rows(Jk)
     if smin is None or not (smin > doubt * hi) or not (rho <= ROUNDOFF * lo):
         return None
@@ -298,7 +516,11 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
     if dependent:
         S[dependent, np.arange(len(dependent))] = 1.0
         S[keep_local, :] = -C.T
-    null = _null(tree, Qn)
+    null = None
+    if Qn.shape[1] >= COMPACT_MOTIONS:
+        null = banded_null(J, tree.d, Qn.shape[1], rtol * hi)
+    if null is None:
+        null = _null(tree, Qn)
     fac = RowFactorization(keep_local, dependent, C, S, null, None, smin)
     gap = float("inf") if rho == 0.0 else smin / rho
     info = RankInfo(r, np.zeros(0), rtol * hi, gap, True, kept_bound=smin, dropped_bound=rho,
