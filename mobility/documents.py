@@ -170,6 +170,9 @@ def read_document(text: str, file: str = "<string>"):
     doc = _read_json(text)
     if doc is not _NOT_JSON:
         return doc
+    doc = _read_plain_yaml(text)
+    if doc is not _NOT_PLAIN:
+        return doc
     try:
         # yaml.load's own steps, with the safe loader above (types-PyYAML's
         # yaml.load accepts only PyYAML's named loader classes)
@@ -196,6 +199,85 @@ def read_document(text: str, file: str = "<string>"):
 
 
 _NOT_JSON = object()
+_NOT_PLAIN = object()
+
+
+def _read_plain_yaml(text: str):
+    """The common YAML document (one document of mappings, sequences and
+    untagged scalars, no anchor or alias, within the nesting and node budgets,
+    no duplicate key) built straight from the parser's events, 3x faster than
+    composing nodes first; each distinct scalar is resolved and constructed once,
+    by the loader's own resolver and constructors, so the values are
+    ``yaml.safe_load``'s. Anything else (a tag, an anchor, a duplicate or
+    non-scalar key, a breach of the budget, a syntax error) returns
+    ``_NOT_PLAIN`` and the full reader decides, with its message and place."""
+    loader = _UniqueKeyLoader(text)
+    try:
+        return _plain_events(loader)
+    except Exception:  # any doubt: the full reader reads the text again and says what is wrong
+        return _NOT_PLAIN
+    finally:
+        loader.dispose()
+
+
+def _plain_events(loader):
+    get = loader.get_event
+    if type(get()) is not yaml.StreamStartEvent or type(get()) is not yaml.DocumentStartEvent:
+        return _NOT_PLAIN
+    scalar_ev, map_ev, seq_ev = yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent
+    map_end, seq_end = yaml.MappingEndEvent, yaml.SequenceEndEvent
+    constructors = loader.yaml_constructors
+    resolve = loader.resolve
+    cache: dict = {}  # (text, implicit) -> the constructed scalar (immutable: str, int, float, bool, None, date)
+    nodes = 0
+    # the open collections: [container, pending key (mappings), whether a key is pending]
+    stack: list = []
+    root = _NOT_PLAIN
+    while True:
+        e = get()
+        kind = type(e)
+        if kind is scalar_ev:
+            if e.anchor is not None or e.tag is not None or len(stack) >= MAX_DEPTH:
+                return _NOT_PLAIN
+            key = (e.value, e.implicit)
+            value = cache.get(key, _NOT_PLAIN)
+            if value is _NOT_PLAIN:
+                tag = resolve(yaml.ScalarNode, e.value, e.implicit)
+                value = constructors[tag](loader, yaml.ScalarNode(tag, e.value, e.start_mark, e.end_mark,
+                                                                   style=e.style))
+                if isinstance(value, (list, dict, set, bytearray)):  # not shareable
+                    return _NOT_PLAIN
+                cache[key] = value
+        elif kind is map_ev or kind is seq_ev:
+            if e.anchor is not None or e.tag is not None or len(stack) >= MAX_DEPTH:
+                return _NOT_PLAIN
+            nodes += 1
+            stack.append([{} if kind is map_ev else [], None, False])
+            continue
+        elif kind is map_end or kind is seq_end:
+            value = stack.pop()[0]
+        else:  # an alias, or the end of the document
+            if type(e) is not yaml.DocumentEndEvent or stack or type(get()) is not yaml.StreamEndEvent:
+                return _NOT_PLAIN
+            return root
+        if kind is scalar_ev:
+            nodes += 1
+        if nodes > MAX_NODES:
+            return _NOT_PLAIN
+        if not stack:
+            root = value
+            continue
+        top = stack[-1]
+        container = top[0]
+        if type(container) is list:
+            container.append(value)
+        elif not top[2]:
+            if kind is not scalar_ev or value in container:  # a collection as a key, or a duplicate key
+                return _NOT_PLAIN
+            top[1], top[2] = value, True
+        else:
+            container[top[1]] = value
+            top[2] = False
 
 
 def _read_json(text: str):

@@ -85,13 +85,14 @@ class _BlockTree:
         order, stack = [], [body]
         while stack:
             v = stack.pop()
+            if v in self._below:  # counted by an earlier call: its subtree is not walked again
+                continue
             order.append(v)
             for k in self.children.get(v, ()):
                 stack.extend(self.blocks[k].bodies)
         for v in reversed(order):
-            if v not in self._below:
-                self._below[v] = sum(len(self.blocks[k].bodies) + sum(self._below[u] for u in self.blocks[k].bodies)
-                                     for k in self.children.get(v, ()))
+            self._below[v] = sum(len(self.blocks[k].bodies) + sum(self._below[u] for u in self.blocks[k].bodies)
+                                 for k in self.children.get(v, ()))
         return self._below[body]
 
     def carried(self, carrier):
