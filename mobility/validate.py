@@ -22,6 +22,7 @@ mobility.errors.InputError: <string>: joints[0].bodies: expected two different b
 """
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from pathlib import Path
 
@@ -96,6 +97,7 @@ class _Validator:
         self.params: dict = {}  # name -> Number, from the top-level `params`
         self.contact_tol: float | None = CONTACT_TOL
         self.contact_scale: float | None = None  # the scene scale fixed by closing
+        self._numbers: dict = {}  # (int or float, value) -> its Number (immutable; a file repeats its numbers)
 
     def fail(self, place, expected, found):
         raise InputError(self.file, place, expected, found)
@@ -106,7 +108,13 @@ class _Validator:
         """One number; ``bounded`` numbers (lengths, coefficients) must also lie
         within :data:`mobility.literals.MAGNITUDE_LIMIT` in magnitude."""
         try:
-            n = parse_number(x, self.params)
+            if type(x) is int or type(x) is float:  # a YAML number: read once per distinct value
+                key = x if type(x) is int else (x, math.copysign(1.0, x))  # -0.0 apart from 0.0
+                n = self._numbers.get(key)
+                if n is None:
+                    n = self._numbers[key] = parse_number(x)
+            else:
+                n = parse_number(x, self.params)
             if bounded:
                 check_magnitude(n.value)
         except NumberError as exc:

@@ -274,6 +274,28 @@ class ConstraintSystem:
                         out[i][d * k + e] += sign * w[e]
         return out
 
+    def one_body_blocks(self, blocks) -> list:
+        """The blocks of one body whose rows are joints' or contacts' (one term
+        each, no coupling), grouped by shape: ``[(block indices, stack)]``, the
+        stack (k × m × d) holding each block's :meth:`block_matrix` (the same
+        entries: 0 plus the wrench, signed by the side the body is on), built
+        for all of them at once. A tree's blocks are all of this kind."""
+        d = self.d
+        groups: dict = {}
+        for k, b in enumerate(blocks):
+            if len(b.bodies) == 1 and b.rows and not any(r in self.terms for r in b.rows):
+                groups.setdefault(len(b.rows), []).append(k)
+        out = []
+        for m, ks in groups.items():
+            rows = np.array([blocks[k].rows for k in ks], dtype=np.intp)  # k x m
+            body = [blocks[k].bodies[0] for k in ks]
+            sign = np.array([[1.0 if self.rows[r].second == b else -1.0 for r in blocks[k].rows]
+                             for k, b in zip(ks, body)]).reshape(len(ks), m)
+            stack = np.zeros((len(ks), m, d))
+            stack += sign[:, :, None] * self.W[rows]
+            out.append((ks, stack))
+        return out
+
     def block_sparse(self, block: Block) -> "sp.csr_matrix":
         """:meth:`block_matrix` as a scipy csr matrix (the same entries; duplicates summed)."""
         import scipy.sparse as sp
