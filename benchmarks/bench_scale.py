@@ -148,13 +148,73 @@ def bench_threads(n, repeat):
           ["setting", "threads for a big block", f"comb {n}", f"chain {n // 2}"], out)
 
 
-def bench_trees(repeat):
+def _child_cpu(cmd, repeat=1):
+    """Median CPU seconds (user + system, the child's rusage) of a command, and its exit status."""
+    import resource
+    times, rc = [], 0
+    for _ in range(repeat):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        rc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        times.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return statistics.median(times), rc
+
+
+def bench_trees(repeat, quick=False):
+    """Trees, file to output: the CPU of ``python -m mobility analyze --json FILE``
+    (a child process: interpreter, imports, reading, validation, analysis, report),
+    its stages in process, and two baselines of the same run: ``python -c "import
+    numpy"`` (the floor of any command) and ``yaml.load`` of the same file with
+    PyYAML's C loader (the floor of reading it). The 10,000-body tree's joints
+    carry no names (the default J1, J2, …): with names, a spatial file of 10,000
+    named joints is above the document budget of 200,000 values (docs/format.md).
+    The 40,000-link URDF is above the model budget: its refusal is timed."""
+    import tempfile
+
+    import yaml
+
+    from benchmarks.bench_importers import urdf_chain
+    from benchmarks.generators import to_yaml, tree_dict
+    from mobility.documents import read_document
+    from mobility.validate import document_model
+
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    t_numpy, _ = _child_cpu([sys.executable, "-c", "import numpy"], max(3, repeat))
+    cases = [("open spatial chain", "serial", 1000 if quick else 5000, True),
+             ("binary tree", "binary", 2000 if quick else 9999, False),
+             ("star", "star", 1000 if quick else 5000, True)]
     rows = []
-    for shape, n in (("serial", 1000), ("star", 5000), ("floating", 5000)):
-        m = tree_model(n, shape)
-        t, r = cpu(lambda: analyze(m), repeat)
-        rows.append([f"{shape} {n}", r.mobility, len(r.blocks), f"{t:.2f}", f"{1e3 * t / n:.2f}"])
-    table("trees", ["tree", "mobility", "blocks", "analyze (s)", "ms per body"], rows)
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, shape, n, names in cases:
+            d = tree_dict(n, shape)
+            if not names:
+                for j in d["joints"]:
+                    del j["name"]
+            f = Path(tmp) / f"{shape}{n}.yaml"
+            f.write_text(to_yaml(d))
+            text = f.read_text()
+            t_yaml, _ = cpu(lambda: yaml.load(text, Loader=loader), repeat)
+            t_read, doc = cpu(lambda: read_document(text, str(f)), repeat)
+            t_val, m = cpu(lambda: document_model(doc, str(f), Path(tmp)), repeat)
+            t_an, r = cpu(lambda: analyze(m), repeat)
+            t_rep, _ = cpu(lambda: json.dumps(r.to_dict(), indent=2), repeat)
+            t_cmd, rc = _child_cpu([sys.executable, "-m", "mobility", "analyze", "--json", str(f)], repeat)
+            assert rc == 0 and r.mobility == n and r.dependent == 0, (rc, r.mobility)
+            rows.append([f"{label} of {n + 1:,} bodies", r.mobility, len(r.blocks), f"{t_cmd:.2f}",
+                         f"{1e3 * t_cmd / n:.2f}", f"{t_read:.2f}", f"{t_val:.2f}", f"{t_an:.2f}", f"{t_rep:.2f}",
+                         f"{t_yaml:.2f}", f"{t_cmd / t_yaml:.1f}×", f"{t_cmd / t_numpy:.1f}×"])
+            print("  trees", " | ".join(str(x) for x in rows[-1]), file=sys.stderr, flush=True)
+        f = Path(tmp) / "chain_40000.urdf"
+        f.write_text(urdf_chain(40_000))
+        t_urdf, rc = _child_cpu([sys.executable, "-m", "mobility", "analyze", "--json", str(f),
+                                 "--max-bytes", str(64 * 2**20)], repeat)
+        assert rc == 2, rc
+        rows.append(["URDF chain of 40,001 links (refused: above the model budget)", "-", "-", f"{t_urdf:.2f}",
+                     "-", "-", "-", "-", "-", "-", "-", f"{t_urdf / t_numpy:.1f}×"])
+    table(f"trees, file to output (CPU s; `python -c 'import numpy'`: {t_numpy:.2f} s in this run)",
+          ["model", "mobility", "blocks", "`analyze --json` (whole command)", "ms per body", "read", "validate",
+           "analyze", "report (to_dict + JSON)", "yaml.load, C loader", "command / C loader",
+           "command / import numpy"], rows)
 
 
 def bench_exact(sizes, repeat):
@@ -385,7 +445,7 @@ def main(argv=None):
         elif name == "threads":
             bench_threads(200 if q else 400, a.repeat)
         elif name == "trees":
-            bench_trees(1)
+            bench_trees(1 if q else a.repeat, q)
         elif name == "exact":
             bench_exact([10, 20] if q else [25, 50, 100, 200], a.repeat)
         elif name == "output":

@@ -134,6 +134,7 @@ def ladder_model(n: int, uprights: int = 3):
 
 def tree_dict(n: int, shape: str = "serial") -> dict:
     """Trees: ``serial`` (n revolutes in series), ``star`` (n bodies pinned to
+    ground), ``binary`` (body i turning on body (i − 1) // 2, the first on
     ground), ``floating`` (n free bodies, no joints)."""
     bodies = ["ground"] + [f"b{i}" for i in range(n)]
     joints = []
@@ -142,6 +143,11 @@ def tree_dict(n: int, shape: str = "serial") -> dict:
         for i in range(n):
             joints.append(_R(f"R{i}", prev, f"b{i}", (i, 0.1 * (i % 7), 0), (0, (i % 2), 1 - (i % 2))))
             prev = f"b{i}"
+    elif shape == "binary":
+        for i in range(n):
+            parent = "ground" if i == 0 else f"b{(i - 1) // 2}"
+            joints.append(_R(f"R{i}", parent, f"b{i}", (0.01 * i, 0.1 * (i % 5), 0.2 * (i % 3)),
+                             (i % 2, 1 - (i % 2), 0.5)))
     elif shape == "star":
         joints = [_R(f"R{i}", "ground", f"b{i}", (i, 0, 0), (0, 0, 1)) for i in range(n)]
     elif shape != "floating":

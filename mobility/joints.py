@@ -38,6 +38,7 @@ Examples
 """
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 from typing import Callable
 
@@ -84,8 +85,28 @@ def _translation(d):
     return tuple(d) + (0, 0, 0)
 
 
+def _float_key(d):
+    """A float vector as a cache key that tells -0.0 from 0.0 (its bytes), or None
+    for any other vector (exact rationals are not cached)."""
+    if all(type(x) is float for x in d):
+        return struct.pack(f"{len(d)}d", *d)
+    return None
+
+
+_NAMES: dict = {}  # a float direction's bytes -> its name (a tree's joints share few axes)
+_PERPS: dict = {}  # a float axis' bytes -> its two unit perpendiculars (unit_float)
+
+
 def _name(d) -> str:
-    return describe_direction([float(x) for x in d])
+    key = _float_key(d)
+    if key is None:
+        return describe_direction([float(x) for x in d])
+    name = _NAMES.get(key)
+    if name is None:
+        if len(_NAMES) > 4096:
+            _NAMES.clear()
+        name = _NAMES[key] = describe_direction([float(x) for x in d])
+    return name
 
 
 def _forces_xyz(P):
@@ -97,8 +118,16 @@ def _moments_xyz():
 
 
 def _perp(a, unit):
+    key = _float_key(a) if unit is unit_float else None
+    if key is not None and key in _PERPS:
+        return _PERPS[key]
     u, w = perpendiculars(a)
-    return unit(u), unit(w)
+    out = unit(u), unit(w)
+    if key is not None:
+        if len(_PERPS) > 4096:
+            _PERPS.clear()
+        _PERPS[key] = out
+    return out
 
 
 def project_planar(screw6):

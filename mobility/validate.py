@@ -60,6 +60,8 @@ MAX_ITEMS = 20_000
 #: 1.2 GB; docs/performance.md).
 MAX_CONTACTS = 1000
 
+_TINY = Fraction(1, 10**100)  # the smallest largest component a direction keeps as written (vector)
+
 
 def document_model(doc: dict, file: str, base_dir=None, contact_tol: float | None = None) -> Model:
     """Validate a world-coordinate document already read (a mapping, FORMAT.md)
@@ -97,6 +99,7 @@ class _Validator:
         self.params: dict = {}  # name -> Number, from the top-level `params`
         self.contact_tol: float | None = CONTACT_TOL
         self.contact_scale: float | None = None  # the scene scale fixed by closing
+        self._directions: dict = {}  # a direction of YAML numbers -> (floats, exact), see vector
         self._numbers: dict = {}  # (int or float, value) -> its Number (immutable; a file repeats its numbers)
 
     def fail(self, place, expected, found):
@@ -139,6 +142,13 @@ class _Validator:
         what = what or f"a list of {dim} finite numbers"
         if not isinstance(x, (list, tuple)) or len(x) != dim:
             self.fail(place, what, _found(x))
+        key = None
+        if nonzero and all(type(v) is int or type(v) is float for v in x):
+            # a direction of YAML numbers: read once per distinct one (a file repeats its axes)
+            key = (dim,) + tuple((v, math.copysign(1.0, v)) for v in x)
+            if key in self._directions:
+                f, q = self._directions[key]
+                return f.copy(), q
         nums = [self.number(v, f"{place}[{i}]", bounded=not nonzero) for i, v in enumerate(x)]
         f = np.array([n.value for n in nums], dtype=float)
         q = tuple(n.q if n.sym is None else n.sym for n in nums)  # exact: rational or algebraic
@@ -148,11 +158,13 @@ class _Validator:
                 self.fail(place, f"a nonzero {dim}-vector", _found(x))
             f = u
             big = max(abs(v) for v in q)
-            if not Fraction(1, 10**100) <= big <= 10**100:  # exact too: largest component ±1
+            if not _TINY <= big <= 10**100:  # exact too: largest component ±1
                 q = tuple(v / big for v in q)
         if dim == 2:  # planar: embed at z = 0
             f = np.append(f, 0.0)
             q = q + (Fraction(0),)
+        if key is not None:
+            self._directions[key] = (f.copy(), q)
         return f, q
 
     def name(self, x, place):
