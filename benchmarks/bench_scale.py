@@ -33,8 +33,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.generators import (chain_model, comb_model, ladder_model, net_model, sphere_grasp_model,  # noqa: E402
-                                   tree_model)
+from benchmarks.generators import (chain_model, comb_model, ladder_model, net_model,  # noqa: E402
+                                   sphere_grasp_model)
 from mobility.mechanism.analysis import analyze  # noqa: E402
 from mobility.mechanism.constraints import build_system  # noqa: E402
 
@@ -161,7 +161,7 @@ def _child_cpu(cmd, repeat=1):
 
 
 def bench_trees(repeat, quick=False):
-    """Trees, file to output: the CPU of ``python -m mobility analyze --json FILE``
+    """Trees (and free bodies), file to output: the CPU of ``python -m mobility analyze --json FILE``
     (a child process: interpreter, imports, reading, validation, analysis, report),
     its stages in process, and two baselines of the same run: ``python -c "import
     numpy"`` (the floor of any command) and ``yaml.load`` of the same file with
@@ -182,7 +182,8 @@ def bench_trees(repeat, quick=False):
     t_numpy, _ = _child_cpu([sys.executable, "-c", "import numpy"], max(3, repeat))
     cases = [("open spatial chain", "serial", 1000 if quick else 5000, True),
              ("binary tree", "binary", 2000 if quick else 9999, False),
-             ("star", "star", 1000 if quick else 5000, True)]
+             ("star", "star", 1000 if quick else 5000, True),
+             ("floating bodies", "floating", 1000 if quick else 5000, True)]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for label, shape, n, names in cases:
@@ -199,7 +200,7 @@ def bench_trees(repeat, quick=False):
             t_an, r = cpu(lambda: analyze(m), repeat)
             t_rep, _ = cpu(lambda: json.dumps(r.to_dict(), indent=2), repeat)
             t_cmd, rc = _child_cpu([sys.executable, "-m", "mobility", "analyze", "--json", str(f)], repeat)
-            assert rc == 0 and r.mobility == n and r.dependent == 0, (rc, r.mobility)
+            assert rc == 0 and r.dependent == 0 and r.mobility == n * (6 if shape == "floating" else 1), rc
             rows.append([f"{label} of {n + 1:,} bodies", r.mobility, len(r.blocks), f"{t_cmd:.2f}",
                          f"{1e3 * t_cmd / n:.2f}", f"{t_read:.2f}", f"{t_val:.2f}", f"{t_an:.2f}", f"{t_rep:.2f}",
                          f"{t_yaml:.2f}", f"{t_cmd / t_yaml:.1f}×", f"{t_cmd / t_numpy:.1f}×"])

@@ -2,7 +2,7 @@
 reader's fast route, and a long chain's carried counts.
 
 - One-body blocks (a tree's: one joint each) decided together by one batched SVD
-  (``analysis._one_body_ranks``) have the null space the joint's own freedom
+  (``constraints.one_body_ranks``) have the null space the joint's own freedom
   screws span (``joints.joint_freedoms``, not the constraint rows the rank is
   computed from), their stacked Jacobians are ``block_matrix``'s entry for entry,
   and forcing the batched route on every catalog file changes no count, rank,
@@ -24,6 +24,7 @@ from hypothesis import given, settings, strategies as st
 
 import mobility.documents as documents
 import mobility.mechanism.analysis as analysis
+import mobility.mechanism.constraints as constraints
 from mobility.check import catalog_files
 from mobility.format import load_model, loads_model
 from mobility.mechanism.constraints import build_system
@@ -68,11 +69,11 @@ def _random_tree(seed: int, n: int) -> dict:
 def test_batched_null_spaces_are_the_joints_freedoms(monkeypatch, seed):
     """Each batched block's null space is the span of its joint's freedom twists
     (the joint's screw definition), of their number."""
-    monkeypatch.setattr(analysis, "BATCH_BLOCKS", 1)
+    monkeypatch.setattr(constraints, "BATCH_BLOCKS", 1)
     m = loads_model(yaml.safe_dump(_random_tree(seed, 80)))
     s = build_system(m)
     blocks, _, _ = s.blocks()
-    decided = analysis._one_body_ranks(s, blocks, analysis.RTOL, 0.0)
+    decided = constraints.one_body_ranks(s, blocks, analysis.RTOL, 0.0)
     joints = {j.name: j for j in m.joints}
     kinds = set()
     for k, (A, r, fac, info) in decided.items():
@@ -127,18 +128,18 @@ def _close(a, b, path=""):
 @pytest.mark.parametrize("path", catalog_files(), ids=lambda p: p.stem)
 def test_forced_batching_changes_no_answer(monkeypatch, path):
     m = load_model(path)
-    monkeypatch.setattr(analysis, "BATCH_BLOCKS", 10**9)
+    monkeypatch.setattr(constraints, "BATCH_BLOCKS", 10**9)
     per_block = analysis.analyze(m).to_dict()
-    monkeypatch.setattr(analysis, "BATCH_BLOCKS", 1)
+    monkeypatch.setattr(constraints, "BATCH_BLOCKS", 1)
     batched = analysis.analyze(m).to_dict()
     _close(per_block, batched)
 
 
 def test_random_tree_batched_as_per_block(monkeypatch):
     m = loads_model(yaml.safe_dump(_random_tree(7, 120)))
-    monkeypatch.setattr(analysis, "BATCH_BLOCKS", 10**9)
+    monkeypatch.setattr(constraints, "BATCH_BLOCKS", 10**9)
     per_block = analysis.analyze(m).to_dict()
-    monkeypatch.setattr(analysis, "BATCH_BLOCKS", 1)
+    monkeypatch.setattr(constraints, "BATCH_BLOCKS", 1)
     _close(per_block, analysis.analyze(m).to_dict())
 
 

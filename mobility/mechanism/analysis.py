@@ -45,11 +45,11 @@ import numpy as np
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES
-from mobility.linalg import RowFactorization, canonical_basis, numeric_rank
+from mobility.linalg import canonical_basis
 from mobility.mechanism.block_rank import (block_jacobian, one_thread, rank_block, refactor, sigma_at,
                                            stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
-from mobility.mechanism.constraints import build_system
+from mobility.mechanism.constraints import build_system, one_body_ranks
 from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
 from mobility.mechanism.motions import free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
@@ -385,7 +385,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     fields: set | None = set() if exact else None
     bar = _Bar(progress, len(system.rows))
     with one_thread(system, blocks):  # one BLAS thread for the many small blocks
-        batched = {} if exact or finite else _one_body_ranks(system, blocks, rtol, step)
+        batched = {} if exact or finite else one_body_ranks(system, blocks, rtol, step)
         for k, block in enumerate(blocks):
             decided = batched.pop(k, None)
             A = block_jacobian(system, block) if decided is None else decided[0]
@@ -502,39 +502,6 @@ def finite_mobility(model, rtol: float = RTOL, seed: int = 0) -> FiniteResult:
     (1, 0, 2, True)
     """
     return analyze(model, rtol=rtol, finite=True, finite_seed=seed).finite_result
-
-
-#: The one-body blocks of one shape decided together (:func:`_one_body_ranks`) from
-#: this many on: a tree's thousands of blocks cost one batched SVD instead of a
-#: factorisation each; a few blocks stay on the per-block route.
-BATCH_BLOCKS = 32
-
-
-def _one_body_ranks(system, blocks, rtol: float, step: float) -> dict:
-    """``{block index: (A, rank, factorisation, rank evidence)}`` for the blocks of one
-    body (a tree's: one joint each, :meth:`ConstraintSystem.one_body_blocks`) whose
-    equations are clearly independent, decided for all blocks of one shape at once:
-    one batched SVD of their stacked Jacobians gives each block's singular values
-    (the per-block route's, bit for bit: the same LAPACK call on the same matrix) and
-    its null space. A block of full row rank with a clear-cut gap has no dependent
-    equation and no self-stress, so its factorisation is its null space; any other
-    block (a dependent equation, a doubtful singular value) is left to
-    :func:`mobility.mechanism.block_rank.rank_block`."""
-    out: dict = {}
-    for ks, stack in system.one_body_blocks(blocks):
-        n_blocks, m, n = stack.shape
-        if n_blocks < BATCH_BLOCKS or m > n:
-            continue
-        sv = np.linalg.svd(stack, compute_uv=False)
-        vt = np.linalg.svd(stack, full_matrices=True)[2]
-        doubt = doubt_threshold((m, n), step, system.L)
-        none, no_stress = np.zeros((0, m)), np.zeros((m, 0))
-        for i, k in enumerate(ks):
-            info = numeric_rank(stack[i], rtol, svd=sv[i], small_kept=doubt)
-            if info.rank == m and info.clear:
-                out[k] = (stack[i], m, RowFactorization(list(range(m)), [], none, no_stress,
-                                                        vt[i, m:].T.copy()), info)
-    return out
 
 
 class _Bar:

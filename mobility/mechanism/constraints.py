@@ -17,6 +17,8 @@ Blocks: constraints only couple bodies within a biconnected component of the
 body graph; in relative twists (each body's twist relative to its block's root
 body) the Jacobian is block diagonal, so ranks and null spaces add over blocks
 [Gross & Yellen, *Graph Theory*, §4.4; the change of variables is triangular].
+A tree's blocks are one body each: their Jacobians are stacked and their ranks
+decided together (:func:`one_body_ranks`, one batched SVD a shape).
 """
 from __future__ import annotations
 
@@ -35,10 +37,12 @@ if TYPE_CHECKING:  # networkx and scipy.sparse are imported where used: the CLI 
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, project_planar, unit_float
+from mobility.linalg import RowFactorization, numeric_rank
 from mobility.model import Model
+from mobility.tolerances import doubt_threshold
 
 __all__ = ["ConstraintRow", "Block", "ConstraintSystem", "build_system", "scaling", "joint_geometry",
-           "connected_components", "biconnected_components"]
+           "connected_components", "biconnected_components", "one_body_ranks", "BATCH_BLOCKS"]
 
 
 @dataclass(frozen=True)
@@ -532,6 +536,39 @@ def biconnected_components(adj: dict) -> list:
                     ind = where[(grandparent, parent)]
                     out.append({v for e in edge_stack[ind:] for v in e})
                     del edge_stack[ind:]
+    return out
+
+
+#: The one-body blocks of one shape decided together (:func:`one_body_ranks`) from
+#: this many on: a tree's thousands of blocks cost one batched SVD instead of a
+#: factorisation each; a few blocks stay on the per-block route.
+BATCH_BLOCKS = 32
+
+
+def one_body_ranks(system, blocks, rtol: float, step: float) -> dict:
+    """``{block index: (A, rank, factorisation, rank evidence)}`` for the blocks of one
+    body (a tree's: one joint each, :meth:`ConstraintSystem.one_body_blocks`) whose
+    equations are clearly independent, decided for all blocks of one shape at once:
+    one batched SVD of their stacked Jacobians gives each block's singular values
+    (the per-block route's, bit for bit: the same LAPACK call on the same matrix) and
+    its null space. A block of full row rank with a clear-cut gap has no dependent
+    equation and no self-stress, so its factorisation is its null space; any other
+    block (a dependent equation, a doubtful singular value) is left to
+    :func:`mobility.mechanism.block_rank.rank_block`."""
+    out: dict = {}
+    for ks, stack in system.one_body_blocks(blocks):
+        n_blocks, m, n = stack.shape
+        if n_blocks < BATCH_BLOCKS or m > n:
+            continue
+        sv = np.linalg.svd(stack, compute_uv=False)
+        vt = np.linalg.svd(stack, full_matrices=True)[2]
+        doubt = doubt_threshold((m, n), step, system.L)
+        none, no_stress = np.zeros((0, m)), np.zeros((m, 0))
+        for i, k in enumerate(ks):
+            info = numeric_rank(stack[i], rtol, svd=sv[i], small_kept=doubt)
+            if info.rank == m and info.clear:
+                out[k] = (stack[i], m, RowFactorization(list(range(m)), [], none, no_stress,
+                                                        vt[i, m:].T.copy()), info)
     return out
 
 
