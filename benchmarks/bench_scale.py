@@ -9,7 +9,9 @@ Tables: ``chain`` (N parallelograms in series: analyze against one dense SVD of
 the whole Jacobian, growth exponents), ``ladder`` (N cells of three parallel
 uprights, the same), ``comb`` (one big block: analyze against
 one dense SVD and one pivoted QR of that block), ``threads`` (the default BLAS
-threads against one thread and all cores), ``trees``, ``exact`` (``--exact``
+threads against one thread and all cores), ``trees`` (the whole ``analyze --json``
+command on trees of 5,000 and 10,000 bodies against ``import numpy`` and PyYAML's C loader,
+and a 40,000-link URDF's refusal), ``exact`` (``--exact``
 against the float analysis), ``output`` (JSON size), ``startup`` (wall time of
 ``mobility analyze`` on a small file) and ``grasp`` (form closure, frictional
 form closure, force closure and quality at 64 and 256 hard fingers) and ``hand``
