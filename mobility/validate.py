@@ -145,7 +145,7 @@ class _Validator:
         key = None
         if nonzero and all(type(v) is int or type(v) is float for v in x):
             # a direction of YAML numbers: read once per distinct one (a file repeats its axes)
-            key = (dim,) + tuple((v, math.copysign(1.0, v)) for v in x)
+            key = (dim,) + tuple((v, type(v) is float and math.copysign(1.0, v) < 0) for v in x)  # -0.0 apart
             if key in self._directions:
                 f, q = self._directions[key]
                 return f.copy(), q

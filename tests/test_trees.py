@@ -219,3 +219,22 @@ def test_chain_carried_counts_in_any_order():
     tree = _BlockTree(blocks)
     assert all(tree.below(f"b{k}") == n - 1 - k for k in order)
     assert sum(1 for _ in tree.carried("b0")) == n - 1
+
+
+def test_repeated_directions_read_as_the_first():
+    """A direction read once per distinct value gives every joint what reading it
+    anew gives: -0.0 kept apart from 0.0, ints as floats, and a huge integer
+    refused with its place, the second time too."""
+    joint = "{{type: R, bodies: [ground, a], point: [0, 0, {z}], axis: {axis}}}"
+
+    def model(axis):
+        return loads_model("bodies: [ground, a]\njoints: [" + ", ".join(joint.format(z=z, axis=axis) for z in (0, 1))
+                           + "]")
+    m = model("[0, -0.0, 1]")
+    for j in m.joints:
+        assert j.axis.tolist() == [0.0, 0.0, 1.0] and str(j.axis[1]) == "-0.0"
+    m2 = model("[0.0, 0.0, 1.0]")
+    assert [j.axis_q for j in m2.joints] == [j.axis_q for j in m.joints]
+    assert str(m2.joints[1].axis[1]) == "0.0"
+    with pytest.raises(Exception, match=r"joints\[0\]\.axis\[2\]: expected a finite number"):
+        model("[0, 0, 1" + "0" * 390 + "]")
