@@ -167,9 +167,9 @@ def bench_trees(repeat, quick=False):
     (a child process: interpreter, imports, reading, validation, analysis, report),
     its stages in process, and two baselines of the same run: ``python -c "import
     numpy"`` (the floor of any command) and ``yaml.load`` of the same file with
-    PyYAML's C loader (the floor of reading it). The 10,000-body tree's joints
-    carry no names (the default J1, J2, …): with names, a spatial file of 10,000
-    named joints is above the document budget of 200,000 values (docs/format.md).
+    PyYAML's C loader (the floor of reading it). The 10,000-body tree is the model
+    budget's (10,000 bodies with ground) and, named joints with points and axes,
+    199,988 values: just within the document budget of 200,000 (docs/format.md).
     The 40,000-link URDF is above the model budget: its refusal is timed."""
     import tempfile
 
@@ -182,17 +182,14 @@ def bench_trees(repeat, quick=False):
 
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     t_numpy, _ = _child_cpu([sys.executable, "-c", "import numpy"], max(3, repeat))
-    cases = [("open spatial chain", "serial", 1000 if quick else 5000, True),
-             ("binary tree", "binary", 2000 if quick else 9999, False),
-             ("star", "star", 1000 if quick else 5000, True),
-             ("floating bodies", "floating", 1000 if quick else 5000, True)]
+    cases = [("open spatial chain", "serial", 1000 if quick else 5000),
+             ("binary tree", "binary", 2000 if quick else 9999),
+             ("star", "star", 1000 if quick else 5000),
+             ("floating bodies", "floating", 1000 if quick else 5000)]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for label, shape, n, names in cases:
+        for label, shape, n in cases:
             d = tree_dict(n, shape)
-            if not names:
-                for j in d["joints"]:
-                    del j["name"]
             f = Path(tmp) / f"{shape}{n}.yaml"
             f.write_text(to_yaml(d))
             text = f.read_text()
