@@ -22,6 +22,7 @@ mobility.errors.InputError: <string>: joints[0].bodies: expected two different b
 """
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from pathlib import Path
 
@@ -58,6 +59,8 @@ MAX_ITEMS = 20_000
 #: by 1,000 hard fingers: 14 s CPU, 16 s wall on the shared 2-core machine,
 #: 1.2 GB; docs/performance.md).
 MAX_CONTACTS = 1000
+
+_TINY = Fraction(1, 10**100)  # the smallest largest component a direction keeps as written (vector)
 
 
 def document_model(doc: dict, file: str, base_dir=None, contact_tol: float | None = None) -> Model:
@@ -96,6 +99,8 @@ class _Validator:
         self.params: dict = {}  # name -> Number, from the top-level `params`
         self.contact_tol: float | None = CONTACT_TOL
         self.contact_scale: float | None = None  # the scene scale fixed by closing
+        self._directions: dict = {}  # a direction of YAML numbers -> (floats, exact), see vector
+        self._numbers: dict = {}  # (int or float, value) -> its Number (immutable; a file repeats its numbers)
 
     def fail(self, place, expected, found):
         raise InputError(self.file, place, expected, found)
@@ -106,7 +111,13 @@ class _Validator:
         """One number; ``bounded`` numbers (lengths, coefficients) must also lie
         within :data:`mobility.literals.MAGNITUDE_LIMIT` in magnitude."""
         try:
-            n = parse_number(x, self.params)
+            if type(x) is int or type(x) is float:  # a YAML number: read once per distinct value
+                key = x if type(x) is int else (x, math.copysign(1.0, x))  # -0.0 apart from 0.0
+                n = self._numbers.get(key)
+                if n is None:
+                    n = self._numbers[key] = parse_number(x)
+            else:
+                n = parse_number(x, self.params)
             if bounded:
                 check_magnitude(n.value)
         except NumberError as exc:
@@ -131,6 +142,13 @@ class _Validator:
         what = what or f"a list of {dim} finite numbers"
         if not isinstance(x, (list, tuple)) or len(x) != dim:
             self.fail(place, what, _found(x))
+        key = None
+        if nonzero and all(type(v) is int or type(v) is float for v in x):
+            # a direction of YAML numbers: read once per distinct one (a file repeats its axes)
+            key = (dim,) + tuple((v, type(v) is float and math.copysign(1.0, v) < 0) for v in x)  # -0.0 apart
+            if key in self._directions:
+                f, q = self._directions[key]
+                return f.copy(), q
         nums = [self.number(v, f"{place}[{i}]", bounded=not nonzero) for i, v in enumerate(x)]
         f = np.array([n.value for n in nums], dtype=float)
         q = tuple(n.q if n.sym is None else n.sym for n in nums)  # exact: rational or algebraic
@@ -140,11 +158,13 @@ class _Validator:
                 self.fail(place, f"a nonzero {dim}-vector", _found(x))
             f = u
             big = max(abs(v) for v in q)
-            if not Fraction(1, 10**100) <= big <= 10**100:  # exact too: largest component ±1
+            if not _TINY <= big <= 10**100:  # exact too: largest component ±1
                 q = tuple(v / big for v in q)
         if dim == 2:  # planar: embed at z = 0
             f = np.append(f, 0.0)
             q = q + (Fraction(0),)
+        if key is not None:
+            self._directions[key] = (f.copy(), q)
         return f, q
 
     def name(self, x, place):

@@ -48,7 +48,7 @@ from mobility.joints import JOINT_TYPES
 from mobility.mechanism.block_rank import (block_jacobian, dense_null, motion_basis, one_thread, rank_block,
                                            refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
-from mobility.mechanism.constraints import build_system
+from mobility.mechanism.constraints import build_system, one_body_ranks
 from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
 from mobility.mechanism.motions import MOTIONS_LISTED, free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
@@ -396,12 +396,19 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     fields: set | None = set() if exact else None
     bar = _Bar(progress, len(system.rows))
     with one_thread(system, blocks):  # one BLAS thread for the many small blocks
-        for block in blocks:
-            A = block_jacobian(system, block)
+        batched = {} if exact or finite else one_body_ranks(system, blocks, rtol, step)
+        for k, block in enumerate(blocks):
+            decided = batched.pop(k, None)
+            A = block_jacobian(system, block) if decided is None else decided[0]
             doubt = doubt_threshold(A.shape, step, system.L)
             with threads_for(A):
-                r, fac, info, float_info = rank_block(system, block, A, exact, rtol, notes, doubt,
-                                                         fields if algebraic else None, bar)
+                if decided is None:
+                    r, fac, info, float_info = rank_block(system, block, A, exact, rtol, notes, doubt,
+                                                             fields if algebraic else None, bar)
+                else:
+                    _, r, fac, info = decided
+                    float_info = info
+                    bar.step(A.shape[0])
                 exact_r = exact_sigma = None
                 if exact:
                     exact_r = r
