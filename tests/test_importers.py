@@ -6,6 +6,8 @@ against MuJoCo's own constraint Jacobian (efc_J rank, mobility = nv − rank).
 """
 from __future__ import annotations
 
+import json
+
 from pathlib import Path
 
 import numpy as np
@@ -210,9 +212,6 @@ URDF_HEAD = '<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
      '<mimic joint="j2"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
      '<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><mimic joint="j1"/>'
      '<limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>', "mimic joints without a cycle"),
-    ("bad.urdf", URDF_HEAD + '<joint name="finger_2" type="revolute"><parent link="a"/><child link="b"/>'
-     '<mimic joint="nope"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
-     '<joint name="k" type="fixed"><parent link="b"/><child link="c"/></joint></robot>', "joint 'finger_2' mimic"),
     ("bad.yaml", "chains: [{rows: [{type: R, a: 0, d: 0}]}]", "chains[0].rows[0].alpha"),
     ("bad.xml", "<mujoco><worldbody><body><joint type='hinge'/></body></worldbody", "MJCF"),
 ])
@@ -221,6 +220,19 @@ def test_bad_input_one_line_exit_2(tmp_path, capsys, name, text, where):
     assert main(["analyze", str(p)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and str(p) in err and where in err
+
+
+def test_mimic_of_a_missing_joint_is_ignored_with_one_warning(tmp_path, capsys):
+    """A <mimic> naming no joint of the model couples nothing (as ROS and MoveIt
+    read it): one warning line, and the joint moves on its own (mobility 1: the
+    one revolute; the fixed joint adds none)."""
+    p = _bad(tmp_path, "m.urdf", URDF_HEAD + '<joint name="finger_2" type="revolute"><parent link="a"/>'
+             '<child link="b"/><mimic joint="nope"/><limit lower="0" upper="1" effort="1" velocity="1"/>'
+             '</joint><joint name="k" type="fixed"><parent link="b"/><child link="c"/></joint></robot>')
+    assert main(["analyze", str(p), "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["mobility"] == 1
+    assert len(err.strip().splitlines()) == 1 and "'finger_2' mimics 'nope'" in err
 
 
 def test_unknown_q_name_exit_2(capsys):
