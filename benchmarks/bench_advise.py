@@ -3,7 +3,8 @@ re-analysis at the configuration, along the motion and perturbed, the
 geometric conditions, a grasp's removable and closing contacts) against the
 baseline of one `analyze` of the same model in the same run, the status, and for the over-constrained files (dependent > 0) whether a verified
 proposal was found, and why not; then chains of n planar four-bars written in
-space (3n dependencies, `bench_finite.loop_chain`), CPU seconds against n.
+space (3n dependencies, `bench_finite.loop_chain`), CPU seconds against n,
+against one analyze of the same chain, and the growth exponent.
 
     python benchmarks/bench_advise.py
 """
@@ -47,13 +48,19 @@ def main() -> None:
 
 
 def chains(sizes=(5, 10, 20)) -> None:
-    """Chains of n four-bars with parallel axes, counted in space."""
+    """Chains of n four-bars with parallel axes, counted in space: advise against
+    one analyze of the same model, and the growth exponent d log t / d log n
+    between successive sizes."""
+    import math
     import tempfile
     from pathlib import Path
 
     from bench_finite import loop_chain
 
-    print("\nchain of n four-bars written in space: dependent, changes of the best proposal, CPU s")
+    print("\nchain of n four-bars written in space: dependent, changes of the best proposal, CPU s, "
+          "x analyze, growth exponent of advise (and of analyze) since the previous n")
+    last = None
+    analyze(load_model(catalog_files()[0]))  # the imports, outside the timings
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             doc = yaml.safe_load(loop_chain(n))
@@ -64,9 +71,18 @@ def chains(sizes=(5, 10, 20)) -> None:
             f.write_text(yaml.safe_dump(doc))
             model = load_model(f)
             t = time.process_time()
+            analyze(model)
+            base = time.process_time() - t
+            t = time.process_time()
             a = advise(model)
+            s = time.process_time() - t
             best = len(a.advice[0].changes) if a.advice else None
-            print(f"  n = {n:3d}: dependent {a.dependent:4d}, changes {best}, {time.process_time() - t:.2f} CPU s")
+            grow = ("" if last is None else
+                    f", exponent {math.log(s / last[1]) / math.log(n / last[0]):.2f} "
+                    f"(analyze {math.log(max(base, 1e-3) / max(last[2], 1e-3)) / math.log(n / last[0]):.2f})")
+            print(f"  n = {n:3d}: dependent {a.dependent:4d}, changes {best}, {s:.2f} CPU s, "
+                  f"{s / max(base, 1e-3):.1f} x analyze ({base:.2f} s){grow}")
+            last = (n, s, base)
 
 
 if __name__ == "__main__":

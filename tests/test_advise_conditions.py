@@ -252,16 +252,16 @@ joints:
 def test_perturbed_model_is_the_file_written_with_the_joint_moved():
     """The perturbation is made on the model; the same joint moved in the file and
     loaded gives the same rank (the model stays valid at its configuration)."""
-    from mobility.advise import conditions as C
+    from mobility.advise import perturb as C
 
     m = catalog("four_bar_spatial_parallel")
     rng = np.random.default_rng(3)
     j = joint(m, "B")
-    (_, tilt), (_, shift) = C._moves(j, rng, False)
+    (_, tilt), (_, shift) = C.joint_moves(j, rng, False)
     t = tilt(0.01, 1.0)
-    assert analyze(C._with_joint(m, t)).rank == moved("four_bar_spatial_parallel", "B", axis=t.axis).rank
+    assert analyze(C.with_item(m, t)).rank == moved("four_bar_spatial_parallel", "B", axis=t.axis).rank
     s = shift(0.01, 1.0)
-    assert analyze(C._with_joint(m, s)).rank == moved("four_bar_spatial_parallel", "B", point=s.point).rank
+    assert analyze(C.with_item(m, s)).rank == moved("four_bar_spatial_parallel", "B", point=s.point).rank
 
 
 def test_the_answer_does_not_depend_on_the_seed():

@@ -40,13 +40,15 @@ References
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field, replace
-from fractions import Fraction
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+import mobility.advise.perturb as perturb
+from mobility.advise.perturb import unit as _unit
 from mobility.errors import InputError
+from mobility.linalg import blas_threads
 from mobility.mechanism.constraints import build_system
 from mobility.screws import perpendiculars
 from mobility.words import describe_direction
@@ -388,48 +390,12 @@ def modified_document(doc: dict, model, changes) -> dict:
 
 # -- verification --------------------------------------------------------------------------
 
-def _q(v):
-    return None if v is None else tuple(Fraction(repr(float(x))) for x in v)
-
-
-def _unit(v):
-    v = np.asarray(v, float)
-    return v / np.linalg.norm(v)
-
-
 def perturbed(model, seed: int, eps: float = PERTURB):
     """The model with every joint point and axis, contact point and normal moved at
-    random by ``eps`` (relative to the characteristic length; radians for directions).
-    World-coordinate data describe an assembled configuration whatever the numbers,
-    so the copy is assembled too (:func:`verify` checks the residual)."""
-    from mobility.mechanism.constraints import scaling
-
-    rng = np.random.default_rng(seed)
-    L = scaling(model)[1]
-    mask = np.array([1.0, 1.0, 0.0]) if model.planar else np.ones(3)
-
-    def point(p):
-        return None if p is None else np.asarray(p, float) + eps * L * mask * rng.standard_normal(3)
-
-    def direction(a):
-        return None if a is None else _unit(np.asarray(a, float) + eps * mask * rng.standard_normal(3))
-
-    joints = []
-    for j in model.joints:
-        P = point(j.point)
-        a = j.axis if (model.planar and j.type == "revolute") else direction(j.axis)
-        axes = None if j.axes is None else tuple(direction(x) for x in j.axes)
-        joints.append(replace(j, point=P, axis=a, axes=axes, point_q=_q(P), axis_q=_q(a),
-                              axes_q=None if axes is None else tuple(_q(x) for x in axes)))
-    contacts = []
-    for c in model.contacts:
-        P = point(c.point)
-        n = direction(c.frame[:, 0])
-        t = _unit(c.frame[:, 1] - (c.frame[:, 1] @ n) * n)
-        F = np.column_stack([n, t, np.cross(n, t)])
-        contacts.append(replace(c, point=P, frame=F, point_q=_q(P),
-                                frame_q=tuple(_q(F[:, k]) for k in range(3))))
-    return replace(model, joints=tuple(joints), contacts=tuple(contacts))
+    random by ``eps`` (:func:`mobility.advise.perturb.perturbed`). World-coordinate
+    data describe an assembled configuration whatever the numbers, so the copy is
+    assembled too (:func:`verify` checks the residual)."""
+    return perturb.perturbed(model, seed, eps)
 
 
 def _figures(r) -> dict:
@@ -557,7 +523,8 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             n = np.linalg.norm(b, axis=0)
             row.append((opt, b / np.where(n > 0, n, 1.0)))
         normed.append(row)
-    found, nodes = _search(normed, nd)
+    with blas_threads(0):  # many small SVDs: one BLAS thread each (mobility.linalg)
+        found, nodes = _search(normed, nd)
     found = sorted((tuple(sorted(ch, key=lambda c: order[c.item])) for ch in found),
                    key=lambda ch: _rank_key(ch, order))
     if not found:
