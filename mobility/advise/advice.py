@@ -83,7 +83,7 @@ class Advice:
         lines = []
         for k, p in enumerate(self.advice, 1):
             lines.append(f"{k}. {_n(len(p.changes), 'change')} → count {p.count}, rank {p.rank}, dependent "
-                         f"{p.dependent}, mobility {p.mobility}, idle {p.idle}")
+                         f"{p.dependent}, mobility {p.mobility}, idle {p.idle}{_idle_words(p.verified)}")
             lines += [f"     {c.text(self.space == 'planar')}" for c in p.changes]
             lines.append(f"   verified: {_verified_words(p.verified)}")
         for p in self.relaxation.rejected:
@@ -154,6 +154,16 @@ class Advice:
         return doc
 
 
+def _idle_words(v: dict) -> str:
+    """`` — door: rotation about …, which is its motion: kept`` for each idle
+    freedom of a proposal that is one of the original's motions (the analysis
+    calls a body turning alone idle; here the turn is the mechanism's motion),
+    `` — …: a new spin`` for one that is not."""
+    idle = v.get("idle_motions") or []
+    return "".join(f" — {x['words']}, " + ("which is its motion: kept" if x["original"] else "a new spin")
+                   for x in idle)
+
+
 def _verified_words(v: dict) -> str:
     if "error" in v:
         return f"the modified file is refused: {v['error']}"
@@ -165,6 +175,11 @@ def _verified_words(v: dict) -> str:
                      f"mobility {', '.join(map(str, m['mobility']))}")
     elif m.get("note"):
         parts.append(m["note"])
+    if "motions_kept" in v:
+        parts.append("its motions kept (the same twists of the original bodies)" if v["motions_kept"] else
+                     f"a motion lost (motion space of dimension {v['motion_space']['dimension'][1]} on the "
+                     f"original bodies, {v['motion_space']['dimension'][0]} before)"
+                     if v["motion_space"]["angle"] is None else "its motions changed")
     pt = v.get("perturbed", {})
     if pt.get("trials"):
         res = pt["results"]

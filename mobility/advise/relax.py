@@ -46,6 +46,7 @@ from pathlib import Path
 import numpy as np
 
 import mobility.advise.perturb as perturb
+from mobility.advise.motion_space import idle_kept, motions_kept
 from mobility.advise.perturb import unit as _unit
 from mobility.errors import InputError
 from mobility.linalg import blas_threads
@@ -407,7 +408,7 @@ def _exact(r, mobility: int) -> bool:
     return r.dependent == 0 and r.mobility == mobility and r.count == mobility
 
 
-def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> dict:
+def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None, original=None) -> dict:
     """Re-analysis of a modified model (:func:`mobility.mechanism.analysis.analyze`):
     ``configuration`` (count, rank, dependent, mobility, idle at the file's
     configuration), ``motion`` (the same at configurations along its first motion,
@@ -417,7 +418,12 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> 
     dependent equation and the mobility ``mobility`` equal to the count. Idle
     freedoms are recorded, not refused: a door on a ball and a ball in a cylinder
     turns about the line through the two centres, which is its motion [BL].
-    ``result``: the model's analysis at its configuration, when already made."""
+    ``result``: the model's analysis at its configuration, when already made.
+    ``original``: (the unmodified model, its analysis): then ``motions_kept``
+    (:func:`mobility.advise.motion_space.motions_kept`: the motions, restricted
+    to the original bodies, span the original's; ``ok`` needs it) and
+    ``idle_motions`` (each idle freedom's words, and whether it is one of the
+    original's motions, :func:`~mobility.advise.motion_space.idle_kept`)."""
     from mobility.mechanism.analysis import analyze
     from mobility.mechanism.assembly import Configuration, configured_model
     from mobility.mechanism.continuation import move
@@ -426,6 +432,12 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> 
     r = analyze(model) if result is None else result
     out: dict = {"configuration": _figures(r)}
     ok = _exact(r, mobility)
+    if original is not None:
+        kept = motions_kept(*original, model, r)
+        out["motions_kept"] = kept["kept"]
+        out["motion_space"] = {"dimension": kept["dimension"], "angle": kept["angle"]}
+        out["idle_motions"] = idle_kept(*original, model, r)
+        ok = ok and kept["kept"]
     motion: dict = {"configurations": 0}
     if ok and mobility > 0:
         try:
@@ -542,12 +554,15 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             rejected.append(Proposal(changes, verified={"ok": False, "error": str(exc)}, document=doc))
             continue
         checked.append((changes, doc, m, analyze(m)))
-    checked.sort(key=lambda t: (_rank_key(t[0], order)[0], t[3].idle > r.idle) + _rank_key(t[0], order)[1:])
+    # an idle freedom that is none of the original's motions (a new spin) ranks a candidate lower
+    checked.sort(key=lambda t: (_rank_key(t[0], order)[0],
+                                any(not x["original"] for x in idle_kept(model, r, t[2], t[3])))
+                 + _rank_key(t[0], order)[1:])
     proposals: list = []
     for changes, doc, m, x in checked:
         if len(proposals) >= offered:
             break
-        v = verify(m, r.mobility, result=x)
+        v = verify(m, r.mobility, result=x, original=(model, r))
         p = Proposal(changes, x.count, x.rank, x.dependent, x.mobility, x.idle, v, doc)
         (proposals if p.ok else rejected).append(p)
     status = "relaxed" if proposals else "none"
