@@ -380,3 +380,23 @@ def test_model_without_a_file_is_refused():
         removable_contacts(loads_model(text))
     with pytest.raises(ArgumentError, match="grasp file"):
         closing_contacts(catalog_path("four_bar_spatial_parallel"))
+
+
+def test_relax_names_the_grasps_internal_force_not_a_fault():
+    """The cube's dependent equation is its internal force: the null space of the
+    grasp matrix built here has dimension 1 with every contact carrying it (a
+    strictly positive squeeze), and relax says so and points to the contact
+    blocks instead of proposing a change."""
+    from mobility.advise.advice import advise
+
+    G = np.column_stack([wrench(p, n) for p, n in CUBE7])
+    _, s, vt = np.linalg.svd(G)
+    null = vt[int(np.sum(s > 1e-9 * s[0])):]
+    assert null.shape[0] == 1 and (np.all(null[0] > 1e-9) or np.all(null[0] < -1e-9))
+    a = advise(catalog_path("closure_cube_seven_contacts"))
+    assert a.dependent == null.shape[0] and a.advice == []
+    reason = a.relaxation.reason
+    assert "internal force" in reason and "not a design fault" in reason
+    assert "removable_contacts" in reason and "closing_contacts" in reason
+    assert "passes through no freedom" not in reason
+    assert all(f"c{k}" in reason for k in range(1, 8))

@@ -33,6 +33,9 @@ References
    Machines*, PhD thesis, MIT 1999 (UCRL-LR-133066) (exact constraint).
 .. [KG] X. Kong, C. M. Gosselin, *Type Synthesis of Parallel Mechanisms*,
    Springer 2007 (constraint wrench systems; over-constraint-free designs).
+.. [MLS] R. M. Murray, Z. Li, S. S. Sastry, *A Mathematical Introduction to
+   Robotic Manipulation*, CRC Press 1994, §5.4 (internal forces of a grasp: the
+   null space of the grasp map).
 .. [PT] S. Pellegrino, C. R. Calladine, "Matrix analysis of statically and
    kinematically indeterminate frameworks", Int. J. Solids Struct. 22 (1986):
    states of self-stress as the left null space.
@@ -469,6 +472,16 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None, ori
     return out
 
 
+def _internal_force(stuck: list, nd: int) -> str:
+    """Why a grasp's dependent equations through its contacts are no fault: they
+    are its internal forces, the squeeze force closure needs [MLS §5.4]."""
+    what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
+    return (f"{what} through the contacts {', '.join(stuck)} {'is' if nd == 1 else 'are'} the grasp's "
+            f"internal {'force' if nd == 1 else 'forces'} (the squeeze that force closure needs), not a design fault: the contacts that "
+            "may go are below (removable_contacts), and for an open grasp the one that would close it "
+            "(closing_contacts)")
+
+
 # -- the whole ------------------------------------------------------------------------------
 
 def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxation:
@@ -518,6 +531,8 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             columns.append(opts)
             full.extend(b for _, b in opts)
     stuck = _unfreed(full, carried, nd)
+    if stuck and model.object is not None and any(src in contacts for src in stuck):
+        return Relaxation("none", _internal_force(stuck, nd))
     if stuck:
         return Relaxation("none", f"a self-stress carried by {', '.join(stuck)} passes through no freedom a "
                           "substitution here adds (a revolute, prismatic, cylindrical, universal or spherical "
@@ -539,6 +554,9 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
         found, nodes = _search(normed, nd)
     found = sorted((tuple(sorted(ch, key=lambda c: order[c.item])) for ch in found),
                    key=lambda ch: _rank_key(ch, order))
+    if not found and model.object is not None and any(src in contacts for src in sources):
+        return Relaxation("none", _internal_force([src for src in sources if src in contacts], nd),
+                          searched=nodes)
     if not found:
         what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
         return Relaxation("none", f"no set of substitutions frees exactly {what}: those that reach the "
