@@ -347,3 +347,74 @@ def test_every_catalog_file_gives_json_conditions_on_its_own_items():
             d = json.loads(json.dumps(c.to_dict()))
             assert set(d["members"]) <= names and d["members"], path.name
             assert c.mobility[1] < c.mobility[0] == r.mobility and c.rank[1] > c.rank[0] == r.rank
+
+
+# -- DH values ----------------------------------------------------------------------------
+
+FOUR = [(0.0, 0.0), (1.0, 0.0), (1.5, 1.0), (0.0, 1.2)]
+
+
+def held_four_bar(tmp_path):
+    """A planar four-bar as one held standard-DH chain: row i runs from the pivot
+    V(i-1) to V(i) (a = the side, joint value = the turn between sides), the
+    fourth link welded to ground where it is."""
+    rows, before = [], 0.0
+    for i in range(4):
+        (x0, y0), (x1, y1) = FOUR[i], FOUR[(i + 1) % 4]
+        phi = math.atan2(y1 - y0, x1 - x0)
+        rows.append({"type": "R", "a": math.hypot(x1 - x0, y1 - y0), "alpha": 0, "d": 0, "q": phi - before})
+        before = phi
+    doc = {"name": "held four-bar", "chains": [{"name": "arm", "rows": rows}], "hold": ["arm"]}
+    f = tmp_path / "four_dh.yaml"
+    f.write_text(yaml.safe_dump(doc))
+    return f, doc
+
+
+def dh_axes(rows):
+    """The joint axes z0..z3 of a standard DH chain, by the closed form
+    T_i = Rz(θ+q) Tz(d) Tx(a) Rx(α) (joint i about z_{i-1})."""
+    T, axes = np.eye(4), []
+    for r in rows:
+        axes.append(T[:3, 2].copy())
+        t, al = r.get("theta", 0) + r["q"], r["alpha"]
+        ct, st_, ca, sa = math.cos(t), math.sin(t), math.cos(al), math.sin(al)
+        T = T @ np.array([[ct, -st_ * ca, st_ * sa, r["a"] * ct], [st_, ct * ca, -ct * sa, r["a"] * st_],
+                          [0, sa, ca, r["d"]], [0, 0, 0, 1]])
+    return axes
+
+
+def test_dh_values_the_mobility_needs_are_the_twists_of_the_loop(tmp_path):
+    """Only the twists α1..α3 keep the four hinge axes parallel (the axes computed
+    here from the DH closed form with each value changed): those are the DH
+    values named; lengths, offsets, angles and the welded fourth row's values are
+    not."""
+    f, doc = held_four_bar(tmp_path)
+    m = load_model(f)
+    assert analyze(m).mobility == 1
+    cs = [c for c in geometric_conditions(m) if c.kind == "dh"]
+    assert len(cs) == 1
+    want = set()
+    for i in range(4):
+        for key in ("a", "alpha", "d", "theta"):
+            rows = copy.deepcopy(doc["chains"][0]["rows"])
+            rows[i][key] = rows[i].get(key, 0) + 0.01
+            axes = dh_axes(rows)
+            if any(np.linalg.norm(np.cross(axes[0], z)) > 1e-9 for z in axes[1:]):
+                want.add(f"arm_J{i + 1}.{key}")
+    assert want == {"arm_J1.alpha", "arm_J2.alpha", "arm_J3.alpha"}
+    assert set(cs[0].members) == want
+    assert cs[0].mobility == (1, 0) and "DH values" in cs[0].text
+    # independent: one named value changed in the file and loaded locks it, one not named does not
+    for key, value, mob in (("alpha", 0.01, 0), ("a", doc["chains"][0]["rows"][1]["a"] + 0.01, 1)):
+        moved_doc = copy.deepcopy(doc)
+        moved_doc["chains"][0]["rows"][1][key] = value
+        g = tmp_path / f"moved_{key}.yaml"
+        g.write_text(yaml.safe_dump(moved_doc))
+        assert analyze(load_model(g)).mobility == mob
+
+
+def test_dh_files_with_closures_are_not_perturbed_by_row():
+    from pathlib import Path
+
+    m = load_model(Path(__file__).parent / "data" / "models" / "four_bar_dh.yaml")
+    assert all(c.kind != "dh" for c in geometric_conditions(m))

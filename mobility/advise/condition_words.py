@@ -28,7 +28,7 @@ from mobility.words import NamedPoints, describe_direction, describe_line, join_
 __all__ = ["Condition", "Perturbation", "worded", "condition", "bennett_condition", "conditions_lines"]
 
 _WORDS = {"tilt": "a tilt", "shift": "a shift across its axis", "move": "a move",
-          "param": "a change"}
+          "param": "a change", "dh": "a change"}
 
 
 @dataclass(frozen=True)
@@ -159,6 +159,8 @@ def _amount(kinds, L: float) -> str:
         sizes.append(f"× the size L = {L:.3g} for a move")
     if "param" in kinds:
         sizes.append("of the value for a parameter")
+    if "dh" in kinds:
+        sizes.append(f"rad for a DH angle, × L = {L:.3g} for a DH length")
     return f"ε = {EPSILON:g} ({', '.join(sizes)})"
 
 

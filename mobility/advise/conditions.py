@@ -10,7 +10,9 @@ full: ``docs/advise.md``, Geometric conditions):
    direction across it, and its point moved by ε·L across its axis (L the
    model's length); each contact's normal tilted and its point moved across the
    normal; for a file with ``params``, each number-valued parameter changed by ε
-   of its value (:func:`mobility.sweeps.with_params`). World-coordinate models
+   of its value (:func:`mobility.sweeps.with_params`), and for a held DH chain
+   file each row's a, α, d and θ (by ε·L or ε rad), the file re-built through
+   the loader (:func:`_file_moves`). World-coordinate models
    are assembled by construction (the Jacobian reads only the joints' lines and
    points at the configuration), so a perturbed model is again valid; models
    from DH chains are perturbed through their world-coordinate joints;
@@ -232,13 +234,22 @@ def _kinds(result: MobilityResult) -> dict:
     return out
 
 
-def _param_moves(model: Model):
-    """(name, function of ε giving the model re-built with that parameter changed
-    by ε of its value) for each number-valued ``params`` entry of the model's file;
-    none when the model has no readable file with params."""
+def _file_moves(model: Model, L: float) -> list:
+    """(member, kind, function of ε giving the model re-built from its file with one
+    value changed) for each value of the model's file the loader reads again:
+    ``param`` for each number-valued ``params`` entry (changed by ε of its value,
+    :func:`mobility.sweeps.with_params`), ``dh`` for each DH row's a, α, d and θ
+    of a held chain file (``chains:`` with ``hold``, no ``closures``: a moved
+    chain no longer meets a closure, which the loader refuses), a length changed
+    by ε·L and an angle by ε rad, member ``JOINT.a`` (the row's joint). Values
+    written as expressions of params follow them. None for a model without a
+    readable YAML or JSON file."""
+    import copy
+    import json
     from pathlib import Path
 
     from mobility.documents import read_document, read_text
+    from mobility.format import loads_model
     from mobility.literals import NumberError, parse_number
     from mobility.sweeps import with_params
 
@@ -247,22 +258,42 @@ def _param_moves(model: Model):
         if not path.is_file() or path.suffix.lower() not in (".yaml", ".yml", ".json"):
             return []
         text = read_text(path, str(path))
-        params = read_document(text, str(path)).get("params")
-    except (InputError, OSError):  # no readable file: there are no params to change
+        doc = read_document(text, str(path))
+    except (InputError, OSError):  # no readable file: there are no values to change
         return []
-    if not isinstance(params, dict):
+    if not isinstance(doc, dict):
         return []
-    out = []
-    for name, raw in params.items():
-        try:
-            v = parse_number(raw).value
-        except (NumberError, TypeError, ValueError):
-            continue  # an expression of other params: it follows them
-        step = abs(float(v)) if v else 1.0
 
-        def build(eps, name=name, v=float(v), step=step):
-            return with_params(text, str(path), path.parent, {name: v + eps * step})
-        out.append((f"params.{name}", build))
+    def number(raw):
+        try:
+            return float(parse_number(raw).value)
+        except (NumberError, TypeError, ValueError):
+            return None  # an expression of params: it follows them
+
+    out = []
+    params = doc.get("params")
+    for name, raw in (params.items() if isinstance(params, dict) else ()):
+        v = number(raw)
+        if v is not None:
+            def build(eps, name=name, v=v, step=abs(v) if v else 1.0):
+                return with_params(text, str(path), path.parent, {name: v + eps * step})
+            out.append((f"params.{name}", "param", build))
+    chains = doc.get("chains")
+    if isinstance(chains, list) and doc.get("hold") and not doc.get("closures"):
+        for c, chain in enumerate(chains):
+            for i, row in enumerate(chain.get("rows") or ()):
+                joint = row.get("name", f"{chain.get('name', f'chain{c + 1}')}_J{i + 1}")
+                for key, step in (("a", L), ("alpha", 1.0), ("d", L), ("theta", 1.0)):
+                    v = number(row.get(key, 0))
+                    if v is None:
+                        continue
+
+                    def build(eps, c=c, i=i, key=key, v=v, step=step):
+                        moved = copy.deepcopy(doc)
+                        moved["chains"][c]["rows"][i][key] = v + eps * step
+                        # JSON is YAML: the safe reader and every check of the file run on it
+                        return loads_model(json.dumps(moved, default=str), file=str(path), base_dir=path.parent)
+                    out.append((f"{joint}.{key}", "dh", build))
     return out
 
 
@@ -310,17 +341,18 @@ def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
                 if p is not None:
                     found.append(p)
                     builds[p.member, p.kind] = build
-    params = []
-    every = tuple(range(len(base.blocks)))  # a parameter may move any joint
-    for name, build in _param_moves(model):
-        p = _found(name, "param", build, base, every)
+    rebuilt: dict = {"param": [], "dh": []}
+    every = tuple(range(len(base.blocks)))  # a value of the file may move any joint
+    for name, kind, build in _file_moves(model, L):
+        p = _found(name, kind, build, base, every)
         if p is not None:
-            params.append(p)
+            rebuilt[kind].append(p)
     out = _grouped(model, before, found, L, builds)
-    if params:
-        out.append(condition("param", tuple(p.member for p in params), params, before,
-                              f"the parameters {join_names(p.member for p in params)} must keep "
-                              "their values", (), L))
+    for kind, ps in rebuilt.items():
+        if ps:
+            what = "parameters" if kind == "param" else "DH values"
+            out.append(condition(kind, tuple(p.member for p in ps), ps, before,
+                                 f"the {what} {join_names(p.member for p in ps)} must keep their values", (), L))
     return tuple(out)
 
 
