@@ -58,7 +58,7 @@ import numpy as np
 from mobility.vectors import cross, cross3
 
 __all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step",
-           "doubt_threshold", "parallel", "coincident", "on_line", "same_value", "is_negligible"]
+           "doubt_threshold", "parallel", "parallel_classes", "coincident", "on_line", "same_value", "is_negligible"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
@@ -138,6 +138,29 @@ def parallel(a, b, tol: float = GEOMETRY) -> bool:
     if not (1e-100 < na < 1e100 and 1e-100 < nb < 1e100):  # normalise first: no over/underflow
         return bool(np.linalg.norm(cross3(np.array((a0, a1, a2)) / na, np.array((b0, b1, b2)) / nb)) <= tol)
     return _norm3(*cross((a0, a1, a2), (b0, b1, b2))) <= tol * na * nb
+
+
+def parallel_classes(joints) -> list:
+    """The joints with an axis grouped by :func:`parallel` axes, each class in the
+    joints' order (a joint joins the first class whose first axis is parallel to
+    its own).
+
+    >>> from types import SimpleNamespace as J
+    >>> [[j.name for j in g] for g in parallel_classes([J(name="A", axis=(0, 0, 1)),
+    ...     J(name="B", axis=(1, 0, 0)), J(name="C", axis=(0, 0, -1)), J(name="D", axis=None)])]
+    [['A', 'C'], ['B']]
+    """
+    classes: list = []
+    for j in joints:
+        if j.axis is None:
+            continue
+        for g in classes:
+            if parallel(g[0].axis, j.axis):
+                g.append(j)
+                break
+        else:
+            classes.append([j])
+    return classes
 
 
 def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:

@@ -22,7 +22,7 @@ import numpy as np
 
 from mobility.advise.perturb import AXIAL, EPSILON
 from mobility.mechanism.causes import bennett_parameters, describe_point, lines_meet
-from mobility.tolerances import GEOMETRY, parallel
+from mobility.tolerances import GEOMETRY, parallel_classes
 from mobility.words import NamedPoints, describe_direction, describe_line, join_names, plural
 
 __all__ = ["Condition", "Perturbation", "worded", "condition", "bennett_condition", "conditions_lines"]
@@ -207,16 +207,7 @@ def _names(joints):
 
 def _parallel_words(joints) -> str | None:
     """The parallel classes of the members' axes, as what must stay."""
-    classes: list = []
-    for j in joints:
-        if j.axis is None:
-            continue
-        for g in classes:
-            if parallel(g[0].axis, j.axis):
-                g.append(j)
-                break
-        else:
-            classes.append([j])
+    classes = parallel_classes(joints)
     if not classes:
         return None
     if len(classes) == 1:

@@ -46,6 +46,7 @@ References
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -270,7 +271,7 @@ def _file_moves(model: Model, L: float) -> list:
         except (NumberError, TypeError, ValueError):
             return None  # an expression of params: it follows them
 
-    out = []
+    out: list[tuple[str, str, Callable]] = []
     params = doc.get("params")
     for name, raw in (params.items() if isinstance(params, dict) else ()):
         v = number(raw)
@@ -288,12 +289,12 @@ def _file_moves(model: Model, L: float) -> list:
                     if v is None:
                         continue
 
-                    def build(eps, c=c, i=i, key=key, v=v, step=step):
+                    def rebuild(eps, c=c, i=i, key=key, v=v, step=step):
                         moved = copy.deepcopy(doc)
                         moved["chains"][c]["rows"][i][key] = v + eps * step
                         # JSON is YAML: the safe reader and every check of the file run on it
                         return loads_model(json.dumps(moved, default=str), file=str(path), base_dir=path.parent)
-                    out.append((f"{joint}.{key}", "dh", build))
+                    out.append((f"{joint}.{key}", "dh", rebuild))
     return out
 
 
@@ -309,15 +310,11 @@ def geometric_conditions(model: Model, result: MobilityResult | None = None, *,
     cannot change (no dependency, or every one forced by counting and none a
     perturbation removes).
 
-    >>> from mobility.format import loads_model
-    >>> door = loads_model('''
-    ... bodies: [ground, door]
-    ... joints:
-    ...   - {name: top, type: R, bodies: [ground, door], point: [0, 0, 2], axis: [0, 0, 1]}
-    ...   - {name: bottom, type: R, bodies: [ground, door], point: [0, 0, 0], axis: [0, 0, 1]}
-    ... ''')
+    >>> from mobility.check import catalog_path
+    >>> from mobility.format import load_model
+    >>> door = load_model(catalog_path("door_two_hinges"))
     >>> [(c.kind, c.members, c.mobility) for c in geometric_conditions(door)]
-    [('coaxial', ('top', 'bottom'), (1, 0))]
+    [('coaxial', ('lower', 'upper'), (1, 0))]
     """
     before = analyze(model) if result is None else result
     if before.dependent == 0 or before.mobility == 0:

@@ -30,11 +30,11 @@ from __future__ import annotations
 import math
 from collections import Counter
 from dataclasses import dataclass, replace
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 
+from mobility.advise.perturb import exact_of
 from mobility.advise.surface import surface_candidates
 from mobility.errors import ArgumentError
 from mobility.model import Contact, Model
@@ -434,7 +434,7 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     pts, nrm, why = surface_candidates(m.body(m.object), m.planar, n=samples)
     if len(pts) == 0:
         return replace(base, note=f"{reach}{why}: no candidate points, no proposal")
-    frames = np.array([frame_from_normal(v, tuple(Fraction(float(x)) for x in v), m.planar)[0] for v in nrm])
+    frames = np.array([frame_from_normal(v, exact_of(v), m.planar)[0] for v in nrm])
     k = len(pts)
     new = grasp_matrix_batch(pts[:, None, :], frames[:, None], gm.origin, kind, m.planar)
     G = np.concatenate([np.broadcast_to(gm.G, (k,) + gm.G.shape), new], axis=2)

@@ -436,10 +436,11 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None, ori
     out: dict = {"configuration": _figures(r)}
     ok = _exact(r, mobility)
     if original is not None:
-        kept = motions_kept(*original, model, r)
+        model0, r0 = original
+        kept = motions_kept(model0, r0, model, r)
         out["motions_kept"] = kept["kept"]
         out["motion_space"] = {"dimension": kept["dimension"], "angle": kept["angle"]}
-        out["idle_motions"] = idle_kept(*original, model, r)
+        out["idle_motions"] = idle_kept(model0, r0, model, r)
         ok = ok and kept["kept"]
     motion: dict = {"configurations": 0}
     if ok and mobility > 0:
