@@ -418,3 +418,31 @@ def test_dh_files_with_closures_are_not_perturbed_by_row():
 
     m = load_model(Path(__file__).parent / "data" / "models" / "four_bar_dh.yaml")
     assert all(c.kind != "dh" for c in geometric_conditions(m))
+
+
+@pytest.mark.parametrize("name", ["four_bar_spatial_parallel", "bennett", "sarrus", "door_two_hinges",
+                                  "closure_cylinder_seven_contacts", "double_parallelogram", "goldberg_5r"])
+def test_the_block_rank_update_is_the_whole_analysis(name):
+    """Each perturbation's rank rise from the moved rows alone (against the null
+    space of the block's other rows) is the rise a whole re-analysis of the moved
+    model finds, for every joint and contact and every kind of move."""
+    from mobility.advise import conditions as C
+    from mobility.advise.perturb import contact_moves, joint_moves, with_item
+
+    m = catalog(name)
+    before = analyze(m)
+    base = C._Base(m, before)
+    where = {base.sources[i]: k for k in base.deficient() for i in base.blocks[k].rows}
+    rng = np.random.default_rng(5)
+    items = [(j, joint_moves(j, rng, m.planar)) for j in m.joints if j.name in where]
+    items += [(c, contact_moves(c, rng, m.planar)) for c in m.contacts if c.name in where]
+    tried = 0
+    for x, moves in items:
+        for _, move in moves:
+            for eps in (1e-2, 1e-3):
+                moved = with_item(m, move(eps, base.scale[1]))
+                rise, sigma = base.change(moved, (where[x.name],), x.name)
+                assert rise == analyze(moved).rank - before.rank
+                assert rise == 0 or sigma > 0  # a rise has its new singular value
+                tried += 1
+    assert tried >= 4
