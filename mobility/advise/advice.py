@@ -128,6 +128,8 @@ class Advice:
             out.append("<ol class='advice'>")
             for p in self.advice:
                 diff = "".join(f"<div><code>{html.escape(c.text(planar))}</code></div>" for c in p.changes)
+                if p.idle:
+                    diff += f"<div class='note'>idle {p.idle}{html.escape(_idle_words(p.verified))}</div>"
                 out.append(f"<li>{diff}<div class='note'>verified: {html.escape(_verified_words(p.verified))}"
                            "</div></li>")
             out.append("</ol><p class='note'>Write one as a file: <code>mobility advise FILE --write "
