@@ -33,6 +33,9 @@ References
    Machines*, PhD thesis, MIT 1999 (UCRL-LR-133066) (exact constraint).
 .. [KG] X. Kong, C. M. Gosselin, *Type Synthesis of Parallel Mechanisms*,
    Springer 2007 (constraint wrench systems; over-constraint-free designs).
+.. [MLS] R. M. Murray, Z. Li, S. S. Sastry, *A Mathematical Introduction to
+   Robotic Manipulation*, CRC Press 1994, §5.4 (internal forces of a grasp: the
+   null space of the grasp map).
 .. [PT] S. Pellegrino, C. R. Calladine, "Matrix analysis of statically and
    kinematically indeterminate frameworks", Int. J. Solids Struct. 22 (1986):
    states of self-stress as the left null space.
@@ -40,13 +43,16 @@ References
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field, replace
-from fractions import Fraction
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+import mobility.advise.perturb as perturb
+from mobility.advise.motion_space import idle_kept, motions_kept
+from mobility.advise.perturb import unit as _unit
 from mobility.errors import InputError
+from mobility.linalg import blas_threads
 from mobility.mechanism.constraints import build_system
 from mobility.screws import perpendiculars
 from mobility.words import describe_direction
@@ -388,48 +394,12 @@ def modified_document(doc: dict, model, changes) -> dict:
 
 # -- verification --------------------------------------------------------------------------
 
-def _q(v):
-    return None if v is None else tuple(Fraction(repr(float(x))) for x in v)
-
-
-def _unit(v):
-    v = np.asarray(v, float)
-    return v / np.linalg.norm(v)
-
-
 def perturbed(model, seed: int, eps: float = PERTURB):
     """The model with every joint point and axis, contact point and normal moved at
-    random by ``eps`` (relative to the characteristic length; radians for directions).
-    World-coordinate data describe an assembled configuration whatever the numbers,
-    so the copy is assembled too (:func:`verify` checks the residual)."""
-    from mobility.mechanism.constraints import scaling
-
-    rng = np.random.default_rng(seed)
-    L = scaling(model)[1]
-    mask = np.array([1.0, 1.0, 0.0]) if model.planar else np.ones(3)
-
-    def point(p):
-        return None if p is None else np.asarray(p, float) + eps * L * mask * rng.standard_normal(3)
-
-    def direction(a):
-        return None if a is None else _unit(np.asarray(a, float) + eps * mask * rng.standard_normal(3))
-
-    joints = []
-    for j in model.joints:
-        P = point(j.point)
-        a = j.axis if (model.planar and j.type == "revolute") else direction(j.axis)
-        axes = None if j.axes is None else tuple(direction(x) for x in j.axes)
-        joints.append(replace(j, point=P, axis=a, axes=axes, point_q=_q(P), axis_q=_q(a),
-                              axes_q=None if axes is None else tuple(_q(x) for x in axes)))
-    contacts = []
-    for c in model.contacts:
-        P = point(c.point)
-        n = direction(c.frame[:, 0])
-        t = _unit(c.frame[:, 1] - (c.frame[:, 1] @ n) * n)
-        F = np.column_stack([n, t, np.cross(n, t)])
-        contacts.append(replace(c, point=P, frame=F, point_q=_q(P),
-                                frame_q=tuple(_q(F[:, k]) for k in range(3))))
-    return replace(model, joints=tuple(joints), contacts=tuple(contacts))
+    random by ``eps`` (:func:`mobility.advise.perturb.perturbed`). World-coordinate
+    data describe an assembled configuration whatever the numbers, so the copy is
+    assembled too (:func:`verify` checks the residual)."""
+    return perturb.perturbed(model, seed, eps)
 
 
 def _figures(r) -> dict:
@@ -441,7 +411,7 @@ def _exact(r, mobility: int) -> bool:
     return r.dependent == 0 and r.mobility == mobility and r.count == mobility
 
 
-def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> dict:
+def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None, original=None) -> dict:
     """Re-analysis of a modified model (:func:`mobility.mechanism.analysis.analyze`):
     ``configuration`` (count, rank, dependent, mobility, idle at the file's
     configuration), ``motion`` (the same at configurations along its first motion,
@@ -451,7 +421,12 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> 
     dependent equation and the mobility ``mobility`` equal to the count. Idle
     freedoms are recorded, not refused: a door on a ball and a ball in a cylinder
     turns about the line through the two centres, which is its motion [BL].
-    ``result``: the model's analysis at its configuration, when already made."""
+    ``result``: the model's analysis at its configuration, when already made.
+    ``original``: (the unmodified model, its analysis): then ``motions_kept``
+    (:func:`mobility.advise.motion_space.motions_kept`: the motions, restricted
+    to the original bodies, span the original's; ``ok`` needs it) and
+    ``idle_motions`` (each idle freedom's words, and whether it is one of the
+    original's motions, :func:`~mobility.advise.motion_space.idle_kept`)."""
     from mobility.mechanism.analysis import analyze
     from mobility.mechanism.assembly import Configuration, configured_model
     from mobility.mechanism.continuation import move
@@ -460,6 +435,13 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> 
     r = analyze(model) if result is None else result
     out: dict = {"configuration": _figures(r)}
     ok = _exact(r, mobility)
+    if original is not None:
+        model0, r0 = original
+        kept = motions_kept(model0, r0, model, r)
+        out["motions_kept"] = kept["kept"]
+        out["motion_space"] = {"dimension": kept["dimension"], "angle": kept["angle"]}
+        out["idle_motions"] = idle_kept(model0, r0, model, r)
+        ok = ok and kept["kept"]
     motion: dict = {"configurations": 0}
     if ok and mobility > 0:
         try:
@@ -489,6 +471,16 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None) -> 
     out["perturbed"] = {"trials": len(trials), "size": PERTURB, "results": trials}
     out["ok"] = bool(ok)
     return out
+
+
+def _internal_force(stuck: list, nd: int) -> str:
+    """Why a grasp's dependent equations through its contacts are no fault: they
+    are its internal forces, the squeeze force closure needs [MLS §5.4]."""
+    what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
+    return (f"{what} through the contacts {', '.join(stuck)} {'is' if nd == 1 else 'are'} the grasp's "
+            f"internal {'force' if nd == 1 else 'forces'} (the squeeze that force closure needs), not a design fault: the contacts that "
+            "may go are below (removable_contacts), and for an open grasp the one that would close it "
+            "(closing_contacts)")
 
 
 # -- the whole ------------------------------------------------------------------------------
@@ -540,6 +532,8 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             columns.append(opts)
             full.extend(b for _, b in opts)
     stuck = _unfreed(full, carried, nd)
+    if stuck and model.object is not None and any(src in contacts for src in stuck):
+        return Relaxation("none", _internal_force(stuck, nd))
     if stuck:
         return Relaxation("none", f"a self-stress carried by {', '.join(stuck)} passes through no freedom a "
                           "substitution here adds (a revolute, prismatic, cylindrical, universal or spherical "
@@ -557,9 +551,13 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             n = np.linalg.norm(b, axis=0)
             row.append((opt, b / np.where(n > 0, n, 1.0)))
         normed.append(row)
-    found, nodes = _search(normed, nd)
+    with blas_threads(0):  # many small SVDs: one BLAS thread each (mobility.linalg)
+        found, nodes = _search(normed, nd)
     found = sorted((tuple(sorted(ch, key=lambda c: order[c.item])) for ch in found),
                    key=lambda ch: _rank_key(ch, order))
+    if not found and model.object is not None and any(src in contacts for src in sources):
+        return Relaxation("none", _internal_force([src for src in sources if src in contacts], nd),
+                          searched=nodes)
     if not found:
         what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
         return Relaxation("none", f"no set of substitutions frees exactly {what}: those that reach the "
@@ -575,12 +573,15 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             rejected.append(Proposal(changes, verified={"ok": False, "error": str(exc)}, document=doc))
             continue
         checked.append((changes, doc, m, analyze(m)))
-    checked.sort(key=lambda t: (_rank_key(t[0], order)[0], t[3].idle > r.idle) + _rank_key(t[0], order)[1:])
+    # an idle freedom that is none of the original's motions (a new spin) ranks a candidate lower
+    checked.sort(key=lambda t: (_rank_key(t[0], order)[0],
+                                any(not x["original"] for x in idle_kept(model, r, t[2], t[3])))
+                 + _rank_key(t[0], order)[1:])
     proposals: list = []
     for changes, doc, m, x in checked:
         if len(proposals) >= offered:
             break
-        v = verify(m, r.mobility, result=x)
+        v = verify(m, r.mobility, result=x, original=(model, r))
         p = Proposal(changes, x.count, x.rank, x.dependent, x.mobility, x.idle, v, doc)
         (proposals if p.ok else rejected).append(p)
     status = "relaxed" if proposals else "none"
