@@ -58,7 +58,7 @@ import numpy as np
 from mobility.vectors import cross, cross3
 
 __all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step",
-           "doubt_threshold", "parallel", "parallel_classes", "coincident", "on_line", "same_value", "is_negligible"]
+           "doubt_threshold", "parallel", "parallel_classes", "axis_groups", "coincident", "on_line", "same_value", "is_negligible"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
@@ -143,24 +143,76 @@ def parallel(a, b, tol: float = GEOMETRY) -> bool:
 def parallel_classes(joints) -> list:
     """The joints with an axis grouped by :func:`parallel` axes, each class in the
     joints' order (a joint joins the first class whose first axis is parallel to
-    its own).
+    its own): :func:`axis_groups` of those joints.
 
     >>> from types import SimpleNamespace as J
     >>> [[j.name for j in g] for g in parallel_classes([J(name="A", axis=(0, 0, 1)),
     ...     J(name="B", axis=(1, 0, 0)), J(name="C", axis=(0, 0, -1)), J(name="D", axis=None)])]
     [['A', 'C'], ['B']]
     """
-    classes: list = []
-    for j in joints:
-        if j.axis is None:
-            continue
-        for g in classes:
-            if parallel(g[0].axis, j.axis):
-                g.append(j)
+    return axis_groups([j for j in joints if j.axis is not None])
+
+
+def axis_groups(ax, L: float = 1.0, coaxial: bool = False) -> list:
+    """The joints ``ax`` grouped in order, each joining the earliest group whose first
+    member's axis is parallel to its own (and, if ``coaxial``, whose line its point is
+    on: :func:`parallel`, :func:`on_line`), or
+    starting a group: the scan of every group for every joint, with the groups worth
+    testing looked up by cells instead (linear in the joints, not quadratic).
+
+    Parallel unit axes â, b̂ (|â × b̂| = sin θ ≤ GEOMETRY) are within 1.01·GEOMETRY of
+    each other or of −b̂ (the chord 2 sin(θ/2) = sin θ / cos(θ/2)), so they fall in
+    neighbouring cells of a grid of 2·GEOMETRY; a point within GEOMETRY·L of a line
+    whose direction is that close has a foot on the line through the origin
+    (x − (x·â)â) within GEOMETRY·(L + 4.1·R) of the line's own (R the largest point
+    norm), so within neighbouring cells of a grid twice that. Every group the scan
+    would accept is among the neighbours; they are tested in the scan's order."""
+    from itertools import product
+
+    h = 2.0 * GEOMETRY
+    R = max([float(np.linalg.norm(np.asarray(j.point, dtype=float))) for j in ax] + [0.0]) if coaxial else 0.0
+    hp = 2.0 * GEOMETRY * (L + 4.1 * R)
+    near = list(product((-1, 0, 1), repeat=3))
+
+    def unit(j):
+        a = np.asarray(j.axis, dtype=float)
+        n = float(np.linalg.norm(a))
+        return a / n if n > 0 and np.isfinite(n) else None
+
+    def cell(v, size) -> tuple:
+        return tuple(np.floor(v / size).astype(np.int64).tolist())
+
+    def foot(j, u) -> tuple:
+        if not coaxial:
+            return ()
+        x = np.asarray(j.point, dtype=float)
+        return cell(x - float(x @ u) * u, hp)
+
+    groups: list = []
+    index: dict = {}  # direction cell -> foot cell -> the groups whose first member is there
+    for j in ax:
+        u = unit(j)
+        candidates: set = set()
+        if u is not None:
+            d0, f0 = cell(u, h), foot(j, u)
+            for dd in near:
+                sub = index.get(tuple(k + e for k, e in zip(d0, dd)))
+                if sub is None:
+                    continue
+                for fd in (near if coaxial else [()]):
+                    candidates.update(sub.get(tuple(k + e for k, e in zip(f0, fd)), ()))
+        for g in sorted(candidates):
+            first = groups[g][0]
+            if parallel(first.axis, j.axis) and (not coaxial or on_line(j.point, first.point, first.axis, L)):
+                groups[g].append(j)
                 break
         else:
-            classes.append([j])
-    return classes
+            groups.append([j])
+            if u is not None:
+                f0 = foot(j, u)
+                for sign in (1.0, -1.0):
+                    index.setdefault(cell(sign * u, h), {}).setdefault(f0, []).append(len(groups) - 1)
+    return groups
 
 
 def coincident(p, q, L: float = 1.0, tol: float = GEOMETRY) -> bool:

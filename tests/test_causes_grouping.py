@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from mobility.mechanism.causes import _first_match_groups
+from mobility.tolerances import axis_groups
 from mobility.tolerances import GEOMETRY, on_line, parallel
 
 
@@ -50,7 +50,7 @@ def _axes(rng, n):
        L=st.sampled_from([0.5, 1.0, 7.0]))
 def test_cells_give_the_scans_groups(n, seed, coaxial, L):
     ax = _axes(np.random.default_rng(seed), n)
-    got = [[j.name for j in g] for g in _first_match_groups(ax, L, coaxial)]
+    got = [[j.name for j in g] for g in axis_groups(ax, L, coaxial)]
     want = [[j.name for j in g] for g in _scan(ax, L, coaxial)]
     assert got == want
 
@@ -59,5 +59,5 @@ def test_a_long_planar_loop_is_one_class_of_distinct_lines():
     """1,000 hinges along z at distinct points: one parallel class, 1,000 lines."""
     ax = [SimpleNamespace(name=f"J{i}", axis=[0.0, 0.0, 1.0], point=[np.cos(i), np.sin(i), 0.0])
           for i in range(1000)]
-    assert len(_first_match_groups(ax, 1.0, False)) == 1
-    assert len(_first_match_groups(ax, 1.0, True)) == 1000
+    assert len(axis_groups(ax, 1.0, False)) == 1
+    assert len(axis_groups(ax, 1.0, True)) == 1000

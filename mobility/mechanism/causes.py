@@ -63,7 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mobility.linalg import null_space, numeric_rank
-from mobility.tolerances import GEOMETRY, coincident, on_line, parallel, same_value
+from mobility.tolerances import GEOMETRY, axis_groups, coincident, on_line, parallel, same_value
 from mobility.screws import twist_screw, wrench_screw
 from mobility.vectors import cross3
 from mobility.words import (describe_direction, describe_line, describe_wrench, format_vector, join_names,
@@ -329,7 +329,7 @@ def _axis_causes(free, wrench_of, L, point_names) -> list:
     if len(ax) < 2:
         return out
     # coaxial: two axes on one line allow the same rotation twice
-    lines = _first_match_groups(ax, L, True)
+    lines = axis_groups(ax, L, True)
     for g in lines:
         if len(g) < 2:
             continue
@@ -347,7 +347,7 @@ def _axis_causes(free, wrench_of, L, point_names) -> list:
     if out:
         return out
     # parallel classes, each checked against its members' carried wrenches
-    classes = _first_match_groups(ax, L, False)
+    classes = axis_groups(ax, L, False)
     good = [g for g in classes if len(g) >= 2
             and all(_force_along_moment_across(wrench_of[j.name], g[0].axis, L) for j in g)]
     keepers = _plane_keepers(free, good, wrench_of, L)
@@ -384,66 +384,6 @@ def _axis_causes(free, wrench_of, L, point_names) -> list:
         out.append(Cause("parallel", tuple(j.name for j in ps),
                          f"the slides of {join_names(j.name for j in ps)} are parallel"))
     return out
-
-
-def _first_match_groups(ax, L, coaxial: bool) -> list:
-    """The joints ``ax`` grouped in order, each joining the earliest group whose first
-    member's axis is parallel to its own (and, if ``coaxial``, whose line its point is
-    on: :func:`mobility.tolerances.parallel`, :func:`mobility.tolerances.on_line`), or
-    starting a group: the scan of every group for every joint, with the groups worth
-    testing looked up by cells instead (linear in the joints, not quadratic).
-
-    Parallel unit axes â, b̂ (|â × b̂| = sin θ ≤ GEOMETRY) are within 1.01·GEOMETRY of
-    each other or of −b̂ (the chord 2 sin(θ/2) = sin θ / cos(θ/2)), so they fall in
-    neighbouring cells of a grid of 2·GEOMETRY; a point within GEOMETRY·L of a line
-    whose direction is that close has a foot on the line through the origin
-    (x − (x·â)â) within GEOMETRY·(L + 4.1·R) of the line's own (R the largest point
-    norm), so within neighbouring cells of a grid twice that. Every group the scan
-    would accept is among the neighbours; they are tested in the scan's order."""
-    from itertools import product
-
-    h = 2.0 * GEOMETRY
-    R = max([float(np.linalg.norm(np.asarray(j.point, dtype=float))) for j in ax] + [0.0])
-    hp = 2.0 * GEOMETRY * (L + 4.1 * R)
-    near = list(product((-1, 0, 1), repeat=3))
-
-    def unit(j):
-        a = np.asarray(j.axis, dtype=float)
-        n = float(np.linalg.norm(a))
-        return a / n if n > 0 and np.isfinite(n) else None
-
-    def cell(v, size) -> tuple:
-        return tuple(np.floor(v / size).astype(np.int64).tolist())
-
-    def foot(j, u) -> tuple:
-        x = np.asarray(j.point, dtype=float)
-        return cell(x - float(x @ u) * u, hp) if coaxial else ()
-
-    groups: list = []
-    index: dict = {}  # direction cell -> foot cell -> the groups whose first member is there
-    for j in ax:
-        u = unit(j)
-        candidates: set = set()
-        if u is not None:
-            d0, f0 = cell(u, h), foot(j, u)
-            for dd in near:
-                sub = index.get(tuple(k + e for k, e in zip(d0, dd)))
-                if sub is None:
-                    continue
-                for fd in (near if coaxial else [()]):
-                    candidates.update(sub.get(tuple(k + e for k, e in zip(f0, fd)), ()))
-        for g in sorted(candidates):
-            first = groups[g][0]
-            if parallel(first.axis, j.axis) and (not coaxial or on_line(j.point, first.point, first.axis, L)):
-                groups[g].append(j)
-                break
-        else:
-            groups.append([j])
-            if u is not None:
-                f0 = foot(j, u)
-                for sign in (1.0, -1.0):
-                    index.setdefault(cell(sign * u, h), {}).setdefault(f0, []).append(len(groups) - 1)
-    return groups
 
 
 def _plane_keepers(free, classes, wrench_of, L) -> list:
