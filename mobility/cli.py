@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from mobility.errors import ArgumentError, InputError
+from mobility.errors import ArgumentError, InputError, warnings_once
 
 __all__ = ["main"]
 
@@ -662,10 +662,11 @@ def main(argv=None) -> int:
         alarm = _start_alarm(time_limit)  # inside: a tiny limit may fire at once
         watchdog = _start_watchdog(time_limit, args) if argv is None else None  # the process only
         _catalog_names(args)
-        if debug:  # numpy's floating-point warnings shown: they point at a cause to fix
-            return COMMANDS[args.command](args)
-        with np.errstate(all="ignore"):
-            return COMMANDS[args.command](args)
+        with warnings_once():  # a file read twice in one command (model, document) warns once
+            if debug:  # numpy's floating-point warnings shown: they point at a cause to fix
+                return COMMANDS[args.command](args)
+            with np.errstate(all="ignore"):
+                return COMMANDS[args.command](args)
     except InputError as exc:
         print(f"mobility: error: {exc}", file=sys.stderr)
         return EXIT_REFUSED

@@ -10,8 +10,9 @@ out is said by :func:`warn`, one line on stderr.
 from __future__ import annotations
 
 import re
+from contextlib import contextmanager
 
-__all__ = ["InputError", "ArgumentError", "describe", "warn", "FOUND_CHARS", "FOUND_REPR", "bounded_message"]
+__all__ = ["InputError", "ArgumentError", "describe", "warn", "warnings_once", "FOUND_CHARS", "FOUND_REPR", "bounded_message"]
 
 FOUND_CHARS = 40   # a string longer than this is described, not quoted (docs/format.md, Refusals)
 FOUND_REPR = 80    # a list or mapping written out longer than this is described
@@ -141,12 +142,39 @@ class ArgumentError(InputError):
         return InputError("<command line>", flag, self.expected, self.found)
 
 
+_ONCE: list = []  # the stack of warnings_once() scopes: the messages each has printed
+
+
 def warn(message: str) -> None:
     """A warning on stderr, never a failure: what a reader left out or changed
-    (a missing mesh, MuJoCo's own warnings, a loop assembled)."""
+    (a missing mesh, MuJoCo's own warnings, a loop assembled). Inside
+    :func:`warnings_once` a message already printed there is not repeated."""
     import sys
 
+    if _ONCE:
+        if message in _ONCE[-1]:
+            return
+        _ONCE[-1].add(message)
     print(f"mobility: warning: {message}", file=sys.stderr)
+
+
+@contextmanager
+def warnings_once():
+    """A scope in which each warning prints once: a command that reads its file
+    twice (the model, then its world-coordinate document) warns once.
+
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err), warnings_once():
+    ...     warn("a"); warn("a"); warn("b")
+    >>> err.getvalue().count("warning: a"), err.getvalue().count("warning: b")
+    (1, 1)
+    """
+    _ONCE.append(set())
+    try:
+        yield
+    finally:
+        _ONCE.pop()
 
 
 _QUOTED = re.compile(r"'([^']{%d,})'" % (FOUND_CHARS + 1))
