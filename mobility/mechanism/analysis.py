@@ -38,6 +38,7 @@ from __future__ import annotations
 import os
 import sys
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -58,7 +59,12 @@ from mobility.tolerances import RTOL, doubt_threshold, written_step
 from mobility.words import NamedPoints
 
 
-__all__ = ["analyze", "finite_mobility", "as_model", "MobilityResult", "tally"]
+__all__ = ["BLOCKS_LISTED", "analyze", "finite_mobility", "as_model", "MobilityResult", "tally"]
+
+
+#: The blocks ``rank_evidence`` lists unless ``--detail`` (a chain of 5,000 bodies has
+#: 5,000 one-body blocks); it says how many more and what they add up to.
+BLOCKS_LISTED = 100
 
 
 @dataclass(frozen=True)
@@ -123,7 +129,7 @@ class MobilityResult:
     idle: int
     dependent_constraints: tuple
     dependencies: tuple
-    motions: tuple
+    motions: Sequence  # mobility.mechanism.motions.Motions: each block's built when first read
     tally: tuple
     blocks: tuple
     floating: tuple
@@ -196,6 +202,25 @@ class MobilityResult:
             return self.motions, 0
         return self.motions[:MOTIONS_LISTED], len(self.motions) - MOTIONS_LISTED
 
+    def _rank_evidence(self, detail: bool = False) -> dict:
+        """``rank_evidence`` of the JSON: every block with ``detail`` or up to
+        :data:`BLOCKS_LISTED` blocks; beyond that the first ones, ``blocks_left_out``
+        (how many more) and ``left_out`` (what they add up to: ``equations``,
+        ``freedoms``, ``rank``, ``loops``; ``clear`` whether each is clear-cut;
+        ``smallest_gap`` the smallest singular-value gap of those that drop a value,
+        null if none does)."""
+        listed = self.blocks if detail or len(self.blocks) <= BLOCKS_LISTED else self.blocks[:BLOCKS_LISTED]
+        out = {"rtol": self.rtol, "clear": self.clear, "blocks": [b.to_dict() for b in listed],
+               "readings": self.readings}
+        rest = self.blocks[len(listed):]
+        if rest:
+            gaps = [b.gap for b in rest if b.rows and b.dropped and np.isfinite(b.gap)]
+            out["blocks_left_out"] = len(rest)
+            out["left_out"] = {"equations": sum(b.rows for b in rest), "freedoms": sum(b.columns for b in rest),
+                               "rank": sum(b.rank for b in rest), "loops": sum(b.loops for b in rest),
+                               "clear": all(b.clear for b in rest), "smallest_gap": min(gaps, default=None)}
+        return out
+
     def _names(self) -> frozenset:
         return frozenset(self._model_names)
 
@@ -207,7 +232,8 @@ class MobilityResult:
         one entry per dependent equation and every body of every motion. Beyond
         :data:`mobility.mechanism.motions.MOTIONS_LISTED` motions, the first ones are
         listed and ``motions_left_out`` says how many more there are (all with
-        ``detail``). ``dependent_constraints`` is always complete."""
+        ``detail``); ``rank_evidence`` lists blocks the same way (:meth:`_rank_evidence`).
+        ``dependent_constraints`` is always complete."""
         if detail:
             deps = [dep.to_dict() for dep in self.dependencies]
         else:
@@ -229,9 +255,7 @@ class MobilityResult:
             "second_order": self.second_order,
             "instantaneous": True,
             "tally": [{"item": label, "value": v} for label, v in self.tally],
-            "rank_evidence": {"rtol": self.rtol, "clear": self.clear,
-                              "blocks": [b.to_dict() for b in self.blocks],
-                              "readings": self.readings},
+            "rank_evidence": self._rank_evidence(detail),
             "dependencies": deps,
             "motions": [m.to_dict(detail) for m in self.listed_motions(detail)[0]],
             "floating": [list(c) for c in self.floating],
@@ -484,7 +508,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         contacts=len(model.contacts), freedoms=freedoms, constraints=constraints,
         count=freedoms - constraints, rank=rank, dependent=constraints - rank, mobility=mobility,
         idle=idle, dependent_constraints=tuple(system.rows[i] for i in dependent_rows),
-        dependencies=tuple(dependencies), motions=tuple(motions), tally=tally(model),
+        dependencies=tuple(dependencies), motions=motions, tally=tally(model),
         blocks=tuple(block_ranks), floating=tuple(tuple(c) for c in floating), rtol=rtol,
         exact=exact_info, notes=tuple(notes), second_order=second_order,
         _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]

@@ -144,9 +144,9 @@ def motion_basis(system, A, null, rtol: float):
     :data:`mobility.mechanism.network.COMPACT_MOTIONS` motions on, the banded one
     (:func:`mobility.mechanism.network.banded_null`: each motion a short run of bodies,
     a scipy csc matrix), whichever route decided the rank, when one is found; else the
-    readable basis of the null space (:func:`mobility.linalg.canonical_basis`)."""
-    from mobility.linalg import canonical_basis
-
+    orthonormal null basis itself, which :mod:`mobility.mechanism.motions` makes
+    readable (:func:`mobility.linalg.canonical_basis`) when the block's motions are
+    first read (a chain of 5,000 one-body blocks lists 100)."""
     if not isinstance(null, np.ndarray):
         return null  # already banded (the network route)
     if null.shape[1] >= network.COMPACT_MOTIONS:
@@ -155,7 +155,7 @@ def motion_basis(system, A, null, rtol: float):
         banded = network.banded_null(sp.csr_matrix(A), system.d, null.shape[1], rtol * norm_bounds(A)[1])
         if banded is not None:
             return banded
-    return canonical_basis(null)
+    return null
 
 
 def sigma_at(info, r: int) -> float | None:

@@ -9,7 +9,8 @@ body–motion pairs), so the cost is linear in the number of bodies.
 """
 from __future__ import annotations
 
-from collections.abc import Mapping
+from bisect import bisect_right
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,7 +21,7 @@ from mobility.mechanism.constraints import ConstraintSystem
 from mobility.plain import json_vector
 from mobility.words import describe_twist
 
-__all__ = ["MOTIONS_LISTED", "Motion", "free_motions", "idle_motions", "without_idle", "origin_name", "readable_basis"]
+__all__ = ["MOTIONS_LISTED", "Motion", "Motions", "free_motions", "idle_motions", "without_idle", "origin_name", "readable_basis"]
 
 
 #: The motions a report lists (text and JSON) unless ``--detail``; it says how many more
@@ -178,48 +179,125 @@ def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, bloc
     the bodies hanging from them through other blocks move rigidly with them.
     A motion is assembled from the block's bodies only, and its carried bodies
     are listed lazily (:class:`_MotionTwists`), so the cost is linear in the
-    number of bodies. Idle motions need the effective ones as global vectors
-    (to project them off), so a model with idle freedoms takes the dense route.
+    number of bodies. The motions are a :class:`Motions` sequence: each block's
+    are built when first read (a report reads the first
+    :data:`MOTIONS_LISTED`), their number known from the blocks' null spaces.
+    Idle motions need the effective ones as global vectors (to project them
+    off), so a model with idle freedoms takes the dense route.
     """
     d = system.d
     tree = _BlockTree(blocks)
     origin_of = {b.name: np.asarray(b.origin, dtype=float) for b in model.bodies}
     idle_vecs = idle_motions(system, blocks, rtol)
     idle = len(idle_vecs)
-    every = _Names(system, point_names, range(len(system.rows)))
-    motions = [_as_motion(system, "idle", list(system.columns), np.array(v).reshape(-1, d),
-                          origin_of, every) for v in idle_vecs]
-    effective = []
-    for block, N in block_motions:
-        names = _Names(system, point_names, block.rows)
-        if isinstance(N, np.ndarray):
-            N = readable_basis(system, list(block.bodies), N, origin_of)
-            for m in range(N.shape[1]):
-                effective.append((list(block.bodies), N[:, m].reshape(len(block.bodies), d), names))
-        else:  # a banded basis (mobility.mechanism.network.banded_null): each motion on its own bodies
-            effective += [(b, T, names) for b, T in _banded(block, N, d)]
+    every = _Lazy(lambda: _Names(system, point_names, range(len(system.rows))))
+    groups: list = []
+    if idle:
+        groups.append((idle, lambda: [_as_motion(system, "idle", list(system.columns), np.array(v).reshape(-1, d),
+                                                 origin_of, every()) for v in idle_vecs]))
+    effective = [(block, N) for block, N in block_motions if N.shape[1]]
     if idle and effective:
-        eff_vecs = [_dense(system, tree, bodies, T) for bodies, T, _ in effective]
+        eff = [m for block, N in effective for m in _block_effective(system, block, N, origin_of, point_names)]
+        eff_vecs = [_dense(system, tree, bodies, T) for bodies, T, _ in eff]
         E = without_idle(system, eff_vecs, idle_vecs, len(eff_vecs) - idle, origin_of)
-        for i in range(E.shape[1]):
-            motions.append(_as_motion(system, "effective", list(system.columns),
-                                      E[:, i].reshape(-1, d), origin_of, every))
+        groups.append((E.shape[1], lambda: [_as_motion(system, "effective", list(system.columns),
+                                                       E[:, i].reshape(-1, d), origin_of, every())
+                                            for i in range(E.shape[1])]))
     else:
-        for bodies, T, names in effective:
-            motions.append(_as_motion(system, "effective", bodies, T, origin_of, names, tree))
+        for block, N in effective:
+            def build(block=block, N=N):
+                return [_as_motion(system, "effective", bodies, T, origin_of, names, tree)
+                        for bodies, T, names in _block_effective(system, block, N, origin_of, point_names)]
+            groups.append((N.shape[1], build))
     for comp in floating:
         moving = [b for b in comp if b in system.col_of]
-        # about the reference point of the body held still in the block analysis (the object)
-        r = (origin_of[comp[0]] - system.c0) / system.L
-        for e in range(d):
-            T = np.zeros((len(moving), d))
-            T[:, e] = 1.0
-            if system.planar and e == 2:  # v(c0) = ω ẑ × (c0 − o)
-                T[:, :2] = [r[1], -r[0]]
-            elif not system.planar and e >= 3:
-                T[:, :3] = cross3(np.eye(3)[e - 3], -r)
-            motions.append(_as_motion(system, "floating", moving, T, origin_of, every))
-    return motions, idle
+        groups.append((d, lambda comp=comp, moving=moving: _floating(system, comp, moving, origin_of, every())))
+    return Motions(groups), idle
+
+
+class _Lazy:
+    """A value computed when first asked for (``lazy()``), then kept."""
+
+    def __init__(self, make):
+        self._make, self._value = make, None
+
+    def __call__(self):
+        if self._make is not None:
+            self._value, self._make = self._make(), None
+        return self._value
+
+
+def _block_effective(system, block, N, origin_of, point_names) -> list:
+    """``[(bodies, T, names)]``: a block's motions as the bodies each moves, their
+    rows of twists and the names to describe them by. A dense null basis is made
+    readable (:func:`mobility.linalg.canonical_basis`, then :func:`readable_basis`);
+    a banded one (:func:`mobility.mechanism.network.banded_null`) moves each motion's
+    own bodies."""
+    d = system.d
+    names = _Names(system, point_names, block.rows)
+    if isinstance(N, np.ndarray):
+        bodies = list(block.bodies)
+        N = readable_basis(system, bodies, canonical_basis(N), origin_of)
+        return [(bodies, N[:, m].reshape(len(bodies), d), names) for m in range(N.shape[1])]
+    return [(b, T, names) for b, T in _banded(block, N, d)]
+
+
+def _floating(system, comp, moving, origin_of, names) -> list:
+    """The d motions of a floating component: its bodies moving as one, along
+    and about the axes through the reference point of the body held still in the
+    block analysis (the object)."""
+    d = system.d
+    r = (origin_of[comp[0]] - system.c0) / system.L
+    out = []
+    for e in range(d):
+        T = np.zeros((len(moving), d))
+        T[:, e] = 1.0
+        if system.planar and e == 2:  # v(c0) = ω ẑ × (c0 − o)
+            T[:, :2] = [r[1], -r[0]]
+        elif not system.planar and e >= 3:
+            T[:, :3] = cross3(np.eye(3)[e - 3], -r)
+        out.append(_as_motion(system, "floating", moving, T, origin_of, names))
+    return out
+
+
+class Motions(Sequence):
+    """The free motions of an analysis, in order (idle, effective block by block,
+    floating), each group of them (one block's) built when one of it is first
+    read: a chain of 5,000 bodies has 5,000 motions and a report lists 100.
+    ``groups``: ``[(how many, make)]``, ``make()`` giving that group's motions."""
+
+    def __init__(self, groups):
+        self._groups = [(n, _Lazy(make)) for n, make in groups if n]
+        self._starts = [0]
+        for n, _ in self._groups:
+            self._starts.append(self._starts[-1] + n)
+
+    def __len__(self):
+        return self._starts[-1]
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return tuple(self[k] for k in range(*i.indices(len(self))))
+        n = len(self)
+        if i < 0:
+            i += n
+        if not 0 <= i < n:
+            raise IndexError("motion index out of range")
+        g = bisect_right(self._starts, i) - 1
+        return self._groups[g][1]()[i - self._starts[g]]
+
+    def __iter__(self):
+        for _, make in self._groups:
+            yield from make()
+
+    def __eq__(self, other):
+        return isinstance(other, (Motions, tuple, list)) and tuple(self) == tuple(other)
+
+    def __hash__(self):
+        return hash(tuple(self))
+
+    def __repr__(self):
+        return f"Motions({len(self)} motions)"
 
 
 class _Names:
@@ -409,17 +487,20 @@ def idle_motions(system: ConstraintSystem, blocks, rtol) -> list:
     indeterminate motion of the grasped object), so the rule does not depend
     on whether the fingers are modelled as ground or as locked bodies."""
     d = system.d
-    g = system.adjacency()
     in_loop = set()
     for b in blocks:
         if len(b.bodies) + 1 >= 3:
             in_loop.update(b.bodies)
             in_loop.add(b.root)
-    out = []
+    out: list = []
+    if not in_loop:  # a tree of one-body blocks: no body inside a loop
+        return out
+    g = system.adjacency()
     touching_rows: dict = {}
     for row in system.rows:
         for b in (system.row_bodies(row.index) if system.terms else (row.first, row.second)):
-            touching_rows.setdefault(b, []).append(row.index)
+            if b in in_loop:
+                touching_rows.setdefault(b, []).append(row.index)
     candidates = []
     for body in system.columns:
         if body not in in_loop or len(g[body]) < 2:
