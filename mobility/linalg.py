@@ -28,7 +28,7 @@ import numpy as np
 
 from mobility.tolerances import ROUNDOFF, RTOL, SMALL_KEPT
 
-__all__ = ["RankInfo", "numeric_rank", "numeric_ranks", "null_space", "independent_rows",
+__all__ = ["RankInfo", "numeric_rank", "numeric_ranks", "stacked_ranks", "null_space", "independent_rows",
            "orthonormal_complement", "canonical_basis", "RowFactorization", "factor_rows", "norm_bounds",
            "certified_rank", "blas_threads", "big_matrix_threads", "BIG_MATRIX"]
 
@@ -146,6 +146,33 @@ def numeric_rank(A, rtol: float = RTOL, rank: int | None = None, svd=None,
     dk = int(np.sum(s[:r] <= small_kept * smax)) if smax > 0 else 0
     dd = int(np.sum(s[r:] > ROUNDOFF * smax)) if smax > 0 else 0
     return RankInfo(r, s, tol, gap, dk == 0 and dd == 0, dk, dd)
+
+
+def stacked_ranks(s, rtol: float = RTOL, small_kept: float = SMALL_KEPT) -> list[RankInfo]:
+    """:func:`numeric_rank` of many matrices of one shape from their singular values
+    ``s`` (one row a matrix, descending), the same decisions and numbers worked out
+    for all rows at once (a tree's thousands of one-body blocks).
+
+    >>> [(i.rank, i.clear) for i in stacked_ranks(np.array([[2.0, 1.0], [1.0, 1e-14], [0.0, 0.0]]))]
+    [(2, True), (1, True), (0, True)]
+    """
+    s = np.asarray(s, dtype=float)
+    k, p = s.shape
+    if p == 0:
+        return [numeric_rank(np.zeros((0, 0))) for _ in range(k)]
+    smax = s[:, 0]
+    tol = rtol * np.maximum(smax, 1e-300)
+    r = np.sum(s > tol[:, None], axis=1)
+    at = np.arange(k)
+    kept = np.where(r > 0, s[at, np.maximum(r - 1, 0)], 0.0)
+    dropped = np.concatenate([s, np.zeros((k, 1))], axis=1)[at, r]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gap = np.where(dropped == 0.0, np.inf, np.where(r > 0, kept / np.where(dropped == 0.0, 1.0, dropped), 0.0))
+    below = np.arange(p)[None, :] < r[:, None]
+    dk = np.where(smax > 0, np.sum(below & (s <= (small_kept * smax)[:, None]), axis=1), 0)
+    dd = np.where(smax > 0, np.sum(~below & (s > (ROUNDOFF * smax)[:, None]), axis=1), 0)
+    return [RankInfo(int(r[i]), s[i], float(tol[i]), float(gap[i]), bool(dk[i] == 0 and dd[i] == 0),
+                     int(dk[i]), int(dd[i])) for i in range(k)]
 
 
 def numeric_ranks(mats, rtol: float = RTOL) -> list[int]:

@@ -35,10 +35,12 @@ References
 """
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections import Counter
 from collections.abc import Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -46,7 +48,8 @@ import numpy as np
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES
-from mobility.mechanism.block_rank import (block_jacobian, dense_null, motion_basis, one_thread, rank_block,
+from mobility.mechanism.block_rank import (BlockRank, block_jacobian, dense_null, listed_blocks, motion_basis,
+                                           one_thread, rank_block,
                                            refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system, one_body_ranks
@@ -59,54 +62,7 @@ from mobility.tolerances import RTOL, doubt_threshold, written_step
 from mobility.words import NamedPoints
 
 
-__all__ = ["BLOCKS_LISTED", "analyze", "finite_mobility", "as_model", "MobilityResult", "tally"]
-
-
-#: The blocks ``rank_evidence`` lists unless ``--detail`` (a chain of 5,000 bodies has
-#: 5,000 one-body blocks); it says how many more and what they add up to.
-BLOCKS_LISTED = 100
-
-
-@dataclass(frozen=True)
-class BlockRank:
-    bodies: tuple
-    root: str
-    rows: int
-    rank: int
-    smallest_kept: float
-    largest_dropped: float
-    gap: float
-    clear: bool
-    float_rank: int = -1
-    float_gap: float = float("inf")
-    float_clear: bool = True
-    doubtful_kept: int = 0
-    doubtful_dropped: int = 0
-    doubt: float = 0.0
-    near: str | None = None
-    evidence: str = "singular values"
-    columns: int = 0  # the block's freedoms (its bodies × 6, or × 3 in the plane)
-    loops: int = 0  # independent loops of bodies: joints and contacts beyond a tree (:func:`_loops`)
-    exact_rank: int | None = None  # under --exact, the exact rank of the numbers as written
-    exact_sigma: float | None = None  # σ at the exact rank, when floating point keeps fewer
-
-    @property
-    def dropped(self) -> bool:
-        """Whether the rank drops a singular value (rank below min(equations, freedoms))."""
-        return self.rank < min(self.rows, self.columns)
-
-    def to_dict(self) -> dict:
-        d = {"bodies": list(self.bodies), "root": self.root, "equations": self.rows,
-             "rank": self.rank, "smallest_kept": self.smallest_kept,
-             "largest_dropped": self.largest_dropped,
-             "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear,
-             "evidence": self.evidence,
-             "doubt_threshold": self.doubt, "doubtful_kept": self.doubtful_kept,
-             "doubtful_dropped": self.doubtful_dropped, "near_pattern": self.near,
-             "freedoms": self.columns, "loops": self.loops}
-        if self.exact_rank is not None:
-            d["exact_rank"] = self.exact_rank
-        return d
+__all__ = ["analyze", "finite_mobility", "as_model", "MobilityResult", "BlockRank", "tally"]
 
 
 @dataclass(frozen=True)
@@ -202,25 +158,6 @@ class MobilityResult:
             return self.motions, 0
         return self.motions[:MOTIONS_LISTED], len(self.motions) - MOTIONS_LISTED
 
-    def _rank_evidence(self, detail: bool = False) -> dict:
-        """``rank_evidence`` of the JSON: every block with ``detail`` or up to
-        :data:`BLOCKS_LISTED` blocks; beyond that the first ones, ``blocks_left_out``
-        (how many more) and ``left_out`` (what they add up to: ``equations``,
-        ``freedoms``, ``rank``, ``loops``; ``clear`` whether each is clear-cut;
-        ``smallest_gap`` the smallest singular-value gap of those that drop a value,
-        null if none does)."""
-        listed = self.blocks if detail or len(self.blocks) <= BLOCKS_LISTED else self.blocks[:BLOCKS_LISTED]
-        out = {"rtol": self.rtol, "clear": self.clear, "blocks": [b.to_dict() for b in listed],
-               "readings": self.readings}
-        rest = self.blocks[len(listed):]
-        if rest:
-            gaps = [b.gap for b in rest if b.rows and b.dropped and np.isfinite(b.gap)]
-            out["blocks_left_out"] = len(rest)
-            out["left_out"] = {"equations": sum(b.rows for b in rest), "freedoms": sum(b.columns for b in rest),
-                               "rank": sum(b.rank for b in rest), "loops": sum(b.loops for b in rest),
-                               "clear": all(b.clear for b in rest), "smallest_gap": min(gaps, default=None)}
-        return out
-
     def _names(self) -> frozenset:
         return frozenset(self._model_names)
 
@@ -232,8 +169,10 @@ class MobilityResult:
         one entry per dependent equation and every body of every motion. Beyond
         :data:`mobility.mechanism.motions.MOTIONS_LISTED` motions, the first ones are
         listed and ``motions_left_out`` says how many more there are (all with
-        ``detail``); ``rank_evidence`` lists blocks the same way (:meth:`_rank_evidence`).
+        ``detail``); ``rank_evidence`` lists blocks the same way
+        (:func:`mobility.mechanism.block_rank.listed_blocks`).
         ``dependent_constraints`` is always complete."""
+        listed = listed_blocks(self.blocks, detail)
         if detail:
             deps = [dep.to_dict() for dep in self.dependencies]
         else:
@@ -255,7 +194,8 @@ class MobilityResult:
             "second_order": self.second_order,
             "instantaneous": True,
             "tally": [{"item": label, "value": v} for label, v in self.tally],
-            "rank_evidence": self._rank_evidence(detail),
+            "rank_evidence": {"rtol": self.rtol, "clear": self.clear, "blocks": listed[0],
+                              "readings": self.readings, **listed[1]},
             "dependencies": deps,
             "motions": [m.to_dict(detail) for m in self.listed_motions(detail)[0]],
             "floating": [list(c) for c in self.floating],
@@ -396,7 +336,28 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     >>> [row.label() for row in r.dependent_constraints]
     ['bottom force along x', 'bottom force along y', 'bottom force along z', 'bottom moment about x', 'bottom moment about y']
     """
-    model = as_model(model)
+    with _collector_paused():
+        return _analyze(as_model(model), exact, rtol, finite, progress, finite_seed)
+
+
+@contextmanager
+def _collector_paused():
+    """Python's cyclic garbage collector paused (and restored as it was): an analysis
+    builds a few objects per equation, and a tree of 5,000 bodies spent a quarter of
+    its analysis in collections that find nothing (measured: 0.60 s against 0.44 s).
+    What it leaves behind is collected afterwards."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: bool,
+             finite_seed: int) -> MobilityResult:
+    """:func:`analyze` of a model."""
     system = build_system(model)
     d = system.d
     freedoms = d * len(model.moving_bodies)
@@ -441,17 +402,18 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                         # the floating-point rank is the answer, the exact one is said apart
                         exact_sigma = sigma_at(float_info, r)
                         r, fac, info, float_info = rank_block(system, block, A, False, rtol, notes, doubt)
-                sources = [system.rows[k].source for k in block.rows]
-                fac = stable_choice(A, fac, rtol, sources, None if r != exact_r else
-                                     (lambda: system.exact_block_rows(block)),
-                                     lambda keep: refactor(system, block, A, rtol, doubt, keep))
+                if decided is None:  # a batched block has no dependent equation to re-choose
+                    sources = [system.rows[k].source for k in block.rows]
+                    fac = stable_choice(A, fac, rtol, sources, None if r != exact_r else
+                                         (lambda: system.exact_block_rows(block)),
+                                         lambda keep: refactor(system, block, A, rtol, doubt, keep))
             float_total += float_info.rank
             exact_total += r if exact_r is None else exact_r
             keep = fac.keep
             rank += r
             near = None
             if not info.clear or r != float_info.rank or exact_sigma is not None:
-                near = near_pattern(model, sources, point_names.scale, doubt)
+                near = near_pattern(model, [system.rows[k].source for k in block.rows], point_names.scale, doubt)
             block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
                                          info.smallest_kept, info.largest_dropped, info.gap, info.clear,
                                          float_info.rank, float_info.gap, float_info.clear,
@@ -459,9 +421,10 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                                          info.evidence, A.shape[1], _loops(system, block),
                                          exact_r, exact_sigma))
             dep_local = list(fac.dependent)
-            shares = count_shares(system, block, fac)
-            stress = BlockStress(system, block)
-            bar.more(len(dep_local))
+            if dep_local:
+                shares = count_shares(system, block, fac)
+                stress = BlockStress(system, block)
+                bar.more(len(dep_local))
             for j, i in enumerate(dep_local):
                 dependent_rows.append(block.rows[i])
                 counted, beyond = shares[j]

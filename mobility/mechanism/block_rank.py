@@ -19,6 +19,7 @@ References
 from __future__ import annotations
 
 from contextlib import nullcontext
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -26,7 +27,7 @@ import mobility.mechanism.network as network
 from mobility.exact_rank import exact_row_profile
 from mobility.linalg import BIG_MATRIX, blas_threads, certified_rank, factor_rows, norm_bounds, numeric_rank
 
-__all__ = ["CERTIFY_ENTRIES", "one_thread", "threads_for", "block_jacobian", "rank_block", "match_rank",
+__all__ = ["BlockRank", "BLOCKS_LISTED", "listed_blocks", "CERTIFY_ENTRIES", "one_thread", "threads_for", "block_jacobian", "rank_block", "match_rank",
            "sigma_at", "refactor", "stable_choice", "most_carrying", "dense_null", "motion_basis"]
 
 
@@ -35,6 +36,72 @@ __all__ = ["CERTIFY_ENTRIES", "one_thread", "threads_for", "block_jacobian", "ra
 #: it (:func:`mobility.linalg.certified_rank`); smaller blocks' SVDs cost less
 #: than the bounds' bookkeeping.
 CERTIFY_ENTRIES = 40_000
+
+
+#: The blocks ``rank_evidence`` lists unless ``--detail`` (a chain of 5,000 bodies has
+#: 5,000 one-body blocks); it says how many more and what they add up to.
+BLOCKS_LISTED = 100
+
+
+@dataclass(frozen=True)
+class BlockRank:
+    bodies: tuple
+    root: str
+    rows: int
+    rank: int
+    smallest_kept: float
+    largest_dropped: float
+    gap: float
+    clear: bool
+    float_rank: int = -1
+    float_gap: float = float("inf")
+    float_clear: bool = True
+    doubtful_kept: int = 0
+    doubtful_dropped: int = 0
+    doubt: float = 0.0
+    near: str | None = None
+    evidence: str = "singular values"
+    columns: int = 0  # the block's freedoms (its bodies × 6, or × 3 in the plane)
+    loops: int = 0  # independent loops of bodies: joints and contacts beyond a tree (:func:`_loops`)
+    exact_rank: int | None = None  # under --exact, the exact rank of the numbers as written
+    exact_sigma: float | None = None  # σ at the exact rank, when floating point keeps fewer
+
+    @property
+    def dropped(self) -> bool:
+        """Whether the rank drops a singular value (rank below min(equations, freedoms))."""
+        return self.rank < min(self.rows, self.columns)
+
+    def to_dict(self) -> dict:
+        d = {"bodies": list(self.bodies), "root": self.root, "equations": self.rows,
+             "rank": self.rank, "smallest_kept": self.smallest_kept,
+             "largest_dropped": self.largest_dropped,
+             "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear,
+             "evidence": self.evidence,
+             "doubt_threshold": self.doubt, "doubtful_kept": self.doubtful_kept,
+             "doubtful_dropped": self.doubtful_dropped, "near_pattern": self.near,
+             "freedoms": self.columns, "loops": self.loops}
+        if self.exact_rank is not None:
+            d["exact_rank"] = self.exact_rank
+        return d
+
+
+def listed_blocks(blocks, detail: bool = False) -> tuple:
+    """(the blocks ``rank_evidence`` lists, as JSON; what it adds about the others): every
+    block with ``detail`` or up to :data:`BLOCKS_LISTED`, and nothing to add; beyond that
+    the first ones, with ``blocks_left_out`` (how many more) and ``left_out`` (what those
+    add up to: ``equations``, ``freedoms``, ``rank``, ``loops``; ``clear`` whether every
+    one is clear-cut; ``smallest_gap`` the smallest singular-value gap of those that drop
+    a value, null if none does)."""
+    listed = blocks if detail or len(blocks) <= BLOCKS_LISTED else blocks[:BLOCKS_LISTED]
+    rest = blocks[len(listed):]
+    more: dict = {}
+    if rest:
+        gaps = [b.gap for b in rest if b.rows and b.dropped and np.isfinite(b.gap)]
+        more["blocks_left_out"] = len(rest)
+        more["left_out"] = {"equations": sum(b.rows for b in rest), "freedoms": sum(b.columns for b in rest),
+                            "rank": sum(b.rank for b in rest), "loops": sum(b.loops for b in rest),
+                            "clear": all(b.clear for b in rest), "smallest_gap": min(gaps, default=None)}
+    return [b.to_dict() for b in listed], more
 
 
 def one_thread(system, blocks):

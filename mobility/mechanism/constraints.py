@@ -37,7 +37,7 @@ if TYPE_CHECKING:  # networkx and scipy.sparse are imported where used: the CLI 
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES, joint_freedoms, joint_rows, project_planar, unit_float
-from mobility.linalg import RowFactorization, numeric_rank
+from mobility.linalg import RowFactorization, stacked_ranks
 from mobility.model import Model
 from mobility.tolerances import doubt_threshold
 
@@ -564,8 +564,7 @@ def one_body_ranks(system, blocks, rtol: float, step: float) -> dict:
         vt = np.linalg.svd(stack, full_matrices=True)[2]
         doubt = doubt_threshold((m, n), step, system.L)
         none, no_stress = np.zeros((0, m)), np.zeros((m, 0))
-        for i, k in enumerate(ks):
-            info = numeric_rank(stack[i], rtol, svd=sv[i], small_kept=doubt)
+        for i, (k, info) in enumerate(zip(ks, stacked_ranks(sv, rtol, doubt))):
             if info.rank == m and info.clear:
                 out[k] = (stack[i], m, RowFactorization(list(range(m)), [], none, no_stress,
                                                         vt[i, m:].T.copy()), info)
