@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import mobility.contact_models as contact_models
+from mobility.documents import collector_paused
 from mobility.errors import FOUND_CHARS, InputError, bounded_message, describe
 from mobility.joints import JOINT_TYPES, canonical_type
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
@@ -72,7 +73,8 @@ def document_model(doc: dict, file: str, base_dir=None, contact_tol: float | Non
     v = _Validator(file, Path(base_dir) if base_dir is not None else Path(file).parent)
     if contact_tol is not None:
         v.contact_tol = contact_tol
-    return v.model(doc)
+    with collector_paused():  # a few objects a value, none garbage yet
+        return v.model(doc)
 
 
 def _found(x, whole: bool = False) -> str:

@@ -35,14 +35,13 @@ References
 """
 from __future__ import annotations
 
-import gc
 import os
 import sys
 from collections import Counter
 from collections.abc import Sequence
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -53,14 +52,16 @@ from mobility.mechanism.block_rank import (BlockRank, block_jacobian, dense_null
                                            refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system, one_body_ranks
-from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
 from mobility.mechanism.motions import MOTIONS_LISTED, free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.mechanism.stresses import BlockStress, count_shares, dependency_patterns, self_stress
+from mobility.documents import collector_paused
 from mobility.model import Model
 from mobility.tolerances import RTOL, doubt_threshold, written_step
 from mobility.words import NamedPoints
 
+if TYPE_CHECKING:
+    from mobility.mechanism.finite import FiniteResult
 
 __all__ = ["analyze", "finite_mobility", "as_model", "MobilityResult", "BlockRank", "tally"]
 
@@ -248,18 +249,19 @@ def tally(model: Model) -> tuple:
 
 
 def _written_values(model: Model) -> list:
-    """Every geometric number of the file as written (exact rationals)."""
-    out = []
+    """Every geometric number of the file as written (exact rationals), each object
+    once: a file's repeated numbers and directions are read into shared objects
+    (:mod:`mobility.validate`), and a tree of 5,000 joints repeats its axes."""
+    out: dict = {}
     for j in model.joints:
-        for v in (j.point_q, j.axis_q):
+        for v in (j.point_q, j.axis_q, *(j.axes_q or ())):
             if v is not None:
-                out.extend(v)
-        for ax in (j.axes_q or ()):
-            out.extend(ax)
+                for x in v:
+                    out[id(x)] = x
     for c in model.contacts:
-        out.extend(c.point_q)
-        out.extend(c.frame_q[0])
-    return out
+        for x in (*c.point_q, *c.frame_q[0]):
+            out[id(x)] = x
+    return list(out.values())
 
 
 def _point_names(model: Model) -> NamedPoints:
@@ -336,23 +338,8 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     >>> [row.label() for row in r.dependent_constraints]
     ['bottom force along x', 'bottom force along y', 'bottom force along z', 'bottom moment about x', 'bottom moment about y']
     """
-    with _collector_paused():
+    with collector_paused():
         return _analyze(as_model(model), exact, rtol, finite, progress, finite_seed)
-
-
-@contextmanager
-def _collector_paused():
-    """Python's cyclic garbage collector paused (and restored as it was): an analysis
-    builds a few objects per equation, and a tree of 5,000 bodies spent a quarter of
-    its analysis in collections that find nothing (measured: 0.60 s against 0.44 s).
-    What it leaves behind is collected afterwards."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: bool,
@@ -378,6 +365,7 @@ def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: boo
     written = _written_values(model)
     step = written_step(written)
     algebraic = any(not isinstance(v, (int, Fraction)) for v in written)
+    doubts: dict = {}  # block shape -> its doubt threshold
     fields: set | None = set() if exact else None
     bar = _Bar(progress, len(system.rows))
     with one_thread(system, blocks):  # one BLAS thread for the many small blocks
@@ -385,7 +373,9 @@ def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: boo
         for k, block in enumerate(blocks):
             decided = batched.pop(k, None)
             A = block_jacobian(system, block) if decided is None else decided[0]
-            doubt = doubt_threshold(A.shape, step, system.L)
+            doubt = doubts.get(A.shape)
+            if doubt is None:
+                doubt = doubts[A.shape] = doubt_threshold(A.shape, step, system.L)
             with threads_for(A):
                 if decided is None:
                     r, fac, info, float_info = rank_block(system, block, A, exact, rtol, notes, doubt,
@@ -444,6 +434,8 @@ def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: boo
                         dense_null(fac.null) if len(block.rows) > r else None), stresses=fac.stresses))
             if finite:
                 unclear = bool(info.doubtful_dropped or info.doubtful_kept or r != float_info.rank)
+                from mobility.mechanism.finite import BlockLinear  # only with --finite
+
                 linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), dense_null(fac.null),
                                           len(block.rows), second[-1]))
     bar.close()
@@ -464,7 +456,11 @@ def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: boo
         if model.inexact:
             notes.append("exact rank used rounded values for irrational expressions at: "
                          + ", ".join(model.inexact[:6]) + (" …" if len(model.inexact) > 6 else ""))
-    fin = finite_from_blocks(model, system, linear, rtol, finite_seed) if finite else None
+    fin = None
+    if finite:
+        from mobility.mechanism.finite import finite_from_blocks
+
+        fin = finite_from_blocks(model, system, linear, rtol, finite_seed)
     return MobilityResult(
         name=model.name, space=model.space, bodies=len(model.bodies),
         moving_bodies=len(model.moving_bodies), joints=len(model.joints),
