@@ -275,8 +275,10 @@ def _point_names(model: Model) -> NamedPoints:
             names[j.name] = j.point
     for c in model.contacts:
         names[c.name] = c.point
-    for b in model.bodies:
-        if b.name != model.ground and (b.name == model.object or np.any(b.origin != 0)):
+    moving = [b for b in model.bodies if b.name != model.ground]
+    away = np.any(np.array([b.origin for b in moving], dtype=float).reshape(-1, 3) != 0, axis=1).tolist()
+    for b, off in zip(moving, away):
+        if b.name == model.object or off:
             names[origin_name(b.name)] = b.origin
     return NamedPoints(names)
 

@@ -205,9 +205,15 @@ def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, bloc
                                             for i in range(E.shape[1])]))
     else:
         for block, N in effective:
-            def build(block=block, N=N):
-                return [_as_motion(system, "effective", bodies, T, origin_of, names, tree)
-                        for bodies, T, names in _block_effective(system, block, N, origin_of, point_names)]
+            if isinstance(N, np.ndarray):  # one readable basis for the block's motions: built together
+                def build(block=block, N=N):
+                    return [_as_motion(system, "effective", bodies, T, origin_of, names, tree)
+                            for bodies, T, names in _block_effective(system, block, N, origin_of, point_names)]
+            else:  # a banded basis: each motion on its own bodies, built when read
+                def build(block=block, N=N):
+                    parts = _block_effective(system, block, N, origin_of, point_names)
+                    return _Each(len(parts), lambda m: _as_motion(system, "effective", parts[m][0], parts[m][1],
+                                                                  origin_of, parts[m][2], tree))
             groups.append((N.shape[1], build))
     for comp in floating:
         moving = [b for b in comp if b in system.col_of]
@@ -258,6 +264,25 @@ def _floating(system, comp, moving, origin_of, names) -> list:
             T[:, :3] = cross3(np.eye(3)[e - 3], -r)
         out.append(_as_motion(system, "floating", moving, T, origin_of, names))
     return out
+
+
+class _Each(Sequence):
+    """``n`` items, item m ``make(m)``, each built when first read and then kept."""
+
+    def __init__(self, n: int, make):
+        self._items: list = [None] * n
+        self._make = make
+
+    def __len__(self):
+        return len(self._items)
+
+    def __getitem__(self, m):
+        if self._items[m] is None:
+            self._items[m] = self._make(m)
+        return self._items[m]
+
+    def __iter__(self):
+        return (self[m] for m in range(len(self)))
 
 
 class Motions(Sequence):
