@@ -414,9 +414,8 @@ def factor_rows(A, tol: float, keep: list | None = None, step=None) -> RowFactor
     lower = _triangular_sigma_min_lower(T) if res is not None else None
     if dependent and r:
         B = H[dependent] if H is not None else A[dependent] @ Q
-        if r > 200:  # scipy.linalg costs 0.3 s to import: only where the triangular solve pays
-            from scipy.linalg import solve_triangular
-            C = solve_triangular(T, B.T, trans="T", lower=True).T
+        if r > 200:  # where the triangular solve pays (LU's 2r³/3 flops avoided)
+            C = _solve_upper(T.T, B.T).T
         else:
             C = np.linalg.solve(T.T, B.T).T
     else:
@@ -429,10 +428,47 @@ def factor_rows(A, tol: float, keep: list | None = None, step=None) -> RowFactor
     return RowFactorization(keep, dependent, C, S, _complement(Q, n), res, lower)
 
 
+#: Triangular systems up to this order are solved (inverted) by LAPACK through numpy;
+#: bigger ones split in two, their off-diagonal block applied by one matrix product.
+_TRIANGLE_BASE = 64
+
+
+def _solve_upper(U: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """X with U X = Y, U upper triangular (r x r), by blocks: [U11 U12; 0 U22] gives
+    X2 = U22⁻¹ Y2, then X1 = U11⁻¹ (Y1 − U12 X2) [GVL §3.1.4, block back substitution]:
+    r²k flops, nearly all in matrix products (numpy has no triangular solve, and
+    scipy.linalg costs 0.3 s to import)."""
+    r = U.shape[0]
+    if r <= _TRIANGLE_BASE:
+        return np.linalg.solve(U, Y)
+    h = r // 2
+    X2 = _solve_upper(U[h:, h:], Y[h:])
+    X1 = _solve_upper(U[:h, :h], Y[:h] - U[:h, h:] @ X2)
+    return np.concatenate([X1, X2])
+
+
+def _inverse_lower(T: np.ndarray) -> np.ndarray:
+    """T⁻¹ of a lower triangular T with a nonzero diagonal, by blocks:
+    [T11 0; T21 T22]⁻¹ = [T11⁻¹ 0; −T22⁻¹ T21 T11⁻¹ T22⁻¹] (r³/3 flops, in matrix products).
+
+    >>> _inverse_lower(np.array([[2.0, 0], [1, 4]])).tolist()
+    [[0.5, 0.0], [-0.125, 0.25]]
+    """
+    r = T.shape[0]
+    if r <= _TRIANGLE_BASE:
+        return np.linalg.inv(T)
+    h = r // 2
+    A, D = _inverse_lower(T[:h, :h]), _inverse_lower(T[h:, h:])
+    out = np.zeros_like(T)
+    out[:h, :h], out[h:, h:] = A, D
+    out[h:, :h] = -D @ (T[h:, :h] @ A)
+    return out
+
+
 def _triangular_sigma_min_lower(T: np.ndarray) -> float:
     """A lower bound on the smallest singular value of the lower triangular T
     (r x r, its upper triangle zero): ``1/‖T⁻¹‖₂ ≥ 1/min(‖T⁻¹‖_F, √(‖T⁻¹‖₁‖T⁻¹‖_∞))`` [GVL §2.3.3] with
-    T⁻¹ from one triangular inversion (r³/3 flops, LAPACK ``trtri``);
+    T⁻¹ from one triangular inversion (r³/3 flops, :func:`_inverse_lower`);
     0 when T is singular.
 
     >>> _triangular_sigma_min_lower(np.array([[2.0, 0], [0, 0.5]]))
@@ -443,13 +479,7 @@ def _triangular_sigma_min_lower(T: np.ndarray) -> float:
         return float("inf")
     if not np.all(np.isfinite(T)) or np.any(np.diag(T) == 0):
         return 0.0
-    if r > 64:
-        from scipy.linalg.lapack import dtrtri
-        Ti, info = dtrtri(T, lower=1)  # reads the lower triangle; T's upper one is zero
-        if info != 0:
-            return 0.0
-    else:
-        Ti = np.linalg.inv(T)
+    Ti = _inverse_lower(T)
     fro = float(np.linalg.norm(Ti))
     a = np.abs(Ti, out=Ti)  # in place: T⁻¹ is not needed beyond its norms
     bound = min(fro, float(np.sqrt(a.sum(axis=0).max() * a.sum(axis=1).max())))
