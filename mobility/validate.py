@@ -132,14 +132,15 @@ class _Validator:
             self.inexact.append(place)
         return n
 
-    def vector(self, x, place, dim=None, nonzero=False, what=None):
+    def vector(self, x, place, dim=None, nonzero=False, what=None, unit=False):
         """A point (each coordinate bounded) or, with ``nonzero``, a direction:
         any finite components, not all zero, returned rescaled by a power of two
         (:func:`mobility.screws.direction_scaled`) so that normalising it cannot
         overflow or underflow (``1e160 * a`` and ``1e-320 * a`` read as ``a``),
         and its exact components (divided by the largest one's magnitude when
         that is outside [1e-100, 1e100]: the same direction, so the same exact
-        rank, with no huge or tiny rationals)."""
+        rank, with no huge or tiny rationals). With ``unit`` (a direction), the floats
+        are normalised to length 1, once per distinct direction."""
         dim = dim or self.dim
         what = what or f"a list of {dim} finite numbers"
         if not isinstance(x, (list, tuple)) or len(x) != dim:
@@ -147,7 +148,7 @@ class _Validator:
         key = None
         if nonzero and all(type(v) is int or type(v) is float for v in x):
             # a direction of YAML numbers: read once per distinct one (a file repeats its axes)
-            key = (dim,) + tuple((v, type(v) is float and math.copysign(1.0, v) < 0) for v in x)  # -0.0 apart
+            key = (dim, unit) + tuple((v, type(v) is float and math.copysign(1.0, v) < 0) for v in x)  # -0.0 apart
             if key in self._directions:
                 f, q = self._directions[key]
                 return f.copy(), q
@@ -165,6 +166,8 @@ class _Validator:
         if dim == 2:  # planar: embed at z = 0
             f = np.append(f, 0.0)
             q = q + (Fraction(0),)
+        if unit:
+            f = f / np.linalg.norm(f)
         if key is not None:
             self._directions[key] = (f.copy(), q)
         return f, q
@@ -462,8 +465,7 @@ class _Validator:
             if "point" in j:
                 point, point_q = self.vector(j["point"], f"{place}.point")
             if "axis" in j:
-                axis, axis_q = self.vector(j["axis"], f"{place}.axis", nonzero=True)
-                axis = axis / np.linalg.norm(axis)
+                axis, axis_q = self.vector(j["axis"], f"{place}.axis", nonzero=True, unit=True)
             elif planar and tname == "revolute":
                 axis, axis_q = np.array([0.0, 0.0, 1.0]), (Fraction(0), Fraction(0), Fraction(1))
             if "pitch" in j:

@@ -399,9 +399,10 @@ class ConstraintSystem:
                 vertex_blocks.setdefault(v, []).append(k)
         # Two vertices share at most one block: an edge lies in the block of both ends.
         block_rows: dict = {}
+        in_blocks = {v: set(ks) for v, ks in vertex_blocks.items()}  # once: ground is in every block of a star
         for pair, rows in edge_rows.items():
             a, b = tuple(pair)
-            (k,) = set(vertex_blocks[a]) & set(vertex_blocks[b])
+            (k,) = in_blocks[a] & in_blocks[b]  # O(the smaller set)
             block_rows.setdefault(k, []).extend(rows)
         for k in block_rows:
             block_rows[k].sort()
