@@ -5,7 +5,9 @@ motions block by block, idle freedoms first, floating bodies last.
 Built from the factorised blocks of :func:`mobility.mechanism.analysis.analyze`;
 a block's bodies are moved by its null vectors and the bodies hanging from them
 move rigidly with them, listed lazily (a chain of N loops carries O(N²)
-body–motion pairs), so the cost is linear in the number of bodies.
+body–motion pairs), so the cost is linear in the number of bodies. The motions
+themselves are built when read (:class:`Motions`): a report lists the first
+:data:`MOTIONS_LISTED`, and a tree of 5,000 bodies has 5,000.
 """
 from __future__ import annotations
 
@@ -318,8 +320,7 @@ class Motions(Sequence):
     def __eq__(self, other):
         return isinstance(other, (Motions, tuple, list)) and tuple(self) == tuple(other)
 
-    def __hash__(self):
-        return hash(tuple(self))
+    __hash__ = None  # type: ignore[assignment]  # as a tuple of motions: their twists are mappings
 
     def __repr__(self):
         return f"Motions({len(self)} motions)"
