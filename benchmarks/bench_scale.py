@@ -185,7 +185,7 @@ def bench_comb(sizes, repeat):
         A = s.block_matrix(block)
         with one_thread():
             if n == sizes[0]:
-                analyze(comb_model(60))  # lazy imports (scipy.linalg's LAPACK) out of the timing
+                analyze(comb_model(60))  # lazy imports out of the timing
             t_svd, sv = cpu(lambda: np.linalg.svd(A, compute_uv=False), repeat)
             t_qr, _ = cpu(lambda: scipy.linalg.qr(A, pivoting=True, mode="r"), repeat)
             t, r = cpu(lambda: analyze(m), repeat)
