@@ -77,6 +77,10 @@ def document_model(doc: dict, file: str, base_dir=None, contact_tol: float | Non
         return v.model(doc)
 
 
+#: The exact origin of a body written without one (immutable: shared by every such body).
+_ZERO_Q = (Fraction(0),) * 3
+
+
 def _found(x, whole: bool = False) -> str:
     """How a refusal words what it found (:func:`mobility.errors.describe`): a
     short field value as written (``'Q'``, ``[0, 0, 0]``), anything longer or
@@ -385,14 +389,14 @@ class _Validator:
             shape = pose = None
             if isinstance(b, str):
                 name = self.name(b, place)
-                origin, origin_q = np.zeros(3), (Fraction(0),) * 3
+                origin, origin_q = np.zeros(3), _ZERO_Q
             else:
                 self.mapping(b, place, BODY_KEYS, required=("name",))
                 name = self.name(b["name"], f"{place}.name")
                 if "origin" in b:
                     origin, origin_q = self.vector(b["origin"], f"{place}.origin")
                 else:
-                    origin, origin_q = np.zeros(3), (Fraction(0),) * 3
+                    origin, origin_q = np.zeros(3), _ZERO_Q
                 if "shape" in b:
                     shape = self.shape(b["shape"], f"{place}.shape")
                 if "pose" in b:
@@ -404,7 +408,7 @@ class _Validator:
             seen[name] = place
             out.append(Body(name, len(out), origin, origin_q, shape, pose, place))
         if ground not in seen:
-            out.insert(0, Body(ground, -1, np.zeros(3), (Fraction(0),) * 3, None, None, "ground"))
+            out.insert(0, Body(ground, -1, np.zeros(3), _ZERO_Q, None, None, "ground"))
         return [Body(b.name, k, b.origin, b.origin_q, b.shape, b.pose, b.place) for k, b in enumerate(out)]
 
     def shape(self, value, place):
@@ -439,6 +443,7 @@ class _Validator:
             self.fail("joints", "a list of joints", _found(raw))
         planar = self.dim == 2
         out = []
+        allowed: dict = {}  # joint type -> (its allowed keys, its required keys)
         for i, j in enumerate(raw):
             place = f"joints[{i}]"
             if not isinstance(j, dict):
@@ -453,10 +458,13 @@ class _Validator:
             if planar and jt.planar_keys is None:
                 self.fail(f"{place}.type", "a joint type of planar files: revolute (R), prismatic (P) or fixed",
                           _found(j["type"]))
-            required = jt.planar_keys if planar else jt.keys
-            optional = jt.planar_optional if planar else jt.optional
-            self.mapping(j, place, JOINT_COMMON | set(required) | set(optional),
-                         required=("bodies",) + tuple(required))
+            keys = allowed.get(tname)
+            if keys is None:  # once per joint type
+                required = jt.planar_keys if planar else jt.keys
+                optional = jt.planar_optional if planar else jt.optional
+                keys = allowed[tname] = (JOINT_COMMON | set(required) | set(optional),
+                                         ("bodies",) + tuple(required))
+            self.mapping(j, place, keys[0], required=keys[1])
             name = self.name(j.get("name", f"J{i + 1}"), f"{place}.name")
             parent, child = self.pair(j["bodies"], f"{place}.bodies", names)
             locked = self.flag(j.get("locked", False), f"{place}.locked")
