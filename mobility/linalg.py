@@ -190,8 +190,8 @@ def numeric_ranks(mats, rtol: float = RTOL) -> list[int]:
             by_shape.setdefault(M.shape, []).append((i, M))
     for items in by_shape.values():
         s = np.linalg.svd(np.stack([M for _, M in items]), compute_uv=False)
-        for (i, M), sv in zip(items, s):
-            out[i] = numeric_rank(M, rtol, svd=sv).rank
+        for (i, _), info in zip(items, stacked_ranks(s, rtol)):
+            out[i] = info.rank
     return out
 
 
