@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import mobility.contact_models as contact_models
+from mobility.documents import collector_paused
 from mobility.errors import FOUND_CHARS, InputError, bounded_message, describe
 from mobility.joints import JOINT_TYPES, canonical_type
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
@@ -72,7 +73,12 @@ def document_model(doc: dict, file: str, base_dir=None, contact_tol: float | Non
     v = _Validator(file, Path(base_dir) if base_dir is not None else Path(file).parent)
     if contact_tol is not None:
         v.contact_tol = contact_tol
-    return v.model(doc)
+    with collector_paused():  # a few objects a value, none garbage yet
+        return v.model(doc)
+
+
+#: The exact origin of a body written without one (immutable: shared by every such body).
+_ZERO_Q = (Fraction(0),) * 3
 
 
 def _found(x, whole: bool = False) -> str:
@@ -130,14 +136,15 @@ class _Validator:
             self.inexact.append(place)
         return n
 
-    def vector(self, x, place, dim=None, nonzero=False, what=None):
+    def vector(self, x, place, dim=None, nonzero=False, what=None, unit=False):
         """A point (each coordinate bounded) or, with ``nonzero``, a direction:
         any finite components, not all zero, returned rescaled by a power of two
         (:func:`mobility.screws.direction_scaled`) so that normalising it cannot
         overflow or underflow (``1e160 * a`` and ``1e-320 * a`` read as ``a``),
         and its exact components (divided by the largest one's magnitude when
         that is outside [1e-100, 1e100]: the same direction, so the same exact
-        rank, with no huge or tiny rationals)."""
+        rank, with no huge or tiny rationals). With ``unit`` (a direction), the floats
+        are normalised to length 1, once per distinct direction."""
         dim = dim or self.dim
         what = what or f"a list of {dim} finite numbers"
         if not isinstance(x, (list, tuple)) or len(x) != dim:
@@ -145,7 +152,7 @@ class _Validator:
         key = None
         if nonzero and all(type(v) is int or type(v) is float for v in x):
             # a direction of YAML numbers: read once per distinct one (a file repeats its axes)
-            key = (dim,) + tuple((v, type(v) is float and math.copysign(1.0, v) < 0) for v in x)  # -0.0 apart
+            key = (dim, unit) + tuple((v, type(v) is float and math.copysign(1.0, v) < 0) for v in x)  # -0.0 apart
             if key in self._directions:
                 f, q = self._directions[key]
                 return f.copy(), q
@@ -163,6 +170,8 @@ class _Validator:
         if dim == 2:  # planar: embed at z = 0
             f = np.append(f, 0.0)
             q = q + (Fraction(0),)
+        if unit:
+            f = f / np.linalg.norm(f)
         if key is not None:
             self._directions[key] = (f.copy(), q)
         return f, q
@@ -380,14 +389,14 @@ class _Validator:
             shape = pose = None
             if isinstance(b, str):
                 name = self.name(b, place)
-                origin, origin_q = np.zeros(3), (Fraction(0),) * 3
+                origin, origin_q = np.zeros(3), _ZERO_Q
             else:
                 self.mapping(b, place, BODY_KEYS, required=("name",))
                 name = self.name(b["name"], f"{place}.name")
                 if "origin" in b:
                     origin, origin_q = self.vector(b["origin"], f"{place}.origin")
                 else:
-                    origin, origin_q = np.zeros(3), (Fraction(0),) * 3
+                    origin, origin_q = np.zeros(3), _ZERO_Q
                 if "shape" in b:
                     shape = self.shape(b["shape"], f"{place}.shape")
                 if "pose" in b:
@@ -399,7 +408,7 @@ class _Validator:
             seen[name] = place
             out.append(Body(name, len(out), origin, origin_q, shape, pose, place))
         if ground not in seen:
-            out.insert(0, Body(ground, -1, np.zeros(3), (Fraction(0),) * 3, None, None, "ground"))
+            out.insert(0, Body(ground, -1, np.zeros(3), _ZERO_Q, None, None, "ground"))
         return [Body(b.name, k, b.origin, b.origin_q, b.shape, b.pose, b.place) for k, b in enumerate(out)]
 
     def shape(self, value, place):
@@ -434,6 +443,7 @@ class _Validator:
             self.fail("joints", "a list of joints", _found(raw))
         planar = self.dim == 2
         out = []
+        allowed: dict = {}  # joint type -> (its allowed keys, its required keys)
         for i, j in enumerate(raw):
             place = f"joints[{i}]"
             if not isinstance(j, dict):
@@ -448,10 +458,13 @@ class _Validator:
             if planar and jt.planar_keys is None:
                 self.fail(f"{place}.type", "a joint type of planar files: revolute (R), prismatic (P) or fixed",
                           _found(j["type"]))
-            required = jt.planar_keys if planar else jt.keys
-            optional = jt.planar_optional if planar else jt.optional
-            self.mapping(j, place, JOINT_COMMON | set(required) | set(optional),
-                         required=("bodies",) + tuple(required))
+            keys = allowed.get(tname)
+            if keys is None:  # once per joint type
+                required = jt.planar_keys if planar else jt.keys
+                optional = jt.planar_optional if planar else jt.optional
+                keys = allowed[tname] = (JOINT_COMMON | set(required) | set(optional),
+                                         ("bodies",) + tuple(required))
+            self.mapping(j, place, keys[0], required=keys[1])
             name = self.name(j.get("name", f"J{i + 1}"), f"{place}.name")
             parent, child = self.pair(j["bodies"], f"{place}.bodies", names)
             locked = self.flag(j.get("locked", False), f"{place}.locked")
@@ -460,8 +473,7 @@ class _Validator:
             if "point" in j:
                 point, point_q = self.vector(j["point"], f"{place}.point")
             if "axis" in j:
-                axis, axis_q = self.vector(j["axis"], f"{place}.axis", nonzero=True)
-                axis = axis / np.linalg.norm(axis)
+                axis, axis_q = self.vector(j["axis"], f"{place}.axis", nonzero=True, unit=True)
             elif planar and tname == "revolute":
                 axis, axis_q = np.array([0.0, 0.0, 1.0]), (Fraction(0), Fraction(0), Fraction(1))
             if "pitch" in j:

@@ -38,69 +38,32 @@ from __future__ import annotations
 import os
 import sys
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 import mobility.contact_models as contact_models
 from mobility.joints import JOINT_TYPES
-from mobility.mechanism.block_rank import (block_jacobian, dense_null, motion_basis, one_thread, rank_block,
+from mobility.mechanism.block_rank import (BlockRank, block_jacobian, dense_null, listed_blocks, motion_basis,
+                                           one_thread, rank_block,
                                            refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
 from mobility.mechanism.constraints import build_system, one_body_ranks
-from mobility.mechanism.finite import BlockLinear, FiniteResult, finite_from_blocks
 from mobility.mechanism.motions import MOTIONS_LISTED, free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.mechanism.stresses import BlockStress, count_shares, dependency_patterns, self_stress
+from mobility.documents import collector_paused
 from mobility.model import Model
 from mobility.tolerances import RTOL, doubt_threshold, written_step
 from mobility.words import NamedPoints
 
+if TYPE_CHECKING:
+    from mobility.mechanism.finite import FiniteResult
 
-__all__ = ["analyze", "finite_mobility", "as_model", "MobilityResult", "tally"]
-
-
-@dataclass(frozen=True)
-class BlockRank:
-    bodies: tuple
-    root: str
-    rows: int
-    rank: int
-    smallest_kept: float
-    largest_dropped: float
-    gap: float
-    clear: bool
-    float_rank: int = -1
-    float_gap: float = float("inf")
-    float_clear: bool = True
-    doubtful_kept: int = 0
-    doubtful_dropped: int = 0
-    doubt: float = 0.0
-    near: str | None = None
-    evidence: str = "singular values"
-    columns: int = 0  # the block's freedoms (its bodies × 6, or × 3 in the plane)
-    loops: int = 0  # independent loops of bodies: joints and contacts beyond a tree (:func:`_loops`)
-    exact_rank: int | None = None  # under --exact, the exact rank of the numbers as written
-    exact_sigma: float | None = None  # σ at the exact rank, when floating point keeps fewer
-
-    @property
-    def dropped(self) -> bool:
-        """Whether the rank drops a singular value (rank below min(equations, freedoms))."""
-        return self.rank < min(self.rows, self.columns)
-
-    def to_dict(self) -> dict:
-        d = {"bodies": list(self.bodies), "root": self.root, "equations": self.rows,
-             "rank": self.rank, "smallest_kept": self.smallest_kept,
-             "largest_dropped": self.largest_dropped,
-             "gap": None if not np.isfinite(self.gap) else self.gap, "clear": self.clear,
-             "evidence": self.evidence,
-             "doubt_threshold": self.doubt, "doubtful_kept": self.doubtful_kept,
-             "doubtful_dropped": self.doubtful_dropped, "near_pattern": self.near,
-             "freedoms": self.columns, "loops": self.loops}
-        if self.exact_rank is not None:
-            d["exact_rank"] = self.exact_rank
-        return d
+__all__ = ["analyze", "finite_mobility", "as_model", "MobilityResult", "BlockRank", "tally"]
 
 
 @dataclass(frozen=True)
@@ -123,7 +86,7 @@ class MobilityResult:
     idle: int
     dependent_constraints: tuple
     dependencies: tuple
-    motions: tuple
+    motions: Sequence  # mobility.mechanism.motions.Motions: each block's built when first read
     tally: tuple
     blocks: tuple
     floating: tuple
@@ -207,7 +170,10 @@ class MobilityResult:
         one entry per dependent equation and every body of every motion. Beyond
         :data:`mobility.mechanism.motions.MOTIONS_LISTED` motions, the first ones are
         listed and ``motions_left_out`` says how many more there are (all with
-        ``detail``). ``dependent_constraints`` is always complete."""
+        ``detail``); ``rank_evidence`` lists blocks the same way
+        (:func:`mobility.mechanism.block_rank.listed_blocks`).
+        ``dependent_constraints`` is always complete."""
+        listed = listed_blocks(self.blocks, detail)
         if detail:
             deps = [dep.to_dict() for dep in self.dependencies]
         else:
@@ -229,9 +195,8 @@ class MobilityResult:
             "second_order": self.second_order,
             "instantaneous": True,
             "tally": [{"item": label, "value": v} for label, v in self.tally],
-            "rank_evidence": {"rtol": self.rtol, "clear": self.clear,
-                              "blocks": [b.to_dict() for b in self.blocks],
-                              "readings": self.readings},
+            "rank_evidence": {"rtol": self.rtol, "clear": self.clear, "blocks": listed[0],
+                              "readings": self.readings, **listed[1]},
             "dependencies": deps,
             "motions": [m.to_dict(detail) for m in self.listed_motions(detail)[0]],
             "floating": [list(c) for c in self.floating],
@@ -284,18 +249,19 @@ def tally(model: Model) -> tuple:
 
 
 def _written_values(model: Model) -> list:
-    """Every geometric number of the file as written (exact rationals)."""
-    out = []
+    """Every geometric number of the file as written (exact rationals), each object
+    once: a file's repeated numbers and directions are read into shared objects
+    (:mod:`mobility.validate`), and a tree of 5,000 joints repeats its axes."""
+    out: dict = {}
     for j in model.joints:
-        for v in (j.point_q, j.axis_q):
+        for v in (j.point_q, j.axis_q, *(j.axes_q or ())):
             if v is not None:
-                out.extend(v)
-        for ax in (j.axes_q or ()):
-            out.extend(ax)
+                for x in v:
+                    out[id(x)] = x
     for c in model.contacts:
-        out.extend(c.point_q)
-        out.extend(c.frame_q[0])
-    return out
+        for x in (*c.point_q, *c.frame_q[0]):
+            out[id(x)] = x
+    return list(out.values())
 
 
 def _point_names(model: Model) -> NamedPoints:
@@ -309,8 +275,10 @@ def _point_names(model: Model) -> NamedPoints:
             names[j.name] = j.point
     for c in model.contacts:
         names[c.name] = c.point
-    for b in model.bodies:
-        if b.name != model.ground and (b.name == model.object or np.any(b.origin != 0)):
+    moving = [b for b in model.bodies if b.name != model.ground]
+    away = np.any(np.array([b.origin for b in moving], dtype=float).reshape(-1, 3) != 0, axis=1).tolist()
+    for b, off in zip(moving, away):
+        if b.name == model.object or off:
             names[origin_name(b.name)] = b.origin
     return NamedPoints(names)
 
@@ -372,7 +340,13 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     >>> [row.label() for row in r.dependent_constraints]
     ['bottom force along x', 'bottom force along y', 'bottom force along z', 'bottom moment about x', 'bottom moment about y']
     """
-    model = as_model(model)
+    with collector_paused():
+        return _analyze(as_model(model), exact, rtol, finite, progress, finite_seed)
+
+
+def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: bool,
+             finite_seed: int) -> MobilityResult:
+    """:func:`analyze` of a model."""
     system = build_system(model)
     d = system.d
     freedoms = d * len(model.moving_bodies)
@@ -393,6 +367,7 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
     written = _written_values(model)
     step = written_step(written)
     algebraic = any(not isinstance(v, (int, Fraction)) for v in written)
+    doubts: dict = {}  # block shape -> its doubt threshold
     fields: set | None = set() if exact else None
     bar = _Bar(progress, len(system.rows))
     with one_thread(system, blocks):  # one BLAS thread for the many small blocks
@@ -400,7 +375,9 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         for k, block in enumerate(blocks):
             decided = batched.pop(k, None)
             A = block_jacobian(system, block) if decided is None else decided[0]
-            doubt = doubt_threshold(A.shape, step, system.L)
+            doubt = doubts.get(A.shape)
+            if doubt is None:
+                doubt = doubts[A.shape] = doubt_threshold(A.shape, step, system.L)
             with threads_for(A):
                 if decided is None:
                     r, fac, info, float_info = rank_block(system, block, A, exact, rtol, notes, doubt,
@@ -417,17 +394,18 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                         # the floating-point rank is the answer, the exact one is said apart
                         exact_sigma = sigma_at(float_info, r)
                         r, fac, info, float_info = rank_block(system, block, A, False, rtol, notes, doubt)
-                sources = [system.rows[k].source for k in block.rows]
-                fac = stable_choice(A, fac, rtol, sources, None if r != exact_r else
-                                     (lambda: system.exact_block_rows(block)),
-                                     lambda keep: refactor(system, block, A, rtol, doubt, keep))
+                if decided is None:  # a batched block has no dependent equation to re-choose
+                    sources = [system.rows[k].source for k in block.rows]
+                    fac = stable_choice(A, fac, rtol, sources, None if r != exact_r else
+                                         (lambda: system.exact_block_rows(block)),
+                                         lambda keep: refactor(system, block, A, rtol, doubt, keep))
             float_total += float_info.rank
             exact_total += r if exact_r is None else exact_r
             keep = fac.keep
             rank += r
             near = None
             if not info.clear or r != float_info.rank or exact_sigma is not None:
-                near = near_pattern(model, sources, point_names.scale, doubt)
+                near = near_pattern(model, [system.rows[k].source for k in block.rows], point_names.scale, doubt)
             block_ranks.append(BlockRank(block.bodies, block.root, len(block.rows), r,
                                          info.smallest_kept, info.largest_dropped, info.gap, info.clear,
                                          float_info.rank, float_info.gap, float_info.clear,
@@ -435,9 +413,10 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                                          info.evidence, A.shape[1], _loops(system, block),
                                          exact_r, exact_sigma))
             dep_local = list(fac.dependent)
-            shares = count_shares(system, block, fac)
-            stress = BlockStress(system, block)
-            bar.more(len(dep_local))
+            if dep_local:
+                shares = count_shares(system, block, fac)
+                stress = BlockStress(system, block)
+                bar.more(len(dep_local))
             for j, i in enumerate(dep_local):
                 dependent_rows.append(block.rows[i])
                 counted, beyond = shares[j]
@@ -457,6 +436,8 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
                         dense_null(fac.null) if len(block.rows) > r else None), stresses=fac.stresses))
             if finite:
                 unclear = bool(info.doubtful_dropped or info.doubtful_kept or r != float_info.rank)
+                from mobility.mechanism.finite import BlockLinear  # only with --finite
+
                 linear.append(BlockLinear(block, r, not unclear, int(info.doubtful_kept), dense_null(fac.null),
                                           len(block.rows), second[-1]))
     bar.close()
@@ -477,14 +458,18 @@ def analyze(model: Model | str | os.PathLike, exact: bool = False, rtol: float =
         if model.inexact:
             notes.append("exact rank used rounded values for irrational expressions at: "
                          + ", ".join(model.inexact[:6]) + (" …" if len(model.inexact) > 6 else ""))
-    fin = finite_from_blocks(model, system, linear, rtol, finite_seed) if finite else None
+    fin = None
+    if finite:
+        from mobility.mechanism.finite import finite_from_blocks
+
+        fin = finite_from_blocks(model, system, linear, rtol, finite_seed)
     return MobilityResult(
         name=model.name, space=model.space, bodies=len(model.bodies),
         moving_bodies=len(model.moving_bodies), joints=len(model.joints),
         contacts=len(model.contacts), freedoms=freedoms, constraints=constraints,
         count=freedoms - constraints, rank=rank, dependent=constraints - rank, mobility=mobility,
         idle=idle, dependent_constraints=tuple(system.rows[i] for i in dependent_rows),
-        dependencies=tuple(dependencies), motions=tuple(motions), tally=tally(model),
+        dependencies=tuple(dependencies), motions=motions, tally=tally(model),
         blocks=tuple(block_ranks), floating=tuple(tuple(c) for c in floating), rtol=rtol,
         exact=exact_info, notes=tuple(notes), second_order=second_order,
         _model_names=frozenset([b.name for b in model.bodies] + [j.name for j in model.joints]
