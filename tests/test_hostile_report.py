@@ -392,12 +392,23 @@ def test_hostile_move_page_renders_in_chromium(browser, tmp_path):
 
 @pytest.fixture
 def hanging(tmp_path):
-    """A model that takes far longer than the per-file limits below (5,000 free
-    bodies: 30,000 motions to describe, seconds of analysis, valid), a YAML whose
-    robot include is a FIFO (refused before it is opened: it would block for
-    ever), and a ``.yaml`` that is itself a FIFO (refused likewise)."""
-    slow = tmp_path / "slow_floating.json"
-    slow.write_text(json.dumps({"bodies": ["ground"] + [f"b{i}" for i in range(5000)]}))
+    """A model that takes far longer than the per-file limits below (one spatial
+    loop of 1,000 revolutes written with 6 decimals: valid, but its smallest kept
+    singular value, about π/1,000, is within what rounding those digits can do,
+    so the sparse route does not certify it and one dense factorisation of a
+    5,000 × 6,000 Jacobian decides: tens of seconds), a YAML whose robot include
+    is a FIFO (refused before it is opened: it would block for ever), and a
+    ``.yaml`` that is itself a FIFO (refused likewise)."""
+    import math
+
+    n = 1000
+    bodies = ["ground"] + [f"b{i}" for i in range(1, n)]
+    joints = [{"name": f"J{i}", "type": "R", "bodies": [bodies[i], bodies[(i + 1) % n]],
+               "point": [round(math.cos(2 * math.pi * i / n), 6), round(math.sin(2 * math.pi * i / n), 6), 0.0],
+               "axis": [round(math.sin(0.6) * math.cos(3.7 * i), 6), round(math.sin(0.6) * math.sin(3.7 * i), 6),
+                        round(math.cos(0.6), 6)]} for i in range(n)]
+    slow = tmp_path / "slow_loop.json"
+    slow.write_text(json.dumps({"bodies": bodies, "joints": joints}))
     fifo = tmp_path / "fifo.urdf"
     os.mkfifo(fifo)
     include = tmp_path / "include_fifo.yaml"
