@@ -334,7 +334,12 @@ def _window_motions(by: _Bodies, s: int, e: int, tol: float):
 def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> list:
     """:func:`_window_motions` of the windows of L bodies ending at first, first + 1, …
     (``count`` of them), with one batched SVD (the windows' rows padded with zero rows,
-    which change no null space)."""
+    which change no null space). The SVD gives the ranks only (its singular values, a
+    third of the cost of its vectors); a window whose rows are independent (its rank
+    their number, as in a loop) has the null space the orthogonal complement of its
+    rows, the trailing columns of the complete QR of Aᵀ (the first columns of Q span
+    the first columns of Aᵀ [GVL §5.2.1]; the padding comes after them): one batched
+    QR for those windows, the SVD's vectors for the others."""
     As = [by.window(e - L + 1, e) for e in range(first, first + count)]
     R = max(a.shape[0] for a in As)
     if R == 0:
@@ -342,9 +347,20 @@ def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> l
     stack = np.zeros((len(As), R, As[0].shape[1]))
     for t, a in enumerate(As):
         stack[t, :a.shape[0]] = a
-    _, sv, vt = np.linalg.svd(stack, full_matrices=True)
+    sv = np.linalg.svd(stack, compute_uv=False)
     ranks = np.sum(sv > tol, axis=1)
-    return [_part_motions(vt[t, ranks[t]:].T, by.d) for t in range(len(As))]
+    out: list = [None] * len(As)
+    free = [t for t, a in enumerate(As) if ranks[t] == a.shape[0]]
+    if free:
+        q = np.linalg.qr(np.swapaxes(stack[free], 1, 2), mode="complete")[0]
+        for t, Q in zip(free, q):
+            out[t] = _part_motions(Q[:, As[t].shape[0]:], by.d)
+    rest = [t for t in range(len(As)) if out[t] is None]
+    if rest:
+        vt = np.linalg.svd(stack[rest], full_matrices=True)[2]
+        for t, V in zip(rest, vt):
+            out[t] = _part_motions(V[ranks[t]:].T, by.d)
+    return out
 
 
 def banded_null(J, d: int, k: int, tol: float):
