@@ -333,33 +333,42 @@ def _window_motions(by: _Bodies, s: int, e: int, tol: float):
 
 def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> list:
     """:func:`_window_motions` of the windows of L bodies ending at first, first + 1, …
-    (``count`` of them), with one batched SVD (the windows' rows padded with zero rows,
-    which change no null space). The SVD gives the ranks only (its singular values, a
-    third of the cost of its vectors); a window whose rows are independent (its rank
-    their number, as in a loop) has the null space the orthogonal complement of its
-    rows, the trailing columns of the complete QR of Aᵀ (the first columns of Q span
-    the first columns of Aᵀ [GVL §5.2.1]; the padding comes after them): one batched
-    QR for those windows, the SVD's vectors for the others."""
+    (``count`` of them), batched. The windows with the most rows (all of them, in the
+    steady run of a loop), when they are no more than the columns, take one batched
+    complete QR of Aᵀ = Q R: when R's rows are independent with a margin,
+    σ_min(A) = σ_min(R) ≥ 1/‖R⁻¹‖_F > 2·tol ([GVL §2.3.2]: ‖R⁻¹‖₂ ≤ ‖R⁻¹‖_F), so every
+    singular value is above ``tol`` (the SVD's rank is the number of rows) and the null
+    space is the orthogonal complement of the rows, Q's trailing columns (the first
+    columns of Q span those of Aᵀ [GVL §5.2.1]). The other windows take one batched SVD
+    (rows padded with zero rows, which change no null space) and its vectors."""
     As = [by.window(e - L + 1, e) for e in range(first, first + count)]
     R = max(a.shape[0] for a in As)
+    n = As[0].shape[1]
     if R == 0:
         return [_part_motions(np.eye(a.shape[1]), by.d) for a in As]
-    stack = np.zeros((len(As), R, As[0].shape[1]))
-    for t, a in enumerate(As):
-        stack[t, :a.shape[0]] = a
-    sv = np.linalg.svd(stack, compute_uv=False)
-    ranks = np.sum(sv > tol, axis=1)
     out: list = [None] * len(As)
-    free = [t for t, a in enumerate(As) if ranks[t] == a.shape[0]]
-    if free:
-        q = np.linalg.qr(np.swapaxes(stack[free], 1, 2), mode="complete")[0]
-        for t, Q in zip(free, q):
-            out[t] = _part_motions(Q[:, As[t].shape[0]:], by.d)
+    tall = [t for t, a in enumerate(As) if a.shape[0] == R] if R <= n else []
+    if tall:
+        q, r = np.linalg.qr(np.stack([As[t].T for t in tall]), mode="complete")
+        try:
+            rinv = np.linalg.inv(r[:, :R, :R])
+        except np.linalg.LinAlgError:  # an exactly singular R: the SVD decides
+            rinv = None
+        if rinv is not None:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                bound = 1.0 / np.sqrt(np.einsum("tij,tij->t", rinv, rinv))
+            for t, Q, b in zip(tall, q, bound):
+                if b > 2.0 * tol:
+                    out[t] = _part_motions(Q[:, R:], by.d)
     rest = [t for t in range(len(As)) if out[t] is None]
     if rest:
-        vt = np.linalg.svd(stack[rest], full_matrices=True)[2]
-        for t, V in zip(rest, vt):
-            out[t] = _part_motions(V[ranks[t]:].T, by.d)
+        stack = np.zeros((len(rest), R, n))
+        for i, t in enumerate(rest):
+            stack[i, :As[t].shape[0]] = As[t]
+        _, sv, vt = np.linalg.svd(stack, full_matrices=True)
+        ranks = np.sum(sv > tol, axis=1)
+        for i, t in enumerate(rest):
+            out[t] = _part_motions(vt[i, ranks[i]:].T, by.d)
     return out
 
 
