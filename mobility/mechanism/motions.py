@@ -211,11 +211,13 @@ def free_motions(system: ConstraintSystem, model, blocks, anchor, floating, bloc
                 def build(block=block, N=N):
                     return [_as_motion(system, "effective", bodies, T, origin_of, names, tree)
                             for bodies, T, names in _block_effective(system, block, N, origin_of, point_names)]
-            else:  # a banded basis: each motion on its own bodies, built when read
+            else:  # a banded basis: each motion on its own bodies, its column read when it is
                 def build(block=block, N=N):
-                    parts = _block_effective(system, block, N, origin_of, point_names)
-                    return _Each(len(parts), lambda m: _as_motion(system, "effective", parts[m][0], parts[m][1],
-                                                                  origin_of, parts[m][2], tree))
+                    names = _Names(system, point_names, block.rows)
+                    Nc = N.tocsc()
+                    return _Each(Nc.shape[1], lambda m: _as_motion(system, "effective",
+                                                                   *_banded_column(block, Nc, d, m),
+                                                                   origin_of, names, tree))
             groups.append((N.shape[1], build))
     for comp in floating:
         moving = [b for b in comp if b in system.col_of]
@@ -439,15 +441,17 @@ def _banded(block, N, d: int) -> list:
     """``[(bodies, T)]``: each column of a block's sparse motion basis ``N`` (block
     columns, d a body) as the bodies it moves and their rows of twists."""
     N = N.tocsc()
-    out = []
-    for m in range(N.shape[1]):
-        idx = N.indices[N.indptr[m]:N.indptr[m + 1]]
-        val = N.data[N.indptr[m]:N.indptr[m + 1]]
-        ks = np.unique(idx // d)
-        T = np.zeros((len(ks), d))
-        T[np.searchsorted(ks, idx // d), idx % d] = val
-        out.append(([block.bodies[k] for k in ks.tolist()], T))
-    return out
+    return [_banded_column(block, N, d, m) for m in range(N.shape[1])]
+
+
+def _banded_column(block, N, d: int, m: int) -> tuple:
+    """``(bodies, T)``: column m of a block's sparse motion basis ``N`` (scipy csc)."""
+    idx = N.indices[N.indptr[m]:N.indptr[m + 1]]
+    val = N.data[N.indptr[m]:N.indptr[m + 1]]
+    ks = np.unique(idx // d)
+    T = np.zeros((len(ks), d))
+    T[np.searchsorted(ks, idx // d), idx % d] = val
+    return [block.bodies[k] for k in ks.tolist()], T
 
 
 def _dense(system, tree, bodies, T) -> np.ndarray:
