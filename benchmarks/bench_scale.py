@@ -137,8 +137,8 @@ def bench_loop(sizes, repeat):
 
     rows = []
     with one_thread():
-        analyze(loop_model(60))  # lazy imports out of the timing
-        analyze(loop_model(60, planar=True))
+        analyze(loop_model(330))  # lazy imports out of the timing (the network route's, from 317 bodies)
+        analyze(loop_model(330, planar=True))
     for planar in (False, True):
         ts, tcs = [], []
         for n in sizes:
