@@ -350,16 +350,11 @@ def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> l
     tall = [t for t, a in enumerate(As) if a.shape[0] == R] if R <= n else []
     if tall:
         q, r = np.linalg.qr(np.stack([As[t].T for t in tall]), mode="complete")
-        try:
-            rinv = np.linalg.inv(r[:, :R, :R])
-        except np.linalg.LinAlgError:  # an exactly singular R: the SVD decides
-            rinv = None
-        if rinv is not None:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                bound = 1.0 / np.sqrt(np.einsum("tij,tij->t", rinv, rinv))
-            for t, Q, b in zip(tall, q, bound):
-                if b > 2.0 * tol:
-                    out[t] = _part_motions(Q[:, R:], by.d)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            bound = 1.0 / np.sqrt(_inverse_norm2(r[:, :R, :R]))
+        for t, Q, b in zip(tall, q, bound):
+            if b > 2.0 * tol:  # false for a NaN: an exactly singular R goes to the SVD
+                out[t] = _part_motions(Q[:, R:], by.d)
     rest = [t for t in range(len(As)) if out[t] is None]
     if rest:
         stack = np.zeros((len(rest), R, n))
@@ -370,6 +365,18 @@ def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> l
         for i, t in enumerate(rest):
             out[t] = _part_motions(vt[i, ranks[i]:].T, by.d)
     return out
+
+
+def _inverse_norm2(R: np.ndarray) -> np.ndarray:
+    """‖R_t⁻¹‖_F² of a stack of upper triangular matrices, by back substitution on the
+    identity vectorised over the stack (R_t X = I, the rows of X from the last up)."""
+    t, n, _ = R.shape
+    X = np.zeros((t, n, n))
+    for i in range(n - 1, -1, -1):
+        rhs = -np.einsum("tj,tjk->tk", R[:, i, i + 1:], X[:, i + 1:, :])
+        rhs[:, i] += 1.0
+        X[:, i, :] = rhs / R[:, i, i, None]
+    return np.einsum("tij,tij->t", X, X)
 
 
 def banded_null(J, d: int, k: int, tol: float):
