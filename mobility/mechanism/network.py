@@ -286,6 +286,24 @@ class _Bodies:
             self.rows.append(r)
             self.cols.append(block)
 
+    def windows(self, first: int, count: int, L: int) -> list:
+        """:meth:`window` of the windows of L bodies ending at first, first + 1, … (``count``
+        of them), cut from one dense strip of their bodies' columns on the rows touching them."""
+        d = self.d
+        lo, hi = first - L + 1, first + count - 1
+        rows = np.unique(np.concatenate(self.rows[lo:hi + 1]))
+        A = np.zeros((len(rows), d * (hi - lo + 1)))
+        touch = np.zeros((len(rows), hi - lo + 1), dtype=bool)
+        for b in range(lo, hi + 1):
+            p = np.searchsorted(rows, self.rows[b])
+            A[p, d * (b - lo):d * (b - lo + 1)] = self.cols[b]
+            touch[p, b - lo] = True
+        out = []
+        for s in range(first - L + 1 - lo, first - L + 1 - lo + count):
+            idx = np.flatnonzero(touch[:, s:s + L].any(axis=1))
+            out.append(A[idx, d * s:d * (s + L)])
+        return out
+
     def window(self, s: int, e: int) -> np.ndarray:
         """J's columns of bodies s…e, on the rows touching them (dense)."""
         d = self.d
@@ -341,7 +359,7 @@ def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> l
     space is the orthogonal complement of the rows, Q's trailing columns (the first
     columns of Q span those of Aᵀ [GVL §5.2.1]). The other windows take one batched SVD
     (rows padded with zero rows, which change no null space) and its vectors."""
-    As = [by.window(e - L + 1, e) for e in range(first, first + count)]
+    As = by.windows(first, count, L)
     R = max(a.shape[0] for a in As)
     n = As[0].shape[1]
     if R == 0:
