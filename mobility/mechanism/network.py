@@ -286,6 +286,24 @@ class _Bodies:
             self.rows.append(r)
             self.cols.append(block)
 
+    def windows(self, first: int, count: int, L: int) -> list:
+        """:meth:`window` of the windows of L bodies ending at first, first + 1, … (``count``
+        of them), cut from one dense strip of their bodies' columns on the rows touching them."""
+        d = self.d
+        lo, hi = first - L + 1, first + count - 1
+        rows = np.unique(np.concatenate(self.rows[lo:hi + 1]))
+        A = np.zeros((len(rows), d * (hi - lo + 1)))
+        touch = np.zeros((len(rows), hi - lo + 1), dtype=bool)
+        for b in range(lo, hi + 1):
+            p = np.searchsorted(rows, self.rows[b])
+            A[p, d * (b - lo):d * (b - lo + 1)] = self.cols[b]
+            touch[p, b - lo] = True
+        out = []
+        for s in range(first - L + 1 - lo, first - L + 1 - lo + count):
+            idx = np.flatnonzero(touch[:, s:s + L].any(axis=1))
+            out.append(A[idx, d * s:d * (s + L)])
+        return out
+
     def window(self, s: int, e: int) -> np.ndarray:
         """J's columns of bodies s…e, on the rows touching them (dense)."""
         d = self.d
@@ -333,18 +351,50 @@ def _window_motions(by: _Bodies, s: int, e: int, tol: float):
 
 def _windows_ahead(by: _Bodies, first: int, count: int, L: int, tol: float) -> list:
     """:func:`_window_motions` of the windows of L bodies ending at first, first + 1, …
-    (``count`` of them), with one batched SVD (the windows' rows padded with zero rows,
-    which change no null space)."""
-    As = [by.window(e - L + 1, e) for e in range(first, first + count)]
+    (``count`` of them), batched. The windows with the most rows (all of them, in the
+    steady run of a loop), when they are no more than the columns, take one batched
+    complete QR of Aᵀ = Q R: when R's rows are independent with a margin,
+    σ_min(A) = σ_min(R) ≥ 1/‖R⁻¹‖_F > 2·tol ([GVL §2.3.2]: ‖R⁻¹‖₂ ≤ ‖R⁻¹‖_F), so every
+    singular value is above ``tol`` (the SVD's rank is the number of rows) and the null
+    space is the orthogonal complement of the rows, Q's trailing columns (the first
+    columns of Q span those of Aᵀ [GVL §5.2.1]). The other windows take one batched SVD
+    (rows padded with zero rows, which change no null space) and its vectors."""
+    As = by.windows(first, count, L)
     R = max(a.shape[0] for a in As)
+    n = As[0].shape[1]
     if R == 0:
         return [_part_motions(np.eye(a.shape[1]), by.d) for a in As]
-    stack = np.zeros((len(As), R, As[0].shape[1]))
-    for t, a in enumerate(As):
-        stack[t, :a.shape[0]] = a
-    _, sv, vt = np.linalg.svd(stack, full_matrices=True)
-    ranks = np.sum(sv > tol, axis=1)
-    return [_part_motions(vt[t, ranks[t]:].T, by.d) for t in range(len(As))]
+    out: list = [None] * len(As)
+    tall = [t for t, a in enumerate(As) if a.shape[0] == R] if R <= n else []
+    if tall:
+        q, r = np.linalg.qr(np.stack([As[t].T for t in tall]), mode="complete")
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            bound = 1.0 / np.sqrt(_inverse_norm2(r[:, :R, :R]))
+        for t, Q, b in zip(tall, q, bound):
+            if b > 2.0 * tol:  # false for a NaN: an exactly singular R goes to the SVD
+                out[t] = _part_motions(Q[:, R:], by.d)
+    rest = [t for t in range(len(As)) if out[t] is None]
+    if rest:
+        stack = np.zeros((len(rest), R, n))
+        for i, t in enumerate(rest):
+            stack[i, :As[t].shape[0]] = As[t]
+        _, sv, vt = np.linalg.svd(stack, full_matrices=True)
+        ranks = np.sum(sv > tol, axis=1)
+        for i, t in enumerate(rest):
+            out[t] = _part_motions(vt[i, ranks[i]:].T, by.d)
+    return out
+
+
+def _inverse_norm2(R: np.ndarray) -> np.ndarray:
+    """‖R_t⁻¹‖_F² of a stack of upper triangular matrices, by back substitution on the
+    identity vectorised over the stack (R_t X = I, the rows of X from the last up)."""
+    t, n, _ = R.shape
+    X = np.zeros((t, n, n))
+    for i in range(n - 1, -1, -1):
+        rhs = -np.einsum("tj,tjk->tk", R[:, i, i + 1:], X[:, i + 1:, :])
+        rhs[:, i] += 1.0
+        X[:, i, :] = rhs / R[:, i, i, None]
+    return np.einsum("tij,tij->t", X, X)
 
 
 def banded_null(J, d: int, k: int, tol: float):
