@@ -193,3 +193,14 @@ def test_a_comb_certifies_despite_its_large_coefficients(n):
         s = np.linalg.svd(J.toarray(), compute_uv=False)
         assert s[net.rank] <= net.info.dropped_bound * (1 + 1e-9) + 1e-300
         assert s[net.rank - 1] >= net.info.kept_bound * (1 - 1e-9)
+
+
+def test_big_block_report_is_reproducible():
+    """The network route's σ_min comes from ARPACK (rows above the dense size): two
+    analyses of the same big loop give the same JSON to the last digit."""
+    rng = np.random.default_rng(7)
+    doc = _big_loop(150, False, rng)
+    a, b = (an.analyze(mechgen.model_of(doc)).to_dict() for _ in range(2))
+    assert a["rank_evidence"]["blocks"][0]["evidence"] == "bounds"
+    assert 5 * 150 > network._DENSE_KEPT
+    assert a == b

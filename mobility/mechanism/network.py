@@ -505,7 +505,10 @@ def _sigma_min_rows(J) -> float | None:
 
     G = (J @ J.T).tocsc()
     try:
-        lam = eigsh(G, k=1, sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-10)
+        # a fixed generic start vector: ARPACK's default is random, and the report's
+        # smallest kept singular value then changed in its last digits from run to run
+        v0 = np.random.default_rng(0).standard_normal(r)
+        lam = eigsh(G, k=1, sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-10, v0=v0)
     except (ArpackError, ArpackNoConvergence, RuntimeError, ValueError):
         return None
     return float(np.sqrt(max(float(lam[0]), 0.0)))
