@@ -102,3 +102,31 @@ def test_gallery_shows_every_catalog_file():
         assert f"(gallery/{f.stem}.png)" in text, f.stem
         png = root / "docs" / "gallery" / f"{f.stem}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size < 60_000
+
+
+def test_long_carrier_lists_fold_into_details():
+    """A planar loop of 12 revolutes written in space: its 3 dependencies are carried
+    alike by all 12 hinges. The panel names the first 8 in the line and folds the other
+    4 into a <details>; every hinge of the file is still on the page."""
+    import math
+
+    from mobility.format import loads_model
+    from mobility.mechanism.report import NAMES_LISTED
+
+    n = 12
+    lines = ["bodies: [ground, " + ", ".join(f"b{i}" for i in range(1, n)) + "]", "joints:"]
+    names = ["ground"] + [f"b{i}" for i in range(1, n)]
+    for i in range(n):
+        t = 2 * math.pi * i / n
+        lines.append(f"  - {{name: J{i}, type: R, bodies: [{names[i]}, {names[(i + 1) % n]}], "
+                     f"point: [{math.cos(t)!r}, {math.sin(t)!r}, 0], axis: [0, 0, 1]}}")
+    m = loads_model("\n".join(lines) + "\n")
+    r, grasp, text = analyse_for_pictures(m)
+    assert r.dependent == 3
+    page = report_html(m, r, grasp, text)
+    panel = page[page.index("Dependent constraints and their self-stresses"):]
+    first = ", ".join(f"J{i}" for i in range(NAMES_LISTED))
+    rest = ", ".join(f"J{i}" for i in range(NAMES_LISTED, n))
+    folded = f"{first} <details class='more'><summary>and {n - NAMES_LISTED} more</summary>{rest}</details>"
+    assert panel.count("alike by " + folded) == 3
+    assert f"carried by the joints and contacts {folded}" in panel

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["mobility_text", "verdict"]
+__all__ = ["mobility_text", "verdict", "NAMES_LISTED"]
 
 
 def _sig(x: float) -> str:

@@ -69,6 +69,7 @@ h1{font-size:20px;margin:0 0 4px} h2{font-size:16px;margin:18px 0 6px}
 .dep{border-left:6px solid #ccc;padding:4px 8px;margin:6px 0;cursor:pointer;background:#fafafa}
 .dep.active{background:#fff4d6} .dep.dim{opacity:.45}
 .dep b{font-size:13px} .why{color:#444;margin-top:2px}
+details.more{display:inline} details.more summary{display:inline;cursor:pointer;color:#555}
 .words{font-size:13px;color:#333;margin:2px 0 10px 0}
 pre{background:#f7f7f7;border:1px solid #e3e3e3;padding:10px;font-size:12px;overflow-x:auto;white-space:pre-wrap}
 select{font-size:13px;padding:2px}
@@ -165,6 +166,27 @@ main().catch(e => { console.error(e); document.body.dataset.ready = 'error'; });
 """
 
 
+def _names_html(names) -> str:
+    """Names joined for the page, escaped: the first
+    :data:`~mobility.mechanism.report.NAMES_LISTED` in the line, the rest folded
+    into a ``<details>`` the reader opens (a long loop's dependency is carried by
+    hundreds of joints alike).
+
+    >>> _names_html(["A", "B<"])
+    'A, B&lt;'
+    >>> _names_html([f"J{i}" for i in range(10)]).count("<details ")
+    1
+    """
+    from mobility.mechanism.report import NAMES_LISTED
+
+    names = [html.escape(n) for n in names]
+    if len(names) <= NAMES_LISTED:
+        return ", ".join(names)
+    rest = len(names) - NAMES_LISTED
+    return (", ".join(names[:NAMES_LISTED]) + f" <details class='more'><summary>and {rest} more</summary>"
+            + ", ".join(names[NAMES_LISTED:]) + "</details>")
+
+
 def _dependency_panel(scene: Scene) -> str:
     if not scene.dependencies:
         return ("<h2>Dependent constraints</h2><p>None: every constraint equation is independent, so no "
@@ -184,11 +206,11 @@ def _dependency_panel(scene: Scene) -> str:
             rep = ", ".join(d["repeats"][:6]) + (f" … ({len(d['repeats'])} in all)" if len(d["repeats"]) > 6 else "")
             body.append(f"<div>repeats {html.escape(rep)}</div>")
         for srcs, words in d["carried"]:
-            by = f"alike by {', '.join(srcs)}" if len(srcs) > 1 else f"by {srcs[0]}"
-            body.append(f"<div>carried {html.escape(by)}: {html.escape(words)}</div>")
+            by = f"alike by {_names_html(srcs)}" if len(srcs) > 1 else f"by {html.escape(srcs[0])}"
+            body.append(f"<div>carried {by}: {html.escape(words)}</div>")
         for c in d["causes"]:
             body.append(f"<div class='why'>why: {html.escape(c)}</div>")
-        body.append(f"<div class='note'>carried by the joints and contacts {html.escape(', '.join(d['carriers']))}</div>")
+        body.append(f"<div class='note'>carried by the joints and contacts {_names_html(d['carriers'])}</div>")
         out.append(f"<div class='dep' data-dep='{d['index']}' style='border-color:{d['colour']}'>"
                    + "".join(body) + "</div>")
     return "\n".join(out)
