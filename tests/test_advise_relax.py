@@ -193,18 +193,6 @@ def random_parallel_loop(n: int, seed: int) -> dict:
     return {"name": f"{n}R loop", "bodies": bodies, "joints": joints}
 
 
-@pytest.mark.parametrize("n,seed", [(4, 1), (5, 2), (6, 3)])
-def test_random_parallel_loops_every_proposal(capsys, tmp_path, n, seed):
-    src = tmp_path / "loop.yaml"
-    src.write_text(yaml.safe_dump(random_parallel_loop(n, seed)))
-    d = analyzed(capsys, src)
-    assert (d["count"], d["mobility"], d["dependent"]) == (n - 6, n - 3, 3)
-    adv = advise_json(capsys, src)
-    assert adv["advice"]
-    for k in range(1, len(adv["advice"]) + 1):
-        check_written(capsys, tmp_path, src, pick=k)
-
-
 def random_spherical_loop(n: int, seed: int) -> dict:
     """A loop of n revolutes whose axes all pass through one point (a spherical n-bar),
     random directions: mobility n − 3, count n − 6, three dependencies (the forces
@@ -222,10 +210,14 @@ def random_spherical_loop(n: int, seed: int) -> dict:
     return {"name": f"spherical {n}R loop", "bodies": bodies, "joints": joints}
 
 
-@pytest.mark.parametrize("n,seed", [(4, 4), (5, 5)])
-def test_random_spherical_loops_every_proposal(capsys, tmp_path, n, seed):
-    src = tmp_path / "sloop.yaml"
-    src.write_text(yaml.safe_dump(random_spherical_loop(n, seed)))
+@pytest.mark.parametrize("build,n,seed", [(random_parallel_loop, 4, 1), (random_parallel_loop, 5, 2),
+                                          (random_parallel_loop, 6, 3), (random_spherical_loop, 4, 4),
+                                          (random_spherical_loop, 5, 5)])
+def test_random_special_loops_every_proposal(capsys, tmp_path, build, n, seed):
+    """Planar-in-space and spherical nR loops: count n − 6, mobility n − 3, three
+    dependencies; every proposal written and re-analysed (check_written)."""
+    src = tmp_path / "loop.yaml"
+    src.write_text(yaml.safe_dump(build(n, seed)))
     d = analyzed(capsys, src)
     assert (d["count"], d["mobility"], d["dependent"]) == (n - 6, n - 3, 3)
     adv = advise_json(capsys, src)
