@@ -222,6 +222,6 @@ def advise(model, document: dict | None = None) -> Advice:
     if model.object is not None:
         removal = removable_contacts(model)
         if removal.closure is None:
-            closing = closing_contacts(model)
+            closing = closing_contacts(model, original=removal.original)  # its closure test once
     return Advice(model.name, model.file, model.space, r.count, r.rank, r.dependent, r.mobility, r.idle,
                   relax(model, document, r), geometric_conditions(model, r), removal, closing)

@@ -365,7 +365,8 @@ def _family(model: Model):
     return combos.most_common(1)[0][0]  # ties: the first seen (Counter keeps insertion order)
 
 
-def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | None = None) -> ClosingAdvice:
+def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | None = None,
+                     original: ClosureCheck | None = None) -> ClosingAdvice:
     """Where one added contact would close an open grasp: proposals on the object's
     surface, each verified by the closure test of the rebuilt grasp, best ε first.
 
@@ -379,6 +380,9 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
     budget : int, optional
         Rebuilt-and-tested candidates at most (default ``4 · limit + 4``), taken in
         the order of their screened ε.
+    original : ClosureCheck, optional
+        The grasp's own closure test when the caller has it
+        (:attr:`RemovalAdvice.original`); made here otherwise.
 
     The closure sought is force closure when the hand has joints enough for the
     internal forces (``m + c − d ≤ n_q``, c the added contact's components),
@@ -398,7 +402,7 @@ def closing_contacts(model, *, limit: int = 5, samples: int = 7, budget: int | N
         raise ArgumentError("limit", "an integer >= 1", repr(limit))
     m = _as_model(model)
     gm = grasp_matrices(m)
-    original = _check(m)
+    original = _check(m) if original is None else original
     kind, mu, torsion = _family(m)
     goal = "form" if all(c.model == "frictionless" for c in m.contacts) else "frictional_form"
     comps = ContactBlock(kind, None if kind == "frictionless" else 0.0,   # the added contact's columns of G
