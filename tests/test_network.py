@@ -9,6 +9,7 @@ import mobility.mechanism.analysis as an
 import mobility.mechanism.block_rank as block_rank
 from mobility.check import catalog_files, catalog_path
 from mobility.format import load_model
+from mobility import sparse_bounds
 from mobility.mechanism import network
 from mobility.mechanism.constraints import build_system
 from tests import mechgen
@@ -202,7 +203,7 @@ def test_big_block_report_is_reproducible():
     doc = _big_loop(150, False, rng)
     a, b = (an.analyze(mechgen.model_of(doc)).to_dict() for _ in range(2))
     assert a["rank_evidence"]["blocks"][0]["evidence"] == "bounds"
-    assert 5 * 150 > network._DENSE_KEPT
+    assert 5 * 150 > sparse_bounds.DENSE_KEPT
     assert a == b
 
 
@@ -216,24 +217,89 @@ def test_banded_gram_sigma_min_matches_the_svd(n):
     system = build_system(mechgen.model_of(doc))
     (block,), _, _ = system.blocks()
     J = system.block_sparse(block)
-    assert J.shape[0] > network._DENSE_KEPT
+    assert J.shape[0] > sparse_bounds.DENSE_KEPT
     G = (J @ J.T).tocoo()
-    lam = network._gram_min_banded(G)
-    assert lam is not None
+    found = sparse_bounds.gram_min_banded(G)
+    assert found is not None
+    theta, lower = found
     s = np.linalg.svd(J.toarray(), compute_uv=False)
-    assert np.sqrt(lam) == pytest.approx(s[-1], rel=1e-9)
-    assert network._sigma_min_rows(J) == pytest.approx(s[-1], rel=1e-9)
+    assert np.sqrt(theta) == pytest.approx(s[-1], rel=1e-9)
+    # the certified bound: below the SVD's value (by more than its round-off), and tight
+    bound = sparse_bounds.sigma_min_lower(J)
+    assert bound <= s[-1] * (1 - 1e-12)
+    assert bound == pytest.approx(s[-1], rel=1e-5)
 
 
 def test_banded_gram_sigma_min_of_a_known_spectrum():
     """A tridiagonal Gram matrix of known eigenvalues (the second-difference matrix
     tridiag(−1, 2 + c, −1) of order n: c + 4 sin²(kπ / 2(n + 1))); a wide band is
-    left to ARPACK (None)."""
+    left to ARPACK (None); the certified bound lies below the smallest eigenvalue and
+    within 10⁻⁵ of it."""
     import scipy.sparse as sp
 
     n, c = 900, 1e-3
     G = sp.diags([-np.ones(n - 1), (2 + c) * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]).tocoo()
-    lam = network._gram_min_banded(G)
-    assert lam == pytest.approx(c + 4 * np.sin(np.pi / (2 * (n + 1))) ** 2, rel=1e-9)
+    theta, lower = sparse_bounds.gram_min_banded(G)
+    exact = c + 4 * np.sin(np.pi / (2 * (n + 1))) ** 2
+    assert theta == pytest.approx(exact, rel=1e-9)
+    assert exact * (1 - 1e-5) <= lower < exact
     wide = sp.diags([np.ones(n - 40), 4 * np.ones(n), np.ones(n - 40)], [-40, 0, 40]).tocoo()
-    assert network._gram_min_banded(wide) is None
+    assert sparse_bounds.gram_min_banded(wide) is None
+
+
+@pytest.mark.parametrize("eps", [1e-3, 1e-6, 1e-9])
+def test_banded_bound_is_never_above_the_smallest_singular_value(eps):
+    """Banded random rows, one of them within ``eps`` of the sum of its neighbours: the
+    bound of the banded route is at most the dense SVD's σ_min, or there is none (the
+    dense path then decides). A converged Ritz value is an estimate from above; only the
+    shifted factorisation's certificate makes it a bound."""
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(11)
+    n = 600
+    J = np.zeros((n, n + 50))
+    for i in range(n):
+        J[i, i:i + 5] = rng.standard_normal(5)
+    J[300] = J[299] + J[301]
+    J[300, 299:306] += eps * rng.standard_normal(7)
+    s = np.linalg.svd(J, compute_uv=False)[-1]
+    got = sparse_bounds.sigma_min_lower(sp.csr_matrix(J))
+    assert got is None or got <= s
+    if eps >= 1e-3:  # σ_min/σ₁ ≈ 10⁻⁵, λ_min/‖G‖ ≈ 10⁻¹⁰: certified, within the
+        assert got is not None and got >= s * (1 - 1e-3)  # factorisation's round-off
+
+
+def test_certificate_refuses_a_shift_above_the_smallest_eigenvalue():
+    """The shifted factorisation proves nothing for a shift above λ_min: G − s·I is not
+    positive definite, and no bound is returned; below it the bound is under λ_min."""
+    import scipy.sparse as sp
+
+    n, c = 500, 1e-2
+    G = sp.diags([-np.ones(n - 1), (2 + c) * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]).toarray()
+    exact = c + 4 * np.sin(np.pi / (2 * (n + 1))) ** 2
+    b = 20
+    D = np.stack([G[k:k + b, k:k + b] for k in range(0, n, b)])
+    E = np.stack([G[k + b:k + 2 * b, k:k + b] if k + b < n else np.zeros((b, b)) for k in range(0, n, b)])
+    assert sparse_bounds.certified_lower(D, E, exact * 1.001) is None
+    lower = sparse_bounds.certified_lower(D, E, exact * 0.999)
+    assert lower is not None and exact * 0.998 < lower < exact
+
+
+def test_sparse_certificate_for_a_wide_band():
+    """Rows that all meet one column (a comb's coupler, a hand's object) give a Gram
+    matrix with no narrow band: ARPACK's estimate is made a bound by SuperLU's
+    factorisation of G − s·I. The bound is at most the dense SVD's σ_min and within
+    10⁻⁴ of it; a shift above the smallest eigenvalue certifies nothing."""
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(2)
+    m = 700
+    J = sp.random(m, 800, density=0.005, random_state=3, format="lil")
+    J[:, 0] = rng.standard_normal((m, 1))
+    J = sp.csr_matrix(J) + sp.eye(m, 800, format="csr")
+    G = (J @ J.T).tocoo()
+    assert sparse_bounds.band(G) > sparse_bounds.BAND and m > sparse_bounds.DENSE_KEPT
+    s = np.linalg.svd(J.toarray(), compute_uv=False)[-1]
+    got = sparse_bounds.sigma_min_lower(J)
+    assert got is not None and s * (1 - 1e-4) <= got <= s
+    assert sparse_bounds.certified_lower_sparse(G, s * s * 1.001) is None

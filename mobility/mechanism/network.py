@@ -31,11 +31,11 @@ equation and one column per tree freedom, the formulation of Davies' network met
 4. **The same evidence as the dense path** (:func:`mobility.linalg.certified_rank`'s
    rule, on J itself): the dependent rows' residual Δ = J_dep − C·J_keep bounds
    σ_{r+1}(J) ≤ ‖Δ‖_F (Weyl: J − Δ has rank r), and σ_r(J) ≥ σ_min(J_keep)
-   (interlacing), the smallest eigenvalue of the sparse Gram matrix J_keep J_keepᵀ
-   (accurate to ε·σ₁², far below the doubt threshold's square): by a block Cholesky
-   factorisation and orthogonal iteration when the Gram matrix is narrowly banded in
-   the rows' order (:func:`_gram_min_banded`: a loop or a chain in file order), else
-   by shift-invert Lanczos (ARPACK). ‖Δ‖_F carries the round-off of large coefficients C (a
+   (interlacing), bounded below from the sparse Gram matrix G = J_keep J_keepᵀ
+   (:func:`mobility.sparse_bounds.sigma_min_lower`: an estimate of λ_min(G), from a
+   banded block Cholesky and orthogonal iteration for a loop or a chain in file order,
+   else from ARPACK, which a factorisation of G − s·I a hair below it, checked a
+   posteriori, proves a bound). ‖Δ‖_F carries the round-off of large coefficients C (a
    comb of N cranks has coefficients of N); the loop-closure rows give a second bound
    without them (:func:`_closure_bound`), and the smaller of the two is taken. Clear-cut when σ_min(J_keep) > doubt·σ₁ and
    ‖Δ‖_F ≤ ROUNDOFF·σ₁ (σ₁ bracketed by :func:`mobility.linalg.norm_bounds`); otherwise
@@ -54,10 +54,7 @@ References
 .. [Davies 1983] T. H. Davies, "Mechanical networks—I: Passivity and redundancy",
    Mech. Mach. Theory 18 (1983) 95–101.
 .. [GVL] G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §8.6.1
-   (Weyl), §8.6.2 (interlacing), §10.1 (Lanczos), §4.5 (banded and block tridiagonal
-   Cholesky), §8.2.4 (orthogonal iteration), §8.1 (Courant–Fischer).
-.. [Parlett] B. N. Parlett, *The Symmetric Eigenvalue Problem*, SIAM 1998 (the Kato–Temple
-   bound on a Rayleigh quotient's error).
+   (Weyl), §8.6.2 (interlacing).
 """
 from __future__ import annotations
 
@@ -67,6 +64,7 @@ import numpy as np
 
 from mobility.linalg import RankInfo, RowFactorization, factor_rows, norm_bounds
 import mobility.mechanism.banded as banded
+from mobility.sparse_bounds import sigma_min_lower
 from mobility.tolerances import ROUNDOFF
 
 __all__ = ["NETWORK_ENTRIES", "NetworkFactor", "factor_block"]
@@ -82,8 +80,6 @@ EDGE_MARGIN = 1e-6
 #: Dependent rows whose residual Δ is formed at once (bounds the memory of C·J_keep).
 _CHUNK = 256
 
-#: Below this many kept rows σ_min(J_keep) comes from a dense SVD of J_keep.
-_DENSE_KEPT = 400
 
 
 @dataclass(frozen=True)
@@ -307,134 +303,6 @@ def _closure_bound(tree, Rq: np.ndarray, kept_c: list, dep_c: list) -> float:
     return float(np.linalg.norm(D)) * max(tree.wmax, 1.0) * float(np.sqrt(2.0 * deg.max()))
 
 
-def _sigma_min_rows(J) -> float | None:
-    """σ_min of a sparse matrix with more columns than rows (its rows independent), or
-    None when it cannot be computed (the caller then takes the dense path): a dense SVD
-    of a few rows; for more, the smallest eigenvalue of the Gram matrix G = J Jᵀ, by
-    :func:`_gram_min_banded` when G is narrowly banded in the rows' order (a loop's or
-    a chain's joints in file order), else shift-invert Lanczos (ARPACK)."""
-    r = J.shape[0]
-    if r == 0:
-        return float("inf")
-    if r <= _DENSE_KEPT:
-        return float(np.linalg.svd(J.toarray(), compute_uv=False)[-1])
-    G = (J @ J.T).tocoo()
-    lam = _gram_min_banded(G)
-    if lam is None:
-        from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, eigsh
-
-        try:
-            # a fixed generic start vector: ARPACK's default is random, and the report's
-            # smallest kept singular value then changed in its last digits from run to run
-            v0 = np.random.default_rng(0).standard_normal(r)
-            lam = float(eigsh(G.tocsc(), k=1, sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-10,
-                              v0=v0)[0])
-        except (ArpackError, ArpackNoConvergence, RuntimeError, ValueError):
-            return None
-    return float(np.sqrt(max(lam, 0.0)))
-
-
-#: The widest band (largest |i − j| of a nonzero G_ij) :func:`_gram_min_banded` takes.
-_BAND = 24
-
-#: Vectors of :func:`_gram_min_banded`'s orthogonal iteration, and its most steps.
-_SUBSPACE = 12
-_ITERATIONS = 60
-
-#: The fewest rows of a block of :func:`_gram_min_banded` (a wider block than the band
-#: needs is still block tridiagonal; fewer blocks are fewer steps of its loops).
-_BLOCK = 20
-
-
-def _gram_min_banded(G) -> float | None:
-    """The smallest eigenvalue of a symmetric positive definite sparse G (scipy coo)
-    whose nonzeros lie within :data:`_BAND` of the diagonal, or None (a wider band, G
-    not numerically positive definite, or no convergence: the caller takes ARPACK).
-
-    G is cut into blocks of b ≥ band + 1 rows, so it is block tridiagonal, and factored
-    G = L Lᵀ block by block (block Cholesky [GVL §4.5]: L_kk L_kkᵀ = G_kk − M_{k−1} M_{k−1}ᵀ,
-    M_k = G_{k+1,k} L_kk⁻ᵀ). Orthogonal iteration on G⁻¹ [GVL §8.2.4] from
-    :data:`_SUBSPACE` fixed pseudo-random vectors (each step two block triangular solves,
-    an orthonormalisation and the Rayleigh–Ritz values of G on the subspace) converges to
-    the smallest eigenvalues, for any start not orthogonal to the smallest one's
-    eigenvector (ARPACK's own assumption). It stops when the smallest Ritz value θ changes
-    by less than 10⁻¹² of itself in a step and its residual ‖G x − θ x‖ (x of unit length)
-    is below 10⁻⁵·θ: θ is never below the smallest eigenvalue λ (Courant–Fischer), and
-    θ − λ is of the order of the residual's square over the gap to the next eigenvalue
-    [GVL §8.1; Parlett (Kato–Temple)], the accuracy ARPACK's tolerance 10⁻¹⁰ asks for."""
-    r = G.shape[0]
-    rows, cols, vals = G.row.astype(np.intp), G.col.astype(np.intp), G.data
-    band = int(np.max(np.abs(rows - cols), initial=0))
-    if band > _BAND or r < 2 * (band + 1):
-        return None
-    b = max(band + 1, _BLOCK)  # blocks of at least _BLOCK rows: fewer, larger steps
-    nb = -(-r // b)
-    top = float(np.max(np.abs(vals), initial=0.0)) * (2 * band + 1)  # ≥ ‖G‖₂ (Gershgorin)
-    D = np.zeros((nb, b, b))
-    E = np.zeros((nb, b, b))  # E[k] = G[block k + 1, block k]; the last one unused
-    br, bc = rows // b, cols // b
-    on = br == bc
-    np.add.at(D, (br[on], rows[on] % b, cols[on] % b), vals[on])
-    low = br == bc + 1
-    np.add.at(E, (bc[low], rows[low] % b, cols[low] % b), vals[low])
-    pad = np.arange(r, nb * b)  # rows beyond r: decoupled, with eigenvalue 2‖G‖ (never the smallest)
-    D[pad // b, pad % b, pad % b] = 2.0 * top + 1.0
-    Linv = np.empty((nb, b, b))
-    M = np.zeros((nb, b, b))
-    S = D[0]
-    try:
-        for k in range(nb):
-            Lk = np.linalg.cholesky(S)
-            Linv[k] = np.linalg.inv(Lk)
-            if k + 1 < nb:
-                M[k] = E[k] @ Linv[k].T
-                S = D[k + 1] - M[k] @ M[k].T
-    except np.linalg.LinAlgError:
-        return None
-    if not np.all(np.isfinite(Linv)):
-        return None
-
-    LinvT = np.ascontiguousarray(Linv.transpose(0, 2, 1))
-    # the solves' steps with their triangular factor applied ahead: y_k = L_kk⁻¹ x_k − F_k y_{k−1},
-    # z_k = L_kk⁻ᵀ y_k − B_k z_{k+1}, F_k = L_kk⁻¹ M_{k−1}, B_k = L_kk⁻ᵀ M_kᵀ
-    F = np.zeros_like(M)
-    F[1:] = Linv[1:] @ M[:-1]
-    B = LinvT @ M.transpose(0, 2, 1)
-    ET = np.ascontiguousarray(E[:-1].transpose(0, 2, 1))
-
-    def solve(X):  # G⁻¹ X: L Y = X forward, Lᵀ Z = Y backward
-        Y = Linv @ X
-        for k in range(1, nb):
-            Y[k] -= F[k] @ Y[k - 1]
-        Z = LinvT @ Y
-        for k in range(nb - 2, -1, -1):
-            Z[k] -= B[k] @ Z[k + 1]
-        return Z
-
-    def times(X):  # G X (padded)
-        out = D @ X
-        out[1:] += E[:-1] @ X[:-1]
-        out[:-1] += ET @ X[1:]
-        return out
-
-    p = min(_SUBSPACE, r)
-    X = np.random.default_rng(0).standard_normal((nb * b, p))
-    X[r:] = 0.0
-    X = X.reshape(nb, b, p)
-    last = np.inf
-    for _ in range(_ITERATIONS):
-        Q, _ = np.linalg.qr(solve(X).reshape(nb * b, p))
-        GQ = times(Q.reshape(nb, b, p)).reshape(nb * b, p)
-        H = Q.T @ GQ
-        theta, V = np.linalg.eigh((H + H.T) / 2.0)
-        res = float(np.linalg.norm(GQ @ V[:, 0] - theta[0] * (Q @ V[:, 0])))
-        if theta[0] > 0 and abs(last - theta[0]) <= 1e-12 * theta[0] and res <= 1e-5 * theta[0]:
-            return float(theta[0])
-        last = float(theta[0])
-        X = (Q @ V).reshape(nb, b, p)
-    return None
-
-
 def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None = None) -> NetworkFactor | None:
     """The rank, factorisation and evidence of one block (module docstring), from its
     sparse Jacobian ``J`` (scipy csr, block rows × block columns, as
@@ -483,7 +351,7 @@ def factor_block(system, block, J, rtol: float, doubt: float, keep: list | None 
         D = J[part].toarray() - (Jk.T @ C[s:s + _CHUNK].T).T
         rho2 += float(np.einsum("ij,ij->", D, D))
     rho = min(float(np.sqrt(rho2)), _closure_bound(tree, Rq, kept_c, dep_c))
-    smin = _sigma_min_rows(Jk)
+    smin = sigma_min_lower(Jk)
     if smin is None or not (smin > doubt * hi) or not (rho <= ROUNDOFF * lo):
         return None
     m = len(block.rows)
