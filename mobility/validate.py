@@ -10,7 +10,8 @@ computed from it. The model budget (:data:`MAX_BODIES`, :data:`MAX_ITEMS`,
 Extensions beyond FORMAT.md (documented in ``docs/format.md``): numbers may be
 rationals or expressions in strings (:mod:`mobility.literals`); top-level
 ``description`` and ``source``; joint type aliases ``weld``, ``ball``, ``hinge``,
-``slider``; an optional ``point`` on ``fixed`` joints; a ``ground`` body not
+``slider``; an optional ``point`` on ``fixed`` joints; ``limits: [lower, upper]``
+on revolute and prismatic joints (what ``close:`` stops at); a ``ground`` body not
 listed in ``bodies`` is added implicitly; names of joints and contacts default to
 ``J1, J2, …`` and ``c1, c2, …``.
 
@@ -43,6 +44,7 @@ TOP_KEYS = {"name", "space", "ground", "bodies", "joints", "contacts", "object",
             "description", "source", "couplings", "params", "close", "joint_values"}
 BODY_KEYS = {"name", "origin", "shape", "pose"}
 JOINT_COMMON = {"name", "type", "bodies", "locked"}
+LIMITED_TYPES = {"revolute", "prismatic"}  # the joints that may carry `limits` (those of joint_values)
 CONTACT_KEYS = {"name", "model", "bodies", "point", "normal", "frame", "friction", "torsion"}
 ORTHO_TOL = 1e-6
 #: The contact tolerance relative to the scene scale for detected contacts and
@@ -107,6 +109,7 @@ class _Validator:
         self.contact_scale: float | None = None  # the scene scale fixed by closing
         self._directions: dict = {}  # a direction of YAML numbers -> (floats, exact), see vector
         self._numbers: dict = {}  # (int or float, value) -> its Number (immutable; a file repeats its numbers)
+        self.joint_limits: dict = {}  # joint -> (lower, upper), a side None when open (`limits`)
 
     def fail(self, place, expected, found):
         raise InputError(self.file, place, expected, found)
@@ -319,6 +322,20 @@ class _Validator:
             del self.inexact[kept:]  # a coordinate to report, not geometry the rank depends on
         return out
 
+    def limits(self, raw, place) -> tuple:
+        """``limits: [lower, upper]`` of a revolute or prismatic joint's value, in the
+        coordinate of ``joint_values`` (0 at the file's configuration when it gives
+        none); ``null`` leaves a side open (docs/format.md)."""
+        what = "[lower, upper]: two numbers (null for an open side) with lower <= upper"
+        if not isinstance(raw, list) or len(raw) != 2:
+            self.fail(place, what, _found(raw))
+        kept = len(self.inexact)
+        lo, hi = (None if x is None else float(self.number(x, f"{place}[{k}]").value) for k, x in enumerate(raw))
+        del self.inexact[kept:]  # a bound to stop at, not geometry the rank depends on
+        if lo is not None and hi is not None and lo > hi:
+            self.fail(place, what, f"lower {lo:g} > upper {hi:g}")
+        return lo, hi
+
     def close(self, raw, bodies, joints, couplings, contacts_raw, ground, obj):
         """``close:``: the fingers moved until they touch the object; the file's
         contacts on links of fingers that never touch are dropped, and a touching
@@ -333,13 +350,14 @@ class _Validator:
         fingers = parse_close(raw, joints, by_name, couplings, file=self.file, number=self.number, obj=obj)
         tol = DETECTION_TOL if self.contact_tol is None else self.contact_tol
         bodies, joints, result = close_hand(fingers, list(bodies), list(joints), couplings, ground=ground,
-                                            obj=obj, file=self.file, tol=tol, start=self.joint_values)
+                                            obj=obj, file=self.file, tol=tol, start=self.joint_values,
+                                            limits=self.joint_limits)
         self.contact_scale = result.scale
         if not any(f.touched for f in result.fingers):
-            names = ", ".join(f.name for f in result.fingers)
+            names = ", ".join(f.name + (f" ({f.stop_words()})" if f.limit else "") for f in result.fingers)
             self.fail("close", "fingers that touch the object when their joints move along `direction` "
-                      "(default +1 each)", f"none touches: {names} (moved until half a turn or the "
-                      "scene's size; closing the other way is direction: [-1, …])")
+                      "(default +1 each)", f"none touches: {names} (moved until a joint limit, half a turn "
+                      "or the scene's size; closing the other way is direction: [-1, …])")
         if not isinstance(contacts_raw, list):
             self.fail("contacts", "a list of contacts", _found(contacts_raw))
         links = {link: f for f in result.fingers for link in (f.links or ())}
@@ -462,7 +480,8 @@ class _Validator:
             if keys is None:  # once per joint type
                 required = jt.planar_keys if planar else jt.keys
                 optional = jt.planar_optional if planar else jt.optional
-                keys = allowed[tname] = (JOINT_COMMON | set(required) | set(optional),
+                keys = allowed[tname] = (JOINT_COMMON | set(required) | set(optional)
+                                         | ({"limits"} if tname in LIMITED_TYPES else set()),
                                          ("bodies",) + tuple(required))
             self.mapping(j, place, keys[0], required=keys[1])
             name = self.name(j.get("name", f"J{i + 1}"), f"{place}.name")
@@ -492,6 +511,8 @@ class _Validator:
                 axes, axes_q = (a1, a2), (q1, q2)
             if point is None and tname in ("prismatic", "fixed"):
                 point, point_q = None, None
+            if "limits" in j:
+                self.joint_limits[name] = self.limits(j["limits"], f"{place}.limits")
             out.append(Joint(name, i, tname, parent, child, point, axis, axes, pitch, locked,
                              point_q, axis_q, axes_q, pitch_q, place))
         return out

@@ -24,6 +24,16 @@ How:
   pass the first touch); a step that overlaps brackets the touch, and
   ``scipy.optimize.brentq`` finds ``g(t) = tol/2`` in the bracket. A finger
   stops with a gap between 0 and the contact tolerance.
+- **Joint limits.** The joints' ``limits`` (a URDF ``<limit>``, an MJCF
+  ``range``, a file's ``limits: [lower, upper]``; followers' too) bound the
+  closing parameter: ``t ≤ (upper − q_j)/d_j`` for a joint closing upwards,
+  ``(lower − q_j)/d_j`` downwards, from its value ``q_j`` at the file's
+  configuration, so no joint is taken past a limit, and one already outside
+  (warned) is not moved further out. A finger that reaches a limit before it
+  touches stops there, as GraspIt!'s auto-grasp stops a joint at its limit
+  (Miller & Allen 2004, §III): it stays at that configuration (the one the hand
+  reaches), does not touch, and is reported with the joint and the limit; its
+  contacts are those detected there, none.
 - **Never touching.** A finger whose links do not touch before its fastest
   revolute joint has turned half a turn (a slide: the scene's diameter) is
   left at the file's values and named.
@@ -71,6 +81,18 @@ class CloseFinger:
     touched: bool = False
     gap: float | None = None
     t: float = 0.0
+    #: (joint, "lower" or "upper", its limit value) when a joint limit stopped the finger before it
+    #: touched; ``limit_gap`` the finger's gap to the object there
+    limit: tuple | None = None
+    limit_gap: float | None = None
+
+    def stop_words(self) -> str:
+        """Why the finger stopped short, in words (a joint limit)."""
+        if self.limit is None:
+            return ""
+        j, side, v = self.limit
+        return f"stopped at its {side} limit {v:.6g}" if j == self.name else \
+            f"stopped at the {side} limit {v:.6g} of {j}"
 
 
 @dataclass
@@ -99,6 +121,7 @@ class CloseResult:
         return {k: self.start.get(k, 0.0) + v for k, v in self.moved.items()}
 
     def untouched(self) -> list:
+        """The fingers that do not touch the object (at a joint limit or never)."""
         return [f.name for f in self.fingers if not f.touched]
 
     def to_dict(self) -> dict:
@@ -107,8 +130,12 @@ class CloseResult:
             "closed_from": {k: float(self.start[k]) for k in self.moved if k in self.start},
             "fingers": [{"name": f.name, "joints": list(f.joints), "touched": f.touched,
                          "links": list(f.touching), "gap": f.gap,
-                         "moved": {k: float(v) for k, v in f.moved.items()}} for f in self.fingers],
+                         "moved": {k: float(v) for k, v in f.moved.items()},
+                         "limit": None if f.limit is None else {
+                             "joint": f.limit[0], "side": f.limit[1], "value": float(f.limit[2]),
+                             "gap": f.limit_gap}} for f in self.fingers],
             "never_touch": self.untouched(),
+            "stopped_at_limit": [f.name for f in self.fingers if f.limit is not None],
             "tolerance": self.tol * self.scale,
         }
 
@@ -119,9 +146,12 @@ class CloseResult:
         for f in self.fingers:
             vals = ", ".join(f"{k} {self.start[k] + v:.6g} ({'+' if v >= 0 else ''}{v:.6g})" if k in self.start
                              else f"{k} {'+' if v >= 0 else ''}{v:.6g}" for k, v in f.moved.items())
+            # a finger named after its first joint (the default) is named by its values' first joint
+            head = vals if next(iter(f.moved), None) == f.name else f"{f.name}: {vals}"
             if f.touched:
-                lines.append(f"  {f.name}: {vals}; touches with {', '.join(f.touching)}"
-                             f" (gap {f.gap:.3g})")
+                lines.append(f"  {head}; touches with {', '.join(f.touching)} (gap {f.gap:.3g})")
+            elif f.limit is not None:
+                lines.append(f"  {head}; {f.stop_words()} before touching (gap {f.limit_gap:.3g}; no contact)")
             else:
                 lines.append(f"  {f.name}: never touches the object (left open)")
         return "\n".join(lines)
@@ -348,13 +378,14 @@ def _moved_joint(j: Joint, T: np.ndarray) -> Joint:
 
 def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings, *, ground: str,
                obj: str, file: str, tol: float, log: Callable[[str], None] | None = None,
-               start: dict | None = None) -> tuple[list, list, CloseResult]:
+               start: dict | None = None, limits: dict | None = None) -> tuple[list, list, CloseResult]:
     """Close every finger onto the object; the moved bodies and joints and the result.
 
     ``tol`` is the contact tolerance relative to the scene scale (the scale of
     the file's configuration, kept for the detection after closing); ``start``
     the joints' values at that configuration, when known (``closed_q`` is then
-    absolute).
+    absolute; a joint without one is at 0); ``limits`` joint -> (lower, upper)
+    in that coordinate, a side None when open: no joint is taken past one.
     """
     from scipy.optimize import brentq
 
@@ -369,6 +400,8 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
     tol_abs = scene.tol_abs
     dq: dict = {}
     fingers = [g for f in fingers for g in (_split(f, hand) if f.split else [f])]
+    start, limits = dict(start or {}), dict(limits or {})
+    _outside_warning(file, fingers, hand, start, limits)
 
     for f in fingers:
         rates = hand.motion(dict(zip(f.joints, f.direction)))
@@ -413,18 +446,20 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
 
         t_max = min((MAX_TURN if np.linalg.norm(hand.twist[j][3:]) > 0 else 2 * scene.scale) / abs(r)
                     for j, r in rates.items() if r != 0.0)
+        t_lim, stop = _limit_bound(rates, {j: start.get(j, 0.0) + base.get(j, 0.0) for j in rates}, limits)
+        t_end = min(t_max, t_lim)
         t, g = 0.0, gap(0.0)
         if g < -tol_abs:
             raise InputError(file, f.place, f"finger {f.name!r} apart from the object {obj!r} at the "
                              "file's configuration (closing starts open)", f"an overlap of {-g:.3g}")
         touched = g <= tol_abs
         steps = 0
-        while not touched and t < t_max and steps < MAX_STEPS:
+        while not touched and t < t_end and steps < MAX_STEPS:
             steps += 1
             v = speed(t)
             if v <= 0:
                 break
-            t_new = min(t_max, t + max(g / v, 1e-12 * t_max))
+            t_new = min(t_end, t + max(g / v, 1e-12 * t_max))
             g_new = gap(t_new)
             if g_new < 0:  # the step overlapped: the touch is bracketed
                 t = brentq(lambda s: gap(s) - tol_abs / 2, t, t_new, xtol=tol_abs / (8 * v), rtol=1e-15)
@@ -439,11 +474,17 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             dq = at(t)
             pose(t)
             f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
+        elif stop is not None and t >= t_end and t_lim <= t_max:  # a joint limit first: it stays there
+            f.t, f.limit, f.limit_gap = t_lim, stop, float(g)
+            f.moved = {j: t_lim * r for j, r in rates.items()}
+            dq = at(t_lim)
+            pose(t_lim)
         else:
             pose(0.0)
             f.moved = {j: 0.0 for j in rates}
         if log is not None:
-            log(f"{f.name}: {'touched' if touched else 'never touches'} after {steps} steps")
+            log(f"{f.name}: {'touched' if touched else f.stop_words() if f.limit else 'never touches'} "
+                f"after {steps} steps")
 
     moved_bodies = [_moved_body(b, hand.transform(b.name, dq)) if hand.paths.get(b.name) and any(
         dq.get(j, 0.0) for j, _ in hand.paths[b.name]) else b for b in bodies]
@@ -453,4 +494,47 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             j.child not in hand.paths or len(hand.paths[j.parent]) < len(hand.paths[j.child])) else j.child
         T = hand.transform(prox, dq)
         moved_joints.append(j if np.array_equal(T, np.eye(4)) else _moved_joint(j, T))
-    return moved_bodies, moved_joints, CloseResult(fingers, scene.scale, tol, dict(start or {}))
+    return moved_bodies, moved_joints, CloseResult(fingers, scene.scale, tol, start)
+
+
+def _outside(v: float, lo, hi) -> bool:
+    """``v`` outside [lo, hi] beyond round-off (as the importers' warnings judge a value)."""
+    return (lo is not None and v < lo - 1e-12 * max(1.0, abs(lo))) or (
+        hi is not None and v > hi + 1e-12 * max(1.0, abs(hi)))
+
+
+def _limit_bound(rates: dict, q: dict, limits: dict) -> tuple[float, tuple | None]:
+    """The largest closing parameter no joint's limit forbids, and the joint that
+    sets it: joint j at ``q_j + t·d_j`` stays within [lower, upper] while
+    ``t ≤ (upper − q_j)/d_j`` (d_j > 0) or ``t ≤ (lower − q_j)/d_j`` (d_j < 0); a joint
+    already beyond the limit it moves towards allows no motion, t = 0.
+    (inf, None) when no limit lies ahead."""
+    best, stop = math.inf, None
+    for j, r in rates.items():
+        lo, hi = limits.get(j, (None, None))
+        side, bound = ("upper", hi) if r > 0 else ("lower", lo) if r < 0 else ("", None)
+        if bound is None:
+            continue
+        t = max(0.0, (bound - q[j]) / r)
+        if t < best:
+            best, stop = t, (j, side, float(bound))
+    return best, stop
+
+
+def _outside_warning(file: str, fingers: list, hand: _Hand, start: dict, limits: dict) -> None:
+    """One warning line naming the closing joints (followers included) whose value
+    at the file's configuration lies outside their limits, as ``--q`` beyond a
+    URDF ``<limit>`` is warned: closing moves none of them further out."""
+    out = []
+    for f in fingers:
+        for j in hand.motion(dict(zip(f.joints, f.direction))):
+            lo, hi = limits.get(j, (None, None))
+            v = start.get(j, 0.0)
+            if _outside(v, lo, hi):
+                out.append(f"{j} = {v:.6g} outside [{'-inf' if lo is None else f'{lo:.6g}'}, "
+                           f"{'inf' if hi is None else f'{hi:.6g}'}]")
+    if out:
+        from mobility.errors import warn
+        warn(f"{file}: closing from joint value{'s' if len(out) > 1 else ''} outside the limits: "
+             + "; ".join(out[:8]) + (f" and {len(out) - 8} more" if len(out) > 8 else "")
+             + " (closing moves no joint further out)")

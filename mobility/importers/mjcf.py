@@ -7,7 +7,8 @@ never stop a kinematic analysis (a warning says so). The configuration is
 ``qpos0``, or a keyframe (``--keyframe NAME``), with ``--q NAME=VALUE``
 overriding hinge and slide joints (:mod:`mobility.importers.values`; a leader of
 an equality ``joint`` moves its follower, :func:`_set_values`; values outside a
-``range`` warned). Colliding geoms become the bodies' shapes
+``range`` warned; a limited hinge's or slide's ``range`` is the world joint's
+``limits``, which ``close:`` stops at). Colliding geoms become the bodies' shapes
 (:func:`_geom_shapes`: primitives, planes as boxes, STL/OBJ meshes present in
 the folder); the
 joints' world anchors and axes and the bodies' poses follow MuJoCo's own
@@ -522,9 +523,12 @@ def mjcf_tree(model, qpos, file: str, meshes: "_Meshes | None" = None, doc_dir=N
                                              tuple(float(v) for v in qpos[qa:qa + 4]), place=place))
                 else:
                     kind = "revolute" if t == int(J.mjJNT_HINGE) else "prismatic"
+                    # a limited joint's range (compiled: radians, metres), in the tree's coordinate q − qpos0
+                    lim = (tuple(float(x - model.qpos0[qa]) for x in model.jnt_range[j])
+                           if model.jnt_limited[j] else None)
                     tree.add_joint(TreeJoint(jname[j], kind, prev, child, origin,
                                              tuple(float(x) for x in model.jnt_axis[j]),
-                                             (float(qpos[qa] - model.qpos0[qa]),), place=place))
+                                             (float(qpos[qa] - model.qpos0[qa]),), place=place, limits=lim))
                 after = translation(-np.asarray(model.jnt_pos[j], dtype=float))
             pending = after
             prev = child

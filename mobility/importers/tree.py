@@ -126,7 +126,9 @@ class TreeJoint:
     the joint's values (0, 1 or 3 numbers; a floating joint: the 4 x 4 pose
     as ``origin`` and no values; a spherical joint: its rotation as a unit
     quaternion (w, x, y, z), MuJoCo's ball ``qpos``). ``place`` names it in messages
-    (``joint 'finger_2'``)."""
+    (``joint 'finger_2'``). ``limits``: (lower, upper) of a revolute or prismatic
+    joint's value, in the coordinate of ``q`` (None: no limit; a side None: open),
+    written as the world joint's ``limits`` for ``close:`` (docs/format.md)."""
 
     name: str
     type: str
@@ -137,6 +139,7 @@ class TreeJoint:
     q: tuple = ()
     place: str = ""
     locked: bool = False
+    limits: tuple | None = None
 
 
 @dataclass
@@ -533,6 +536,9 @@ def _document(tree: Tree, poses: dict, kinematics_only: bool = False) -> dict:
             continue
         Tj = poses[j.parent] @ j.origin
         joints.append(_world_joint(j.name, j.type, j.parent, j.child, Tj, j.axis, j.locked))
+        if j.limits is not None and not kinematics_only and not tree.loops and len(j.q) == 1 \
+                and j.type in ("revolute", "prismatic"):  # in the coordinate of joint_values (below)
+            joints[-1]["limits"] = [None if v is None else float(v) for v in j.limits]
     for lj in tree.loops:
         Tj = poses[lj.body_a] @ lj.frame_a
         joints.append(_world_joint(lj.name, lj.type, lj.body_a, lj.body_b, Tj, lj.axis))

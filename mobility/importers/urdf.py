@@ -32,7 +32,9 @@ naming the first as written (``--verbose``: each). As ROS's parser does, a
 ``<mimic>`` on a fixed or floating joint, or naming a joint the model does not
 have, is ignored (with a warning) and an XML
 declaration of a version other than 1.x is read as 1.0; values outside a
-joint's ``<limit>`` are warned.
+joint's ``<limit>`` are warned. The limits (a revolute's or prismatic's, not a
+continuous joint's; a side without its attribute open) are the world joints'
+``limits``, which ``close:`` stops at.
 The work is linear in the size of the file, and a URDF above the model budget
 (``mobility.validate.MAX_BODIES`` links, ``MAX_ITEMS`` joints) is refused before
 anything is built.
@@ -346,6 +348,8 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
         if lim is not None and t in ("revolute", "prismatic"):  # continuous: no bounds
             lo = r.numbers(lim, "lower", 1, f"{place} limit", default=[None])[0]
             hi = r.numbers(lim, "upper", 1, f"{place} limit", default=[None])[0]
+            if lo is not None and hi is not None and lo > hi:
+                r.fail(f"{place} limit{_at(lim)}", "lower <= upper", f"lower {lo:g} > upper {hi:g}")
             j.limit = (lo, hi)
         m = el.find("mimic")
         j.mimic = None
@@ -425,7 +429,8 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
     for j in joints.values():
         t = URDF_TYPES[j.type]
         qv = (resolved.get(j.name, values.get(j.name, 0.0)),) if t in movable else ()
-        tree.add_joint(TreeJoint(j.name, t, j.parent, j.child, j.origin, j.axis, qv, place=f"joint {j.name!r}"))
+        tree.add_joint(TreeJoint(j.name, t, j.parent, j.child, j.origin, j.axis, qv, place=f"joint {j.name!r}",
+                                 limits=j.limit if j.limit != (None, None) else None))
     missing: list = []
     for lname, el in links.items():
         tree.add_body(lname)  # (ground is not added)
