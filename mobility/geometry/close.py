@@ -82,17 +82,20 @@ class CloseFinger:
     gap: float | None = None
     t: float = 0.0
     #: (joint, "lower" or "upper", its limit value) when a joint limit stopped the finger before it
-    #: touched; ``limit_gap`` the finger's gap to the object there
+    #: touched; ``limit_gap`` the finger's gap to the object there; ``limit_outside``: that joint
+    #: started beyond the limit (it is held where it started)
     limit: tuple | None = None
     limit_gap: float | None = None
+    limit_outside: bool = False
 
     def stop_words(self) -> str:
         """Why the finger stopped short, in words (a joint limit)."""
         if self.limit is None:
             return ""
         j, side, v = self.limit
-        return f"stopped at its {side} limit {v:.6g}" if j == self.name else \
-            f"stopped at the {side} limit {v:.6g} of {j}"
+        where = "beyond" if self.limit_outside else "at"
+        return f"stopped {where} its {side} limit {v:.6g}" if j == self.name else \
+            f"stopped {where} the {side} limit {v:.6g} of {j}"
 
 
 @dataclass
@@ -133,7 +136,7 @@ class CloseResult:
                          "moved": {k: float(v) for k, v in f.moved.items()},
                          "limit": None if f.limit is None else {
                              "joint": f.limit[0], "side": f.limit[1], "value": float(f.limit[2]),
-                             "gap": f.limit_gap}} for f in self.fingers],
+                             "gap": f.limit_gap, "started_outside": f.limit_outside}} for f in self.fingers],
             "never_touch": self.untouched(),
             "stopped_at_limit": [f.name for f in self.fingers if f.limit is not None],
             "tolerance": self.tol * self.scale,
@@ -446,7 +449,8 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
 
         t_max = min((MAX_TURN if np.linalg.norm(hand.twist[j][3:]) > 0 else 2 * scene.scale) / abs(r)
                     for j, r in rates.items() if r != 0.0)
-        t_lim, stop = _limit_bound(rates, {j: start.get(j, 0.0) + base.get(j, 0.0) for j in rates}, limits)
+        q_from = {j: start.get(j, 0.0) + base.get(j, 0.0) for j in rates}
+        t_lim, stop = _limit_bound(rates, q_from, limits)
         t_end = min(t_max, t_lim)
         t, g = 0.0, gap(0.0)
         if g < -tol_abs:
@@ -476,6 +480,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
         elif stop is not None and t >= t_end and t_lim <= t_max:  # a joint limit first: it stays there
             f.t, f.limit, f.limit_gap = t_lim, stop, float(g)
+            f.limit_outside = _outside(q_from[stop[0]], *limits[stop[0]])
             f.moved = {j: t_lim * r for j, r in rates.items()}
             dq = at(t_lim)
             pose(t_lim)
