@@ -374,6 +374,8 @@ def modified_document(doc: dict, model, changes) -> dict:
             e.pop("axis", None)
             e.pop("axes", None)
         e["type"] = {"spherical on prismatic": "spherical", "revolute on prismatic": "revolute"}.get(c.new, c.new)
+        if e["type"] != j.type:
+            e.pop("limits", None)  # the old joint's range of values: a joint of another type has none
         if c.new == "universal":
             e["axes"] = [_vec(j.axis, planar), _vec(c.axis, planar)]
         if j.type == "prismatic" or c.inserted:
