@@ -303,6 +303,23 @@ def test_mjcf_range_stops_the_finger(tmp_path):
     assert f"  q1 {math.radians(40):.6g} (+{math.radians(40):.6g}); stopped at its upper limit" in text
 
 
+def test_mjcf_range_is_shifted_by_the_reference(tmp_path):
+    # q2 with ref="10" (degrees): the body's pose as written is qpos = 10°, the document's coordinate
+    # is qpos − qpos0, so its range [0°, 60°] allows 50° of turn from the pose written, short of
+    # the touch at asin(0.8) = 53.13°
+    pytest.importorskip("mujoco")
+    (tmp_path / "pinch.xml").write_text(MJCF.replace('range="0 60"', 'range="0 60" ref="10"'))
+    (tmp_path / "g.yaml").write_text(yaml.safe_dump({
+        "name": "pinch", "robot": {"file": "pinch.xml"},
+        "bodies": [{"name": "block", "origin": [0, 0, 0.1], "shape": {"box": [0.12, 0.1, 0.3]},
+                    "pose": {"position": [0, 0, 0.1]}}],
+        "object": "block", "close": [{"joints": ["q2"]}, {"joints": ["q3"]}]}))
+    d = load_model(tmp_path / "g.yaml").extra["close"].to_dict()
+    assert d["stopped_at_limit"] == ["q2"]
+    assert d["fingers"][0]["limit"]["value"] == pytest.approx(math.radians(50), abs=1e-12)
+    assert d["closed_q"]["q2"] == pytest.approx(math.radians(50), abs=1e-12)
+
+
 # --------------------------------------------------------------------------- the Barrett hand
 
 HANDS = Path("/work/shared/hands")
@@ -358,3 +375,25 @@ def test_bhand_closing_the_wrong_way_stops_at_the_zero_limit(tmp_path):
     assert not any(c.hand.startswith("finger_3") for c in m.contacts)
     assert ("third: finger_3_med_joint 0 (+0.5); stopped at the upper limit 0 of finger_3_med_joint "
             "before touching") in m.extra["close"].text()
+
+
+def test_mjcf_equality_follower_range_binds(tmp_path):
+    # the URDF mimic case above in MJCF, in radians: q2 = 2·q1 by an equality joint, q2's range
+    # [0, 0.9] reached at q1 = 0.45, before finger 2 touches at q1 = asin(0.8)/2 = 0.4636
+    pytest.importorskip("mujoco")
+    xml = MJCF.replace("<mujoco model=\"pinch\">", "<mujoco model=\"pinch\"><compiler angle=\"radian\"/>")
+    xml = xml.replace('range="0 40"', 'range="-2 2"').replace('range="0 60"', 'range="0 0.9"')
+    xml = xml.replace("</worldbody>", '</worldbody><equality><joint joint1="q2" joint2="q1" '
+                      'polycoef="0 2 0 0 0"/></equality>')
+    (tmp_path / "pinch.xml").write_text(xml)
+    (tmp_path / "g.yaml").write_text(yaml.safe_dump({
+        "name": "pinch", "robot": {"file": "pinch.xml"},
+        "bodies": [{"name": "block", "origin": [0, 0, 0.1], "shape": {"box": [0.12, 0.1, 0.3]},
+                    "pose": {"position": [0, 0, 0.1]}}],
+        "object": "block", "close": [{"name": "pinch", "joints": ["q1"]}, {"joints": ["q3"]}]}))
+    d = load_model(tmp_path / "g.yaml").extra["close"].to_dict()
+    assert d["stopped_at_limit"] == ["pinch"]
+    lim = d["fingers"][0]["limit"]
+    assert (lim["joint"], lim["side"]) == ("q2", "upper") and lim["value"] == pytest.approx(0.9, abs=1e-12)
+    assert d["closed_q"]["q1"] == pytest.approx(0.45, abs=1e-12)
+    assert d["closed_q"]["q2"] == pytest.approx(0.9, abs=1e-12)
