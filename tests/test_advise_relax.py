@@ -237,6 +237,23 @@ def test_mjcf_connects_named_on_the_models_joints(capsys, tmp_path):
     assert all(c["joint"] in names for p in adv["advice"] for c in p["changes"])
 
 
+def test_urdf_four_bar_drops_the_changed_joints_coordinates(capsys, tmp_path):
+    """A four-bar from a URDF tree (its world document carries `joint_values` and
+    `limits` of the revolutes): a joint made spherical or cylindrical has neither, so
+    the modified file drops them and is not refused; every proposal is written and
+    checked independently (count = mobility = 1 under perturbation)."""
+    from pathlib import Path
+
+    src = Path(__file__).parent / "data" / "models" / "four_bar_urdf.yaml"
+    adv = advise_json(capsys, src)
+    assert adv["advice"], adv.get("not_offered")
+    for k in range(1, len(adv["advice"]) + 1):
+        _, doc = check_written(capsys, tmp_path, src, pick=k, trials=1)
+        kinds = {j["name"]: j["type"] for j in doc["joints"]}
+        assert all(kinds[name] in ("revolute", "prismatic") for name in doc.get("joint_values", {}))
+        assert all(j["type"] in ("revolute", "prismatic") for j in doc["joints"] if "limits" in j)
+
+
 # -- the JSON and text contract ---------------------------------------------------------
 
 

@@ -375,7 +375,11 @@ def modified_document(doc: dict, model, changes) -> dict:
             e.pop("axes", None)
         e["type"] = {"spherical on prismatic": "spherical", "revolute on prismatic": "revolute"}.get(c.new, c.new)
         if e["type"] != j.type:
-            e.pop("limits", None)  # the old joint's range of values: a joint of another type has none
+            # the old joint's coordinate and range of values: a joint of another type has neither
+            e.pop("limits", None)
+            values = out.get("joint_values")
+            if isinstance(values, dict) and j.name in values:
+                out["joint_values"] = {k: v for k, v in values.items() if k != j.name}
         if c.new == "universal":
             e["axes"] = [_vec(j.axis, planar), _vec(c.axis, planar)]
         if j.type == "prismatic" or c.inserted:
