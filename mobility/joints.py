@@ -94,7 +94,7 @@ def _float_key(d):
 
 
 _NAMES: dict = {}  # a float direction's bytes -> its name (a tree's joints share few axes)
-_PERPS: dict = {}  # a float axis' bytes -> its two unit perpendiculars (unit_float)
+_PERPS: dict = {}  # a float axis' bytes -> its two unit perpendiculars and their names (unit_float)
 
 
 def _name(d) -> str:
@@ -110,7 +110,7 @@ def _name(d) -> str:
 
 
 def _forces_xyz(P):
-    return [(f"force along {n}", _force(e, P)) for n, e in zip("xyz", (X, Y, Z))]
+    return [("force along x", _force(X, P)), ("force along y", _force(Y, P)), ("force along z", _force(Z, P))]
 
 
 def _moments_xyz():
@@ -118,11 +118,17 @@ def _moments_xyz():
 
 
 def _perp(a, unit):
+    """(u, w, name of u, name of w): the axis' two unit perpendiculars
+    (:func:`mobility.screws.perpendiculars`) and their names, cached by the axis'
+    bytes in float mode (a file repeats its axes)."""
     key = _float_key(a) if unit is unit_float else None
-    if key is not None and key in _PERPS:
-        return _PERPS[key]
+    if key is not None:
+        hit = _PERPS.get(key)
+        if hit is not None:
+            return hit
     u, w = perpendiculars(a)
-    out = unit(u), unit(w)
+    u, w = unit(u), unit(w)
+    out = u, w, _name(u), _name(w)
     if key is not None:
         if len(_PERPS) > 4096:
             _PERPS.clear()
@@ -184,9 +190,9 @@ def _R_free(P, a, axes, h, unit):
 
 
 def _R_cons(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
-    return _forces_xyz(P) + [(f"moment about {_name(u)}", _moment(u)),
-                             (f"moment about {_name(w)}", _moment(w))]
+    u, w, nu, nw = _perp(a, unit)
+    return _forces_xyz(P) + [(f"moment about {nu}", _moment(u)),
+                             (f"moment about {nw}", _moment(w))]
 
 
 def _R_lock(P, a, axes, h, unit):
@@ -198,9 +204,9 @@ def _P_free(P, a, axes, h, unit):
 
 
 def _P_cons(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
-    return [(f"force along {_name(u)}", _force(u, P)),
-            (f"force along {_name(w)}", _force(w, P))] + _moments_xyz()
+    u, w, nu, nw = _perp(a, unit)
+    return [(f"force along {nu}", _force(u, P)),
+            (f"force along {nw}", _force(w, P))] + _moments_xyz()
 
 
 def _P_lock(P, a, axes, h, unit):
@@ -213,13 +219,13 @@ def _H_free(P, a, axes, h, unit):
 
 
 def _H_cons(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
+    u, w, nu, nw = _perp(a, unit)
     m = cross(P, a)
     coupled = tuple(a) + tuple(m[k] - h * a[k] for k in range(3))
-    return [(f"force along {_name(u)}", _force(u, P)),
-            (f"force along {_name(w)}", _force(w, P)),
-            (f"moment about {_name(u)}", _moment(u)),
-            (f"moment about {_name(w)}", _moment(w)),
+    return [(f"force along {nu}", _force(u, P)),
+            (f"force along {nw}", _force(w, P)),
+            (f"moment about {nu}", _moment(u)),
+            (f"moment about {nw}", _moment(w)),
             ("force along axis with moment -pitch about it", coupled)]
 
 
@@ -228,11 +234,11 @@ def _C_free(P, a, axes, h, unit):
 
 
 def _C_cons(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
-    return [(f"force along {_name(u)}", _force(u, P)),
-            (f"force along {_name(w)}", _force(w, P)),
-            (f"moment about {_name(u)}", _moment(u)),
-            (f"moment about {_name(w)}", _moment(w))]
+    u, w, nu, nw = _perp(a, unit)
+    return [(f"force along {nu}", _force(u, P)),
+            (f"force along {nw}", _force(w, P)),
+            (f"moment about {nu}", _moment(u)),
+            (f"moment about {nw}", _moment(w))]
 
 
 def _C_lock(P, a, axes, h, unit):
@@ -270,23 +276,23 @@ def _S_lock(P, a, axes, h, unit):
 
 
 def _E_free(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
-    return [(f"translation along {_name(u)}", _translation(u)),
-            (f"translation along {_name(w)}", _translation(w)),
+    u, w, nu, nw = _perp(a, unit)
+    return [(f"translation along {nu}", _translation(u)),
+            (f"translation along {nw}", _translation(w)),
             ("rotation about normal", _rotation(a, P))]
 
 
 def _E_cons(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
+    u, w, nu, nw = _perp(a, unit)
     return [("force along normal", _force(a, P)),
-            (f"moment about {_name(u)}", _moment(u)),
-            (f"moment about {_name(w)}", _moment(w))]
+            (f"moment about {nu}", _moment(u)),
+            (f"moment about {nw}", _moment(w))]
 
 
 def _E_lock(P, a, axes, h, unit):
-    u, w = _perp(a, unit)
-    return [(f"lock: force along {_name(u)}", _force(u, P)),
-            (f"lock: force along {_name(w)}", _force(w, P)),
+    u, w, nu, nw = _perp(a, unit)
+    return [(f"lock: force along {nu}", _force(u, P)),
+            (f"lock: force along {nw}", _force(w, P)),
             ("lock: moment about normal", _moment(a))]
 
 
