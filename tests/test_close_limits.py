@@ -257,6 +257,23 @@ def test_urdf_limits_reach_the_world_document(tmp_path):
     assert lims == {"q1": [-2.0, 2.0], "q2": [-2.0, 0.9], "q3": None}  # a continuous joint has none
 
 
+def test_urdf_missing_lower_or_upper_is_zero(tmp_path, capsys):
+    """The URDF specification (and ROS's urdfdom) reads a `<limit>` without `lower` or
+    `upper` as 0 on that side: the world joint's limits say so, and a value beyond is
+    warned as any other."""
+    from mobility.format import world_document
+
+    text = _mimic_urdf(0.9).replace('<limit lower="-2" upper="2" effort="1" velocity="1"/>',
+                                    '<limit upper="2" effort="1" velocity="1"/>', 1)
+    assert text != _mimic_urdf(0.9)
+    (tmp_path / "pinch.urdf").write_text(text)
+    lims = {j["name"]: j.get("limits") for j in world_document(tmp_path / "pinch.urdf")["joints"]}
+    assert lims["q1"] == [0.0, 2.0]
+    capsys.readouterr()
+    load_model(tmp_path / "pinch.urdf", q={"q1": -0.5})
+    assert "q1 = -0.5 outside [0, 2]" in capsys.readouterr().err
+
+
 def test_urdf_lower_above_upper_is_refused(tmp_path):
     (tmp_path / "bad.urdf").write_text(_mimic_urdf(-3))
     with pytest.raises(InputError) as e:

@@ -49,6 +49,7 @@ import numpy as np
 
 from mobility.couplings import COUPLED_TYPES, one_freedom_joint
 from mobility.errors import InputError, describe
+from mobility.importers.values import limits_warning, outside_limits
 from mobility.model import Body, Joint
 
 __all__ = ["CloseFinger", "CloseResult", "parse_close", "close_hand", "CLOSE_KEYS"]
@@ -480,7 +481,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
         elif stop is not None and t >= t_end and t_lim <= t_max:  # a joint limit first: it stays there
             f.t, f.limit, f.limit_gap = t_lim, stop, float(g)
-            f.limit_outside = _outside(q_from[stop[0]], *limits[stop[0]])
+            f.limit_outside = outside_limits(q_from[stop[0]], *limits[stop[0]])
             f.moved = {j: t_lim * r for j, r in rates.items()}
             dq = at(t_lim)
             pose(t_lim)
@@ -500,12 +501,6 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
         T = hand.transform(prox, dq)
         moved_joints.append(j if np.array_equal(T, np.eye(4)) else _moved_joint(j, T))
     return moved_bodies, moved_joints, CloseResult(fingers, scene.scale, tol, start)
-
-
-def _outside(v: float, lo, hi) -> bool:
-    """``v`` outside [lo, hi] beyond round-off (as the importers' warnings judge a value)."""
-    return (lo is not None and v < lo - 1e-12 * max(1.0, abs(lo))) or (
-        hi is not None and v > hi + 1e-12 * max(1.0, abs(hi)))
 
 
 def _limit_bound(rates: dict, q: dict, limits: dict) -> tuple[float, tuple | None]:
@@ -530,16 +525,6 @@ def _outside_warning(file: str, fingers: list, hand: _Hand, start: dict, limits:
     """One warning line naming the closing joints (followers included) whose value
     at the file's configuration lies outside their limits, as ``--q`` beyond a
     URDF ``<limit>`` is warned: closing moves none of them further out."""
-    out = []
-    for f in fingers:
-        for j in hand.motion(dict(zip(f.joints, f.direction))):
-            lo, hi = limits.get(j, (None, None))
-            v = start.get(j, 0.0)
-            if _outside(v, lo, hi):
-                out.append(f"{j} = {v:.6g} outside [{'-inf' if lo is None else f'{lo:.6g}'}, "
-                           f"{'inf' if hi is None else f'{hi:.6g}'}]")
-    if out:
-        from mobility.errors import warn
-        warn(f"{file}: closing from joint value{'s' if len(out) > 1 else ''} outside the limits: "
-             + "; ".join(out[:8]) + (f" and {len(out) - 8} more" if len(out) > 8 else "")
-             + " (closing moves no joint further out)")
+    values = {j: start.get(j, 0.0) for f in fingers for j in hand.motion(dict(zip(f.joints, f.direction)))}
+    limits_warning(file, values, limits, lead="closing from joint value",
+                   tail="(closing moves no joint further out)")

@@ -46,7 +46,7 @@ import numpy as np
 from mobility.errors import InputError, warn
 from mobility.importers.tree import (Coupling, LoopJoint, Tree, TreeJoint, transform, translation,
                                      world_document)
-from mobility.importers.values import joint_values
+from mobility.importers.values import joint_values, limits_warning
 
 __all__ = ["mjcf_document", "compile_mjcf", "mjcf_tree"]
 
@@ -183,16 +183,12 @@ def _set_values(model, mdata, values: dict, settable: dict, file: str) -> None:
                 mdata.qpos[a1] = v
                 moved[n1] = v
                 changed = True
-    out = []
-    for name, v in moved.items():
+    ranges = {}
+    for name in moved:
         j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
         if j >= 0 and model.jnt_limited[j]:
-            lo, hi = (float(x) for x in model.jnt_range[j])
-            if v < lo - 1e-12 * max(1.0, abs(lo)) or v > hi + 1e-12 * max(1.0, abs(hi)):
-                out.append(f"{name} = {v:.6g} outside [{lo:.6g}, {hi:.6g}]")
-    if out:
-        warn(f"{file}: joint value{'s' if len(out) > 1 else ''} outside the MJCF range: " + "; ".join(out[:8])
-             + (f" and {len(out) - 8} more" if len(out) > 8 else "") + " (analysed as given)")
+            ranges[name] = tuple(float(x) for x in model.jnt_range[j])
+    limits_warning(file, moved, ranges, what="the MJCF range")
 
 
 def _compile_text(xml: str, memory_given: bool):

@@ -33,7 +33,8 @@ naming the first as written (``--verbose``: each). As ROS's parser does, a
 have, is ignored (with a warning) and an XML
 declaration of a version other than 1.x is read as 1.0; values outside a
 joint's ``<limit>`` are warned. The limits (a revolute's or prismatic's, not a
-continuous joint's; a side without its attribute open) are the world joints'
+continuous joint's; a missing ``lower`` or ``upper`` is 0, as the URDF
+specification reads it) are the world joints'
 ``limits``, which ``close:`` stops at.
 The work is linear in the size of the file, and a URDF above the model budget
 (``mobility.validate.MAX_BODIES`` links, ``MAX_ITEMS`` joints) is refused before
@@ -61,7 +62,7 @@ import numpy as np
 from mobility.errors import InputError, warn
 from mobility.geometry.poses import rotation_from_rpy
 from mobility.importers.tree import Coupling, Tree, TreeJoint, transform
-from mobility.importers.values import joint_values
+from mobility.importers.values import joint_values, limits_warning
 
 __all__ = ["urdf_tree", "URDF_TYPES"]
 
@@ -211,23 +212,6 @@ def _shapes(r: _Reader, link_el, lname: str, base: Path, doc_dir: Path, missing:
     return out
 
 
-def _limit_warning(file: str, joints: dict, values: dict) -> None:
-    """One warning line naming the joints whose value (given, or a mimic's)
-    lies outside their ``<limit lower upper>``: the analysis is of the
-    configuration as given, which the robot itself cannot reach."""
-    out = []
-    for n, v in values.items():
-        lo, hi = joints[n].limit
-        if (lo is not None and v < lo - 1e-12 * max(1.0, abs(lo))) or (
-                hi is not None and v > hi + 1e-12 * max(1.0, abs(hi))):
-            out.append(f"{n} = {v:.6g} outside [{'-inf' if lo is None else f'{lo:.6g}'}, "
-                       f"{'inf' if hi is None else f'{hi:.6g}'}]")
-    if out:
-        warn(f"{file}: joint value{'s' if len(out) > 1 else ''} outside the URDF <limit>: "
-             + "; ".join(out[:8]) + (f" and {len(out) - 8} more" if len(out) > 8 else "")
-             + " (analysed as given)")
-
-
 def _kept_words(shapes: list) -> str:
     """What a link keeps, in words: "2 boxes and a sphere", "no collision shape"."""
     if not shapes:
@@ -346,9 +330,10 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
             r.fail(f"{place} axis xyz{_at(ax)}", "a nonzero axis", repr(list(j.axis)))
         lim = el.find("limit")
         if lim is not None and t in ("revolute", "prismatic"):  # continuous: no bounds
-            lo = r.numbers(lim, "lower", 1, f"{place} limit", default=[None])[0]
-            hi = r.numbers(lim, "upper", 1, f"{place} limit", default=[None])[0]
-            if lo is not None and hi is not None and lo > hi:
+            # a missing lower or upper is 0, as the URDF specification and ROS's parser (urdfdom) read it
+            lo = r.numbers(lim, "lower", 1, f"{place} limit", default=[0.0])[0]
+            hi = r.numbers(lim, "upper", 1, f"{place} limit", default=[0.0])[0]
+            if lo > hi:
                 r.fail(f"{place} limit{_at(lim)}", "lower <= upper", f"lower {lo:g} > upper {hi:g}")
             j.limit = (lo, hi)
         m = el.find("mimic")
@@ -418,7 +403,8 @@ def urdf_tree(path, q: dict | None = None, ground: str | None = None,
                 r.fail(m.place, f"a joint value (multiplier × the leader's + offset) of magnitude at most "
                        f"{MAGNITUDE_LIMIT:g}", f"{v:g}")
             resolved[f] = v
-    _limit_warning(file, joints, {**values, **resolved})
+    vals = {**values, **resolved}
+    limits_warning(file, vals, {n: joints[n].limit for n in vals}, what="the URDF <limit>")
     if floating_base:
         tree = Tree(file=file, ground=ground or "world", name=root.get("name") or path.stem)
         if tree.ground in links:

@@ -23,7 +23,7 @@ from typing import Iterable, Mapping
 from mobility.errors import InputError, describe
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 
-__all__ = ["parse_q_options", "joint_values", "joint_value"]
+__all__ = ["parse_q_options", "joint_values", "joint_value", "outside_limits", "limits_warning"]
 
 NAMES_SHOWN = 300  # characters of the settable joints' names a refusal lists
 
@@ -72,3 +72,40 @@ def joint_values(q: Mapping | None, settable: Iterable[str], file: str, kinds: s
             raise InputError(file, place, "a joint whose value no other joint sets", followers[name])
         out[name] = joint_value(v, file, place)
     return out
+
+
+def outside_limits(v: float, lo, hi) -> bool:
+    """``v`` outside [lo, hi] beyond round-off (a side None is open).
+
+    >>> outside_limits(1.0 + 1e-15, 0.0, 1.0), outside_limits(-0.1, 0.0, None)
+    (False, True)
+    """
+    return (lo is not None and v < lo - 1e-12 * max(1.0, abs(lo))) or (
+        hi is not None and v > hi + 1e-12 * max(1.0, abs(hi)))
+
+
+def limits_warning(file: str, values: Mapping, limits: Mapping, *, lead: str = "joint value",
+                   what: str = "the limits", tail: str = "(analysed as given)") -> None:
+    """One warning line naming the joints whose value lies outside their limits
+    (``limits``: name -> (lower, upper), a side None open; a name without limits is
+    not judged): what a URDF ``<limit>``, an MJCF ``range`` and ``close:`` warn.
+
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     limits_warning("arm.urdf", {"a": 2.0, "b": 0.5}, {"a": (0.0, 1.0), "b": (0.0, 1.0)},
+    ...                    what="the URDF <limit>")
+    >>> print(err.getvalue().strip())
+    mobility: warning: arm.urdf: joint value outside the URDF <limit>: a = 2 outside [0, 1] (analysed as given)
+    """
+    out = []
+    for n, v in values.items():
+        lo, hi = limits.get(n) or (None, None)
+        if outside_limits(v, lo, hi):
+            out.append(f"{n} = {v:.6g} outside [{'-inf' if lo is None else f'{lo:.6g}'}, "
+                       f"{'inf' if hi is None else f'{hi:.6g}'}]")
+    if out:
+        from mobility.errors import warn
+        warn(f"{file}: {lead}{'s' if len(out) > 1 else ''} outside {what}: " + "; ".join(out[:8])
+             + (f" and {len(out) - 8} more" if len(out) > 8 else "") + f" {tail}")
+
