@@ -163,6 +163,8 @@ def _parser() -> argparse.ArgumentParser:
                    default="analyze", help="what to run on each file (default analyze)")
     b.add_argument("--exact", action="store_true", help="exact rank (analyze, check)")
     b.add_argument("--finite", action="store_true", help="finite mobility (analyze --finite)")
+    b.add_argument("--epsilon", choices=("bounded", "exact"), default="bounded",
+                   help="a grasp's Ferrari-Canny epsilon (--command grasp), as for grasp --epsilon")
     b.add_argument("--workers", type=int, default=None, metavar="N",
                    help="processes of the local Dask cluster (default: the CPU count)")
     b.add_argument("--scheduler", metavar="ADDRESS", default=None,
@@ -585,7 +587,7 @@ def cmd_batch(args) -> int:
         raise InputError("<command line>", "--file-time-limit", "a number of seconds >= 0 (0: no limit)",
                          repr(args.file_time_limit))
     kw = {} if args.file_time_limit is None else {"file_time_limit": args.file_time_limit}
-    records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite,
+    records = batch(args.paths, args.batch_command, exact=args.exact, finite=args.finite, epsilon=args.epsilon,
                     workers=args.workers, scheduler=args.scheduler,
                     verbose=bool(getattr(args, "verbose", False)), **kw)
     for r in records:  # a file's warnings, as the single-file command prints them

@@ -77,11 +77,11 @@ BATCH_KEYS = ("file", "ok", "error", "seconds")
 # -- one file -------------------------------------------------------------
 
 def command_json(command: str, model, *, exact: bool = False, rtol: float | None = None,
-                 finite: bool = False) -> dict:
+                 finite: bool = False, epsilon: str = "bounded") -> dict:
     """The ``--json`` object of ``mobility COMMAND`` for one model (plain JSON types).
 
-    ``command`` is ``"analyze"``, ``"grasp"`` or ``"check"``. Raises InputError
-    as the command does.
+    ``command`` is ``"analyze"``, ``"grasp"`` or ``"check"``; ``epsilon`` the grasp's
+    ε mode (``grasp --epsilon``). Raises InputError as the command does.
     """
     if command == "analyze":
         from mobility.tolerances import RTOL
@@ -90,7 +90,7 @@ def command_json(command: str, model, *, exact: bool = False, rtol: float | None
         d = analyze(model, exact=exact, rtol=RTOL if rtol is None else rtol, finite=finite).to_dict()
     elif command == "grasp":
         from mobility.grasp import analyze_grasp
-        d = analyze_grasp(model).to_dict()
+        d = analyze_grasp(model, epsilon=epsilon).to_dict()
     elif command == "check":
         from mobility.check import check_model
         d = check_model(model, exact=exact).to_dict()
@@ -423,7 +423,7 @@ def _dask_loop(client, fn, items, out, bar, target_seconds):
 # -- the batch ------------------------------------------------------------
 
 def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool = False,
-          workers: int | None = None, scheduler: str | None = None, client=None,
+          epsilon: str = "bounded", workers: int | None = None, scheduler: str | None = None, client=None,
           progress: bool | None = None, as_frame: bool = False,
           file_time_limit: float | None = FILE_TIME_LIMIT, verbose: bool = False):
     """One record a file for ``mobility COMMAND --json``, computed on Dask.
@@ -435,6 +435,8 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
     command : ``"analyze"``, ``"grasp"`` or ``"check"``
     exact, finite : bool
         Passed to ``analyze``/``check`` as their flags.
+    epsilon : ``"bounded"`` or ``"exact"``
+        A grasp's Ferrari–Canny ε (``grasp --epsilon``; the grasp command only).
     workers : int, optional
         Processes of the local cluster (default: the CPU count).
     scheduler : str, optional
@@ -465,12 +467,17 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
         raise InputError("<arguments>", "finite", "finite mobility with the analyze command", command)
     if exact and command == "grasp":
         raise InputError("<arguments>", "exact", "exact rank with the analyze or check command", command)
+    from mobility.grasp.security import check_epsilon_mode
+
+    check_epsilon_mode(epsilon)
+    if epsilon != "bounded" and command != "grasp":
+        raise InputError("<arguments>", "epsilon", "an epsilon mode with the grasp command", command)
     if file_time_limit is not None and not file_time_limit >= 0:
         raise InputError("<arguments>", "file_time_limit", "a number of seconds >= 0 (0: no limit)",
                          repr(file_time_limit))
     if as_frame:
         _need("pandas", "as_frame=True")
-    options = {"exact": exact} if command != "grasp" else {}
+    options = {"exact": exact} if command != "grasp" else {"epsilon": epsilon}
     if finite:  # (analyze only: refused above for the others)
         options["finite"] = True
     if verbose:

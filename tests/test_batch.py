@@ -371,3 +371,26 @@ def test_progress_bar_only_when_asked_or_on_a_terminal(capsys):
     batch([GRASHOF, GRASHOF], client="inline", progress=True)
     err = capsys.readouterr().err
     assert "files:" in err and "0/2" in err  # tqdm's bar (cleared when done)
+
+
+def test_batch_grasp_epsilon_exact_equals_the_single_command(tmp_path):
+    """A hand of 40 fingers: its ε is bracketed within the analysis' facet budget by
+    default and exact with --epsilon exact, in batch as in `grasp --epsilon exact`;
+    the mode with another command is refused."""
+    from benchmarks.generators import hand
+
+    f = tmp_path / "hand40.yaml"
+    f.write_text(hand(40))
+    default, = batch([f], "grasp", client="inline")
+    exact, = batch([f], "grasp", epsilon="exact", client="inline")
+    assert default["ok"] and exact["ok"]
+    lo, hi = default["quality"]["epsilon_l1"]["epsilon"], default["quality"]["epsilon_l1"]["epsilon_upper"]
+    assert default["quality"]["epsilon_l1"]["exact"] is False and lo < hi
+    assert exact["quality"]["epsilon_l1"]["exact"] is True
+    assert lo <= exact["quality"]["epsilon_l1"]["epsilon"] <= hi
+    code, single = single_json("grasp", str(f), "--json", "--epsilon", "exact")
+    assert code == 0 and without_batch_keys(exact) == single
+    with pytest.raises(InputError, match="epsilon"):
+        batch([f], "analyze", epsilon="exact", client="inline")
+    code, err = single_json("batch", str(f), "--epsilon", "exact")
+    assert code == 2 and "epsilon" in err
