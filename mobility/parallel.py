@@ -477,7 +477,7 @@ def batch(paths, command: str = "analyze", *, exact: bool = False, finite: bool 
                          repr(file_time_limit))
     if as_frame:
         _need("pandas", "as_frame=True")
-    options = {"exact": exact} if command != "grasp" else {"epsilon": epsilon}
+    options: dict = {"exact": exact} if command != "grasp" else {"epsilon": epsilon}
     if finite:  # (analyze only: refused above for the others)
         options["finite"] = True
     if verbose:
