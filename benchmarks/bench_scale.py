@@ -540,8 +540,8 @@ def bench_summary(repeat):
     """The scale targets in one table, each against its baseline of the same run:
     one closed loop of 1,000 revolutes (spatial and planar: the whole command ≤ 1 s CPU
     and ≤ 300 MB; within 5× of a sparse QR when the optional package is installed),
-    the comb of 1,600 cranks (analyze ≤ 1× one dense SVD of its block, the command
-    ≤ 2 SVD + 0.3 s), the open chain of 5,000 bodies (the command ≤ 1 s) and the hand of
+    the comb of 200, 400 and 1,600 cranks (analyze ≤ 1× one dense SVD of its block, the
+    command ≤ 2 SVD + 0.3 s), the open chain of 5,000 bodies (the command ≤ 1 s) and the hand of
     300 fingers (``analyze_grasp`` ≤ 1 s). The growth exponents are the ``loop``,
     ``comb`` and ``hand`` tables'."""
     import tempfile
@@ -572,23 +572,23 @@ def bench_summary(repeat):
                          f"command / sparse QR {tc / limit:.1f}× (≤ 5×)",
                          "met" if (tc <= 1.0 if limit is None else tc <= 5 * limit) and mb <= 300 else "not met"])
             print("  summary", " | ".join(rows[-1]), file=sys.stderr, flush=True)
-        n = 1600
-        m = comb_model(n)
-        s = build_system(m)
-        (block,), _, _ = s.blocks()
-        A = s.block_matrix(block)
-        with one_thread():
-            analyze(comb_model(60))
-            t_svd, _ = cpu(lambda: np.linalg.svd(A, compute_uv=False), repeat)
-            t, r = cpu(lambda: analyze(m), repeat)
-        f = Path(tmp) / f"comb{n}.yaml"
-        f.write_text(comb(n))
-        tc, mb = command_cpu(f, repeat)
-        ok = t <= t_svd and tc <= 2 * t_svd + 0.3
-        rows.append([f"comb of {n:,} cranks", f"{A.shape[0]} × {A.shape[1]}", f"{t:.2f}", f"{tc:.2f}", f"{mb:.0f}",
-                     f"one dense SVD {t_svd:.2f}", f"analyze / SVD {t / t_svd:.2f}×, command / (2 SVD + 0.3 s) "
-                     f"{tc / (2 * t_svd + 0.3):.2f}×", "met" if ok else "not met"])
-        print("  summary", " | ".join(rows[-1]), file=sys.stderr, flush=True)
+        for n in (200, 400, 1600):  # the target holds "at every N" of 200 … 1,600: its ends and 400
+            m = comb_model(n)
+            s = build_system(m)
+            (block,), _, _ = s.blocks()
+            A = s.block_matrix(block)
+            with one_thread():
+                analyze(comb_model(60))
+                t_svd, _ = cpu(lambda: np.linalg.svd(A, compute_uv=False), repeat if n < 1600 else min(repeat, 2))
+                t, r = cpu(lambda: analyze(m), repeat)
+            f = Path(tmp) / f"comb{n}.yaml"
+            f.write_text(comb(n))
+            tc, mb = command_cpu(f, repeat)
+            ok = t <= t_svd and tc <= 2 * t_svd + 0.3
+            rows.append([f"comb of {n:,} cranks", f"{A.shape[0]} × {A.shape[1]}", f"{t:.2f}", f"{tc:.2f}",
+                         f"{mb:.0f}", f"one dense SVD {t_svd:.3f}", f"analyze / SVD {t / t_svd:.2f}×, command / "
+                         f"(2 SVD + 0.3 s) {tc / (2 * t_svd + 0.3):.2f}×", "met" if ok else "not met"])
+            print("  summary", " | ".join(rows[-1]), file=sys.stderr, flush=True)
         n = 5000
         f = Path(tmp) / f"chain{n}.yaml"
         d = tree_dict(n, "serial")
