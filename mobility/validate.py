@@ -354,10 +354,10 @@ class _Validator:
                                             limits=self.joint_limits)
         self.contact_scale = result.scale
         if not any(f.touched for f in result.fingers):
-            names = ", ".join(f.name + (f" ({f.stop_words()})" if f.limit else "") for f in result.fingers)
+            names = ", ".join(f.name + (f" ({f.stop_words()})" if f.stop_words() else "") for f in result.fingers)
             self.fail("close", "fingers that touch the object when their joints move along `direction` "
-                      "(default +1 each)", f"none touches: {names} (moved until a joint limit, half a turn "
-                      "or the scene's size; closing the other way is direction: [-1, …])")
+                      "(default +1 each)", f"none touches: {names} (moved until a joint limit, another link of "
+                      "the hand, half a turn or the scene's size; closing the other way is direction: [-1, …])")
         if not isinstance(contacts_raw, list):
             self.fail("contacts", "a list of contacts", _found(contacts_raw))
         links = {link: f for f in result.fingers for link in (f.links or ())}

@@ -87,9 +87,14 @@ class CloseFinger:
     limit: tuple | None = None
     limit_gap: float | None = None
     limit_outside: bool = False
+    #: (the hand link it touched, its own link that touched it, its gap to the object there) when
+    #: another link of the hand stopped the finger before it touched the object
+    blocked_by: tuple | None = None
 
     def stop_words(self) -> str:
-        """Why the finger stopped short, in words (a joint limit)."""
+        """Why the finger stopped short, in words (a joint limit, a hand link)."""
+        if self.blocked_by is not None:
+            return f"blocked by {self.blocked_by[0]}"
         if self.limit is None:
             return ""
         j, side, v = self.limit
@@ -124,7 +129,8 @@ class CloseResult:
         return {k: self.start.get(k, 0.0) + v for k, v in self.moved.items()}
 
     def untouched(self) -> list:
-        """The fingers that do not touch the object (at a joint limit or never)."""
+        """The fingers that do not touch the object (at a joint limit, blocked by the
+        hand or never)."""
         return [f.name for f in self.fingers if not f.touched]
 
     def to_dict(self) -> dict:
@@ -136,9 +142,13 @@ class CloseResult:
                          "moved": {k: float(v) for k, v in f.moved.items()},
                          "limit": None if f.limit is None else {
                              "joint": f.limit[0], "side": f.limit[1], "value": float(f.limit[2]),
-                             "gap": f.limit_gap, "started_outside": f.limit_outside}} for f in self.fingers],
+                             "gap": f.limit_gap, "started_outside": f.limit_outside},
+                         "blocked_by": None if f.blocked_by is None else {
+                             "link": f.blocked_by[0], "by": f.blocked_by[1], "gap": f.blocked_by[2]}}
+                        for f in self.fingers],
             "never_touch": self.untouched(),
             "stopped_at_limit": [f.name for f in self.fingers if f.limit is not None],
+            "blocked": [f.name for f in self.fingers if f.blocked_by is not None],
             "tolerance": self.tol * self.scale,
         }
 
@@ -153,6 +163,9 @@ class CloseResult:
             head = vals if next(iter(f.moved), None) == f.name else f"{f.name}: {vals}"
             if f.touched:
                 lines.append(f"  {head}; touches with {', '.join(f.touching)} (gap {f.gap:.3g})")
+            elif f.blocked_by is not None:
+                lines.append(f"  {head}; {f.stop_words()} before touching (gap {f.blocked_by[2]:.3g} to the "
+                             "object; no contact)")
             elif f.limit is not None:
                 lines.append(f"  {head}; {f.stop_words()} before touching (gap {f.limit_gap:.3g}; no contact)")
             else:
@@ -377,6 +390,184 @@ def _moved_joint(j: Joint, T: np.ndarray) -> Joint:
                    axes_q=None if axes is None else tuple(q(a) for a in axes))
 
 
+# --------------------------------------------------------------------------- the hand's own links
+
+def _unchecked_pairs(scene, hand_links: list, joints: Sequence[Joint]) -> set:
+    """The pairs of hand links never checked against each other, as MoveIt's SRDF
+    disables collisions ("Adjacent": the parent and child of one joint; "Default":
+    a pair touching or overlapping, within the contact tolerance, at the file's
+    configuration)."""
+    out = {frozenset((j.parent, j.child)) for j in joints}
+    inside = set(hand_links)
+    for a, b in scene.candidate_pairs():
+        key = frozenset((a, b))
+        if a in inside and b in inside and key not in out and scene.gap(a, b) <= scene.tol_abs:
+            out.add(key)
+    return out
+
+
+def _finger_pairs(hand: _Hand, rates: dict, posed: list, hand_links: list, unchecked: set) -> list:
+    """The checked pairs (its link, another hand link) a closing finger can press
+    together: those whose relative pose its joints change. Two links whose paths
+    from ground hold the same closing joints move as one (the joints lie on their
+    common path, T_a⁻¹·T_b stays), so only pairs whose sets differ are followed."""
+    closing = {j for j, r in rates.items() if r != 0.0}
+    movers = {b: frozenset(j for j, _ in hand.paths[b] if j in closing) for b in hand_links}
+    out, seen = [], set()
+    for a in posed:
+        if a not in movers:
+            continue
+        for b in hand_links:
+            key = frozenset((a, b))
+            if a == b or key in seen or key in unchecked or movers[a] == movers[b]:
+                continue
+            seen.add(key)
+            out.append((a, b))
+    return out
+
+
+class _SelfCheck:
+    """A closing finger against the rest of its hand: the signed gap of the checked
+    pairs of links, element by element (a compound link's shapes each), the
+    smallest found exactly by branch and bound on enclosing spheres
+    (:meth:`ContactScene.spheres`: the pairs in order of their sphere bound, an
+    exact gap (:meth:`ContactScene.gap_elements`) computed only while the bound can
+    still beat the best found), so far-away links cost no fcl query."""
+
+    def __init__(self, scene, pairs: list):
+        self.scene = scene
+        self.keys = [(ka, kb) for a, b in pairs for ka in scene.parts[a] for kb in scene.parts[b]]
+        self.links = [(a, b) for a, b in pairs for _ in scene.parts[a] for _ in scene.parts[b]]
+        self.elements = list(dict.fromkeys(k for pair in self.keys for k in pair))
+        where = {k: i for i, k in enumerate(self.elements)}
+        self.ea = np.array([where[ka] for ka, _ in self.keys], dtype=int)
+        self.eb = np.array([where[kb] for _, kb in self.keys], dtype=int)
+        self.moving = list(dict.fromkeys(a for a, _ in pairs))
+        self.link_names = list(dict.fromkeys([a for a, _ in pairs] + [b for _, b in pairs]))
+        at = {b: i for i, b in enumerate(self.link_names)}
+        self.la = np.array([at[a] for a, _ in self.links], dtype=int)
+        self.lb = np.array([at[b] for _, b in self.links], dtype=int)
+        self.active = np.ones(len(self.keys), dtype=bool)
+        self.steps = 0
+        self.queries = 0  # exact gaps computed
+
+    def bounds(self) -> np.ndarray:
+        C, r = self.scene.spheres(self.elements)
+        return np.linalg.norm(C[self.ea] - C[self.eb], axis=1) - r[self.ea] - r[self.eb]
+
+    def exact(self, i: int) -> float:
+        self.queries += 1
+        return self.scene.gap_elements(*self.keys[i])
+
+    def nearest(self, w: np.ndarray | None = None) -> tuple[float, int]:
+        """The smallest gap of the active pairs (``w``: of gap / w, pairs with
+        w = 0 left out) and its pair; (inf, -1) when there is none."""
+        lb = self.bounds()
+        idx = np.flatnonzero(self.active)
+        if w is None:
+            key = lb[idx]
+        else:
+            idx = idx[w[idx] > 0]
+            key = lb[idx] / w[idx]
+        best, who = math.inf, -1
+        for o in np.argsort(key, kind="stable"):
+            if key[o] >= best:
+                break
+            i = int(idx[o])
+            g = self.exact(i)
+            val = g if w is None else g / w[i]
+            if val < best:
+                best, who = val, i
+        return best, who
+
+    def speeds(self, hand: _Hand, rates: dict, dq: dict) -> np.ndarray:
+        """Each pair's bound on how fast its gap closes per unit closing parameter:
+        the sum of its two links' point-speed bounds (:meth:`_Hand.speed` over the
+        corners of a box holding the link's element spheres; 0 for a link that does
+        not move)."""
+        v = np.zeros(len(self.link_names))
+        for k, link in enumerate(self.link_names):
+            if link not in self.moving:
+                continue
+            C, r = self.scene.spheres(self.scene.parts[link])
+            lo, hi = (C - r[:, None]).min(axis=0), (C + r[:, None]).max(axis=0)
+            corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+            v[k] = hand.speed(link, rates, corners, dq)
+        return v[self.la] + v[self.lb]
+
+    def first_touch(self, pose: Callable[[float], None], speeds: Callable[[float], np.ndarray], t_stop: float,
+                    t_max: float, tol_abs: float) -> tuple[float, int] | None:
+        """The first closing parameter in [0, t_stop] at which a checked pair comes
+        within the tolerance, and the pair; None when none does. Conservative
+        advancement (Mirtich 1996: steps of min gap/w, w the pair's closing-speed
+        bound) and brentq on ``min gap = tol/2`` in a step that overlaps, as the
+        object's touch. A pair already within the tolerance when the finger starts
+        (an earlier finger stopped against this one) stops it at once when the
+        finger's motion presses the two together (their gap decreases over the
+        parameter in which it could close by the tolerance), and is not followed
+        further when it parts them; a finger out of steps stops where it got, at its
+        nearest pair."""
+        from scipy.optimize import brentq
+
+        if not self.keys:
+            return None
+        pose(0.0)
+        lb = self.bounds()
+        near = {i: g for i in np.flatnonzero(lb <= tol_abs) if (g := self.exact(int(i))) <= tol_abs}
+        if near:
+            w = speeds(0.0)
+            wmax = max(float(w[i]) for i in near)
+            if wmax > 0:
+                pose(tol_abs / wmax)
+                for i, g0 in near.items():
+                    if self.exact(int(i)) < g0 - 1e-12 * self.scene.scale:
+                        pose(0.0)
+                        return 0.0, int(i)
+                pose(0.0)
+            self.active[list(near)] = False
+        t = 0.0
+        while t < t_stop and self.steps < MAX_STEPS:
+            self.steps += 1
+            w = speeds(t)
+            s, _ = self.nearest(w)
+            if not math.isfinite(s):
+                return None  # no active pair moves
+            t_new = min(t_stop, t + max(s, 1e-12 * t_max))
+            pose(t_new)
+            h, i = self.nearest()
+            if h < 0:  # the step overlapped: the touch is bracketed
+                vmax = float(w[self.active].max())
+
+                def excess(x: float) -> float:
+                    pose(x)
+                    return self.nearest()[0] - tol_abs / 2
+
+                t_hit = brentq(excess, t, t_new, xtol=tol_abs / (8 * vmax), rtol=1e-15)
+                pose(t_hit)
+                return t_hit, self.nearest()[1]
+            if h <= tol_abs:
+                return t_new, i
+            t = t_new
+        if t < t_stop:
+            pose(t)
+            return t, self.nearest()[1]
+        return None
+
+
+def _overlap_left(scene, hand_links: list, unchecked: set, file: str) -> None:
+    """The closed hand's checked pairs of links (every finger's, not only a moving
+    one's): an overlap beyond the tolerance left after closing is refused, naming
+    the two links (a safety net: each finger stops at its first touch)."""
+    inside = set(hand_links)
+    for a, b in scene.candidate_pairs():
+        if a in inside and b in inside and frozenset((a, b)) not in unchecked:
+            g = scene.gap(a, b)
+            if g < -scene.tol_abs:
+                raise InputError(file, "close", "a closed hand whose links do not overlap (each finger stops "
+                                 "at its first touch of another hand link)",
+                                 f"{a} overlapping {b} by {-g:.3g} after closing")
+
+
 # --------------------------------------------------------------------------- closing
 
 def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings, *, ground: str,
@@ -405,6 +596,8 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
     fingers = [g for f in fingers for g in (_split(f, hand) if f.split else [f])]
     start, limits = dict(start or {}), dict(limits or {})
     _outside_warning(file, fingers, hand, start, limits)
+    hand_links = [b for b in hand.paths if b in shaped and b != obj]
+    unchecked = _unchecked_pairs(scene, hand_links, joints)
 
     for f in fingers:
         rates = hand.motion(dict(zip(f.joints, f.direction)))
@@ -452,6 +645,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
         q_from = {j: start.get(j, 0.0) + base.get(j, 0.0) for j in rates}
         t_lim, stop = _limit_bound(rates, q_from, limits)
         t_end = min(t_max, t_lim)
+        # the object: the first touch of the finger's links (its `links`)
         t, g = 0.0, gap(0.0)
         if g < -tol_abs:
             raise InputError(file, f.place, f"finger {f.name!r} apart from the object {obj!r} at the "
@@ -472,13 +666,32 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
                 break
             t, g = t_new, g_new
             touched = g <= tol_abs
+        limited = not touched and stop is not None and t >= t_end and t_lim <= t_max
+        # the rest of the hand: the first touch of a checked pair on the way there, [0, t]
+        # (the first touch of the minimum of both gaps is the earlier of the two first touches)
+        check = _SelfCheck(scene, _finger_pairs(hand, rates, posed, hand_links, unchecked))
+        hit = check.first_touch(pose, lambda s: check.speeds(hand, rates, at(s)), t, t_max, tol_abs)
+        blocked = None
+        if hit is not None and (hit[0] < t or not (touched or limited)):
+            t_hit, i = hit
+            g_hit = gap(t_hit)
+            if -tol_abs <= g_hit <= tol_abs:  # it touches the object there as well: a touch
+                touched, limited, t, g = True, False, t_hit, g_hit
+            else:
+                own, other = check.links[i]
+                blocked, t = (other, own, float(g_hit)), t_hit
         if touched:
             f.touched, f.t, f.gap = True, t, float(g)
             f.moved = {j: t * r for j, r in rates.items()}
             dq = at(t)
             pose(t)
             f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
-        elif stop is not None and t >= t_end and t_lim <= t_max:  # a joint limit first: it stays there
+        elif blocked is not None:  # a hand link first: it stays there
+            f.t, f.blocked_by = t, blocked
+            f.moved = {j: t * r for j, r in rates.items()}
+            dq = at(t)
+            pose(t)
+        elif limited:  # a joint limit first: it stays there
             f.t, f.limit, f.limit_gap = t_lim, stop, float(g)
             f.limit_outside = _outside(q_from[stop[0]], *limits[stop[0]])
             f.moved = {j: t_lim * r for j, r in rates.items()}
@@ -488,8 +701,10 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             pose(0.0)
             f.moved = {j: 0.0 for j in rates}
         if log is not None:
-            log(f"{f.name}: {'touched' if touched else f.stop_words() if f.limit else 'never touches'} "
-                f"after {steps} steps")
+            log(f"{f.name}: {'touched' if f.touched else f.stop_words() or 'never touches'} after {steps} "
+                f"steps, {check.steps} steps and {check.queries} exact gaps for the hand's links")
+
+    _overlap_left(scene, hand_links, unchecked, file)
 
     moved_bodies = [_moved_body(b, hand.transform(b.name, dq)) if hand.paths.get(b.name) and any(
         dq.get(j, 0.0) for j, _ in hand.paths[b.name]) else b for b in bodies]
