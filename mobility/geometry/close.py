@@ -679,7 +679,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
                 touched, limited, t, g = True, False, t_hit, g_hit
             else:
                 own, other = check.links[i]
-                blocked, t = (other, own, float(g_hit)), t_hit
+                touched, limited, blocked, t = False, False, (other, own, float(g_hit)), t_hit
         if touched:
             f.touched, f.t, f.gap = True, t, float(g)
             f.moved = {j: t * r for j, r in rates.items()}
