@@ -60,6 +60,8 @@ CLOSING_TYPES = COUPLED_TYPES  # the joints a closing finger drives: those a cou
 MAX_TURN = math.pi
 #: Conservative-advancement steps before giving up on a finger.
 MAX_STEPS = 2000
+#: The corners of the cube [-1, 1]³.
+_CUBE = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
 
 
 @dataclass
@@ -325,7 +327,11 @@ class _Hand:
     def speed(self, body: str, rates: dict, corners: np.ndarray, dq: dict) -> float:
         """A bound on the speed of the body's points (its bounding-box corners)
         per unit closing parameter: Σ |rate_j| (|ω_j| · distance to axis j + |v_j|)."""
-        v = 0.0
+        return float(self.speeds(body, rates, corners[None], dq)[0])
+
+    def speeds(self, body: str, rates: dict, corners: np.ndarray, dq: dict) -> np.ndarray:
+        """:meth:`speed` for k sets of corners (k, m, 3) of pieces of one body: (k,)."""
+        v = np.zeros(len(corners))
         for j, s in self.paths.get(body, ()):
             r = rates.get(j, 0.0)
             if r == 0.0:
@@ -339,7 +345,7 @@ class _Hand:
                 continue
             P = Tj[:3, :3] @ np.asarray(jt.point, float) + Tj[:3, 3]
             rel = corners - P
-            dist = np.linalg.norm(rel - np.outer(rel @ w, w), axis=1).max()
+            dist = np.linalg.norm(rel - (rel @ w)[..., None] * w, axis=-1).max(axis=-1)
             v += abs(r) * (dist + abs(float(jt.pitch)))
         return v
 
@@ -429,10 +435,12 @@ def _finger_pairs(hand: _Hand, rates: dict, posed: list, hand_links: list, unche
 class _SelfCheck:
     """A closing finger against the rest of its hand: the signed gap of the checked
     pairs of links, element by element (a compound link's shapes each), the
-    smallest found exactly by branch and bound on enclosing spheres
-    (:meth:`ContactScene.spheres`: the pairs in order of their sphere bound, an
-    exact gap (:meth:`ContactScene.gap_elements`) computed only while the bound can
-    still beat the best found), so far-away links cost no fcl query."""
+    smallest found exactly by branch and bound: the pairs in order of a lower bound
+    of their gap, an exact gap (:meth:`ContactScene.gap_elements`) computed only
+    while the bound can still beat the best found, so far-away links cost no fcl
+    query. The bound is the larger of the enclosing spheres' (:meth:`ContactScene.spheres`)
+    and the pair's last exact gap less the most its closing speed bound lets it
+    close since (the bound conservative advancement steps by)."""
 
     def __init__(self, scene, pairs: list):
         self.scene = scene
@@ -443,21 +451,27 @@ class _SelfCheck:
         self.ea = np.array([where[ka] for ka, _ in self.keys], dtype=int)
         self.eb = np.array([where[kb] for _, kb in self.keys], dtype=int)
         self.moving = list(dict.fromkeys(a for a, _ in pairs))
-        self.link_names = list(dict.fromkeys([a for a, _ in pairs] + [b for _, b in pairs]))
-        at = {b: i for i, b in enumerate(self.link_names)}
-        self.la = np.array([at[a] for a, _ in self.links], dtype=int)
-        self.lb = np.array([at[b] for _, b in self.links], dtype=int)
+        self.element_of = {b: [where[k] for k in scene.parts[b]] for b in self.moving}
         self.active = np.ones(len(self.keys), dtype=bool)
+        self.known_g = np.full(len(self.keys), -np.inf)  # the last exact gaps, at known_t
+        self.known_t = np.zeros(len(self.keys))
+        self.w = np.zeros(len(self.keys))  # the closing-speed bounds of the current step
+        self.t = 0.0
         self.steps = 0
         self.queries = 0  # exact gaps computed
 
     def bounds(self) -> np.ndarray:
         C, r = self.scene.spheres(self.elements)
-        return np.linalg.norm(C[self.ea] - C[self.eb], axis=1) - r[self.ea] - r[self.eb]
+        spheres = np.linalg.norm(C[self.ea] - C[self.eb], axis=1) - r[self.ea] - r[self.eb]
+        return np.maximum(spheres, self.known_g - self.w * np.abs(self.t - self.known_t))
 
     def exact(self, i: int) -> float:
+        if self.known_t[i] == self.t and self.known_g[i] > -np.inf:
+            return float(self.known_g[i])
         self.queries += 1
-        return self.scene.gap_elements(*self.keys[i])
+        g = self.scene.gap_elements(*self.keys[i])
+        self.known_g[i], self.known_t[i] = g, self.t
+        return g
 
     def nearest(self, w: np.ndarray | None = None) -> tuple[float, int]:
         """The smallest gap of the active pairs (``w``: of gap / w, pairs with
@@ -482,18 +496,16 @@ class _SelfCheck:
 
     def speeds(self, hand: _Hand, rates: dict, dq: dict) -> np.ndarray:
         """Each pair's bound on how fast its gap closes per unit closing parameter:
-        the sum of its two links' point-speed bounds (:meth:`_Hand.speed` over the
-        corners of a box holding the link's element spheres; 0 for a link that does
-        not move)."""
-        v = np.zeros(len(self.link_names))
-        for k, link in enumerate(self.link_names):
-            if link not in self.moving:
-                continue
-            C, r = self.scene.spheres(self.scene.parts[link])
-            lo, hi = (C - r[:, None]).min(axis=0), (C + r[:, None]).max(axis=0)
-            corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-            v[k] = hand.speed(link, rates, corners, dq)
-        return v[self.la] + v[self.lb]
+        the sum of its two elements' point-speed bounds (:meth:`_Hand.speeds` over
+        the corners of the cube holding the element's sphere; 0 for an element of a
+        link that does not move)."""
+        v = np.zeros(len(self.elements))
+        for link in self.moving:
+            idx = self.element_of[link]
+            C, r = self.scene.spheres([self.elements[i] for i in idx])
+            corners = C[:, None, :] + r[:, None, None] * _CUBE[None, :, :]
+            v[idx] = hand.speeds(link, rates, corners, dq)
+        return v[self.ea] + v[self.eb]
 
     def first_touch(self, pose: Callable[[float], None], speeds: Callable[[float], np.ndarray], t_stop: float,
                     t_max: float, tol_abs: float) -> tuple[float, int] | None:
@@ -511,45 +523,49 @@ class _SelfCheck:
 
         if not self.keys:
             return None
-        pose(0.0)
+
+        def go(t: float) -> None:
+            pose(t)
+            self.t = t
+
+        go(0.0)
         lb = self.bounds()
-        near = {i: g for i in np.flatnonzero(lb <= tol_abs) if (g := self.exact(int(i))) <= tol_abs}
+        near = {int(i): g for i in np.flatnonzero(lb <= tol_abs) if (g := self.exact(int(i))) <= tol_abs}
         if near:
             w = speeds(0.0)
             wmax = max(float(w[i]) for i in near)
             if wmax > 0:
-                pose(tol_abs / wmax)
-                for i, g0 in near.items():
-                    if self.exact(int(i)) < g0 - 1e-12 * self.scene.scale:
-                        pose(0.0)
-                        return 0.0, int(i)
-                pose(0.0)
+                go(tol_abs / wmax)
+                pressed = [i for i, g0 in near.items() if self.exact(i) < g0 - 1e-12 * self.scene.scale]
+                go(0.0)
+                if pressed:
+                    return 0.0, pressed[0]
             self.active[list(near)] = False
         t = 0.0
         while t < t_stop and self.steps < MAX_STEPS:
             self.steps += 1
-            w = speeds(t)
+            self.w = w = speeds(t)
             s, _ = self.nearest(w)
             if not math.isfinite(s):
                 return None  # no active pair moves
             t_new = min(t_stop, t + max(s, 1e-12 * t_max))
-            pose(t_new)
+            go(t_new)
             h, i = self.nearest()
             if h < 0:  # the step overlapped: the touch is bracketed
                 vmax = float(w[self.active].max())
 
                 def excess(x: float) -> float:
-                    pose(x)
+                    go(x)
                     return self.nearest()[0] - tol_abs / 2
 
                 t_hit = brentq(excess, t, t_new, xtol=tol_abs / (8 * vmax), rtol=1e-15)
-                pose(t_hit)
+                go(t_hit)
                 return t_hit, self.nearest()[1]
             if h <= tol_abs:
                 return t_new, i
             t = t_new
         if t < t_stop:
-            pose(t)
+            go(t)
             return t, self.nearest()[1]
         return None
 
