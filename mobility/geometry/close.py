@@ -438,9 +438,10 @@ class _SelfCheck:
     smallest found exactly by branch and bound: the pairs in order of a lower bound
     of their gap, an exact gap (:meth:`ContactScene.gap_elements`) computed only
     while the bound can still beat the best found, so far-away links cost no fcl
-    query. The bound is the larger of the enclosing spheres' (:meth:`ContactScene.spheres`)
-    and the pair's last exact gap less the most its closing speed bound lets it
-    close since (the bound conservative advancement steps by)."""
+    query. The bound is the larger of the elements' oriented boxes' separation
+    (:meth:`ContactScene.boxes`, :func:`_box_separation`) and the pair's last exact
+    gap less the most its closing-speed bound lets it close since (the bound
+    conservative advancement steps by)."""
 
     def __init__(self, scene, pairs: list):
         self.scene = scene
@@ -461,9 +462,9 @@ class _SelfCheck:
         self.queries = 0  # exact gaps computed
 
     def bounds(self) -> np.ndarray:
-        C, r = self.scene.spheres(self.elements)
-        spheres = np.linalg.norm(C[self.ea] - C[self.eb], axis=1) - r[self.ea] - r[self.eb]
-        return np.maximum(spheres, self.known_g - self.w * np.abs(self.t - self.known_t))
+        C, R, E = self.scene.boxes(self.elements)
+        return np.maximum(_box_separation(C[self.ea], R[self.ea], E[self.ea], C[self.eb], R[self.eb], E[self.eb]),
+                          self.known_g - self.w * np.abs(self.t - self.known_t))
 
     def exact(self, i: int) -> float:
         if self.known_t[i] == self.t and self.known_g[i] > -np.inf:
@@ -497,13 +498,13 @@ class _SelfCheck:
     def speeds(self, hand: _Hand, rates: dict, dq: dict) -> np.ndarray:
         """Each pair's bound on how fast its gap closes per unit closing parameter:
         the sum of its two elements' point-speed bounds (:meth:`_Hand.speeds` over
-        the corners of the cube holding the element's sphere; 0 for an element of a
-        link that does not move)."""
+        the corners of the element's box; 0 for an element of a link that does not
+        move)."""
         v = np.zeros(len(self.elements))
         for link in self.moving:
             idx = self.element_of[link]
-            C, r = self.scene.spheres([self.elements[i] for i in idx])
-            corners = C[:, None, :] + r[:, None, None] * _CUBE[None, :, :]
+            C, R, E = self.scene.boxes([self.elements[i] for i in idx])
+            corners = C[:, None, :] + np.einsum("kij,kmj->kmi", R, _CUBE[None, :, :] * E[:, None, :])
             v[idx] = hand.speeds(link, rates, corners, dq)
         return v[self.ea] + v[self.eb]
 
@@ -568,6 +569,20 @@ class _SelfCheck:
             go(t)
             return t, self.nearest()[1]
         return None
+
+
+def _box_separation(Ca, Ra, Ea, Cb, Rb, Eb) -> np.ndarray:
+    """A lower bound of the signed gap of elements in oriented boxes (centres C,
+    axes R as columns, half extents E; pairs along the first index): the largest
+    separation of the boxes' projections on their six face axes (Gottschalk, Lin
+    & Manocha, "OBBTree", SIGGRAPH 1996, the separating-axis test), which bounds
+    the distance from below when apart and minus the penetration depth when
+    overlapping."""
+    U = np.concatenate([np.swapaxes(Ra, 1, 2), np.swapaxes(Rb, 1, 2)], axis=1)  # (P, 6, 3): rows the axes
+    d = np.abs(np.einsum("pkj,pj->pk", U, Cb - Ca))
+    ra = np.einsum("pki,pi->pk", np.abs(U @ Ra), Ea)
+    rb = np.einsum("pki,pi->pk", np.abs(U @ Rb), Eb)
+    return (d - ra - rb).max(axis=1)
 
 
 def _overlap_left(scene, hand_links: list, unchecked: set, file: str) -> None:

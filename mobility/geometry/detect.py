@@ -189,7 +189,7 @@ class ContactScene:
         for name, (shape, pose) in self.bodies.items():
             self.fcl.add(name, shape, pose)
         self._pieces: dict[Hashable, Piece | MeshBody] = {}
-        self._spheres: dict[Hashable, tuple[np.ndarray, float]] = {}
+        self._boxes: dict[Hashable, tuple[np.ndarray, np.ndarray]] = {}
 
     # ------------------------------------------------------------------ pieces
     def piece(self, name: Hashable) -> Piece | MeshBody:
@@ -207,22 +207,23 @@ class ContactScene:
             return boxes[0]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
-    def spheres(self, keys: Sequence) -> tuple[np.ndarray, np.ndarray]:
-        """Spheres enclosing the given elements (keys of :attr:`bodies`, as
-        :attr:`parts` lists them) at their current poses: centres (k, 3) and radii
-        (k,). Each is fixed to its element (the centre and half-diagonal of its own
-        bounding box), so ``|c_a − c_b| − r_a − r_b`` bounds the signed gap of two
-        elements from below, apart or overlapping (separating the spheres by that
-        much separates the elements): a broad phase before :meth:`gap_elements`."""
-        C, r = np.empty((len(keys), 3)), np.empty(len(keys))
+    def boxes(self, keys: Sequence) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Oriented boxes holding the given elements (keys of :attr:`bodies`, as
+        :attr:`parts` lists them) at their current poses: each element's own
+        bounding box in its frame, posed. Centres (k, 3), axes (k, 3, 3: the
+        columns) and half extents (k, 3). The separation of two boxes' projections
+        on any axis bounds the signed gap of their elements from below, apart or
+        overlapping (a translation along that axis by the projections' overlap
+        separates them): a broad phase before :meth:`gap_elements`."""
+        C, R, E = np.empty((len(keys), 3)), np.empty((len(keys), 3, 3)), np.empty((len(keys), 3))
         for i, k in enumerate(keys):
-            local = self._spheres.get(k)
+            local = self._boxes.get(k)
             shape, pose = self.bodies[k]
             if local is None:
                 lo, hi = shape_aabb(shape, Pose.identity())
-                local = self._spheres[k] = ((lo + hi) / 2, float(np.linalg.norm(hi - lo)) / 2)
-            C[i], r[i] = pose.apply(local[0]), local[1]
-        return C, r
+                local = self._boxes[k] = ((lo + hi) / 2, (hi - lo) / 2)
+            C[i], R[i], E[i] = pose.apply(local[0]), pose.R, local[1]
+        return C, R, E
 
     def move(self, name: Hashable, pose: Pose) -> None:
         """Give a body a new pose (its fcl geometry is kept, its exact geometry
