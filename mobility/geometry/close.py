@@ -34,6 +34,23 @@ How:
   (Miller & Allen 2004, §III): it stays at that configuration (the one the hand
   reaches), does not touch, and is reported with the joint and the limit; its
   contacts are those detected there, none.
+- **The hand's own links.** On its way the finger must not pass through the
+  rest of the hand: every shaped link the finger's joints move is checked
+  against the other hand links (the bodies joined to the ground through joints:
+  the palm, the other fingers as they stand when it closes, its own links).
+  Fingers close one after the other in the file's order, so an earlier finger is
+  met at its closed pose, a later one at the file's. Never checked, as MoveIt's
+  SRDF disables collisions: a pair joined by a joint (parent and child:
+  "Adjacent") and a pair touching or overlapping at the file's configuration,
+  within the contact tolerance ("Default"); nor a pair the finger's joints do
+  not move relative to each other. The first touch of a checked pair is found
+  as the object's (conservative advancement over the smallest pair gap, brentq
+  in a step that overlaps); the finger stops at the earlier of the two touches
+  (the first touch of the minimum of the two gaps), the object's computed
+  exactly as without the hand, so a hand that does not intervene changes no
+  value. A finger stopped by a hand link stays there (as at a limit), touches
+  nothing and is reported with the link it met (``blocked_by``). After closing,
+  an overlap beyond the tolerance left between any checked pair is refused.
 - **Never touching.** A finger whose links do not touch before its fastest
   revolute joint has turned half a turn (a slide: the scene's diameter) is
   left at the file's values and named.
