@@ -268,3 +268,51 @@ def test_bhand_onto_the_ball_is_not_blocked(tmp_path):
     for c in m.contacts:  # on the ball's surface
         assert float(np.linalg.norm(c.point - [0, 0, 0.10])) == pytest.approx(0.035, abs=1e-6)
     assert analyze_grasp(m).to_dict()["force_closure"] is True
+
+
+def _raw_overlap(model, a, b):
+    """Whether two links of a posed model overlap, by python-fcl's own collide on their boxes
+    (each element of a compound link; independent of the closing and of ContactScene)."""
+    import fcl
+
+    def objects(body):
+        parts = body.shape.parts if hasattr(body.shape, "parts") else [(body.shape, None)]
+        out = []
+        for shape, local in parts:
+            if shape.kind != "box":
+                continue
+            pose = body.pose if local is None else body.pose.compose(local)
+            out.append(fcl.CollisionObject(fcl.Box(*shape.params), fcl.Transform(pose.R, pose.p)))
+        return out
+
+    by = {x.name: x for x in model.bodies}
+    return any(fcl.collide(oa, ob, fcl.CollisionRequest(), fcl.CollisionResult())
+               for oa in objects(by[a]) for ob in objects(by[b]))
+
+
+@pytest.mark.skipif(not (HANDS / "bhand_model.urdf").exists(), reason="the shared hands are not here")
+def test_bhand_onto_a_small_ball_meets_its_palm_before_the_limit(tmp_path):
+    # a ball of radius 0.01 lets fingers 1 and 2 turn on towards their lower limit -2.44; their
+    # medial links meet the palm (base_link) before it. python-fcl alone, on the URDF posed at the
+    # values: the medial link inside base_link at the limit, clear of it where the finger stops
+    shutil.copy(HANDS / "bhand_model.urdf", tmp_path / "bhand_model.urdf")
+    fingers = ["finger_1_med_joint", "finger_2_med_joint", "finger_3_med_joint"]
+    (tmp_path / "ball.yaml").write_text(yaml.safe_dump({
+        "name": "bhand on a small ball", "robot": {"file": "bhand_model.urdf"},
+        "bodies": [{"name": "ball", "origin": [0, 0, 0.10], "shape": {"sphere": 0.01},
+                    "pose": {"position": [0, 0, 0.10]}}],
+        "object": "ball", "close": {"joints": fingers, "direction": [-1] * 3, "friction": 0.5}}))
+    d = load_model(tmp_path / "ball.yaml").extra["close"].to_dict()
+    assert d["blocked"] == ["finger_1_med_joint", "finger_2_med_joint"] and d["stopped_at_limit"] == []
+    med = {1: "finger_1_med_liink", 2: "finger_2_med_link"}  # (the URDF's spelling)
+    for k in (1, 2):
+        f = d["fingers"][k - 1]
+        assert f["blocked_by"]["link"] == "base_link" and f["blocked_by"]["by"] == med[k]
+        stop = d["closed_q"][f"finger_{k}_med_joint"]
+        assert -2.44 < stop < -2.3
+        urdf = tmp_path / "bhand_model.urdf"
+        assert _raw_overlap(load_model(urdf, q={f"finger_{k}_med_joint": -2.44}), med[k], "base_link")
+        # at the touch: clear 1e-4 rad before, inside 1e-3 rad after
+        assert not _raw_overlap(load_model(urdf, q={f"finger_{k}_med_joint": stop + 1e-4}), med[k], "base_link")
+        assert _raw_overlap(load_model(urdf, q={f"finger_{k}_med_joint": stop - 1e-3}), med[k], "base_link")
+    assert d["fingers"][2]["touched"]  # finger 3 reaches the ball
