@@ -470,6 +470,11 @@ class _SelfCheck:
         self.eb = np.array([where[kb] for _, kb in self.keys], dtype=int)
         self.moving = list(dict.fromkeys(a for a, _ in pairs))
         self.element_of = {b: [where[k] for k in scene.parts[b]] for b in self.moving}
+        self.moving_elements = [i for b in self.moving for i in self.element_of[b]]
+        # the elements' boxes: the other links' stay while the finger closes
+        self.C, self.R, self.E = scene.boxes(self.elements)
+        self.boxed_at: float | None = None
+        self.box_bound = np.zeros(len(self.keys))
         self.active = np.ones(len(self.keys), dtype=bool)
         self.known_g = np.full(len(self.keys), -np.inf)  # the last exact gaps, at known_t
         self.known_t = np.zeros(len(self.keys))
@@ -478,10 +483,19 @@ class _SelfCheck:
         self.steps = 0
         self.queries = 0  # exact gaps computed
 
+    def _boxes(self) -> None:
+        """The moving elements' boxes and every pair's box bound at the current ``t``."""
+        if self.boxed_at == self.t:
+            return
+        m = self.moving_elements
+        self.C[m], self.R[m], self.E[m] = self.scene.boxes([self.elements[i] for i in m])
+        C, R, E, a, b = self.C, self.R, self.E, self.ea, self.eb
+        self.box_bound = _box_separation(C[a], R[a], E[a], C[b], R[b], E[b])
+        self.boxed_at = self.t
+
     def bounds(self) -> np.ndarray:
-        C, R, E = self.scene.boxes(self.elements)
-        return np.maximum(_box_separation(C[self.ea], R[self.ea], E[self.ea], C[self.eb], R[self.eb], E[self.eb]),
-                          self.known_g - self.w * np.abs(self.t - self.known_t))
+        self._boxes()
+        return np.maximum(self.box_bound, self.known_g - self.w * np.abs(self.t - self.known_t))
 
     def exact(self, i: int) -> float:
         if self.known_t[i] == self.t and self.known_g[i] > -np.inf:
@@ -513,14 +527,15 @@ class _SelfCheck:
         return best, who
 
     def speeds(self, hand: _Hand, rates: dict, dq: dict) -> np.ndarray:
-        """Each pair's bound on how fast its gap closes per unit closing parameter:
-        the sum of its two elements' point-speed bounds (:meth:`_Hand.speeds` over
-        the corners of the element's box; 0 for an element of a link that does not
-        move)."""
+        """Each pair's bound on how fast its gap closes per unit closing parameter
+        at the current ``t`` (``dq`` its joint motions): the sum of its two
+        elements' point-speed bounds (:meth:`_Hand.speeds` over the corners of the
+        element's box; 0 for an element of a link that does not move)."""
+        self._boxes()
         v = np.zeros(len(self.elements))
         for link in self.moving:
             idx = self.element_of[link]
-            C, R, E = self.scene.boxes([self.elements[i] for i in idx])
+            C, R, E = self.C[idx], self.R[idx], self.E[idx]
             corners = C[:, None, :] + np.einsum("kij,kmj->kmi", R, _CUBE[None, :, :] * E[:, None, :])
             v[idx] = hand.speeds(link, rates, corners, dq)
         return v[self.ea] + v[self.eb]
