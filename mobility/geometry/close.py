@@ -457,8 +457,8 @@ class _SelfCheck:
     while the bound can still beat the best found, so far-away links cost no fcl
     query. The bound is the larger of the elements' oriented boxes' separation
     (:meth:`ContactScene.boxes`, :func:`_box_separation`) and the pair's last exact
-    gap less the most its closing-speed bound lets it close since (the bound
-    conservative advancement steps by)."""
+    gap less the most its closing-speed bound (the largest of the steps so far,
+    the bound conservative advancement steps by) lets it close since."""
 
     def __init__(self, scene, pairs: list):
         self.scene = scene
@@ -478,7 +478,7 @@ class _SelfCheck:
         self.active = np.ones(len(self.keys), dtype=bool)
         self.known_g = np.full(len(self.keys), -np.inf)  # the last exact gaps, at known_t
         self.known_t = np.zeros(len(self.keys))
-        self.w = np.zeros(len(self.keys))  # the closing-speed bounds of the current step
+        self.w = np.zeros(len(self.keys))  # the closing-speed bounds: the largest of the steps so far
         self.t = 0.0
         self.steps = 0
         self.queries = 0  # exact gaps computed
@@ -577,7 +577,8 @@ class _SelfCheck:
         t = 0.0
         while t < t_stop and self.steps < MAX_STEPS:
             self.steps += 1
-            self.w = w = speeds(t)
+            w = speeds(t)
+            self.w = np.maximum(self.w, w)
             s, _ = self.nearest(w)
             if not math.isfinite(s):
                 return None  # no active pair moves
