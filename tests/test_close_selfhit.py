@@ -204,6 +204,37 @@ def test_a_finger_sweeping_through_the_palm_stops_on_it():
     assert f"blocked by palm before touching (gap {gap:.3g} to the object; no contact)" in m.extra["close"].text()
 
 
+def test_a_finger_folding_onto_its_own_link_stops_on_it():
+    # a finger of three links on a ground without a shape: L1 upright at x = 0 (x ∈ [−W/2, W/2],
+    # z ∈ [BOTTOM, H1]), L2 across its top towards −x, L3 hanging from L2's end at (−D, H1) down to
+    # H1 − LEN. Closing J3 swings L3's foot towards +x: its corner (W/2, −LEN) from the pivot is at
+    # x = −D + (W/2) cosθ + LEN sinθ and reaches L1's face x = −W/2 when
+    # θ = asin((D − W/2)/ρ) − atan2(W/2, LEN), ρ = √(LEN² + W²/4). L1 and L3 are not joined by a
+    # joint. A, a finger on the ground, closes onto the block at the far left.
+    H1, D, LEN = 0.15, 0.06, 0.1
+    doc = {"bodies": [_box("L1", [0, 0, (BOTTOM + H1) / 2], [W, 0.02, H1 - BOTTOM]),
+                      _box("L2", [-D / 2, 0, H1 + 0.002 + W / 2], [D, 0.02, W]),
+                      _box("L3", [-D, 0, H1 - 0.002 - (LEN - 0.002) / 2], [W, 0.02, LEN - 0.002]),
+                      _box("block", [-0.25, 0, (Z0 + Z1) / 2], [0.1, 0.1, Z1 - Z0])],
+           "joints": [{"name": "J1", "type": "revolute", "bodies": ["ground", "L1"], "point": [0, 0, 0],
+                       "axis": [0, -1, 0]},
+                      {"name": "J2", "type": "revolute", "bodies": ["L1", "L2"], "point": [0, 0, H1],
+                       "axis": [0, -1, 0]},
+                      {"name": "J3", "type": "revolute", "bodies": ["L2", "L3"], "point": [-D, 0, H1],
+                       "axis": [0, -1, 0]}],
+           "object": "block",
+           "close": [{"name": "fold", "joints": ["J3"]}, {"name": "A", "joints": ["JA"]}]}
+    b, j = _finger("A", "ground", -0.11, A_TOP)
+    doc["bodies"].append(b)
+    doc["joints"].append(j)
+    d = _load(doc).extra["close"].to_dict()
+    theta = math.asin((D - W / 2) / math.hypot(LEN, W / 2)) - math.atan2(W / 2, LEN)
+    assert BOTTOM < H1 + (W / 2) * math.sin(theta) - LEN * math.cos(theta) < H1  # on L1's face
+    assert d["closed_q"]["J3"] == pytest.approx(theta, abs=ATOL)
+    assert d["fingers"][0]["blocked_by"]["link"] == "L1" and d["fingers"][0]["blocked_by"]["by"] == "L3"
+    assert d["closed_q"]["JA"] == pytest.approx(_reach(-0.11, A_TOP, -0.2), abs=ATOL)
+
+
 def test_no_finger_touching_names_what_stopped_each():
     with pytest.raises(InputError) as e:
         _load(_palm_hand())
