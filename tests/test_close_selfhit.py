@@ -54,7 +54,7 @@ def _finger(name, parent, pivot, top, y=0.0, h=0.0, bottom=BOTTOM):
     return body, joint
 
 
-def _hand(fingers, palm_x=0.15, close=None):
+def _hand(fingers, palm_x=0.15):
     """``fingers``: (name, pivot, top, y) on the palm, closed in this order."""
     bodies = [_box("palm", [0, 0, -0.01], [2 * palm_x, 0.1, 0.02]),
               _box("block", [0, 0, (Z0 + Z1) / 2], [2 * X, 0.1, Z1 - Z0])]
@@ -64,7 +64,7 @@ def _hand(fingers, palm_x=0.15, close=None):
         bodies.append(b)
         joints.append(j)
     return {"ground": "palm", "bodies": bodies, "joints": joints, "object": "block",
-            "close": close or [{"name": name, "joints": ["J" + name], "friction": 0.5} for name, *_ in fingers]}
+            "close": [{"name": name, "joints": ["J" + name], "friction": 0.5} for name, *_ in fingers]}
 
 
 def _load(doc):
