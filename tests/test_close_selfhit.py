@@ -245,9 +245,9 @@ def test_no_finger_touching_names_what_stopped_each():
 def test_an_overlap_left_after_closing_is_refused(monkeypatch):
     # the safety net: with the finger-by-finger check switched off, A passes through B onto the
     # block and B closes into A; the overlap left is refused, naming both links
-    from mobility.geometry import close
+    from mobility.geometry import hand_links
 
-    monkeypatch.setattr(close._SelfCheck, "first_touch", lambda self, *a, **k: None)
+    monkeypatch.setattr(hand_links.HandCheck, "first_touch", lambda self, *a, **k: None)
     with pytest.raises(InputError) as e:
         _load(_hand([("A", A_PIVOT, A_TOP, 0.0), ("B", B_PIVOT, B_TOP, 0.0)]))
     assert e.value.place == "close" and "do not overlap" in e.value.expected

@@ -34,23 +34,14 @@ How:
   (Miller & Allen 2004, §III): it stays at that configuration (the one the hand
   reaches), does not touch, and is reported with the joint and the limit; its
   contacts are those detected there, none.
-- **The hand's own links.** On its way the finger must not pass through the
-  rest of the hand: every shaped link the finger's joints move is checked
-  against the other hand links (the bodies joined to the ground through joints:
-  the palm, the other fingers as they stand when it closes, its own links).
-  Fingers close one after the other in the file's order, so an earlier finger is
-  met at its closed pose, a later one at the file's. Never checked, as MoveIt's
-  SRDF disables collisions: a pair joined by a joint (parent and child:
-  "Adjacent") and a pair touching or overlapping at the file's configuration,
-  within the contact tolerance ("Default"); nor a pair the finger's joints do
-  not move relative to each other. The first touch of a checked pair is found
-  as the object's (conservative advancement over the smallest pair gap, brentq
-  in a step that overlaps); the finger stops at the earlier of the two touches
-  (the first touch of the minimum of the two gaps), the object's computed
-  exactly as without the hand, so a hand that does not intervene changes no
-  value. A finger stopped by a hand link stays there (as at a limit), touches
-  nothing and is reported with the link it met (``blocked_by``). After closing,
-  an overlap beyond the tolerance left between any checked pair is refused.
+- **The hand's own links.** On its way a finger must not pass through the rest
+  of the hand (the palm, the other fingers as they stand when it closes: in the
+  file's order, earlier ones closed, later ones open; its own links), but for
+  the pairs MoveIt's SRDF never checks (joined by a joint, or touching at the
+  file's configuration): :mod:`.hand_links`. The finger stops at the earlier of
+  its first touches of the object (computed exactly as without the hand) and of
+  a hand link; one stopped by a hand link stays there, touches nothing and is
+  reported (``blocked_by``). An overlap left after closing is refused.
 - **Never touching.** A finger whose links do not touch before its fastest
   revolute joint has turned half a turn (a slide: the scene's diameter) is
   left at the file's values and named.
@@ -77,8 +68,6 @@ CLOSING_TYPES = COUPLED_TYPES  # the joints a closing finger drives: those a cou
 MAX_TURN = math.pi
 #: Conservative-advancement steps before giving up on a finger.
 MAX_STEPS = 2000
-#: The corners of the cube [-1, 1]³.
-_CUBE = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
 
 
 @dataclass
@@ -413,225 +402,6 @@ def _moved_joint(j: Joint, T: np.ndarray) -> Joint:
                    axes_q=None if axes is None else tuple(q(a) for a in axes))
 
 
-# --------------------------------------------------------------------------- the hand's own links
-
-def _unchecked_pairs(scene, hand_links: list, joints: Sequence[Joint]) -> set:
-    """The pairs of hand links never checked against each other, as MoveIt's SRDF
-    disables collisions ("Adjacent": the parent and child of one joint; "Default":
-    a pair touching or overlapping, within the contact tolerance, at the file's
-    configuration)."""
-    out = {frozenset((j.parent, j.child)) for j in joints}
-    inside = set(hand_links)
-    for a, b in scene.candidate_pairs():
-        key = frozenset((a, b))
-        if a in inside and b in inside and key not in out and scene.gap(a, b) <= scene.tol_abs:
-            out.add(key)
-    return out
-
-
-def _finger_pairs(hand: _Hand, rates: dict, posed: list, hand_links: list, unchecked: set) -> list:
-    """The checked pairs (its link, another hand link) a closing finger can press
-    together: those whose relative pose its joints change. Two links whose paths
-    from ground hold the same closing joints move as one (the joints lie on their
-    common path, T_a⁻¹·T_b stays), so only pairs whose sets differ are followed."""
-    closing = {j for j, r in rates.items() if r != 0.0}
-    movers = {b: frozenset(j for j, _ in hand.paths[b] if j in closing) for b in hand_links}
-    out, seen = [], set()
-    for a in posed:
-        if a not in movers:
-            continue
-        for b in hand_links:
-            key = frozenset((a, b))
-            if a == b or key in seen or key in unchecked or movers[a] == movers[b]:
-                continue
-            seen.add(key)
-            out.append((a, b))
-    return out
-
-
-class _SelfCheck:
-    """A closing finger against the rest of its hand: the signed gap of the checked
-    pairs of links, element by element (a compound link's shapes each), the
-    smallest found exactly by branch and bound: the pairs in order of a lower bound
-    of their gap, an exact gap (:meth:`ContactScene.gap_elements`) computed only
-    while the bound can still beat the best found, so far-away links cost no fcl
-    query. The bound is the larger of the elements' oriented boxes' separation
-    (:meth:`ContactScene.boxes`, :func:`_box_separation`) and the pair's last exact
-    gap less the most its closing-speed bound (the largest of the steps so far,
-    the bound conservative advancement steps by) lets it close since."""
-
-    def __init__(self, scene, pairs: list):
-        self.scene = scene
-        self.keys = [(ka, kb) for a, b in pairs for ka in scene.parts[a] for kb in scene.parts[b]]
-        self.links = [(a, b) for a, b in pairs for _ in scene.parts[a] for _ in scene.parts[b]]
-        self.elements = list(dict.fromkeys(k for pair in self.keys for k in pair))
-        where = {k: i for i, k in enumerate(self.elements)}
-        self.ea = np.array([where[ka] for ka, _ in self.keys], dtype=int)
-        self.eb = np.array([where[kb] for _, kb in self.keys], dtype=int)
-        self.moving = list(dict.fromkeys(a for a, _ in pairs))
-        self.element_of = {b: [where[k] for k in scene.parts[b]] for b in self.moving}
-        self.moving_elements = [i for b in self.moving for i in self.element_of[b]]
-        # the elements' boxes: the other links' stay while the finger closes
-        self.C, self.R, self.E = scene.boxes(self.elements)
-        self.boxed_at: float | None = None
-        self.box_bound = np.zeros(len(self.keys))
-        self.active = np.ones(len(self.keys), dtype=bool)
-        self.known_g = np.full(len(self.keys), -np.inf)  # the last exact gaps, at known_t
-        self.known_t = np.zeros(len(self.keys))
-        self.w = np.zeros(len(self.keys))  # the closing-speed bounds: the largest of the steps so far
-        self.t = 0.0
-        self.steps = 0
-        self.queries = 0  # exact gaps computed
-
-    def _boxes(self) -> None:
-        """The moving elements' boxes and every pair's box bound at the current ``t``."""
-        if self.boxed_at == self.t:
-            return
-        m = self.moving_elements
-        self.C[m], self.R[m], self.E[m] = self.scene.boxes([self.elements[i] for i in m])
-        C, R, E, a, b = self.C, self.R, self.E, self.ea, self.eb
-        self.box_bound = _box_separation(C[a], R[a], E[a], C[b], R[b], E[b])
-        self.boxed_at = self.t
-
-    def bounds(self) -> np.ndarray:
-        self._boxes()
-        return np.maximum(self.box_bound, self.known_g - self.w * np.abs(self.t - self.known_t))
-
-    def exact(self, i: int) -> float:
-        if self.known_t[i] == self.t and self.known_g[i] > -np.inf:
-            return float(self.known_g[i])
-        self.queries += 1
-        g = self.scene.gap_elements(*self.keys[i])
-        self.known_g[i], self.known_t[i] = g, self.t
-        return g
-
-    def nearest(self, w: np.ndarray | None = None) -> tuple[float, int]:
-        """The smallest gap of the active pairs (``w``: of gap / w, pairs with
-        w = 0 left out) and its pair; (inf, -1) when there is none."""
-        lb = self.bounds()
-        idx = np.flatnonzero(self.active)
-        if w is None:
-            key = lb[idx]
-        else:
-            idx = idx[w[idx] > 0]
-            key = lb[idx] / w[idx]
-        best, who = math.inf, -1
-        for o in np.argsort(key, kind="stable"):
-            if key[o] >= best:
-                break
-            i = int(idx[o])
-            g = self.exact(i)
-            val = g if w is None else g / w[i]
-            if val < best:
-                best, who = val, i
-        return best, who
-
-    def speeds(self, hand: _Hand, rates: dict, dq: dict) -> np.ndarray:
-        """Each pair's bound on how fast its gap closes per unit closing parameter
-        at the current ``t`` (``dq`` its joint motions): the sum of its two
-        elements' point-speed bounds (:meth:`_Hand.speeds` over the corners of the
-        element's box; 0 for an element of a link that does not move)."""
-        self._boxes()
-        v = np.zeros(len(self.elements))
-        for link in self.moving:
-            idx = self.element_of[link]
-            C, R, E = self.C[idx], self.R[idx], self.E[idx]
-            corners = C[:, None, :] + np.einsum("kij,kmj->kmi", R, _CUBE[None, :, :] * E[:, None, :])
-            v[idx] = hand.speeds(link, rates, corners, dq)
-        return v[self.ea] + v[self.eb]
-
-    def first_touch(self, pose: Callable[[float], None], speeds: Callable[[float], np.ndarray], t_stop: float,
-                    t_max: float, tol_abs: float) -> tuple[float, int] | None:
-        """The first closing parameter in [0, t_stop] at which a checked pair comes
-        within the tolerance, and the pair; None when none does. Conservative
-        advancement (Mirtich 1996: steps of min gap/w, w the pair's closing-speed
-        bound) and brentq on ``min gap = tol/2`` in a step that overlaps, as the
-        object's touch. A pair already within the tolerance when the finger starts
-        (an earlier finger stopped against this one) stops it at once when the
-        finger's motion presses the two together (their gap decreases over the
-        parameter in which it could close by the tolerance), and is not followed
-        further when it parts them; a finger out of steps stops where it got, at its
-        nearest pair."""
-        from scipy.optimize import brentq
-
-        if not self.keys:
-            return None
-
-        def go(t: float) -> None:
-            pose(t)
-            self.t = t
-
-        go(0.0)
-        lb = self.bounds()
-        near = {int(i): g for i in np.flatnonzero(lb <= tol_abs) if (g := self.exact(int(i))) <= tol_abs}
-        if near:
-            w = speeds(0.0)
-            wmax = max(float(w[i]) for i in near)
-            if wmax > 0:
-                go(tol_abs / wmax)
-                pressed = [i for i, g0 in near.items() if self.exact(i) < g0 - 1e-12 * self.scene.scale]
-                go(0.0)
-                if pressed:
-                    return 0.0, pressed[0]
-            self.active[list(near)] = False
-        t = 0.0
-        while t < t_stop and self.steps < MAX_STEPS:
-            self.steps += 1
-            w = speeds(t)
-            self.w = np.maximum(self.w, w)
-            s, _ = self.nearest(w)
-            if not math.isfinite(s):
-                return None  # no active pair moves
-            t_new = min(t_stop, t + max(s, 1e-12 * t_max))
-            go(t_new)
-            h, i = self.nearest()
-            if h < 0:  # the step overlapped: the touch is bracketed
-                vmax = float(w[self.active].max())
-
-                def excess(x: float) -> float:
-                    go(x)
-                    return self.nearest()[0] - tol_abs / 2
-
-                t_hit = brentq(excess, t, t_new, xtol=tol_abs / (8 * vmax), rtol=1e-15)
-                go(t_hit)
-                return t_hit, self.nearest()[1]
-            if h <= tol_abs:
-                return t_new, i
-            t = t_new
-        if t < t_stop:
-            go(t)
-            return t, self.nearest()[1]
-        return None
-
-
-def _box_separation(Ca, Ra, Ea, Cb, Rb, Eb) -> np.ndarray:
-    """A lower bound of the signed gap of elements in oriented boxes (centres C,
-    axes R as columns, half extents E; pairs along the first index): the largest
-    separation of the boxes' projections on their six face axes (Gottschalk, Lin
-    & Manocha, "OBBTree", SIGGRAPH 1996, the separating-axis test), which bounds
-    the distance from below when apart and minus the penetration depth when
-    overlapping."""
-    U = np.concatenate([np.swapaxes(Ra, 1, 2), np.swapaxes(Rb, 1, 2)], axis=1)  # (P, 6, 3): rows the axes
-    d = np.abs(np.einsum("pkj,pj->pk", U, Cb - Ca))
-    ra = np.einsum("pki,pi->pk", np.abs(U @ Ra), Ea)
-    rb = np.einsum("pki,pi->pk", np.abs(U @ Rb), Eb)
-    return (d - ra - rb).max(axis=1)
-
-
-def _overlap_left(scene, hand_links: list, unchecked: set, file: str) -> None:
-    """The closed hand's checked pairs of links (every finger's, not only a moving
-    one's): an overlap beyond the tolerance left after closing is refused, naming
-    the two links (a safety net: each finger stops at its first touch)."""
-    inside = set(hand_links)
-    for a, b in scene.candidate_pairs():
-        if a in inside and b in inside and frozenset((a, b)) not in unchecked:
-            g = scene.gap(a, b)
-            if g < -scene.tol_abs:
-                raise InputError(file, "close", "a closed hand whose links do not overlap (each finger stops "
-                                 "at its first touch of another hand link)",
-                                 f"{a} overlapping {b} by {-g:.3g} after closing")
-
-
 # --------------------------------------------------------------------------- closing
 
 def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings, *, ground: str,
@@ -648,6 +418,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
     from scipy.optimize import brentq
 
     from mobility.geometry.detect import ContactScene
+    from mobility.geometry.hand_links import HandCheck, finger_pairs, overlap_left, unchecked_pairs
     from mobility.geometry.poses import Pose
 
     by_name = {b.name: b for b in bodies}
@@ -661,7 +432,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
     start, limits = dict(start or {}), dict(limits or {})
     _outside_warning(file, fingers, hand, start, limits)
     hand_links = [b for b in hand.paths if b in shaped and b != obj]
-    unchecked = _unchecked_pairs(scene, hand_links, joints)
+    unchecked = unchecked_pairs(scene, hand_links, joints)
 
     for f in fingers:
         rates = hand.motion(dict(zip(f.joints, f.direction)))
@@ -733,8 +504,8 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
         limited = not touched and stop is not None and t >= t_end and t_lim <= t_max
         # the rest of the hand: the first touch of a checked pair on the way there, [0, t]
         # (the first touch of the minimum of both gaps is the earlier of the two first touches)
-        check = _SelfCheck(scene, _finger_pairs(hand, rates, posed, hand_links, unchecked))
-        hit = check.first_touch(pose, lambda s: check.speeds(hand, rates, at(s)), t, t_max, tol_abs)
+        check = HandCheck(scene, finger_pairs(hand, rates, posed, hand_links, unchecked))
+        hit = check.first_touch(pose, lambda s: check.speeds(hand, rates, at(s)), t, t_max, tol_abs, MAX_STEPS)
         blocked = None
         if hit is not None and (hit[0] < t or not (touched or limited)):
             t_hit, i = hit
@@ -768,7 +539,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             log(f"{f.name}: {'touched' if f.touched else f.stop_words() or 'never touches'} after {steps} "
                 f"steps, {check.steps} steps and {check.queries} exact gaps for the hand's links")
 
-    _overlap_left(scene, hand_links, unchecked, file)
+    overlap_left(scene, hand_links, unchecked, file)
 
     moved_bodies = [_moved_body(b, hand.transform(b.name, dq)) if hand.paths.get(b.name) and any(
         dq.get(j, 0.0) for j, _ in hand.paths[b.name]) else b for b in bodies]
