@@ -34,6 +34,14 @@ How:
   (Miller & Allen 2004, §III): it stays at that configuration (the one the hand
   reaches), does not touch, and is reported with the joint and the limit; its
   contacts are those detected there, none.
+- **The hand's own links.** On its way a finger must not pass through the rest
+  of the hand (the palm, the other fingers as they stand when it closes: in the
+  file's order, earlier ones closed, later ones open; its own links), but for
+  the pairs MoveIt's SRDF never checks (joined by a joint, or touching at the
+  file's configuration): :mod:`.hand_links`. The finger stops at the earlier of
+  its first touches of the object (computed exactly as without the hand) and of
+  a hand link; one stopped by a hand link stays there, touches nothing and is
+  reported (``blocked_by``). An overlap left after closing is refused.
 - **Never touching.** A finger whose links do not touch before its fastest
   revolute joint has turned half a turn (a slide: the scene's diameter) is
   left at the file's values and named.
@@ -88,9 +96,14 @@ class CloseFinger:
     limit: tuple | None = None
     limit_gap: float | None = None
     limit_outside: bool = False
+    #: (the hand link it touched, its own link that touched it, its gap to the object there) when
+    #: another link of the hand stopped the finger before it touched the object
+    blocked_by: tuple | None = None
 
     def stop_words(self) -> str:
-        """Why the finger stopped short, in words (a joint limit)."""
+        """Why the finger stopped short, in words (a joint limit, a hand link)."""
+        if self.blocked_by is not None:
+            return f"blocked by {self.blocked_by[0]}"
         if self.limit is None:
             return ""
         j, side, v = self.limit
@@ -125,7 +138,8 @@ class CloseResult:
         return {k: self.start.get(k, 0.0) + v for k, v in self.moved.items()}
 
     def untouched(self) -> list:
-        """The fingers that do not touch the object (at a joint limit or never)."""
+        """The fingers that do not touch the object (at a joint limit, blocked by the
+        hand or never)."""
         return [f.name for f in self.fingers if not f.touched]
 
     def to_dict(self) -> dict:
@@ -137,9 +151,13 @@ class CloseResult:
                          "moved": {k: float(v) for k, v in f.moved.items()},
                          "limit": None if f.limit is None else {
                              "joint": f.limit[0], "side": f.limit[1], "value": float(f.limit[2]),
-                             "gap": f.limit_gap, "started_outside": f.limit_outside}} for f in self.fingers],
+                             "gap": f.limit_gap, "started_outside": f.limit_outside},
+                         "blocked_by": None if f.blocked_by is None else {
+                             "link": f.blocked_by[0], "by": f.blocked_by[1], "gap": f.blocked_by[2]}}
+                        for f in self.fingers],
             "never_touch": self.untouched(),
             "stopped_at_limit": [f.name for f in self.fingers if f.limit is not None],
+            "blocked": [f.name for f in self.fingers if f.blocked_by is not None],
             "tolerance": self.tol * self.scale,
         }
 
@@ -154,6 +172,9 @@ class CloseResult:
             head = vals if next(iter(f.moved), None) == f.name else f"{f.name}: {vals}"
             if f.touched:
                 lines.append(f"  {head}; touches with {', '.join(f.touching)} (gap {f.gap:.3g})")
+            elif f.blocked_by is not None:
+                lines.append(f"  {head}; {f.stop_words()} before touching (gap {f.blocked_by[2]:.3g} to the "
+                             "object; no contact)")
             elif f.limit is not None:
                 lines.append(f"  {head}; {f.stop_words()} before touching (gap {f.limit_gap:.3g}; no contact)")
             else:
@@ -313,7 +334,11 @@ class _Hand:
     def speed(self, body: str, rates: dict, corners: np.ndarray, dq: dict) -> float:
         """A bound on the speed of the body's points (its bounding-box corners)
         per unit closing parameter: Σ |rate_j| (|ω_j| · distance to axis j + |v_j|)."""
-        v = 0.0
+        return float(self.speeds(body, rates, corners[None], dq)[0])
+
+    def speeds(self, body: str, rates: dict, corners: np.ndarray, dq: dict) -> np.ndarray:
+        """:meth:`speed` for k sets of corners (k, m, 3) of pieces of one body: (k,)."""
+        v = np.zeros(len(corners))
         for j, s in self.paths.get(body, ()):
             r = rates.get(j, 0.0)
             if r == 0.0:
@@ -327,7 +352,7 @@ class _Hand:
                 continue
             P = Tj[:3, :3] @ np.asarray(jt.point, float) + Tj[:3, 3]
             rel = corners - P
-            dist = np.linalg.norm(rel - np.outer(rel @ w, w), axis=1).max()
+            dist = np.linalg.norm(rel - (rel @ w)[..., None] * w, axis=-1).max(axis=-1)
             v += abs(r) * (dist + abs(float(jt.pitch)))
         return v
 
@@ -394,6 +419,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
     from scipy.optimize import brentq
 
     from mobility.geometry.detect import ContactScene
+    from mobility.geometry.hand_links import HandCheck, finger_pairs, overlap_left, unchecked_pairs
     from mobility.geometry.poses import Pose
 
     by_name = {b.name: b for b in bodies}
@@ -406,6 +432,8 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
     fingers = [g for f in fingers for g in (_split(f, hand) if f.split else [f])]
     start, limits = dict(start or {}), dict(limits or {})
     _outside_warning(file, fingers, hand, start, limits)
+    hand_links = [b for b in hand.paths if b in shaped and b != obj]
+    unchecked = unchecked_pairs(scene, hand_links, joints)
 
     for f in fingers:
         rates = hand.motion(dict(zip(f.joints, f.direction)))
@@ -453,6 +481,7 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
         q_from = {j: start.get(j, 0.0) + base.get(j, 0.0) for j in rates}
         t_lim, stop = _limit_bound(rates, q_from, limits)
         t_end = min(t_max, t_lim)
+        # the object: the first touch of the finger's links (its `links`)
         t, g = 0.0, gap(0.0)
         if g < -tol_abs:
             raise InputError(file, f.place, f"finger {f.name!r} apart from the object {obj!r} at the "
@@ -473,13 +502,32 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
                 break
             t, g = t_new, g_new
             touched = g <= tol_abs
+        limited = not touched and stop is not None and t >= t_end and t_lim <= t_max
+        # the rest of the hand: the first touch of a checked pair on the way there, [0, t]
+        # (the first touch of the minimum of both gaps is the earlier of the two first touches)
+        check = HandCheck(scene, finger_pairs(hand, rates, posed, hand_links, unchecked))
+        hit = check.first_touch(pose, lambda s: check.speeds(hand, rates, at(s)), t, t_max, tol_abs, MAX_STEPS)
+        blocked = None
+        if hit is not None and (hit[0] < t or not (touched or limited)):
+            t_hit, i = hit
+            g_hit = gap(t_hit)
+            if -tol_abs <= g_hit <= tol_abs:  # it touches the object there as well: a touch
+                touched, limited, t, g = True, False, t_hit, g_hit
+            else:
+                own, other = check.links[i]
+                touched, limited, blocked, t = False, False, (other, own, float(g_hit)), t_hit
         if touched:
             f.touched, f.t, f.gap = True, t, float(g)
             f.moved = {j: t * r for j, r in rates.items()}
             dq = at(t)
             pose(t)
             f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
-        elif stop is not None and t >= t_end and t_lim <= t_max:  # a joint limit first: it stays there
+        elif blocked is not None:  # a hand link first: it stays there
+            f.t, f.blocked_by = t, blocked
+            f.moved = {j: t * r for j, r in rates.items()}
+            dq = at(t)
+            pose(t)
+        elif limited:  # a joint limit first: it stays there
             f.t, f.limit, f.limit_gap = t_lim, stop, float(g)
             f.limit_outside = outside_limits(q_from[stop[0]], *limits[stop[0]])
             f.moved = {j: t_lim * r for j, r in rates.items()}
@@ -489,8 +537,10 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
             pose(0.0)
             f.moved = {j: 0.0 for j in rates}
         if log is not None:
-            log(f"{f.name}: {'touched' if touched else f.stop_words() if f.limit else 'never touches'} "
-                f"after {steps} steps")
+            log(f"{f.name}: {'touched' if f.touched else f.stop_words() or 'never touches'} after {steps} "
+                f"steps, {check.steps} steps and {check.queries} exact gaps for the hand's links")
+
+    overlap_left(scene, hand_links, unchecked, file)
 
     moved_bodies = [_moved_body(b, hand.transform(b.name, dq)) if hand.paths.get(b.name) and any(
         dq.get(j, 0.0) for j, _ in hand.paths[b.name]) else b for b in bodies]

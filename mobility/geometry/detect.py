@@ -189,6 +189,7 @@ class ContactScene:
         for name, (shape, pose) in self.bodies.items():
             self.fcl.add(name, shape, pose)
         self._pieces: dict[Hashable, Piece | MeshBody] = {}
+        self._boxes: dict[Hashable, tuple[np.ndarray, np.ndarray]] = {}
 
     # ------------------------------------------------------------------ pieces
     def piece(self, name: Hashable) -> Piece | MeshBody:
@@ -205,6 +206,24 @@ class ContactScene:
         if len(boxes) == 1:
             return boxes[0]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+    def boxes(self, keys: Sequence) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Oriented boxes holding the given elements (keys of :attr:`bodies`, as
+        :attr:`parts` lists them) at their current poses: each element's own
+        bounding box in its frame, posed. Centres (k, 3), axes (k, 3, 3: the
+        columns) and half extents (k, 3). The separation of two boxes' projections
+        on any axis bounds the signed gap of their elements from below, apart or
+        overlapping (a translation along that axis by the projections' overlap
+        separates them): a broad phase before :meth:`gap_elements`."""
+        C, R, E = np.empty((len(keys), 3)), np.empty((len(keys), 3, 3)), np.empty((len(keys), 3))
+        for i, k in enumerate(keys):
+            local = self._boxes.get(k)
+            shape, pose = self.bodies[k]
+            if local is None:
+                lo, hi = shape_aabb(shape, Pose.identity())
+                local = self._boxes[k] = ((lo + hi) / 2, (hi - lo) / 2)
+            C[i], R[i], E[i] = pose.apply(local[0]), pose.R, local[1]
+        return C, R, E
 
     def move(self, name: Hashable, pose: Pose) -> None:
         """Give a body a new pose (its fcl geometry is kept, its exact geometry
