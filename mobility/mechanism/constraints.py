@@ -88,10 +88,7 @@ def scaling(model: Model):
 
 def _scaled(v, c0, L):
     """(v − c0) / L as a tuple of floats (the same IEEE operations as the array's)."""
-    if v is None:
-        return None
-    L = float(L)
-    return tuple((float(x) - float(c)) / L for x, c in zip(v, c0))
+    return None if v is None else tuple((float(x) - float(c)) / float(L) for x, c in zip(v, c0))
 
 
 def joint_geometry(j, c0=None, L=None, exact=False):
