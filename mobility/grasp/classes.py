@@ -393,24 +393,25 @@ def _words_graspable(gm: GraspMatrices, B) -> tuple:
                             [m for m, nm in zip(sl, names) if nm == "n"]))
     absB = np.abs(B)
     bigs = absB.max(axis=0) if B.size else np.zeros(B.shape[1])
+    loaded = absB > 1e-9 * np.maximum(bigs, 1e-300)  # each vector's nonzero entries, at once
     for k in range(B.shape[1]):
         lam = B[:, k]
-        lv = lam.tolist()
         big = float(bigs[k])
         parts = []
-        nz = np.flatnonzero(absB[:, k] > 1e-9 * max(big, 1e-300))
+        nz = np.flatnonzero(loaded[:, k])
+        lv = dict(zip(nz.tolist(), lam[nz].tolist()))  # its nonzero entries (the rest are below 1e-9·big)
         for i in sorted(set(comp[nz].tolist())):    # the contacts it loads, in order
             force, torsion, normal_col = per_contact[i]
-            normal = [lv[m] for m in normal_col]
+            normal = [lv.get(m, float(lam[m])) for m in normal_col]
             verb = ("pushes" if normal and normal[0] > 1e-9 * big else
                     "pulls" if normal and normal[0] < -1e-9 * big else
-                    "twists" if all(abs(lv[m]) <= 1e-9 * big for m in force) else "acts")
+                    "twists" if not any(m in lv for m in force) else "acts")
             words = []
-            if any(abs(lv[m]) > 1e-9 * big for m in force):
+            if any(m in lv for m in force):
                 wrench = gm.G[:, force] @ lam[force]
                 words.append(describe_wrench(embed_planar(wrench), at=gm.origin, point_names=where))
             for m in torsion:
-                if abs(lv[m]) > 1e-9 * big:
+                if m in lv:
                     words.append(f"a torsion of {format_number(lam[m])} about its normal")
             parts.append(f"{gm.contacts[i]} {verb}: {' with '.join(words)}")
         out.append("; ".join(parts) + f" ({terms(lam, labels, nonzero=nz)})")
