@@ -79,6 +79,7 @@ def json_default(x: Any) -> Any:
 
 
 _SCALARS = (str, int, float, bool, type(None))
+_SCALAR_TYPES = frozenset(_SCALARS)  # their exact types: a list's types are read in C (map, set)
 
 
 def json_text(obj: Any, indent: int = 2) -> str:
@@ -130,7 +131,7 @@ def json_text(obj: Any, indent: int = 2) -> str:
                 put(v, level + 1)
             out.append("\n" + " " * (indent * level) + "}")
         elif isinstance(x, (list, tuple)):
-            if all(isinstance(v, _SCALARS) for v in x):
+            if _SCALAR_TYPES.issuperset(map(type, x)) or all(isinstance(v, _SCALARS) for v in x):
                 out.append(enc(x))
                 return
             pad = "\n" + " " * (indent * (level + 1))
