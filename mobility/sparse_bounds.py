@@ -40,7 +40,16 @@ def sigma_min_lower(J) -> float | None:
     is narrowly banded in the rows' order (a loop's or a chain's joints in file order)
     the certified bound of :func:`gram_min_banded`, else shift-invert Lanczos (ARPACK)
     for an estimate that :func:`certified_lower_sparse` makes a bound; either less the
-    round-off of forming G (:func:`gram_rounding`)."""
+    round-off of forming G (:func:`gram_rounding`).
+
+    >>> import scipy.sparse as sp
+    >>> n = 600                                      # above DENSE_KEPT: the banded route
+    >>> J = sp.diags([np.ones(n), -0.5 * np.ones(n)], [0, 1], shape=(n, n + 1), format="csr")
+    >>> s = np.linalg.svd(J.toarray(), compute_uv=False)[-1]
+    >>> bound = sigma_min_lower(J)
+    >>> bool(bound <= s), round(float(bound / s), 3)
+    (True, 1.0)
+    """
     r = J.shape[0]
     if r == 0:
         return float("inf")
@@ -49,10 +58,10 @@ def sigma_min_lower(J) -> float | None:
     G = (J @ J.T).tocoo()
     if band(G) <= BAND:
         found = gram_min_banded(G)
-        if found is None:
-            return None  # not certified: the dense path decides, and says what is in doubt
-        lower = found[1] - gram_rounding(J)  # of the exact J Jᵀ, not of the G computed
-        return float(np.sqrt(lower)) if lower > 0 else None
+        if found is not None:
+            lower = found[1] - gram_rounding(J)  # of the exact J Jᵀ, not of the G computed
+            return float(np.sqrt(lower)) if lower > 0 else None
+        # no bound there (no convergence, or no shift certified): ARPACK and the general certificate
     from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, eigsh
 
     try:
@@ -84,8 +93,10 @@ _ITERATIONS = 60
 #: needs is still block tridiagonal; fewer blocks are fewer steps of its loops).
 _BLOCK = 20
 
-#: The shifts s = θ·f tried for the certificate of :func:`gram_min_banded`, tightest first.
+#: The shifts s = θ·f tried for the certificate of :func:`gram_min_banded`, tightest first;
+#: when the iteration has not converged, the wider ones (θ then lies further above λ_min).
 SHIFTS = (1.0 - 2.0 ** -20, 1.0 - 2.0 ** -10, 0.5)
+UNCONVERGED_SHIFTS = (1.0 - 2.0 ** -10, 0.5, 0.125)
 
 _UNIT = 2.0 ** -53  # the unit round-off of IEEE double
 
@@ -243,7 +254,19 @@ def gram_min_banded(G) -> tuple[float, float] | None:
     That is an estimate (a start nearly orthogonal to the smallest eigenvector would
     converge above it); the bound comes from factoring G − s·I, s = θ·f for f in
     :data:`SHIFTS` (:func:`certified_lower`): the factorisation succeeds only when
-    λ ≳ s, and then proves λ ≥ s − ‖Δ‖₂."""
+    λ ≳ s, and then proves λ ≥ s − ‖Δ‖₂. An iteration that has not converged in
+    :data:`_ITERATIONS` steps (a cluster of smallest eigenvalues, as in a long uniform
+    chain) still gives a θ above λ: it is certified with the wider
+    :data:`UNCONVERGED_SHIFTS`, a bound within a factor of 8 at worst.
+
+    >>> import scipy.sparse as sp
+    >>> n = 600                                 # λ_min 0.25 + 1.4e-5, the next ones 1e-5 apart
+    >>> G = sp.diags([-0.5 * np.ones(n - 1), 1.25 * np.ones(n), -0.5 * np.ones(n - 1)], [-1, 0, 1]).tocoo()
+    >>> exact = 1.25 - np.cos(np.pi / (n + 1))
+    >>> theta, lower = gram_min_banded(G)
+    >>> bool(lower <= exact <= theta), bool(lower >= exact / 8)
+    (True, True)
+    """
     r = G.shape[0]
     rows, cols, vals = G.row.astype(np.intp), G.col.astype(np.intp), G.data
     band = int(np.max(np.abs(rows - cols), initial=0))
@@ -294,6 +317,7 @@ def gram_min_banded(G) -> tuple[float, float] | None:
     X[r:] = 0.0
     X = X.reshape(nb, b, p)
     last = np.inf
+    shifts = SHIFTS
     still = 64.0 * _UNIT * top  # a step's round-off in θ (for a θ far below ‖G‖)
     for _ in range(_ITERATIONS):
         Q, _ = np.linalg.qr(solve(X).reshape(nb * b, p))
@@ -302,12 +326,16 @@ def gram_min_banded(G) -> tuple[float, float] | None:
         theta, V = np.linalg.eigh((H + H.T) / 2.0)
         res = float(np.linalg.norm(GQ @ V[:, 0] - theta[0] * (Q @ V[:, 0])))
         if theta[0] > 0 and abs(last - theta[0]) <= 1e-12 * theta[0] + still and res <= 1e-5 * theta[0]:
-            th = float(theta[0])
-            for f in SHIFTS:
-                lower = certified_lower(D, E, th * f)
-                if lower is not None:
-                    return th, lower
-            return None
+            break
         last = float(theta[0])
         X = (Q @ V).reshape(nb, b, p)
+    else:  # not converged (a cluster of smallest eigenvalues): θ is still above λ_min, by how much
+        shifts = UNCONVERGED_SHIFTS  # unknown, so the shifts reach lower
+    th = float(theta[0])
+    if not th > 0:
+        return None
+    for f in shifts:
+        lower = certified_lower(D, E, th * f)
+        if lower is not None:
+            return th, lower
     return None

@@ -303,3 +303,22 @@ def test_sparse_certificate_for_a_wide_band():
     got = sparse_bounds.sigma_min_lower(J)
     assert got is not None and s * (1 - 1e-4) <= got <= s
     assert sparse_bounds.certified_lower_sparse(G, s * s * 1.001) is None
+
+
+def test_a_cluster_of_smallest_eigenvalues_is_still_bounded():
+    """Rows [1, −0.5] shifted along (a long uniform chain's pattern): the Gram matrix's
+    smallest eigenvalues 1.25 − cos(kπ/(n + 1)) crowd within 10⁻⁵ of each other, so
+    orthogonal iteration does not converge in its steps; its last Ritz value is still
+    above λ_min and the wider shifts certify a bound, at most the SVD's σ_min and close
+    to it, instead of falling back to the dense path."""
+    import scipy.sparse as sp
+
+    n = 900
+    J = sp.diags([np.ones(n), -0.5 * np.ones(n)], [0, 1], shape=(n, n + 1), format="csr")
+    s = np.linalg.svd(J.toarray(), compute_uv=False)[-1]
+    exact = 1.25 - np.cos(np.pi / (n + 1))
+    assert np.sqrt(exact) == pytest.approx(s, rel=1e-9)
+    theta, lower = sparse_bounds.gram_min_banded((J @ J.T).tocoo())
+    assert lower <= exact <= theta and lower >= exact / 8
+    got = sparse_bounds.sigma_min_lower(J)
+    assert got is not None and s / np.sqrt(8) <= got <= s
