@@ -56,18 +56,24 @@ def sigma_min_lower(J) -> float | None:
     if r <= DENSE_KEPT:
         return float(np.linalg.svd(J.toarray(), compute_uv=False)[-1])
     G = (J @ J.T).tocoo()
-    if band(G) <= BAND:
-        found = gram_min_banded(G)
-        if found is not None:
-            lower = found[1] - gram_rounding(J)  # of the exact J Jᵀ, not of the G computed
-            return float(np.sqrt(lower)) if lower > 0 else None
-        # no bound there (no convergence, or no shift certified): ARPACK and the general certificate
+    found = gram_min_banded(G)
+    # no banded bound (a wide band, no shift certified): ARPACK and the general certificate
+    lower = found[1] if found is not None else _arpack_lower(G)
+    if lower is None:
+        return None
+    lower -= gram_rounding(J)  # of the exact J Jᵀ, not of the G computed
+    return float(np.sqrt(lower)) if lower > 0 else None
+
+
+def _arpack_lower(G) -> float | None:
+    """A certified lower bound on λ_min(G) from ARPACK's shift-invert estimate
+    (:func:`certified_lower_sparse` at the :data:`SHIFTS` of it), or None."""
     from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, eigsh
 
     try:
         # a fixed generic start vector: ARPACK's default is random, and the report's
         # smallest kept singular value then changed in its last digits from run to run
-        v0 = np.random.default_rng(0).standard_normal(r)
+        v0 = np.random.default_rng(0).standard_normal(G.shape[0])
         lam = float(eigsh(G.tocsc(), k=1, sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-10,
                           v0=v0)[0])
     except (ArpackError, ArpackNoConvergence, RuntimeError, ValueError):
@@ -77,8 +83,7 @@ def sigma_min_lower(J) -> float | None:
     for f in SHIFTS:  # the estimate made a bound, as on the banded route
         lower = certified_lower_sparse(G, lam * f)
         if lower is not None:
-            lower -= gram_rounding(J)
-            return float(np.sqrt(lower)) if lower > 0 else None
+            return lower
     return None
 
 
@@ -219,9 +224,8 @@ def certified_lower_sparse(G, shift: float) -> float | None:
         return None
     ones = np.ones(n)
 
-    def two_norm(A, At=None):  # √(‖A‖₁‖A‖∞) of a nonnegative sparse A (At its transpose, if at hand)
-        return float(np.sqrt(np.max(A @ ones, initial=0.0) * np.max((A.T if At is None else At) @ ones,
-                                                                    initial=0.0)))
+    def two_norm(A):  # √(‖A‖₁‖A‖∞) of a nonnegative sparse A
+        return float(np.sqrt(np.max(A @ ones, initial=0.0) * np.max(A.T @ ones, initial=0.0)))
 
     aL, aU = abs(L), abs(U)
     skew = abs(U - sp.diags(d) @ L.T)
@@ -237,8 +241,8 @@ def gram_min_banded(G) -> tuple[float, float] | None:
     """(θ, a certified lower bound on λ_min): the smallest eigenvalue θ of a symmetric
     positive definite sparse G (scipy coo) whose nonzeros lie within :data:`BAND` of
     the diagonal, and a rigorous lower bound on it; or None (a wider band, G not
-    numerically positive definite, no convergence, or no certificate: the caller takes
-    the dense path).
+    numerically positive definite, or no shift certified: :func:`sigma_min_lower` then
+    takes ARPACK and :func:`certified_lower_sparse`).
 
     G is cut into blocks of b ≥ band + 1 rows, so it is block tridiagonal, and factored
     G = L Lᵀ block by block (:func:`block_cholesky`). Orthogonal iteration on G⁻¹ [GVL §8.2.4] from
@@ -269,12 +273,12 @@ def gram_min_banded(G) -> tuple[float, float] | None:
     """
     r = G.shape[0]
     rows, cols, vals = G.row.astype(np.intp), G.col.astype(np.intp), G.data
-    band = int(np.max(np.abs(rows - cols), initial=0))
-    if band > BAND or r < 2 * (band + 1):
+    width = band(G)
+    if width > BAND or r < 2 * (width + 1):
         return None
-    b = max(band + 1, _BLOCK)  # blocks of at least _BLOCK rows: fewer, larger steps
+    b = max(width + 1, _BLOCK)  # blocks of at least _BLOCK rows: fewer, larger steps
     nb = -(-r // b)
-    top = float(np.max(np.abs(vals), initial=0.0)) * (2 * band + 1)  # ≥ ‖G‖₂ (Gershgorin)
+    top = float(np.max(np.abs(vals), initial=0.0)) * (2 * width + 1)  # ≥ ‖G‖₂ (Gershgorin)
     D = np.zeros((nb, b, b))
     E = np.zeros((nb, b, b))  # E[k] = G[block k + 1, block k]; the last one unused
     br, bc = rows // b, cols // b

@@ -4,10 +4,8 @@ limit computed here from the geometry each test builds, and on the Barrett hand.
 from __future__ import annotations
 
 import math
-import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +14,7 @@ import yaml
 from mobility.errors import InputError
 from mobility.format import load_model, loads_model
 from mobility.grasp import analyze_grasp
+from tests.bhand import bhand_ball, needs_bhand
 
 # closing stops within the touching tolerance (1e-6 of the scene's size): a few 1e-6 rad
 ATOL = 1e-5
@@ -339,22 +338,11 @@ def test_mjcf_range_is_shifted_by_the_reference(tmp_path):
 
 # --------------------------------------------------------------------------- the Barrett hand
 
-HANDS = Path("/work/shared/hands")
-
-
 def _bhand(tmp_path, direction, q=None, close=None):
-    shutil.copy(HANDS / "bhand_model.urdf", tmp_path / "bhand_model.urdf")
-    fingers = ["finger_1_med_joint", "finger_2_med_joint", "finger_3_med_joint"]
-    doc = {"name": "bhand on a ball", "robot": {"file": "bhand_model.urdf", **({"q": q} if q else {})},
-           "bodies": [{"name": "ball", "origin": [0, 0, 0.10], "shape": {"sphere": 0.035},
-                       "pose": {"position": [0, 0, 0.10]}}],
-           "object": "ball",
-           "close": close or {"joints": fingers, "direction": [direction] * 3, "friction": 0.5}}
-    (tmp_path / "ball.yaml").write_text(yaml.safe_dump(doc))
-    return load_model(tmp_path / "ball.yaml")
+    return load_model(bhand_ball(tmp_path, direction=direction, q=q, close=close))
 
 
-@pytest.mark.skipif(not (HANDS / "bhand_model.urdf").exists(), reason="the shared hands are not here")
+@needs_bhand
 def test_bhand_closes_onto_the_ball_within_its_limits(tmp_path):
     m = _bhand(tmp_path, -1)
     d = m.extra["close"].to_dict()
@@ -370,7 +358,7 @@ def test_bhand_closes_onto_the_ball_within_its_limits(tmp_path):
     assert line.startswith("  finger_1_med_joint -1.") and line.count("finger_1_med_joint") == 1
 
 
-@pytest.mark.skipif(not (HANDS / "bhand_model.urdf").exists(), reason="the shared hands are not here")
+@needs_bhand
 def test_bhand_closing_the_wrong_way_stops_at_the_zero_limit(tmp_path):
     # +1 from 0 would turn each medial link backwards round onto the ball (at 2.69–2.81 rad, past the
     # URDF's upper limit 0): refused, every finger at its limit

@@ -6,8 +6,6 @@ other."""
 from __future__ import annotations
 
 import math
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +14,7 @@ import yaml
 from mobility.errors import InputError
 from mobility.format import load_model, loads_model
 from mobility.grasp import analyze_grasp
+from tests.bhand import bhand_ball, needs_bhand
 
 # closing stops within the touching tolerance (1e-6 of the scene's size): a few 1e-6 rad
 ATOL = 1e-5
@@ -279,19 +278,9 @@ def test_an_earlier_finger_is_met_where_it_closed():
 
 # --------------------------------------------------------------------------- the Barrett hand
 
-HANDS = Path("/work/shared/hands")
-
-
-@pytest.mark.skipif(not (HANDS / "bhand_model.urdf").exists(), reason="the shared hands are not here")
+@needs_bhand
 def test_bhand_onto_the_ball_is_not_blocked(tmp_path):
-    shutil.copy(HANDS / "bhand_model.urdf", tmp_path / "bhand_model.urdf")
-    fingers = ["finger_1_med_joint", "finger_2_med_joint", "finger_3_med_joint"]
-    (tmp_path / "ball.yaml").write_text(yaml.safe_dump({
-        "name": "bhand on a ball", "robot": {"file": "bhand_model.urdf"},
-        "bodies": [{"name": "ball", "origin": [0, 0, 0.10], "shape": {"sphere": 0.035},
-                    "pose": {"position": [0, 0, 0.10]}}],
-        "object": "ball", "close": {"joints": fingers, "direction": [-1] * 3, "friction": 0.5}}))
-    m = load_model(tmp_path / "ball.yaml")
+    m = load_model(bhand_ball(tmp_path))
     d = m.extra["close"].to_dict()
     assert d["never_touch"] == [] and d["blocked"] == [] and d["stopped_at_limit"] == []
     assert all(f["blocked_by"] is None for f in d["fingers"])
@@ -321,19 +310,12 @@ def _raw_overlap(model, a, b):
                for oa in objects(by[a]) for ob in objects(by[b]))
 
 
-@pytest.mark.skipif(not (HANDS / "bhand_model.urdf").exists(), reason="the shared hands are not here")
+@needs_bhand
 def test_bhand_onto_a_small_ball_meets_its_palm_before_the_limit(tmp_path):
     # a ball of radius 0.01 lets fingers 1 and 2 turn on towards their lower limit -2.44; their
     # medial links meet the palm (base_link) before it. python-fcl alone, on the URDF posed at the
     # values: the medial link inside base_link at the limit, clear of it where the finger stops
-    shutil.copy(HANDS / "bhand_model.urdf", tmp_path / "bhand_model.urdf")
-    fingers = ["finger_1_med_joint", "finger_2_med_joint", "finger_3_med_joint"]
-    (tmp_path / "ball.yaml").write_text(yaml.safe_dump({
-        "name": "bhand on a small ball", "robot": {"file": "bhand_model.urdf"},
-        "bodies": [{"name": "ball", "origin": [0, 0, 0.10], "shape": {"sphere": 0.01},
-                    "pose": {"position": [0, 0, 0.10]}}],
-        "object": "ball", "close": {"joints": fingers, "direction": [-1] * 3, "friction": 0.5}}))
-    d = load_model(tmp_path / "ball.yaml").extra["close"].to_dict()
+    d = load_model(bhand_ball(tmp_path, radius=0.01)).extra["close"].to_dict()
     assert d["blocked"] == ["finger_1_med_joint", "finger_2_med_joint"] and d["stopped_at_limit"] == []
     med = {1: "finger_1_med_liink", 2: "finger_2_med_link"}  # (the URDF's spelling)
     for k in (1, 2):

@@ -518,22 +518,18 @@ def close_hand(fingers: list[CloseFinger], bodies: list, joints: list, couplings
                 touched, limited, blocked, t = False, False, (other, own, float(g_hit)), t_hit
         if touched:
             f.touched, f.t, f.gap = True, t, float(g)
-            f.moved = {j: t * r for j, r in rates.items()}
-            dq = at(t)
-            pose(t)
-            f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
         elif blocked is not None:  # a hand link first: it stays there
             f.t, f.blocked_by = t, blocked
-            f.moved = {j: t * r for j, r in rates.items()}
-            dq = at(t)
-            pose(t)
         elif limited:  # a joint limit first: it stays there
             f.t, f.limit, f.limit_gap = t_lim, stop, float(g)
             f.limit_outside = outside_limits(q_from[stop[0]], *limits[stop[0]])
-            f.moved = {j: t_lim * r for j, r in rates.items()}
-            dq = at(t_lim)
-            pose(t_lim)
-        else:
+        if touched or blocked is not None or limited:  # the finger stays where it stopped
+            f.moved = {j: f.t * r for j, r in rates.items()}
+            dq = at(f.t)
+            pose(f.t)
+            if touched:
+                f.touching = tuple(link for link in links if scene.gap(link, obj) <= tol_abs)
+        else:  # it never touches: left at the file's values
             pose(0.0)
             f.moved = {j: 0.0 for j in rates}
         if log is not None:

@@ -39,12 +39,17 @@ def unchecked_pairs(scene, hand_links: list, joints: Sequence[Joint]) -> set:
     a pair touching or overlapping, within the contact tolerance, at the file's
     configuration)."""
     out = {frozenset((j.parent, j.child)) for j in joints}
-    inside = set(hand_links)
-    for a, b in scene.candidate_pairs():
+    for a, b in _link_pairs(scene, hand_links):
         key = frozenset((a, b))
-        if a in inside and b in inside and key not in out and scene.gap(a, b) <= scene.tol_abs:
+        if key not in out and scene.gap(a, b) <= scene.tol_abs:
             out.add(key)
     return out
+
+
+def _link_pairs(scene, hand_links: list):
+    """The scene's candidate pairs (its broad phase) of two hand links."""
+    inside = set(hand_links)
+    return ((a, b) for a, b in scene.candidate_pairs() if a in inside and b in inside)
 
 
 def finger_pairs(hand: Any, rates: dict, posed: list, hand_links: list, unchecked: set) -> list:
@@ -243,9 +248,8 @@ def overlap_left(scene, hand_links: list, unchecked: set, file: str) -> None:
     """The closed hand's checked pairs of links (every finger's, not only a moving
     one's): an overlap beyond the tolerance left after closing is refused, naming
     the two links (a safety net: each finger stops at its first touch)."""
-    inside = set(hand_links)
-    for a, b in scene.candidate_pairs():
-        if a in inside and b in inside and frozenset((a, b)) not in unchecked:
+    for a, b in _link_pairs(scene, hand_links):
+        if frozenset((a, b)) not in unchecked:
             g = scene.gap(a, b)
             if g < -scene.tol_abs:
                 raise InputError(file, "close", "a closed hand whose links do not overlap (each finger stops "

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from typing import Iterable, Mapping
 
-from mobility.errors import InputError, describe
+from mobility.errors import InputError, describe, warn
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 
 __all__ = ["parse_q_options", "joint_values", "joint_value", "outside_limits", "limits_warning"]
@@ -105,7 +105,5 @@ def limits_warning(file: str, values: Mapping, limits: Mapping, *, lead: str = "
             out.append(f"{n} = {v:.6g} outside [{'-inf' if lo is None else f'{lo:.6g}'}, "
                        f"{'inf' if hi is None else f'{hi:.6g}'}]")
     if out:
-        from mobility.errors import warn
         warn(f"{file}: {lead}{'s' if len(out) > 1 else ''} outside {what}: " + "; ".join(out[:8])
              + (f" and {len(out) - 8} more" if len(out) > 8 else "") + f" {tail}")
-

@@ -87,12 +87,7 @@ class _Bodies:
 
     def window(self, s: int, e: int) -> np.ndarray:
         """J's columns of bodies s…e, on the rows touching them (dense)."""
-        d = self.d
-        rows = np.unique(np.concatenate(self.rows[s:e + 1]))
-        A = np.zeros((len(rows), d * (e - s + 1)))
-        for b in range(s, e + 1):
-            A[np.searchsorted(rows, self.rows[b]), d * (b - s):d * (b - s + 1)] = self.cols[b]
-        return A
+        return self.windows(e, 1, e - s + 1)[0]
 
 
 def _part_motions(N: np.ndarray, d: int) -> np.ndarray:

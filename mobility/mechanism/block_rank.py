@@ -294,10 +294,7 @@ def stable_choice(A, fac, rtol: float, sources, exact_rows=None, refactor=None):
         # first step), for all of them at once (one stacked QR: LAPACK on each, as one by one)
         R = np.array([rows for rows, _ in group])
         share = np.linalg.qr(fac.stresses[R, np.array([c for _, c in group])[:, None]][:, :, None])[0][:, :, 0]
-        norms = share * share
-        top = norms.max(axis=1, keepdims=True)
-        last = norms.shape[1] - 1 - np.argmax((norms >= top * (1.0 - rtol))[:, ::-1], axis=1)
-        dependent += R[np.arange(len(group)), last].tolist()
+        dependent += R[np.arange(len(group)), _last_largest(share * share, rtol)].tolist()
     dependent.sort()
     if dependent == list(fac.dependent):
         return fac
@@ -308,6 +305,13 @@ def stable_choice(A, fac, rtol: float, sources, exact_rows=None, refactor=None):
         if len(exact_row_profile([ex[i] for i in keep])[0]) != len(keep):
             return fac
     return refactor(keep) if refactor is not None else factor_rows(A, rtol, keep=keep)
+
+
+def _last_largest(norms: np.ndarray, tie: float) -> np.ndarray:
+    """For each row of ``norms`` (t × n), the last index of the entries within the
+    relative ``tie`` of the row's largest."""
+    top = norms.max(axis=1, keepdims=True)
+    return norms.shape[1] - 1 - np.argmax((norms >= top * (1.0 - tie))[:, ::-1], axis=1)
 
 
 def most_carrying(Q, tie: float) -> list:
@@ -323,8 +327,7 @@ def most_carrying(Q, tie: float) -> list:
     for _ in range(Q.shape[1]):
         norms = np.einsum("ij,ij->i", Q, Q)
         norms[chosen] = -1.0
-        top = float(norms.max())
-        p = int(np.flatnonzero(norms >= top * (1.0 - tie))[-1])
+        p = int(_last_largest(norms[None, :], tie)[0])
         chosen.append(p)
         u = Q[p] / np.sqrt(norms[p])
         Q -= np.outer(Q @ u, u)
