@@ -292,11 +292,17 @@ def _search(columns: list, nd: int) -> tuple[list, int]:
         steps = []
         for i in rest:
             for k, (opt, b) in enumerate(columns[i]):
-                if width + b.shape[1] <= nd and full(np.hstack(blocks + [b])):
+                if width + b.shape[1] <= nd:
                     steps.append(((-b.shape[1] / _cost(opt), opt.inserted, (opt.old, opt.new) not in kinds, i),
                                   i, k, b))
-        steps.sort(key=lambda t: t[0])
+        steps.sort(key=lambda t: t[0])  # stable: ties in the order generated
         for _, i, k, b in steps:
+            # the independence test only for a step about to be taken (the order does not
+            # depend on it, and a seen set or a spent budget ends the step unvisited)
+            if nodes >= MAX_NODES or len(found) >= MAX_CANDIDATES:
+                return
+            if frozenset(chosen + ((i, k),)) in seen or not full(np.hstack(blocks + [b])):
+                continue
             walk(chosen + ((i, k),), blocks + [b], width + b.shape[1])
 
     walk((), [], 0)
