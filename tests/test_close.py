@@ -161,6 +161,29 @@ def test_contact_tol_and_errors():
         _load(bad)
 
 
+def test_a_joint_or_a_name_in_two_fingers_is_refused():
+    """Each joint is closed by one finger, and each finger has its own name (the
+    reports and the JSON's never_touch, stopped_at_limit and blocked name fingers):
+    a second use is refused where it is written, naming the first."""
+    obj = {"name": "can", "shape": {"cylinder": {"radius": 0.04, "length": 0.4}}}
+    doc = _hand(2, obj)
+    doc["close"] = [{"joints": ["Jf1"]}, {"joints": ["Jf2", "Jf1"]}]
+    with pytest.raises(InputError, match=r"close\[1\]\.joints\[1\]: expected a joint that one finger closes, "
+                                         r"found 'Jf1', closed by close\[0\] as well"):
+        _load(doc)
+    doc["close"] = [{"joints": ["Jf1"], "name": "thumb"}, {"joints": ["Jf2"], "name": "thumb"}]
+    with pytest.raises(InputError, match=r"close\[1\]\.name: expected a finger name no other finger has .* "
+                                         r"found 'thumb', the name of close\[0\]$"):
+        _load(doc)
+    # a default name (the first joint) meets an explicit one: the entry is named, not its name key
+    doc["close"] = [{"joints": ["Jf2"], "name": "Jf1"}, {"joints": ["Jf1"]}]
+    with pytest.raises(InputError, match=r"close\[1\]: expected a finger name .* found 'Jf1', the name of "
+                                         r"close\[0\] \(this one's default: its first joint\)"):
+        _load(doc)
+    doc["close"] = [{"joints": ["Jf1"], "name": "one"}, {"joints": ["Jf2"], "name": "two"}]
+    assert [f["name"] for f in _load(doc).extra["close"].to_dict()["fingers"]] == ["one", "two"]
+
+
 def _edge_grasp(yaw):
     """Three square bars lying with an edge along a cylinder's axis (x), at 120°
     around it; each bar's edge is its local y edge turned by ``yaw`` about z

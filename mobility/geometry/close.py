@@ -200,6 +200,8 @@ def parse_close(raw, joints: Sequence[Joint], bodies: dict, couplings, *, file: 
     by_name = {j.name: j for j in joints}
     followers = {c.follower: c for c in couplings}
     out = []
+    joint_place: dict = {}  # a joint -> the entry that closes it: one finger a joint
+    name_place: dict = {}  # a finger's name -> its entry: the reports name fingers
     for i, e in enumerate(entries):
         place = f"close[{i}]" if isinstance(raw, list) else "close"
         if not isinstance(e, dict):
@@ -219,6 +221,10 @@ def parse_close(raw, joints: Sequence[Joint], bodies: dict, couplings, *, file: 
                                  f"(close its leader {followers[n].leader!r})", repr(n))
             if names.index(n) != k:
                 raise InputError(file, f"{place}.joints[{k}]", "each joint once", repr(n))
+            if n in joint_place:
+                raise InputError(file, f"{place}.joints[{k}]", "a joint that one finger closes",
+                                 f"{n!r}, closed by {joint_place[n]} as well")
+            joint_place[n] = place
         d = e.get("direction", [1] * len(names))
         if not isinstance(d, list) or len(d) != len(names):
             raise InputError(file, f"{place}.direction",
@@ -252,6 +258,12 @@ def parse_close(raw, joints: Sequence[Joint], bodies: dict, couplings, *, file: 
         name = e.get("name", names[0])
         if not isinstance(name, str) or not name:
             raise InputError(file, f"{place}.name", "a non-empty name", describe(name))
+        if name in name_place:
+            raise InputError(file, f"{place}.name" if "name" in e else place,
+                             "a finger name no other finger has (the reports name fingers)",
+                             f"{name!r}, the name of {name_place[name]}" + ("" if "name" in e else
+                                                                           " (this one's default: its first joint)"))
+        name_place[name] = place
         out.append(CloseFinger(name, tuple(names), rates, links, model, coef.get("friction"),
                                coef.get("torsion"), place, split=not isinstance(raw, list) and "name" not in e))
     return out
