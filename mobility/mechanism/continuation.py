@@ -326,12 +326,17 @@ class _Curve:
         return self.n - 1 - sum(c for _, c in self.idle.active())
 
     def tangent(self, JF, G, prev=None):
+        """(τ, the SVD's (U, σ) of J_aug when it is the matrix factorised, else None):
+        τ the null vector of [J_aug; Gᵀ], signed along ``prev``. Full matrices only
+        when rows < columns, where the null vector needs the whole Vᵀ; otherwise the
+        thin SVD's Vᵀ is the same square matrix and U, left thin, is what
+        :func:`_test_frame` takes (one SVD a point instead of two, the same factors)."""
         A = np.vstack([JF, G.T]) if G.shape[1] else JF
-        _, _, vt = np.linalg.svd(A, full_matrices=True)
+        u, s, vt = np.linalg.svd(A, full_matrices=A.shape[0] < A.shape[1])
         t = vt[-1]
         if prev is not None and float(t @ prev) < 0:
             t = -t
-        return t
+        return t, ((u, s) if A is JF else None)
 
     def correct(self, x, tol=RESIDUAL_TOL, max_iter=CORRECTOR_ITER):
         return project(self, x, tol=tol, max_iter=max_iter, keep=self.rank)
@@ -346,19 +351,22 @@ class _State:
     G: np.ndarray
     tau: np.ndarray
     iterations: int = 0
+    svd: tuple | None = None  # (U, σ) of JF when the tangent's SVD was of JF itself
 
 
 def _state(curve: _Curve, x, G_ref, tau_ref, it=0) -> _State:
     _, JF = curve.evaluate(x)
     G = curve.idle.basis(JF[:curve.ps.m], G_ref)
-    return _State(x, JF, G, curve.tangent(JF, G, tau_ref), it)
+    tau, svd = curve.tangent(JF, G, tau_ref)
+    return _State(x, JF, G, tau, it, svd)
 
 
 def _test_frame(curve: _Curve, st: _State, rtol):
     """W: an orthonormal basis of the range of J_aug at ``st`` (its rank
     columns), or None where that rank is short by the caller's rank rule
     (σ_r ≤ rtol·σ₁: the step starts at a branch point itself)."""
-    u, s, _ = np.linalg.svd(st.JF, full_matrices=False)
+    u, s = st.svd if st.svd is not None else np.linalg.svd(st.JF, full_matrices=False)[:2]
+    u = u[:, :len(s)]
     r = curve.rank
     if len(s) < r or r <= 0 or s[r - 1] <= rtol * s[0]:
         return None
