@@ -264,8 +264,8 @@ def _search(columns: list, nd: int) -> tuple[list, int]:
     options that keep the chosen columns independent are tried in order of
     equations freed per change (:func:`_cost`), then without an added body, then
     a kind of change already chosen (symmetry), then file order; a step is cut
-    when the items left cannot span the stresses still free. Returns
-    (candidates, steps taken)."""
+    when the items left cannot span the stresses still free; a step's independence (an
+    SVD) is tested as it is taken. Returns (candidates, steps taken)."""
     found: list = []
     seen: set = set()
     nodes = 0
@@ -297,8 +297,6 @@ def _search(columns: list, nd: int) -> tuple[list, int]:
                                   i, k, b))
         steps.sort(key=lambda t: t[0])  # stable: ties in the order generated
         for _, i, k, b in steps:
-            # the independence test only for a step about to be taken (the order does not
-            # depend on it, and a seen set or a spent budget ends the step unvisited)
             if nodes >= MAX_NODES or len(found) >= MAX_CANDIDATES:
                 return
             if frozenset(chosen + ((i, k),)) in seen or not full(np.hstack(blocks + [b])):
