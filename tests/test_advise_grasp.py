@@ -400,3 +400,31 @@ def test_relax_names_the_grasps_internal_force_not_a_fault():
     assert "removable_contacts" in reason and "closing_contacts" in reason
     assert "passes through no freedom" not in reason
     assert all(f"c{k}" in reason for k in range(1, 8))
+
+
+def test_relax_says_which_squeeze_no_substitution_frees():
+    """Two soft fingers pinching a sphere at (±1, 0, 0): 2 dependent equations (the normal
+    squeeze and the pair of torsions about the normal). Each soft finger may become a hard
+    finger (adds the spin about its normal through its point) or frictionless (that spin and
+    the two slides across the normal): the squeeze along the line c1-c2 does no work on any
+    of those twists (checked here from the contact points and normals), so it is the part no
+    substitution frees, and the reason says it is among the 2, carried by c1 and c2. A grasp
+    whose contacts come from shapes offers no substitution at all: its reason lists every
+    contact carrying a dependent equation, with no such part."""
+    from mobility.advise.advice import advise
+
+    p = {"c1": np.array([1.0, 0, 0]), "c2": np.array([-1.0, 0, 0])}
+    n = {"c1": np.array([-1.0, 0, 0]), "c2": np.array([1.0, 0, 0])}
+    f = {c: n[c] for c in p}  # the squeeze: each finger pushes along its normal
+    assert np.allclose(sum(f.values()), 0) and np.allclose(sum(np.cross(p[c], f[c]) for c in p), 0)
+    for c in p:
+        t, o = np.array([0, 1.0, 0]), np.array([0, 0, 1.0])  # across the normal x
+        twists = [(np.cross(p[c], n[c]), n[c]), (t, np.zeros(3)), (o, np.zeros(3))]  # (v at origin, ω)
+        # power of a force f through p on a twist (v0, ω): f · (v0 + ω × p)
+        assert all(abs(f[c] @ (v + np.cross(w, p[c]))) < 1e-12 for v, w in twists)
+    reason = advise(catalog_path("closure_sphere_two_soft_fingers")).relaxation.reason
+    assert reason.startswith("the 2 dependent equations, among them a squeeze carried by c2 and c1 that no "
+                             "substitution frees, are the grasp's internal forces")
+    v_block = advise(catalog_path("geo_sphere_v_block")).relaxation.reason
+    assert v_block.startswith("the dependent equation through the contacts c1#2 and c1#1 is the grasp's internal force")
+    assert "no substitution frees" not in v_block

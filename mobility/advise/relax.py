@@ -55,7 +55,7 @@ from mobility.errors import InputError
 from mobility.linalg import blas_threads
 from mobility.mechanism.constraints import build_system
 from mobility.screws import perpendiculars
-from mobility.words import describe_direction
+from mobility.words import describe_direction, join_names
 
 __all__ = ["Change", "Proposal", "Relaxation", "relax", "verify", "perturbed", "modified_document"]
 
@@ -314,11 +314,12 @@ def _cost(change: Change) -> int:
 
 def _unfreed(blocks: list, carried: dict, nd: int) -> list:
     """The sources of a self-stress no option touches (a combination of the stresses
-    orthogonal to every added twist), or [] when the options span them all."""
-    M = np.hstack(blocks) if blocks else np.zeros((nd, 0))
-    u, sv, _ = np.linalg.svd(M, full_matrices=True)
-    top = sv[0] if len(sv) else 0.0
-    rank = int(np.sum(sv > 1e-9 * max(top, 1e-300))) if len(sv) else 0
+    orthogonal to every added twist; every source when no option is offered), or [] when
+    the options span them all."""
+    if not blocks:
+        return list(carried)
+    u, sv, _ = np.linalg.svd(np.hstack(blocks), full_matrices=True)
+    rank = int(np.sum(sv > 1e-9 * max(sv[0], 1e-300))) if len(sv) else 0
     if rank >= nd:
         return []
     y = u[:, rank]
@@ -483,14 +484,13 @@ def verify(model, mobility: int, steps: int = 4, seed: int = 0, result=None, ori
     return out
 
 
-def _internal_force(stuck: list, nd: int) -> str:
-    """Why a grasp's dependent equations through its contacts are no fault: they
-    are its internal forces, the squeeze force closure needs [MLS §5.4]."""
-    what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
-    return (f"{what} through the contacts {', '.join(stuck)} {'is' if nd == 1 else 'are'} the grasp's "
-            f"internal {'force' if nd == 1 else 'forces'} (the squeeze that force closure needs), not a design fault: the contacts that "
-            "may go are below (removable_contacts), and for an open grasp the one that would close it "
-            "(closing_contacts)")
+def _internal_force(carriers: list, nd: int, unfreed: bool = False) -> str:
+    """A grasp's dependent equations as its internal forces [MLS §5.4]: ``carriers`` of the part no option frees, or of any."""
+    what, be, force = ("the dependent equation", "is", "force") if nd == 1 else (f"the {nd} dependent equations", "are", "forces")
+    through = (f", {'among them ' if nd > 1 else ''}a squeeze carried by {join_names(carriers)} that no "
+               "substitution frees," if unfreed else f" through the contacts {join_names(carriers)}")
+    return (f"{what}{through} {be} the grasp's internal {force} (the squeeze that force closure needs), not a design fault: "
+            "the contacts that may go are below (removable_contacts), and for an open grasp the one that would close it (closing_contacts)")
 
 
 # -- the whole ------------------------------------------------------------------------------
@@ -543,7 +543,7 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             full.extend(b for _, b in opts)
     stuck = _unfreed(full, carried, nd)
     if stuck and model.object is not None and any(src in contacts for src in stuck):
-        return Relaxation("none", _internal_force(stuck, nd))
+        return Relaxation("none", _internal_force(stuck if full else [s for s in stuck if s in contacts], nd, bool(full)))
     if stuck:
         return Relaxation("none", f"a self-stress carried by {', '.join(stuck)} passes through no freedom a "
                           "substitution here adds (a revolute, prismatic, cylindrical, universal or spherical "
