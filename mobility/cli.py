@@ -201,11 +201,14 @@ def _load_with_document(path, args):
     return load_model_document(path, q=q or None, keyframe=keyframe)
 
 
-def writable_path(path, option: str) -> None:
+def writable_path(path, option: str, source=None) -> None:
     """Refuse, before anything is computed, an output path that cannot be
     written: a folder, a path in a missing folder, or one holding a NUL byte
     (every output option: convert -o, report -o/--png/--svg, move --html,
-    batch --out)."""
+    advise and contacts --write, batch --out); and the command's input file
+    ``source`` itself (a catalog name as the file it names), which writing would
+    overwrite: the file's comments, and with ``advise --write`` its design, lost."""
+    import os
     import pathlib
 
     if path is None:
@@ -219,6 +222,10 @@ def writable_path(path, option: str) -> None:
         raise InputError("<command line>", option, "a file to write", f"{text!r}, a folder")
     if not p.resolve().parent.is_dir():
         raise InputError("<command line>", option, "a path in an existing folder", repr(text))
+    src = None if source is None else pathlib.Path(_model_path(source))
+    if src is not None and (p.resolve() == src.resolve() or (p.exists() and src.exists() and os.path.samefile(p, src))):
+        raise InputError("<command line>", option, "a file other than the input it reads (writing there would "
+                         "overwrite it)", f"{text!r}, the input {str(source)!r}")
 
 
 def scheduler_address(text) -> None:
@@ -236,7 +243,7 @@ def scheduler_address(text) -> None:
 
 
 def cmd_convert(args) -> int:
-    writable_path(args.output, "-o")
+    writable_path(args.output, "-o", args.file)
     _, doc = _load_with_document(args.file, args)  # validated: refused before anything is written
     text = json.dumps(doc, indent=2) if args.to == "json" else _yaml_text(doc)
     if args.output:
@@ -255,7 +262,7 @@ def _yaml_text(doc: dict) -> str:
 
 def cmd_advise(args) -> int:
     from mobility.advise.advice import advise
-    writable_path(args.write, "--write")
+    writable_path(args.write, "--write", args.file)
     if args.pick < 1:
         raise InputError("<command line>", "--pick", "a proposal number >= 1", str(args.pick))
     model, document = _load_with_document(args.file, args)
@@ -467,6 +474,7 @@ def cmd_contacts(args) -> int:
     from mobility.contacts_report import contacts_report, contacts_text, write_explicit
     from mobility.format import load_model
 
+    writable_path(args.write, "--write", args.file)
     model = load_model(args.file)
     if args.write:
         with _flags(out="--write"):
@@ -497,7 +505,7 @@ def cmd_move(args) -> int:
     if args.html is not None:
         from mobility.viz import require
         require("plotly")
-        writable_path(args.html, "--html")
+        writable_path(args.html, "--html", args.file)
     switch = None
     if args.switch is not None:
         try:
@@ -544,7 +552,7 @@ def cmd_report(args) -> int:
     if html_out is None and args.png is None and args.svg is None:
         html_out = pathlib.Path(args.file).with_suffix(".html").name
     for p, option in ((html_out, "-o"), (args.png, "--png"), (args.svg, "--svg")):
-        writable_path(p, option)
+        writable_path(p, option, args.file)
     for p, kind in ((args.png, "png"), (args.svg, "svg")):
         if p is not None and not str(p).lower().endswith("." + kind):
             other = "svg" if kind == "png" else "png"

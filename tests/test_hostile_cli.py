@@ -43,6 +43,30 @@ def test_output_paths_are_refused_before_computing(tmp_path, args, words):
     assert list(tmp_path.iterdir()) == []     # nothing half-written
 
 
+@pytest.mark.parametrize("command, option", [
+    (["convert", "{src}", "--to", "yaml"], "-o"), (["report", "{src}"], "-o"), (["report", "{src}"], "--png"),
+    (["move", "{src}", "--steps", "2"], "--html"), (["advise", "{src}"], "--write"), (["contacts", "{src}"], "--write"),
+])
+def test_writing_over_the_input_is_refused(tmp_path, command, option):
+    """Every writer refuses to write over the file it reads (by another spelling of its
+    path too, or a link to it): the input would be lost (with `advise --write`, its
+    design); the file is left byte for byte."""
+    import os
+    import shutil
+
+    src = tmp_path / "mech.yaml"
+    shutil.copy(FOUR_BAR, src)
+    before = src.read_bytes()
+    os.symlink(src, tmp_path / "link.yaml")
+    for out in (str(src), f"{tmp_path}/./mech.yaml", str(tmp_path / "link.yaml")):
+        args = [a.replace("{src}", str(src)) for a in command] + [option, out]
+        _refused(_run(*args), option, "a file other than the input it reads")
+        assert src.read_bytes() == before
+    # a catalog name is the file it names
+    name_args = [a.replace("{src}", "four_bar_planar") for a in command] + [option, FOUR_BAR]
+    _refused(_run(*name_args), option, "a file other than the input")
+
+
 @pytest.mark.parametrize("address", ["garbage", "http://localhost:8786", "tcp://", "tcp://host:",
                                      "x" * 500, "tcp://host:8786/path"])
 def test_scheduler_addresses_that_are_not_addresses(address):
