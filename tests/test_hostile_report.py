@@ -518,3 +518,23 @@ def test_a_scheduler_address_with_nothing_listening_is_refused():
     t0 = time.monotonic()
     code, out, err = run_cli("batch", catalog_path("four_bar_planar"), "--scheduler", f"tcp://127.0.0.1:{port}")
     assert code == 2 and "--scheduler" in err and time.monotonic() - t0 < 15
+
+
+@pytest.mark.parametrize("text", [
+    "bodies: [ground, a]\njoints: []\n",                       # a free body, nothing to draw
+    "space: planar\nbodies: [ground, a]\njoints: []\n",
+    "bodies: [ground, a, b]\njoints: [{type: R, bodies: [ground, a], point: [0, 0, 0], axis: [0, 0, 1]}]\n",
+])
+def test_report_of_free_bodies_without_shapes(tmp_path, text):
+    """A body with neither a shape nor a joint has nothing drawn, yet it moves (6 or 3
+    freedoms): the report animates it in the scene's bounds (it was an internal error, exit 3,
+    from stacking no points), and its page holds one animation a motion."""
+    pytest.importorskip("plotly")
+    f = tmp_path / "free.yaml"
+    f.write_text(text)
+    out = tmp_path / "free.html"
+    p = subprocess.run([sys.executable, "-m", "mobility", "report", str(f), "-o", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    page = out.read_text(encoding="utf-8")
+    assert page.count('"frames"') >= 1 and "motion" in page

@@ -204,7 +204,10 @@ def animation_figure(scene: Scene, anim: Animation) -> dict:
             fd.append(keep)
             allpts.append(moved[i].xyz)
         frames.append({"name": str(k), "data": fd, "traces": moving})
-    P = np.vstack([p[np.all(np.isfinite(p), axis=1)] for p in allpts])
+    pts = [p[np.all(np.isfinite(p), axis=1)] for p in allpts]
+    if not any(len(p) for p in pts):  # nothing drawn (a body without shape or joint): the scene's bounds
+        pts = [np.asarray(scene.bounds, dtype=float)]
+    P = np.vstack(pts)
     lay = _layout(scene, P.min(axis=0), P.max(axis=0), anim.label, 520)
     lay["margin"]["b"] = 70
     redraw = not scene.planar
