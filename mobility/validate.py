@@ -31,7 +31,7 @@ import numpy as np
 
 import mobility.contact_models as contact_models
 from mobility.documents import collector_paused
-from mobility.errors import FOUND_CHARS, InputError, bounded_message, describe
+from mobility.errors import FOUND_CHARS, InputError, bounded_message, describe, warn
 from mobility.joints import JOINT_TYPES, canonical_type
 from mobility.literals import MAGNITUDE_LIMIT, NumberError, check_magnitude, parse_number
 from mobility.model import Body, Contact, Joint, Model, PendingContact
@@ -568,6 +568,10 @@ class _Validator:
                     self.fail(f"{place}.normal", "a normal (or a frame)", "nothing")
                 n, nq = self.vector(c["normal"], f"{place}.normal", nonzero=True)
                 R, cols = frame_from_normal(n, nq, planar)
+            if not planar and bodies_by_name[obj].shape is not None and _points_out(bodies_by_name[obj], point, R):
+                warn(f"{self.file}: {place}.{'normal' if 'normal' in c else 'frame'}: the normal points out of "
+                     f"{obj!r} (its shape lies behind the point along it; a normal runs from the hand into the "
+                     "object, docs/format.md): analysed as written")
             out.append(Contact(name, start + i, model, hand, obj, point, R, point_q, cols,
                                friction, torsion, place))
         if any(isinstance(c, PendingContact) for c in out):
@@ -580,3 +584,10 @@ class _Validator:
         tol = DETECTION_TOL if self.contact_tol is None else self.contact_tol
         return resolve_contacts(items, bodies_by_name, file=self.file, planar=self.dim == 2, tol=tol,
                                 scale=self.contact_scale)
+
+
+def _points_out(body, point, R) -> bool:
+    """:func:`mobility.geometry.resolve.normal_points_out` of a given contact (imported
+    only for an object with a shape)."""
+    from mobility.geometry.resolve import normal_points_out
+    return normal_points_out(body, point, R[:, 0])

@@ -330,3 +330,34 @@ def test_detected_contacts_are_model_contacts():
     m = loads_model(TABLE % 0.5)
     assert all(isinstance(c, Contact) for c in m.contacts)
     assert {k for _, _, k in m.graph().edges(keys=True)} >= {"J", "e1", "c2#1", "c2#4", "c3"}
+
+
+def test_a_given_normal_pointing_out_of_the_objects_shape_is_warned(capsys):
+    """A given contact's normal runs into the object (docs/format.md). On a sphere the
+    outward normal at p is p/|p| (by hand); a normal along it is a sign slip, warned at the
+    contact's place and analysed as written; the inward normal, a normal tangent to a
+    cylinder's side, and a box face's inward frame say nothing."""
+    def doc(shape, contacts):
+        return yaml.safe_dump({"bodies": ["ground", {"name": "o", "shape": shape}], "object": "o",
+                               "contacts": contacts})
+
+    p1, p2 = np.array([0.6, 0.8, 0.0]), np.array([-0.6, -0.8, 0.0])
+    out1, out2 = p1 / np.linalg.norm(p1), p2 / np.linalg.norm(p2)  # the sphere's outward normals
+    pair = lambda n1, n2: [{"name": "c1", "bodies": ["ground", "o"], "point": p1.tolist(), "normal": n1},
+                           {"name": "c2", "bodies": ["ground", "o"], "point": p2.tolist(), "normal": n2}]
+    loads_model(doc({"sphere": 1.0}, pair(out1.tolist(), (-out2).tolist())), "slip.yaml")
+    err = capsys.readouterr().err
+    assert err.count("warning") == 1 and "slip.yaml: contacts[0].normal: the normal points out of 'o'" in err
+    m = loads_model(doc({"sphere": 1.0}, pair((-out1).tolist(), (-out2).tolist())), "good.yaml")
+    assert capsys.readouterr().err == "" and len(m.contacts) == 2
+    # tangent to a cylinder's side (along its axis z) at mid-height: no side to point out of
+    loads_model(doc({"cylinder": {"radius": 1.0, "length": 2.0}},
+                    [{"bodies": ["ground", "o"], "point": [1, 0, 0], "normal": [0, 0, 1]}]), "tangent.yaml")
+    assert capsys.readouterr().err == ""
+    # a box's top face z = 0.5: the frame's first column is the normal; +z points out
+    # (rows of R = [n t o], t = x, o = n × t)
+    for frame, warned in (([[0, 1, 0], [0, 0, 1], [1, 0, 0]], True), ([[0, 1, 0], [0, 0, -1], [-1, 0, 0]], False)):
+        loads_model(doc({"box": [1, 1, 1]}, [{"bodies": ["ground", "o"], "point": [0.2, 0.1, 0.5],
+                                              "frame": frame}]), "box.yaml")
+        err = capsys.readouterr().err
+        assert ("box.yaml: contacts[0].frame: the normal points out of 'o'" in err) is warned, err

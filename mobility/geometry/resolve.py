@@ -53,7 +53,7 @@ from mobility.tolerances import CONTACT_GAP
 from mobility.model import Body, Contact, Detection, PendingContact
 from mobility.screws import frame_from_normal
 
-__all__ = ["DETECTION_TOL", "resolve_contacts", "expanded_name"]
+__all__ = ["DETECTION_TOL", "resolve_contacts", "expanded_name", "normal_points_out"]
 
 #: Contact tolerance, relative to the scene scale (docs/geometry.md).
 DETECTION_TOL = CONTACT_GAP
@@ -222,3 +222,39 @@ def _detected(scene, it: PendingContact, bodies_by_name, file, planar) -> list[C
                            tuple(_q(x) for x in p), cols, it.friction, it.torsion, it.place, True,
                            found_here))
     return out
+
+
+#: The shapes whose exact support function the normal check reads (a mesh or a compound
+#: is not checked: a point of a non-convex surface has no one side).
+_CHECKED_SHAPES = ("box", "sphere", "cylinder", "capsule")
+
+
+def normal_points_out(body: Body, point, normal) -> bool:
+    """Whether a given contact's normal, which runs into ``body`` (the object), points
+    out of the body's shape instead: the point lies on the shape's far side along the
+    normal, within a tenth of the shape's width there, where an outward surface normal
+    would put it (a sign slip the numbers alone do not show). Only for a box, sphere,
+    cylinder or capsule, from its exact support function h(d) = max d·x: with n the unit
+    normal and s = n·p, an inward normal has s near −h(−n), an outward one s near h(n).
+
+    >>> from mobility.model import Body
+    >>> from mobility.geometry.shapes import Shape
+    >>> ball = Body("o", 1, np.zeros(3), (0, 0, 0), Shape.sphere(1.0))
+    >>> normal_points_out(ball, [1, 0, 0], [-1, 0, 0]), normal_points_out(ball, [1, 0, 0], [1, 0, 0])
+    (False, True)
+    """
+    from mobility.geometry.poses import Pose
+    from mobility.geometry.shapes import Piece, world_piece
+
+    shape = body.shape
+    if shape is None or getattr(shape, "kind", None) not in _CHECKED_SHAPES:
+        return False
+    n = np.asarray(normal, dtype=float)
+    n = n / np.linalg.norm(n)
+    piece = world_piece(shape, body.pose if body.pose is not None else Pose.identity())
+    if not isinstance(piece, Piece):  # a primitive is always one convex piece
+        return False
+    high, low = piece.height(n), -piece.height(-n)
+    width = high - low
+    s = float(n @ np.asarray(point, dtype=float))
+    return width > 0 and abs(high - s) < 0.1 * width
