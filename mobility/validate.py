@@ -568,10 +568,12 @@ class _Validator:
                     self.fail(f"{place}.normal", "a normal (or a frame)", "nothing")
                 n, nq = self.vector(c["normal"], f"{place}.normal", nonzero=True)
                 R, cols = frame_from_normal(n, nq, planar)
-            if not planar and bodies_by_name[obj].shape is not None and _points_out(bodies_by_name[obj], point, R):
-                warn(f"{self.file}: {place}.{'normal' if 'normal' in c else 'frame'}: the normal points out of "
-                     f"{obj!r} (its shape lies behind the point along it; a normal runs from the hand into the "
-                     "object, docs/format.md): analysed as written")
+            if not planar and bodies_by_name[obj].shape is not None:  # a sign slip the shape shows
+                from mobility.geometry.resolve import normal_points_out
+                if normal_points_out(bodies_by_name[obj], point, R[:, 0]):
+                    warn(f"{self.file}: {place}.{'normal' if 'normal' in c else 'frame'}: the normal points out "
+                         f"of {obj!r} (its shape lies behind the point along it; a normal runs from the hand into "
+                         "the object, docs/format.md): analysed as written")
             out.append(Contact(name, start + i, model, hand, obj, point, R, point_q, cols,
                                friction, torsion, place))
         if any(isinstance(c, PendingContact) for c in out):
@@ -584,10 +586,3 @@ class _Validator:
         tol = DETECTION_TOL if self.contact_tol is None else self.contact_tol
         return resolve_contacts(items, bodies_by_name, file=self.file, planar=self.dim == 2, tol=tol,
                                 scale=self.contact_scale)
-
-
-def _points_out(body, point, R) -> bool:
-    """:func:`mobility.geometry.resolve.normal_points_out` of a given contact (imported
-    only for an object with a shape)."""
-    from mobility.geometry.resolve import normal_points_out
-    return normal_points_out(body, point, R[:, 0])

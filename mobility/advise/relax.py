@@ -541,9 +541,10 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
             order[src] = item.index + (len(joints) if kind == "contact" else 0)  # file order
             columns.append(opts)
             full.extend(b for _, b in opts)
+    carriers = [src for src in sources if src in contacts]  # the contacts carrying a dependent equation
     stuck = _unfreed(full, carried, nd)
     if stuck and model.object is not None and any(src in contacts for src in stuck):
-        return Relaxation("none", _internal_force(stuck if full else [s for s in stuck if s in contacts], nd, bool(full)))
+        return Relaxation("none", _internal_force(stuck, nd, True) if full else _internal_force(carriers, nd))
     if stuck:
         return Relaxation("none", f"a self-stress carried by {', '.join(stuck)} passes through no freedom a "
                           "substitution here adds (a revolute, prismatic, cylindrical, universal or spherical "
@@ -565,9 +566,8 @@ def relax(model, document: dict, result=None, offered: int = OFFERED) -> Relaxat
         found, nodes = _search(normed, nd)
     found = sorted((tuple(sorted(ch, key=lambda c: order[c.item])) for ch in found),
                    key=lambda ch: _rank_key(ch, order))
-    if not found and model.object is not None and any(src in contacts for src in sources):
-        return Relaxation("none", _internal_force([src for src in sources if src in contacts], nd),
-                          searched=nodes)
+    if not found and model.object is not None and carriers:
+        return Relaxation("none", _internal_force(carriers, nd), searched=nodes)
     if not found:
         what = "the dependent equation" if nd == 1 else f"the {nd} dependent equations"
         return Relaxation("none", f"no set of substitutions frees exactly {what}: those that reach the "

@@ -366,7 +366,6 @@ def _test_frame(curve: _Curve, st: _State, rtol):
     columns), or None where that rank is short by the caller's rank rule
     (σ_r ≤ rtol·σ₁: the step starts at a branch point itself)."""
     u, s = st.svd if st.svd is not None else np.linalg.svd(st.JF, full_matrices=False)[:2]
-    u = u[:, :len(s)]
     r = curve.rank
     if len(s) < r or r <= 0 or s[r - 1] <= rtol * s[0]:
         return None
