@@ -58,7 +58,7 @@ import numpy as np
 from mobility.vectors import cross, cross3
 
 __all__ = ["RTOL", "ROUNDOFF", "SMALL_KEPT", "GEOMETRY", "CLOSURE_TOL", "CONTACT_GAP", "written_step",
-           "doubt_threshold", "parallel", "parallel_classes", "axis_groups", "coincident", "on_line", "same_value", "is_negligible"]
+           "doubt_threshold", "parallel", "parallel_classes", "axis_groups", "coincident", "on_line", "lines_cross", "same_value", "is_negligible"]
 
 RTOL = 1e-9
 ROUNDOFF = 1e-12
@@ -239,6 +239,30 @@ def on_line(x, point, direction, L: float = 1.0, tol: float = GEOMETRY) -> bool:
     x0, x1, x2 = _floats3(x)
     p0, p1, p2 = _floats3(point)
     return _norm3(*cross((x0 - p0, x1 - p1, x2 - p2), (d0, d1, d2))) <= tol * L
+
+
+def lines_cross(p, d, q, a, L: float = 1.0, tol: float = GEOMETRY) -> bool:
+    """The lines (``p``, ``d``) and (``q``, ``a``) cross at one point: not
+    :func:`parallel`, and their common perpendicular ``|(q − p)·(d̂ × â)|/|d̂ × â|``
+    at most ``tol·L`` (plain floats: the causes test every hinge of a carried force).
+
+    >>> lines_cross([0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]), lines_cross([0, 0, 0], [1, 0, 0], [2, 0, 1], [0, 1, 0])
+    (True, False)
+    >>> lines_cross([0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0])  # parallel: no one point
+    False
+    """
+    d0, d1, d2 = _floats3(d)
+    a0, a1, a2 = _floats3(a)
+    nd, na = _norm3(d0, d1, d2), _norm3(a0, a1, a2)
+    if nd == 0 or na == 0:
+        return False
+    n0, n1, n2 = cross((d0 / nd, d1 / nd, d2 / nd), (a0 / na, a1 / na, a2 / na))
+    s = _norm3(n0, n1, n2)
+    if s <= tol:
+        return False
+    p0, p1, p2 = _floats3(p)
+    q0, q1, q2 = _floats3(q)
+    return abs((q0 - p0) * n0 + (q1 - p1) * n1 + (q2 - p2) * n2) <= tol * L * s
 
 
 def same_value(x: float, y: float, L: float = 1.0, tol: float = GEOMETRY) -> bool:

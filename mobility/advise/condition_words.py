@@ -122,8 +122,17 @@ def worded(model, kind, members, ps, before, explains, L, carried, extra) -> Con
         what = (f"the axes of {join_names(members)} must keep meeting at one point{at}"
                 + (" and lying in one plane" if kind == "coplanar" else ""))
     elif kind == "collinear":
-        what = (f"the {'pivots' if model.planar else 'centres'} of {join_names(members)} "
-                "must stay on one line")
+        axes = [] if model.planar else [j.name for j in joints if j.type == "revolute"]  # crossed by the line
+        balls = [m for m in members if m not in axes]
+        if not axes:
+            what = (f"the {'pivots' if model.planar else 'centres'} of {join_names(members)} "
+                    "must stay on one line")
+        elif balls:
+            what = (f"the centres of {join_names(balls)} must stay on one line that crosses the axes "
+                    f"of {join_names(axes)}" if len(balls) > 1 else
+                    f"a line through the centre of {balls[0]} must keep crossing the axes of {join_names(axes)}")
+        else:
+            what = f"the axes of {join_names(axes)} must keep crossing one line"
     elif kind == "repeated":
         what = f"{join_names(members)} must stay one and the same joint (one point, one axis)"
     elif kind == "bennett":

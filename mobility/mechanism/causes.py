@@ -63,7 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mobility.linalg import null_space, numeric_rank
-from mobility.tolerances import GEOMETRY, axis_groups, coincident, on_line, parallel, same_value
+from mobility.tolerances import GEOMETRY, axis_groups, coincident, lines_cross, on_line, parallel, same_value
 from mobility.screws import twist_screw, wrench_screw
 from mobility.vectors import cross3
 from mobility.words import (describe_direction, describe_line, describe_wrench, format_vector, join_names,
@@ -438,16 +438,27 @@ def describe_point(x, point_names, planar: bool = False) -> str:
 
 def _collinear_causes(js, cs, carried, screws, L, point_names, planar) -> list:
     """Points of pivots / ball centres / point contacts on the carried force's
-    line (``screws``: the carried wrenches' screws)."""
+    line (``screws``: the carried wrenches' screws); in space, with the revolute
+    axes that line crosses (a revolute resists any force meeting its axis), where
+    that is a coincidence: a line is fixed by 4 numbers, and passing through a
+    point costs 2 of them, crossing an axis 1, so a line through b distinct centres
+    crossing a distinct axes is one only from 2b + a ≥ 5 (an RSSR whose coupler
+    line crosses both hinge axes; the six axes of a Bricard linkage crossing one
+    line), or when the axes are parallel (three or more crossed by one line lie
+    in one plane: a four-bar folded flat, modelled in space)."""
     out = []
     # the pivots and ball centres that can hold a force through them, as plain floats once
     pivots = [(j.name, tuple(np.asarray(j.point, dtype=float).tolist())) for j in js if not j.locked and j.point is not None and (
         j.type in ("spherical", "universal") or (planar and j.type == "revolute"))]
+    hinges = [] if planar else [j for j in js if not j.locked and j.type == "revolute"
+                                and j.point is not None and j.axis is not None]
+    order = {j.name: k for k, j in enumerate(js)}
     for (srcs, _), s in zip(carried, screws):
         if s.kind != "force":
             continue
         p, d = tuple(s.point.tolist()), tuple(s.direction.tolist())
-        on = [name for name, x in pivots if name in srcs and on_line(x, p, d, L)]
+        balls = [name for name, x in pivots if name in srcs and on_line(x, p, d, L)]
+        crossed = [j for j in hinges if j.name in srcs and lines_cross(p, d, j.point, j.axis, L)]
         cont = [c.name for c in cs if c.name in srcs and c.model in _POINT_CONTACTS
                 and on_line(c.point, p, d, L)]
         if len(cont) >= 2 and len(point_names.distinct(cont)) >= 2:
@@ -459,18 +470,48 @@ def _collinear_causes(js, cs, carried, screws, L, point_names, planar) -> list:
         # two pivots always lie on a line (a bar pinned at both ends): three or more is the
         # pattern, on one line fixed by at least two distinct points (some may coincide, as in
         # a four-bar folded flat; all at one point fix no line)
-        groups = point_names.distinct(on) if len(on) >= 3 else []
-        if len(groups) >= 2:
+        groups = point_names.distinct(balls) if len(balls) >= 3 else []
+        if len(groups) >= 2 and not crossed:
             kind = "pivots" if planar else "centres"
             same = [g for g in groups if len(g) > 1]
             where = ", ".join(f"{join_names(g)} at {'one point' if k == 0 else 'another'}"
                               for k, g in enumerate(same))
-            out.append(Cause("collinear", tuple(on),
-                             f"the {kind} of {join_names(on)} lie on one line"
+            out.append(Cause("collinear", tuple(balls),
+                             f"the {kind} of {join_names(balls)} lie on one line"
                              f"{f' ({where})' if where else ''}, and the force carried "
                              "runs along it: each joint can resist a force through its "
                              f"{kind[:-1]}, so that force is resisted by every bar between them"))
+        elif crossed:
+            cause = _crossed_axes(balls, crossed, len(point_names.distinct(balls)) if balls else 0,
+                                  js, order, L)
+            if cause is not None:
+                out.append(cause)
     return out
+
+
+def _crossed_axes(balls, crossed, centres, js, order, L) -> Cause | None:
+    """The collinear cause of a force line through the centres of ``balls``
+    (``centres`` distinct points) that crosses the revolute axes of ``crossed``,
+    when that is a coincidence (:func:`_collinear_causes`); else None."""
+    lines = len(axis_groups(crossed, L, coaxial=True))  # coaxial hinges are one line
+    parallel_axes = len(axis_groups(crossed)) == 1
+    if not (2 * centres + lines >= 5 or (not balls and lines >= 3 and parallel_axes)):
+        return None
+    names = join_names(j.name for j in crossed)
+    held = "a revolute resists any force that meets its axis"
+    if balls:
+        ball = " or ".join(sorted({j.type for j in js if j.name in balls}))
+        lead = (f"the centres of {join_names(balls)} lie on one line that crosses the axes of {names}"
+                if len(balls) > 1 else f"a line through the centre of {balls[0]} crosses the axes of {names}")
+        held = f"a {ball} joint resists any force through its centre and a revolute any force that meets its axis"
+    elif lines >= 5:
+        lead = (f"the axes of {names} cross one line (five or more lines in general position have "
+                "no line crossing them all)")
+    else:
+        lead = f"the parallel axes of {names} lie in one plane, and a line in it crosses them all"
+    members = tuple(sorted(list(balls) + [j.name for j in crossed], key=order.__getitem__))
+    return Cause("collinear", members, f"{lead}; the force carried runs along that line: {held}, so "
+                 "that force is resisted by every link between them")
 
 
 def _span(cs, row_wrenches, L) -> int | None:
