@@ -19,9 +19,9 @@ At a configuration x₀ of Φ(x) = 0 (Jacobian J, rank r, n unknowns):
   pulled onto Φ = 0 *on the sphere* ‖x − x₀‖ = ε_j by the package's one kernel
   (:func:`mobility.mechanism.newton.project`). A start that converges (residual
   at round-off) is a real configuration at distance exactly ε_j. Each point's
-  own dimension is measured by the rank of the secants to points projected from
-  a small ball around it (so two crossing lines are two 1-dimensional branches,
-  never one plane); points are grouped into branches by their tangents, and a
+  own dimension is measured by the secants to points projected from a small
+  ball around it, where their singular values drop most (so two crossing lines
+  are two 1-dimensional branches, never one plane); points are grouped into branches by their tangents, and a
   branch is accepted only when it is met on the two largest shells and on at
   least two in all (it reaches x₀, and it is not the ε⁵-small residual of an
   isolated point mistaken for zero on a tiny shell).
@@ -116,10 +116,6 @@ SPHERE_ITER = 40
 #: fraction of p's distance to x₀ (the branch's curvature there is of order
 #: 1/distance, so secants stay within ~1/8 rad of its tangent space).
 BALL_FRACTION = 1 / 8
-#: A secant direction counts when its singular value is at least this fraction
-#: of the largest (a d-manifold gives d values of order 1 and the rest of order
-#: BALL_FRACTION or less).
-SECANT_RATIO = 0.2
 #: A point's secant from x₀ belongs to a piece (line or sheet) of the
 #: second-order cone, or to a measured tangent space, when its distance to it
 #: (the sine of the angle) is below this: secants approach the tangent cone as
@@ -128,6 +124,10 @@ PIECE_DISTANCE = 0.45
 #: ... and it is nearer to it than to any other piece by at least this (points
 #: where two pieces meet, as two sheets through one idle spin, tell neither apart).
 PIECE_MARGIN = 0.05
+#: Singular values of the unit secants below this fraction of the largest are
+#: round-off, not a direction of the set (:func:`_local_dimension`: a direction no
+#: projection moves along gives 1e-16, a curved d-manifold's normal ones 1e-3 to 1e-1).
+SECANT_FLOOR = 1e-3
 #: Starts along each line of the second-order cone, on each shell and side.
 LINE_STARTS = 2
 #: Starts that must all miss a branch's other side before it is called a cusp.
@@ -478,10 +478,18 @@ def _order(least, tol: Tolerances) -> int | None:
 
 
 def _local_dimension(system, p, dist, nullity, rng, tol: Tolerances):
-    """(dimension, tangent basis) of the solution set at p: the rank of the
-    secants to points projected back from a ball of radius BALL_FRACTION·dist
-    around p (minimum-norm projections land on the nearest part of the set),
-    at most the nullity of J at p."""
+    """(dimension, tangent basis) of the solution set at p, from the secants to
+    points projected back from a ball of radius BALL_FRACTION·dist around p
+    (minimum-norm projections land on the nearest part of the set), each secant
+    made a unit vector: the dimension is where their singular values drop most,
+    down to SECANT_FLOOR (a d-manifold gives d values of order √(k/d) and the
+    rest of order BALL_FRACTION or less), at most the nullity of J at p (a ball
+    that reaches a second branch sees more). Unit secants, and the
+    drop rather than a fraction of the largest, because a projection does not
+    land isotropically: Gauss–Newton near the singular point slides far along
+    its weakest direction, and a fraction of that largest value hides the rest
+    (a flat Stewart platform of six S–S bars, 6 leg spins and its lift: 7
+    measured as 1)."""
     delta = BALL_FRACTION * dist
     sec = []
     for _ in range(2 * nullity + 3):
@@ -490,13 +498,18 @@ def _local_dimension(system, p, dist, nullity, rng, tol: Tolerances):
         pr = project(system, system.retract(p, g), tol=tol.residual, max_iter=SPHERE_ITER,
                      max_step=delta)
         if pr.converged:
-            sec.append(system.local(p, pr.x) / delta)
+            v = system.local(p, pr.x) / delta
+            nv = float(np.linalg.norm(v))
+            if nv > 1e-6:  # a projection back onto p itself says nothing
+                sec.append(v / nv)
     if len(sec) < 2:
         return 0, np.zeros((0, system.n))
     _, s, vt = np.linalg.svd(np.array(sec), full_matrices=False)
-    if s[0] < 1e-6:
+    if nullity < 1:
         return 0, np.zeros((0, system.n))
-    dim = min(int(np.sum(s > SECANT_RATIO * s[0])), nullity)
+    # the values above the floor, then the floor itself: the drop to it is the drop to nothing
+    live = np.append(s[s >= SECANT_FLOOR * s[0]], SECANT_FLOOR * s[0])
+    dim = min(1 + int(np.argmin(live[1:] / live[:-1])), nullity)
     return dim, vt[:dim]
 
 
