@@ -118,3 +118,27 @@ def test_a_ball_and_three_hinges_on_one_line():
     joints[3]["point"] = [0, 0.3, 0.1]
     r = analyze(model_of({"name": "RRRS moved", "bodies": bodies, "joints": joints}))
     assert (r.dependent, r.mobility) == (0, 0)
+
+
+def test_spherical_four_bar_folded_flat():
+    # Axes through O in the xy plane at 0°, -30°, 30° and 80° (links of 30°, 60°, 50° and a ground
+    # of 80°: 30 + 80 = 60 + 50, a change point). The axes meet at O (3 forces through it repeat:
+    # concurrent) and their directions lie in one plane, so the pure moment about z is reciprocal
+    # to every rotation about them (m·ω = 0): a fourth dependency, instantaneous 2, and the two
+    # branches of a change point (finite 1).
+    bodies = ["ground", "crank", "coupler", "rocker"]
+    ang = [0, -30, 30, 80]
+    joints = [_R(n, bodies[i], bodies[(i + 1) % 4], [0, 0, 0],
+                 [float(np.cos(np.radians(a))), float(np.sin(np.radians(a))), 0.0])
+              for i, (n, a) in enumerate(zip("ABCD", ang))]
+    m = model_of({"name": "spherical four-bar folded flat", "bodies": bodies, "joints": joints})
+    r = analyze(m, finite=True)
+    assert (r.count, r.dependent, r.mobility) == (-2, 4, 2)
+    assert r.finite["mobility"] == 1 and r.finite["branch_count"] == 2
+    ((dep, c),) = _causes(r, "perpendicular")
+    assert set(c.members) == set("ABCD") and "run across z" in c.text
+    ((_, w),) = [(s, w) for s, w, _ in dep.carried]
+    assert np.linalg.norm(w[:3]) < 1e-9 and abs(abs(w[5]) - np.linalg.norm(w[3:])) < 1e-9
+    assert len(_causes(r, "concurrent")) == 3 and not _causes(r, "special")
+    (cond,) = [k for k in geometric_conditions(m) if k.kind == "perpendicular"]
+    assert cond.text.startswith("the axes of A, B, C and D must keep their directions in one plane")

@@ -133,6 +133,8 @@ def worded(model, kind, members, ps, before, explains, L, carried, extra) -> Con
                     f"a line through the centre of {balls[0]} must keep crossing the axes of {join_names(axes)}")
         else:
             what = f"the axes of {join_names(axes)} must keep crossing one line"
+    elif kind == "perpendicular":
+        what = f"the axes of {join_names(members)} must keep their directions in one plane"
     elif kind == "repeated":
         what = f"{join_names(members)} must stay one and the same joint (one point, one axis)"
     elif kind == "bennett":

@@ -29,6 +29,14 @@ the one carried:
   one line, with the carried force along that line (a four-bar at its change
   point, or folded flat with pivots coinciding; two hard fingers squeezing):
   three or more points, at least two of them distinct (the line must be fixed);
+  in space also the revolute axes that line crosses, where that is a
+  coincidence (through b centres across a axes from 2b + a ≥ 5, or parallel
+  axes in one plane: an RSSR whose coupler line crosses both hinge axes, the
+  six axes of a line-symmetric Bricard linkage);
+- ``perpendicular``: three or more hinge axes, not all parallel, whose
+  directions lie in one plane, the carried wrench a pure moment about its
+  normal n, which every hinge resists (a moment across its axis): a spherical
+  four-bar folded flat, its axes in one plane;
 - ``meet_line``: contact normals that all meet one line or are parallel to
   it, so none resists the rotation about that line [PT §28.3];
 - ``bennett``: the Bennett 4R [Bennett 1903; Baker 1979];
@@ -73,7 +81,7 @@ __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern", "
            "describe_point", "lines_meet"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
-               "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
+               "perpendicular", "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
 
 _AXIAL = ("revolute", "helical", "cylindrical")
 _POINT_CONTACTS = ("hard_finger", "soft_finger", "point_with_friction")
@@ -141,6 +149,12 @@ def _force_along_moment_across(w, a, L) -> bool:
     f, m = u[:3], u[3:]
     a = np.asarray(a, dtype=float) / np.linalg.norm(a)
     return bool(np.linalg.norm(cross3(f, a)) <= GEOMETRY and abs(m @ a) <= GEOMETRY)
+
+
+def _moment_about(w, n, L) -> bool:
+    """The wrench is a pure moment about the direction n (no force)."""
+    u = _unit(w, L)
+    return bool(np.linalg.norm(u[:3]) <= GEOMETRY and np.linalg.norm(cross3(u[3:], n)) <= GEOMETRY * np.linalg.norm(n))
 
 
 def lines_meet(points, dirs, L) -> np.ndarray | None:
@@ -381,6 +395,18 @@ def _axis_causes(free, wrench_of, L, point_names) -> list:
                          f"the axes of {join_names(j.name for j in ax)} meet at one point {where}: "
                          "the loop is spherical, so a force through that point is resisted by every "
                          "joint around it"))
+    # axes whose directions lie in one plane (not all parallel), checked: the carried wrench is
+    # a pure moment about its normal, which every hinge resists (a moment across its axis)
+    if not out and len(ax) >= 3:
+        D = np.array([np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis) for j in ax])
+        if numeric_rank(D, GEOMETRY).rank == 2:
+            n = np.linalg.svd(D)[2][-1]
+            if all(_moment_about(wrench_of[j.name], n, L) for j in ax):
+                d = describe_direction(n)
+                out.append(Cause("perpendicular", tuple(j.name for j in ax),
+                                 f"the axes of {join_names(j.name for j in ax)} all run across {d} (their "
+                                 f"directions lie in one plane): each hinge resists a moment across its "
+                                 f"axis, so the moment about {d} is resisted by every one of them"))
     # parallel slides
     ps = [j for j in free if j.type == "prismatic"]
     if len(ps) >= 2 and all(parallel(ps[0].axis, j.axis) for j in ps[1:]):
