@@ -102,12 +102,13 @@ def worded(model, kind, members, ps, before, explains, L, carried, extra) -> Con
     axial = all(j.type in AXIAL and j.axis is not None for j in joints)
     lines = {"parallel": "must stay parallel", "concurrent": "must keep meeting at one point",
              "coplanar": "must keep meeting at one point in one plane", "collinear": "must stay on one line",
-             "meet_line": "must keep meeting one line"}
+             "meet_line": "must keep meeting one line", "in_plane": "must stay in one plane"}
     if not joints and kind in lines:  # contacts only
         what = f"the normals of {join_names(members)} {lines[kind]}"
     elif len(joints) < len(members):
         what = None  # joints and contacts together: the words of special geometry below
-    elif kind in ("parallel", "concurrent", "coplanar") and (model.planar or not axial) and len(carried) > 1:
+    elif kind in ("parallel", "concurrent", "coplanar", "meet_line", "in_plane") and (model.planar or not axial) \
+            and len(carried) > 1:
         bars = join_names("–".join(g) if len(g) == 2 else "the line of force of " + join_names(g)
                           for g in carried)
         what = f"the lines {bars} {lines[kind]}"

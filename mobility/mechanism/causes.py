@@ -37,8 +37,13 @@ the one carried:
   directions lie in one plane, the carried wrench a pure moment about its
   normal n, which every hinge resists (a moment across its axis): a spherical
   four-bar folded flat, its axes in one plane;
+- ``in_plane``: four or more lines of force carried, in space, all in one
+  plane: forces in a plane span only 3 directions (a flat Gough–Stewart
+  platform);
 - ``meet_line``: contact normals that all meet one line or are parallel to
-  it, so none resists the rotation about that line [PT §28.3];
+  it, so none resists the rotation about that line [PT §28.3]; also five or
+  more lines of force carried that all meet one line, or all run across one
+  direction (a Gough–Stewart platform whose legs meet one line [Merlet 1989]);
 - ``bennett``: the Bennett 4R [Bennett 1903; Baker 1979];
 - ``locked``: locked joints among the sources (rigid connections), said only
   when no pattern above explains the dependency, beside ``special``;
@@ -61,6 +66,8 @@ References
    (overconstrained linkages and the screw systems of their loops).
 .. [PT] D. Prattichizzo, J. C. Trinkle, "Grasping", Springer Handbook of
    Robotics, 2008, §28.3 (concurrent normals in form closure).
+.. [Merlet 1989] J.-P. Merlet, "Singular configurations of parallel manipulators
+   and Grassmann geometry", Int. J. Robot. Res. 8(5) (1989) 45–56.
 .. [GMR] G. Gogu, "Mobility of mechanisms: a critical review", Mech. Mach.
    Theory 40 (2005): the count as a lower bound on redundancy.
 """
@@ -81,7 +88,7 @@ __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern", "
            "describe_point", "lines_meet"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
-               "perpendicular", "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
+               "in_plane", "perpendicular", "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
 
 _AXIAL = ("revolute", "helical", "cylindrical")
 _POINT_CONTACTS = ("hard_finger", "soft_finger", "point_with_friction")
@@ -313,14 +320,14 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
     parallelogram's links). Each carried wrench must be a force."""
     if len(carried) < 2 or any(s.kind != "force" for s in screws):
         return []
-    got = _line_pattern([s.point for s in screws], [s.direction for s in screws], L, planar)
-    if got is None or len(carried) <= got[2]:
-        return []
-    kind, x, span = got
     members = tuple(n for srcs, _ in carried for n in srcs)
     parts = [join_names(srcs) for srcs, _ in carried]
     by = "by " + "; by ".join(parts[:-1]) + "; and by " + parts[-1]
     n = len(carried)
+    got = _line_pattern([s.point for s in screws], [s.direction for s in screws], L, planar)
+    if got is None or n <= got[2]:
+        return [] if planar else _line_complex(screws, L, point_names.among(members), members, by, n)
+    kind, x, span = got
     where = "in the plane" if planar else ("in one plane" if span == 2 else "")
     if kind == "parallel":
         d = describe_direction(screws[0].direction, planar=planar)
@@ -336,6 +343,51 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
                 f"{where + ' ' if where else ''}span only {span} directions, so these {n} balance "
                 f"one another, and none of them resists {turn}")
     return [Cause(kind, members, text)]
+
+
+def _line_complex(screws, L, point_names, members, by, n) -> list:
+    """Lines of force carried (in space) that all lie in one plane (forces in a plane
+    span 3 directions), or, five or more of them, all meet one line or all run
+    across one direction: the twist T reciprocal to every one of them
+    (d_k·v + (p_k × d_k)·ω = 0, one row a line) is then a rotation about that line
+    or a translation along that direction, which none of them resists — Merlet's
+    singularities of a Gough–Stewart platform whose legs meet one line [Merlet
+    1989]. Four lines always have a common transversal, so from five on."""
+    R = np.array([np.concatenate([cross3(np.asarray(s.point, dtype=float) / L, s.direction), s.direction])
+                  for s in screws])
+    R /= np.linalg.norm(R, axis=1)[:, None]
+    rank = numeric_rank(R, GEOMETRY).rank
+    if rank == 3 and n > 3:
+        # three independent lines of a plane span its forces: is every line in one plane?
+        D = np.array([s.direction for s in screws])
+        normal = np.linalg.svd(D)[2][-1]
+        if numeric_rank(D, GEOMETRY).rank == 2 and all(
+                abs(float((np.asarray(s.point, dtype=float) - screws[0].point) @ normal)) <= GEOMETRY * L
+                for s in screws[1:]):
+            return [Cause("in_plane", members,
+                          f"the lines of force carried {by} lie in one plane (its normal along "
+                          f"{describe_direction(normal)}): forces in one plane span only 3 directions, so "
+                          f"these {n} repeat one another, and none of them resists the motions out of "
+                          "that plane")]
+        return []
+    if n < 5 or rank != 5:
+        return []
+    T = np.linalg.svd(R)[2][-1]  # (ω, v/L): the one twist none of them resists
+    om, v = T[:3], T[3:] * L
+    no = float(np.linalg.norm(om))
+    if no <= GEOMETRY:  # a translation along v
+        d = describe_direction(v)
+        text = (f"the lines of force carried {by} all run across {d}: none of them resists the "
+                f"translation along {d}, so forces on them span at most 5 directions and these {n} "
+                "repeat one another")
+    elif abs(float(om @ v)) / no ** 2 <= GEOMETRY * L:  # pitch 0: a rotation about a line
+        line = describe_line(cross3(om, v) / no ** 2, om, point_names)
+        text = (f"the lines of force carried {by} all meet one line, {line}: none of them resists "
+                f"the rotation about it, so forces on them span at most 5 directions and these {n} "
+                "repeat one another")
+    else:  # a general linear complex: what six lines in general position do not share
+        return []
+    return [Cause("meet_line", members, text)]
 
 
 def _axis_causes(free, wrench_of, L, point_names) -> list:

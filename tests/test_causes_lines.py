@@ -1,0 +1,75 @@
+"""Lines of force carried in space that lie in one plane, or that all meet one
+line: the singularities of a Gough–Stewart platform on six S–S bars [Merlet,
+"Singular configurations of parallel manipulators and Grassmann geometry",
+Int. J. Robot. Res. 8(5) (1989)]. The geometry is written here; each expectation
+is a closed form of it (where lines meet, the stress of six bars, its
+second-order form), never the tool's earlier output."""
+import numpy as np
+import yaml
+
+from mobility.format import loads_model
+from mobility.mechanism.analysis import analyze
+
+
+def _platform(base, platform, name):
+    bodies, joints = ["ground", "platform"], []
+    for i, (b, p) in enumerate(zip(base, platform)):
+        bodies.append(f"leg{i}")
+        joints.append({"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": [float(x) for x in b]})
+        joints.append({"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": [float(x) for x in p]})
+    return loads_model(yaml.safe_dump({"name": name, "bodies": bodies, "joints": joints}, sort_keys=False))
+
+
+def _legs_meeting_the_z_axis(seed=7):
+    """Six legs, each on the line from its base pivot to a point (0, 0, z_i) of the z axis."""
+    rng = np.random.default_rng(seed)
+    base, platform = [], []
+    for i in range(6):
+        t = np.radians(60 * i + rng.uniform(-15, 15))
+        b = np.array([2 * np.cos(t), 2 * np.sin(t), 0.0])
+        z = np.array([0.0, 0.0, rng.uniform(1.5, 3.0)])
+        base.append(b)
+        platform.append(b + (z - b) * rng.uniform(0.3, 0.6))
+    return np.array(base), np.array(platform)
+
+
+def test_stewart_legs_meeting_one_line():
+    base, platform = _legs_meeting_the_z_axis()
+    r = analyze(_platform(base, platform, "legs meeting the z axis"), finite=True)
+    assert (r.count, r.dependent, r.mobility, r.idle) == (6, 1, 7, 6)
+    (dep,) = r.dependencies
+    (cause,) = [c for c in dep.causes if c.kind == "meet_line"]
+    assert "all meet one line, the axis through (0, 0, 0) along z" in cause.text
+    assert len(cause.members) == 12
+    # The stress by hand: leg tensions ω_i with Σ ω_i (P_i − B_i) = 0 and Σ ω_i P_i × (P_i − B_i) = 0
+    # (one solution); on the platform's turn about z (P_i' = e_z × P_i, the bases fixed) the
+    # second-order form Σ ω_i |P_i'|² is not 0, so the turn does not extend: only the spins do.
+    E = np.vstack([(platform - base).T, np.cross(platform, platform - base).T])
+    _, s, vt = np.linalg.svd(E)
+    assert s[-1] < 1e-9 * s[0] < s[-2]
+    w = vt[-1]
+    Q = float(np.sum(w * np.sum(np.cross([0, 0, 1], platform) ** 2, axis=1)))
+    assert abs(Q) > 1e-3 * np.abs(w).max()
+    assert r.second_order["mobility"] == 6 and r.finite["mobility"] == 6
+
+
+def test_flat_platform_lines_of_force_in_one_plane():
+    t = np.radians(60.0 * np.arange(6))
+    rng = np.random.default_rng(1)
+    base = np.c_[2 * np.cos(t), 2 * np.sin(t), np.zeros(6)] + np.c_[rng.uniform(-0.2, 0.2, (6, 2)), np.zeros(6)]
+    platform = np.c_[np.cos(t + 0.4), np.sin(t + 0.4), np.zeros(6)]
+    r = analyze(_platform(base, platform, "flat platform"))
+    assert (r.dependent, r.mobility, r.idle) == (3, 9, 6)   # forces in the plane z = 0 span 3
+    for dep in r.dependencies:
+        (cause,) = [c for c in dep.causes if c.kind == "in_plane"]
+        assert "lie in one plane (its normal along z)" in cause.text
+
+
+def test_generic_platform_has_nothing_to_explain():
+    # each platform pivot moved across the vertical plane of its leg and the z axis (a lift would
+    # keep the leg in that plane, so still meeting the axis): the six lines meet no common line
+    base, platform = _legs_meeting_the_z_axis()
+    across = np.cross([0, 0, 1], base) / 2
+    platform = platform + 0.05 * across * np.array([1, -1, 2, 1, -2, 1])[:, None]
+    r = analyze(_platform(base, platform, "legs off the z axis"))
+    assert (r.dependent, r.mobility, r.idle) == (0, 6, 6)
