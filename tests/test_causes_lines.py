@@ -73,3 +73,38 @@ def test_generic_platform_has_nothing_to_explain():
     platform = platform + 0.05 * across * np.array([1, -1, 2, 1, -2, 1])[:, None]
     r = analyze(_platform(base, platform, "legs off the z axis"))
     assert (r.dependent, r.mobility, r.idle) == (0, 6, 6)
+
+
+def _delta_rods_across(heights=(0.0, 0.3, -0.2)):
+    """A Delta robot's six rods with the arms held (each rod an S–S link from an arm tip to the
+    platform): pair i radial at 120° i, its rods 0.1 apart across the radius, at height h_i, so
+    every rod is horizontal and each pair's plane is across z."""
+    base, platform = [], []
+    for i, h in enumerate(heights):
+        t = np.radians(120 * i)
+        r, tg = np.array([np.cos(t), np.sin(t), 0.0]), np.array([-np.sin(t), np.cos(t), 0.0])
+        for sgn in (1, -1):
+            base.append(1.0 * r + 0.05 * sgn * tg + [0, 0, h])
+            platform.append(0.1 * r + 0.05 * sgn * tg + [0, 0, h])
+    return np.array(base), np.array(platform)
+
+
+def test_delta_rod_pairs_all_across_one_direction():
+    base, platform = _delta_rods_across()
+    d = platform - base
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    plucker = np.hstack([np.cross(base, d), d])
+    assert np.linalg.matrix_rank(plucker, 1e-9) == 4   # six rod lines, two dependencies
+    # each pair's equal and opposite forces: a couple (p_a − p_b) × d_a, along z for every pair
+    couples = [np.cross(base[2 * i] - base[2 * i + 1], d[2 * i]) for i in range(3)]
+    assert all(np.linalg.norm(c[:2]) < 1e-12 < abs(c[2]) for c in couples)
+    r = analyze(_platform(base, platform, "Delta rods across z"))
+    assert (r.dependent, r.mobility, r.idle) == (2, 8, 6)
+    for dep in r.dependencies:
+        (cause,) = [c for c in dep.causes if c.kind == "couples"]
+        assert "a couple about z" in cause.text and "these 2 pairs hold one moment 2 times" in cause.text
+    # tilted out of the horizontal, the pairs' planes are no longer across one direction
+    base, platform = _delta_rods_across()
+    platform[:, 2] += np.repeat([0.2, -0.1, 0.3], 2)
+    r = analyze(_platform(base, platform, "Delta rods tilted"))
+    assert r.dependent == 0

@@ -134,6 +134,9 @@ def worded(model, kind, members, ps, before, explains, L, carried, extra) -> Con
                     f"a line through the centre of {balls[0]} must keep crossing the axes of {join_names(axes)}")
         else:
             what = f"the axes of {join_names(axes)} must keep crossing one line"
+    elif kind == "couples":
+        what = (f"the links {join_names('–'.join(g) if len(g) == 2 else join_names(g) for g in carried)} "
+                "must stay parallel in pairs, in planes across one direction")
     elif kind == "perpendicular":
         what = f"the axes of {join_names(members)} must keep their directions in one plane"
     elif kind == "repeated":

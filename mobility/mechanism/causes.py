@@ -40,6 +40,9 @@ the one carried:
 - ``in_plane``: four or more lines of force carried, in space, all in one
   plane: forces in a plane span only 3 directions (a flat Gough–Stewart
   platform);
+- ``couples``: lines of force carried in parallel pairs, each pair a couple
+  (equal and opposite forces) about one common direction: the rod pairs of a
+  Delta robot's parallelograms when their planes all lie across one direction;
 - ``meet_line``: contact normals that all meet one line or are parallel to
   it, so none resists the rotation about that line [PT §28.3]; also five or
   more lines of force carried that all meet one line, or all run across one
@@ -88,7 +91,7 @@ __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern", "
            "describe_point", "lines_meet"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
-               "in_plane", "perpendicular", "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
+               "in_plane", "perpendicular", "couples", "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
 
 _AXIAL = ("revolute", "helical", "cylindrical")
 _POINT_CONTACTS = ("hard_finger", "soft_finger", "point_with_friction")
@@ -326,7 +329,10 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
     n = len(carried)
     got = _line_pattern([s.point for s in screws], [s.direction for s in screws], L, planar)
     if got is None or n <= got[2]:
-        return [] if planar else _line_complex(screws, L, point_names.among(members), members, by, n)
+        if planar:
+            return []
+        return (_couples(carried, screws, L, members, planar)
+                or _line_complex(screws, L, point_names.among(members), members, by, n))
     kind, x, span = got
     where = "in the plane" if planar else ("in one plane" if span == 2 else "")
     if kind == "parallel":
@@ -343,6 +349,40 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
                 f"{where + ' ' if where else ''}span only {span} directions, so these {n} balance "
                 f"one another, and none of them resists {turn}")
     return [Cause(kind, members, text)]
+
+
+def _couples(carried, screws, L, members, planar) -> list:
+    """Lines of force carried in parallel pairs, each pair equal and opposite forces
+    (a couple), the couples all about one direction: couples about one direction
+    repeat one another. A parallelogram of two rods holds the couple about the
+    normal of its plane; a Delta robot whose rod pairs all lie in planes across one
+    direction holds that moment once for each pair."""
+    n = len(carried)
+    if n < 4 or n % 2:
+        return []
+    f = [np.asarray(w, dtype=float)[:3] for _, w in carried]
+    left, pairs = list(range(n)), []
+    while left:
+        i = left.pop(0)
+        j = next((k for k in left if parallel(screws[i].direction, screws[k].direction)
+                  and np.linalg.norm(f[i] + f[k]) <= GEOMETRY * np.linalg.norm(f[i])), None)
+        if j is None:
+            return []
+        left.remove(j)
+        pairs.append((i, j))
+    couples = [np.asarray(carried[i][1], dtype=float)[3:] + np.asarray(carried[j][1], dtype=float)[3:]
+               for i, j in pairs]
+    if any(np.linalg.norm(c) == 0 for c in couples) or not all(parallel(couples[0], c) for c in couples[1:]):
+        return []
+    c = couples[0] if couples[0][int(np.argmax(np.abs(couples[0])))] > 0 else -couples[0]  # a stress has no sign
+    d = describe_direction(c, planar=planar)
+    words = "; ".join(f"{join_names(carried[i][0])} with {join_names(carried[j][0])}" for i, j in pairs)
+    k = len(pairs)
+    return [Cause("couples", members,
+                  f"the lines of force carried are parallel in pairs ({words}), each pair carrying equal "
+                  f"and opposite forces, a couple about {d}: couples about one direction repeat one "
+                  f"another, so these {k} pairs hold one moment {k} times (each pair of parallel links "
+                  f"holds the moment about the normal of its plane, and their planes all lie across {d})")]
 
 
 def _line_complex(screws, L, point_names, members, by, n) -> list:
