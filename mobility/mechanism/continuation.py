@@ -119,6 +119,10 @@ BRANCH_RANK_RTOL = 10 * np.sqrt(BISECT_TOL)
 #: halfway back to the converged end) are tried before the event stays at the
 #: bracket's converged end.
 BISECT_RETRIES = 3
+#: A branch's direction off the idle freedoms counts when its singular value is at least
+#: this fraction of the largest (its tangent from a cone piece is exact; one from secants
+#: is within ~1/8 rad).
+EFFECTIVE_SHARE = 0.5
 #: Relative step of the central differences of the algebraic bifurcation
 #: equation (second derivatives of Φ at a branch point): F ~ ε² against
 #: round-off 1e-16 leaves 8 digits.
@@ -153,7 +157,7 @@ class PathPoint:
 @dataclass(frozen=True)
 class Event:
     at: float            # fractional step where it happens
-    kind: str            # input_singularity, branch_point, range_end, lock_up
+    kind: str            # input_singularity, branch_point, singular_start, range_end, lock_up
     rank: int
     detail: str
     joints: dict = field(default_factory=dict)
@@ -334,8 +338,17 @@ class _Curve:
         A = np.vstack([JF, G.T]) if G.shape[1] else JF
         u, s, vt = np.linalg.svd(A, full_matrices=A.shape[0] < A.shape[1])
         t = vt[-1]
-        if prev is not None and float(t @ prev) < 0:
-            t = -t
+        if prev is not None:
+            rank = int(np.sum(s > RTOL * s[0])) if len(s) and s[0] > 0 else 0
+            if vt.shape[0] - rank >= 2:
+                # a curve of singular points (a flat platform's lift keeps its three stresses):
+                # the null space holds more than the curve's tangent, so continue the previous one
+                N = vt[rank:]
+                p = N.T @ (N @ prev)
+                if float(np.linalg.norm(p)) > 0.5 * float(np.linalg.norm(prev)):
+                    t = p / np.linalg.norm(p)
+            if float(t @ prev) < 0:
+                t = -t
         return t, ((u, s) if A is JF else None)
 
     def correct(self, x, tol=RESIDUAL_TOL, max_iter=CORRECTOR_ITER):
@@ -609,6 +622,13 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
         raise InputError(model.file, "", "a mechanism with a finite motion",
                          "rigid: it moves instantaneously only (finite mobility 0)")
     idle = _Idle(ps, J, rtol)
+    if fin.decided and 0 < fin.mobility <= idle.count < fin.instantaneous and tangent is None:
+        # every finite motion is an idle spin, yet first order offers more: those more are spurious
+        raise InputError(model.file, "", "a mechanism with a finite effective motion",
+                         f"rigid but for {_plural(idle.count, 'idle freedom')}: its other "
+                         + ("motion moves" if fin.instantaneous - idle.count == 1 else
+                            f"{fin.instantaneous - idle.count} motions move")
+                         + f" instantaneously only (finite mobility {fin.mobility}, all idle)")
     branch_tau, events = _start_branch(ps, model, J, along, dj, rtol, tangent, fin, idle)
     if branch_tau is not None:
         held, t_along = [], branch_tau
@@ -720,31 +740,42 @@ def _move(model, *, drive, along, steps, step, joint_range, rtol, max_step, tang
 
 
 def _start_branch(ps, model, J, along, drive, rtol, tangent, fin, idle):
-    """At a start where branches cross (a change point), the tangent of the
-    ``along``-th branch found by the finite-mobility bracket (branch switching
-    on request), and a ``branch_point`` event at step 0; (None, []) at a
-    regular start or one with a single branch."""
+    """At a singular start, the tangent the finite-mobility bracket gives and an
+    event at step 0; (None, []) at a regular start. Where branches cross (a
+    change point), the ``along``-th branch (``branch_point``); where one branch
+    alone leaves a larger first-order space (a shaky start: a flat platform on
+    six bars lifts, it does not tilt), that branch (``singular_start``). A
+    branch is read without the idle freedoms it holds (an RSSR's coupler spin
+    turns with each of its branches): its effective tangent, one direction."""
     sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
     r = numeric_rank(J, rtol, svd=sv).rank if J.size else 0
-    if J.shape[0] - r == 0 or J.shape[1] - r - idle.count < 2:
+    inst = J.shape[1] - r - idle.count          # effective instantaneous freedoms
+    if J.shape[0] - r == 0 or inst < 2:
         return None, []
     if fin.mobility is None or fin.mobility - idle.count != 1:
         return None, []
+    sy = ps.system
+    G = np.linalg.qr(np.array(idle.vectors).T)[0] if idle.count else np.zeros((ps.n, 0))
     groups: dict = {}
     for root, bodies, br in fin.branches:
-        if br.dimension == 1:
-            groups.setdefault((root, tuple(bodies)), []).append((bodies, br))
-    crossing = [g for g in groups.values() if len(g) >= 2]
-    if not crossing:
-        return None, []
-    sy = ps.system
-    tangents = []
-    for bodies, br in crossing[0]:
-        t = np.zeros(ps.n)
+        T = np.zeros((br.dimension, ps.n))
         for i, b in enumerate(bodies):
             k = sy.col_of[b]
-            t[sy.d * k:sy.d * k + sy.d] = np.asarray(br.tangent[0])[sy.d * i:sy.d * i + sy.d]
-        tangents.append(t / np.linalg.norm(t))
+            T[:, sy.d * k:sy.d * k + sy.d] = np.asarray(br.tangent)[:, sy.d * i:sy.d * i + sy.d]
+        E = T - (T @ G) @ G.T                   # the branch's directions off the idle ones
+        if br.dimension == 1:
+            n1 = float(np.linalg.norm(E[0]))
+            if n1 > EFFECTIVE_SHARE * float(np.linalg.norm(T[0])):
+                groups.setdefault((root, tuple(bodies)), []).append(E[0] / n1)
+            continue
+        _, s, vt = np.linalg.svd(E, full_matrices=False)
+        if s[0] > 0 and int(np.sum(s > EFFECTIVE_SHARE * s[0])) == 1:
+            groups.setdefault((root, tuple(bodies)), []).append(vt[0])
+    crossing = [g for g in groups.values() if len(g) >= 2]
+    single = [g for g in groups.values() if len(g) == 1]
+    if not crossing and not single:
+        return None, []
+    tangents = crossing[0] if crossing else single[0]
     if tangent is not None:  # the branch nearest the given direction, oriented along it
         dots = [float(t @ tangent) for t in tangents]
         i = int(np.argmax(np.abs(dots)))
@@ -752,11 +783,17 @@ def _start_branch(ps, model, J, along, drive, rtol, tangent, fin, idle):
     else:
         if along > len(tangents):
             raise InputError(model.file, "--along", f"a branch number from 1 to {len(tangents)}: "
-                             f"{len(tangents)} branches cross at the start", str(along))
+                             f"{len(tangents)} branches cross at the start" if crossing else
+                             "--along 1: one branch leaves the start", str(along))
         i = along - 1
-    ev = Event(0.0, "branch_point", r, f"{len(tangents)} branches cross at the start; following "
-               f"branch {i + 1} (choose with --along K)", _joint_values(ps, model, ps.identity()),
-               0, f"branch {i + 1}")
+    jv = _joint_values(ps, model, ps.identity())
+    if crossing:
+        ev = Event(0.0, "branch_point", r, f"{len(tangents)} branches cross at the start; following "
+                   f"branch {i + 1} (choose with --along K)", jv, 0, f"branch {i + 1}")
+    else:
+        ev = Event(0.0, "singular_start", r, f"a singular start: of {inst} effective instantaneous "
+                   "directions only one extends to a motion (one branch, the finite-mobility "
+                   "bracket's); following it", jv, 0, "branch 1")
     return tangents[i], [ev]
 
 
@@ -924,7 +961,7 @@ def path_csv(p: Path) -> str:
 
 #: The words of each event kind in the text (``lock_up`` is a *lock-up*, as the docs write it).
 EVENT_WORDS = {"input_singularity": "input singularity", "branch_point": "branch point",
-               "range_end": "range end", "lock_up": "lock-up"}
+               "singular_start": "singular start", "range_end": "range end", "lock_up": "lock-up"}
 #: About this many rows of joint values in the text, the first and the last step among them.
 TEXT_ROWS = 10
 
