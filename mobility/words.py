@@ -283,6 +283,9 @@ class NamedPoints:
     lines along a direction asked for more than once are looked up in a
     grid of the points projected across that direction (:meth:`on_line`), so
     describing every dependency of a big mechanism stays linear overall.
+    Points coincide within ``GEOMETRY · scale``: ``scale`` is the model's length
+    when given (a mechanism a millimetre across is judged at its own size), else
+    the largest coordinate, at least 1.
 
     >>> pts = NamedPoints({f"P{i}": [i, 0, 0] for i in range(500)} | {"Q": [3, 1, 0]})
     >>> [pts.on_line([0, 1, 0], [1, 0, 0]) for _ in range(3)][-1]
@@ -294,10 +297,10 @@ class NamedPoints:
     #: from this many points on, a direction asked for twice gets a grid
     INDEX_FROM = 8192
 
-    def __init__(self, mapping):
+    def __init__(self, mapping, scale: float | None = None):
         self.names = list(mapping)
         self.P = np.array([np.asarray(p, dtype=float) for p in mapping.values()]).reshape(-1, 3)
-        self.scale = max(1.0, float(np.abs(self.P).max()) if len(self.P) else 1.0)
+        self.scale = scale if scale is not None else max(1.0, float(np.abs(self.P).max()) if len(self.P) else 1.0)
         self.index = {n: i for i, n in enumerate(self.names)}
         self._P2 = np.einsum("ij,ij->i", self.P, self.P)
         self._tuples = [tuple(p) for p in self.P.tolist()]

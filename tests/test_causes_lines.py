@@ -5,6 +5,7 @@ Int. J. Robot. Res. 8(5) (1989)]. The geometry is written here; each expectation
 is a closed form of it (where lines meet, the stress of six bars, its
 second-order form), never the tool's earlier output."""
 import numpy as np
+import pytest
 import yaml
 
 from mobility.format import loads_model
@@ -102,9 +103,42 @@ def test_delta_rod_pairs_all_across_one_direction():
     assert (r.dependent, r.mobility, r.idle) == (2, 8, 6)
     for dep in r.dependencies:
         (cause,) = [c for c in dep.causes if c.kind == "couples"]
-        assert "a couple about z" in cause.text and "these 2 pairs hold one moment 2 times" in cause.text
+        assert "whose planes are parallel (across z)" in cause.text and "hold the couple about z twice" in cause.text
     # tilted out of the horizontal, the pairs' planes are no longer across one direction
     base, platform = _delta_rods_across()
     platform[:, 2] += np.repeat([0.2, -0.1, 0.3], 2)
     r = analyze(_platform(base, platform, "Delta rods tilted"))
     assert r.dependent == 0
+
+
+def _words(r):
+    """What a reader gets of each dependency: the groups carrying alike, and the causes' kinds."""
+    return [([tuple(s) for s, _, _ in dep.carried], sorted(c.kind for c in dep.causes)) for dep in r.dependencies]
+
+
+def _scaled(model_doc, k, shift):
+    doc = yaml.safe_load(yaml.safe_dump(model_doc))
+    for j in doc["joints"]:
+        j["point"] = [float(x) * k + s for x, s in zip(j["point"], shift)]
+    return loads_model(yaml.safe_dump(doc, sort_keys=False))
+
+
+def _doc(base, platform, name):
+    bodies, joints = ["ground", "platform"], []
+    for i, (b, p) in enumerate(zip(base, platform)):
+        bodies.append(f"leg{i}")
+        joints.append({"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": [float(x) for x in b]})
+        joints.append({"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": [float(x) for x in p]})
+    return {"name": name, "bodies": bodies, "joints": joints}
+
+
+@pytest.mark.parametrize("k, shift", [(1e-6, (0, 0, 0)), (1e-4, (0.3, -0.2, 0.1)), (1e3, (5e3, 0, -2e3))])
+@pytest.mark.parametrize("build", [_legs_meeting_the_z_axis, _delta_rods_across])
+def test_causes_and_groups_do_not_depend_on_the_unit(build, k, shift):
+    # A linkage in micrometres is the same linkage in metres: the same dependencies, carried
+    # by the same groups, for the same reasons. (Parallel rods 0.1 of the size apart were
+    # "carried alike" below a millimetre: the alike test read world-unit moments.)
+    doc = _doc(*build(), build.__name__)
+    r0, r1 = analyze(loads_model(yaml.safe_dump(doc, sort_keys=False))), analyze(_scaled(doc, k, shift))
+    assert r1.dependent == r0.dependent > 0 and _words(r1) == _words(r0)
+    assert all(len(groups) >= 4 for groups, _ in _words(r0))

@@ -51,7 +51,7 @@ from mobility.mechanism.block_rank import (BlockRank, block_jacobian, dense_null
                                            one_thread, rank_block,
                                            refactor, sigma_at, stable_choice, threads_for)
 from mobility.mechanism.causes import near_pattern
-from mobility.mechanism.constraints import build_system, one_body_ranks
+from mobility.mechanism.constraints import build_system, one_body_ranks, scaling
 from mobility.mechanism.motions import MOTIONS_LISTED, free_motions, origin_name
 from mobility.mechanism.second_order import SecondOrder, block_second_order
 from mobility.mechanism.stresses import BlockStress, count_shares, dependency_patterns, self_stress
@@ -264,11 +264,13 @@ def _written_values(model: Model) -> list:
     return list(out.values())
 
 
-def _point_names(model: Model) -> NamedPoints:
+def _point_names(model: Model, L: float | None = None) -> NamedPoints:
     """The named points: joints, contacts, and the origins of the moving bodies
     that have one of their own (the grasped object's, or one written away from
     the world origin); every description names only the points of the members
-    it is about (:meth:`NamedPoints.among`)."""
+    it is about (:meth:`NamedPoints.among`). Their tolerances are at the model's
+    characteristic length ``L`` (:func:`mobility.mechanism.constraints.scaling`, the
+    default), as the rank's are."""
     names = {}
     for j in model.joints:
         if j.point is not None:
@@ -280,7 +282,7 @@ def _point_names(model: Model) -> NamedPoints:
     for b, off in zip(moving, away):
         if b.name == model.object or off:
             names[origin_name(b.name)] = b.origin
-    return NamedPoints(names)
+    return NamedPoints(names, scale=scaling(model)[1] if L is None else L)
 
 
 def as_model(model: Model | str | os.PathLike) -> Model:
@@ -363,7 +365,7 @@ def _analyze(model: Model, exact: bool, rtol: float, finite: bool, progress: boo
     block_motions = []  # (block, null basis in block columns)
     second = []  # the second-order test of each block
     linear = []  # what the finite-mobility bracket takes of each block
-    point_names = _point_names(model)
+    point_names = _point_names(model, system.L)
     written = _written_values(model)
     step = written_step(written)
     algebraic = any(not isinstance(v, (int, Fraction)) for v in written)

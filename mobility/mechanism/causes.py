@@ -40,9 +40,9 @@ the one carried:
 - ``in_plane``: four or more lines of force carried, in space, all in one
   plane: forces in a plane span only 3 directions (a flat Gough–Stewart
   platform);
-- ``couples``: lines of force carried in parallel pairs, each pair a couple
-  (equal and opposite forces) about one common direction: the rod pairs of a
-  Delta robot's parallelograms when their planes all lie across one direction;
+- ``couples``: four lines of force carried in two pairs of parallel lines whose
+  planes are parallel: the two pairs hold the couple about that normal twice
+  (the rod pairs of a Delta robot's parallelograms in parallel planes);
 - ``meet_line``: contact normals that all meet one line or are parallel to
   it, so none resists the rotation about that line [PT §28.3]; also five or
   more lines of force carried that all meet one line, or all run across one
@@ -352,37 +352,30 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
 
 
 def _couples(carried, screws, L, members, planar) -> list:
-    """Lines of force carried in parallel pairs, each pair equal and opposite forces
-    (a couple), the couples all about one direction: couples about one direction
-    repeat one another. A parallelogram of two rods holds the couple about the
-    normal of its plane; a Delta robot whose rod pairs all lie in planes across one
-    direction holds that moment once for each pair."""
-    n = len(carried)
-    if n < 4 or n % 2:
+    """Four lines of force carried in two pairs of parallel lines (the pairs in two
+    directions) whose planes are parallel: each pair resists only a force along it
+    and the couple about the normal of its plane, so the two pairs hold that one
+    couple twice (a Delta robot, arms held, whose rod pairs lie in parallel planes)."""
+    if len(carried) != 4:
         return []
-    f = [np.asarray(w, dtype=float)[:3] for _, w in carried]
-    left, pairs = list(range(n)), []
-    while left:
-        i = left.pop(0)
-        j = next((k for k in left if parallel(screws[i].direction, screws[k].direction)
-                  and np.linalg.norm(f[i] + f[k]) <= GEOMETRY * np.linalg.norm(f[i])), None)
-        if j is None:
-            return []
-        left.remove(j)
-        pairs.append((i, j))
-    couples = [np.asarray(carried[i][1], dtype=float)[3:] + np.asarray(carried[j][1], dtype=float)[3:]
-               for i, j in pairs]
-    if any(np.linalg.norm(c) == 0 for c in couples) or not all(parallel(couples[0], c) for c in couples[1:]):
-        return []
-    c = couples[0] if couples[0][int(np.argmax(np.abs(couples[0])))] > 0 else -couples[0]  # a stress has no sign
-    d = describe_direction(c, planar=planar)
-    words = "; ".join(f"{join_names(carried[i][0])} with {join_names(carried[j][0])}" for i, j in pairs)
-    k = len(pairs)
-    return [Cause("couples", members,
-                  f"the lines of force carried are parallel in pairs ({words}), each pair carrying equal "
-                  f"and opposite forces, a couple about {d}: couples about one direction repeat one "
-                  f"another, so these {k} pairs hold one moment {k} times (each pair of parallel links "
-                  f"holds the moment about the normal of its plane, and their planes all lie across {d})")]
+    d = [s.direction for s in screws]
+    p = [np.asarray(s.point, dtype=float) for s in screws]
+    for (i, j), (k, m) in (((0, 1), (2, 3)), ((0, 2), (1, 3)), ((0, 3), (1, 2))):
+        if not (parallel(d[i], d[j]) and parallel(d[k], d[m])) or parallel(d[i], d[k]):
+            continue
+        n1, n2 = cross3(d[i], (p[j] - p[i]) / L), cross3(d[k], (p[m] - p[k]) / L)
+        if min(np.linalg.norm(n1), np.linalg.norm(n2)) <= GEOMETRY or not parallel(n1, n2):
+            continue
+        n = n1 if n1[int(np.argmax(np.abs(n1)))] > 0 else -n1  # a plane's normal has no sign
+        a = describe_direction(n, planar=planar)
+        one, two = (join_names(carried[i][0]), join_names(carried[j][0])), \
+            (join_names(carried[k][0]), join_names(carried[m][0]))
+        return [Cause("couples", members,
+                      f"the lines of force carried are parallel in two pairs ({one[0]} with {one[1]}; "
+                      f"{two[0]} with {two[1]}) whose planes are parallel (across {a}): two parallel "
+                      f"lines resist only a force along them and the couple about the normal of their "
+                      f"plane, so the two pairs hold the couple about {a} twice")]
+    return []
 
 
 def _line_complex(screws, L, point_names, members, by, n) -> list:
@@ -416,12 +409,13 @@ def _line_complex(screws, L, point_names, members, by, n) -> list:
     om, v = T[:3], T[3:] * L
     no = float(np.linalg.norm(om))
     if no <= GEOMETRY:  # a translation along v
-        d = describe_direction(v)
+        d = describe_direction(v if v[int(np.argmax(np.abs(v)))] > 0 else -v)
         text = (f"the lines of force carried {by} all run across {d}: none of them resists the "
                 f"translation along {d}, so forces on them span at most 5 directions and these {n} "
                 "repeat one another")
     elif abs(float(om @ v)) / no ** 2 <= GEOMETRY * L:  # pitch 0: a rotation about a line
-        line = describe_line(cross3(om, v) / no ** 2, om, point_names)
+        axis = om if om[int(np.argmax(np.abs(om)))] > 0 else -om  # a line has no sign
+        line = describe_line(cross3(om, v) / no ** 2, axis, point_names)
         text = (f"the lines of force carried {by} all meet one line, {line}: none of them resists "
                 f"the rotation about it, so forces on them span at most 5 directions and these {n} "
                 "repeat one another")

@@ -276,8 +276,9 @@ def _carried(bs: BlockStress, doubt: float) -> list:
     terms added in row order), in world units, and sources come in order of their first
     equation. Sources carrying one wrench are listed once: w_b is alike w_a when w_b off
     the line of the unit u_a is within the block's doubt threshold (the rank's own
-    tolerance rule), each source joining the first group whose first member it is alike;
-    a group carries its first member's unit wrench."""
+    tolerance rule, on the dimensionless wrenches the rank was decided on), each source
+    joining the first group whose first member it is alike; a group carries its first
+    member's unit wrench (world units)."""
     system, rows, fac = bs.system, bs.rows, bs.fac
     X = np.asarray(fac.coefficients, dtype=float)
     nd = len(fac.dependent)
@@ -326,11 +327,15 @@ def _carried(bs: BlockStress, doubt: float) -> list:
     if not together:
         so = np.lexsort((di[starts], slot_dep))
         sums, slot_dep, slot_src = sums[so], slot_dep[so], slot_src[so]
+    # alike and live are judged on the dimensionless wrenches (forces, and moments about the
+    # centroid over L, as the rank is): in world units a millimetre mechanism's moments are a
+    # thousandth of its forces, and parallel forces a tenth of its size apart looked alike
+    sn = np.sqrt(np.einsum("ij,ij->i", sums, sums))
+    live = sn >= 1e-12
+    sums, sn, slot_dep, slot_src = sums[live], sn[live], slot_dep[live], slot_src[live]
     world = system.unscale_wrench(sums)
-    norms = np.sqrt(np.einsum("ij,ij->i", world, world))
-    live = norms >= 1e-12
-    world, norms, slot_dep, slot_src = world[live], norms[live], slot_dep[live], slot_src[live]
-    U = world / norms[:, None]
+    U = world / np.sqrt(np.einsum("ij,ij->i", world, world))[:, None]
+    Us = sums / sn[:, None]
     names = list(codes)
     bounds = np.searchsorted(slot_dep, np.arange(nd + 1))
     count = (bounds[1:] - bounds[:-1]).tolist()
@@ -346,7 +351,7 @@ def _carried(bs: BlockStress, doubt: float) -> list:
         for c0 in range(0, len(js), step):
             part = js[c0:c0 + step]
             at = bounds[part][:, None] + np.arange(c)[None, :]  # (dependencies, c) slots
-            alike_of.update(zip(part, _alike(U[at], world[at], norms[at], tol).tolist()))
+            alike_of.update(zip(part, _alike(Us[at], sums[at], sn[at], tol).tolist()))
     src_l = slot_src.tolist()
     out = []
     for j in range(nd):
