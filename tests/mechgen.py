@@ -39,6 +39,18 @@ def single_loop(rng, n, types=None, parallel=False):
     return {"name": "loop", "bodies": bodies, "joints": joints}
 
 
+def bar_platform(base, platform, name):
+    """A platform held by S–S bars from ``base[i]`` (on ground) to ``platform[i]``: bodies
+    ``platform`` and ``leg0`` …, joints ``B{i}`` and ``P{i}`` (a Stewart platform with its
+    legs locked, a Delta robot's rods with its arms held)."""
+    bodies, joints = ["ground", "platform"], []
+    for i, (b, p) in enumerate(zip(base, platform)):
+        bodies.append(f"leg{i}")
+        joints.append({"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": [float(x) for x in b]})
+        joints.append({"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": [float(x) for x in p]})
+    return {"name": name, "bodies": bodies, "joints": joints}
+
+
 def model_of(doc):
     return loads_model(yaml.safe_dump(doc, sort_keys=False))
 

@@ -8,17 +8,12 @@ import numpy as np
 import pytest
 import yaml
 
-from mobility.format import loads_model
 from mobility.mechanism.analysis import analyze
+from tests.mechgen import bar_platform, model_of
 
 
 def _platform(base, platform, name):
-    bodies, joints = ["ground", "platform"], []
-    for i, (b, p) in enumerate(zip(base, platform)):
-        bodies.append(f"leg{i}")
-        joints.append({"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": [float(x) for x in b]})
-        joints.append({"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": [float(x) for x in p]})
-    return loads_model(yaml.safe_dump({"name": name, "bodies": bodies, "joints": joints}, sort_keys=False))
+    return model_of(bar_platform(base, platform, name))
 
 
 def _legs_meeting_the_z_axis(seed=7):
@@ -120,16 +115,7 @@ def _scaled(model_doc, k, shift):
     doc = yaml.safe_load(yaml.safe_dump(model_doc))
     for j in doc["joints"]:
         j["point"] = [float(x) * k + s for x, s in zip(j["point"], shift)]
-    return loads_model(yaml.safe_dump(doc, sort_keys=False))
-
-
-def _doc(base, platform, name):
-    bodies, joints = ["ground", "platform"], []
-    for i, (b, p) in enumerate(zip(base, platform)):
-        bodies.append(f"leg{i}")
-        joints.append({"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": [float(x) for x in b]})
-        joints.append({"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": [float(x) for x in p]})
-    return {"name": name, "bodies": bodies, "joints": joints}
+    return model_of(doc)
 
 
 @pytest.mark.parametrize("k, shift", [(1e-6, (0, 0, 0)), (1e-4, (0.3, -0.2, 0.1)), (1e3, (5e3, 0, -2e3))])
@@ -138,7 +124,7 @@ def test_causes_and_groups_do_not_depend_on_the_unit(build, k, shift):
     # A linkage in micrometres is the same linkage in metres: the same dependencies, carried
     # by the same groups, for the same reasons. (Parallel rods 0.1 of the size apart were
     # "carried alike" below a millimetre: the alike test read world-unit moments.)
-    doc = _doc(*build(), build.__name__)
-    r0, r1 = analyze(loads_model(yaml.safe_dump(doc, sort_keys=False))), analyze(_scaled(doc, k, shift))
+    doc = bar_platform(*build(), build.__name__)
+    r0, r1 = analyze(model_of(doc)), analyze(_scaled(doc, k, shift))
     assert r1.dependent == r0.dependent > 0 and _words(r1) == _words(r0)
     assert all(len(groups) >= 4 for groups, _ in _words(r0))

@@ -6,21 +6,15 @@ the geometry written here, never the tool's earlier output."""
 import math
 
 import numpy as np
-import yaml
 
-from mobility.format import loads_model
 from mobility.mechanism.analysis import analyze
+from tests.mechgen import bar_platform, model_of
 
 TWIST = math.radians(25)   # the base pivots turned by this from the platform's
 
 
 def _flat(base, platform, name):
-    bodies, joints = ["ground", "platform"], []
-    for i, (b, p) in enumerate(zip(base, platform)):
-        bodies.append(f"leg{i}")
-        joints.append({"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": [float(x) for x in b]})
-        joints.append({"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": [float(x) for x in p]})
-    return loads_model(yaml.safe_dump({"name": name, "bodies": bodies, "joints": joints}, sort_keys=False))
+    return model_of(bar_platform(base, platform, name))
 
 
 def _hexagons():

@@ -23,6 +23,7 @@ import yaml
 from mobility.cli import main
 from mobility.format import loads_model
 from mobility.mechanism.continuation import move
+from tests.mechgen import bar_platform
 from tests.singular_cases import rssr_through_axes
 
 TWIST = math.radians(25)
@@ -30,14 +31,8 @@ TWIST = math.radians(25)
 
 def _flat_platform():
     t = np.radians(60.0 * np.arange(6))
-    bodies, joints = ["ground", "platform"], []
-    for i in range(6):
-        b = [2 * math.cos(t[i] + TWIST), 2 * math.sin(t[i] + TWIST), 0.0]
-        p = [math.cos(t[i]), math.sin(t[i]), 0.0]
-        bodies.append(f"leg{i}")
-        joints += [{"name": f"B{i}", "type": "S", "bodies": ["ground", f"leg{i}"], "point": b},
-                   {"name": f"P{i}", "type": "S", "bodies": [f"leg{i}", "platform"], "point": p}]
-    return {"name": "symmetric flat platform", "bodies": bodies, "joints": joints}
+    base = np.c_[2 * np.cos(t + TWIST), 2 * np.sin(t + TWIST), np.zeros(6)]
+    return bar_platform(base, np.c_[np.cos(t), np.sin(t), np.zeros(6)], "symmetric flat platform")
 
 
 def _model(doc):

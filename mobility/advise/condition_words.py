@@ -102,13 +102,14 @@ def worded(model, kind, members, ps, before, explains, L, carried, extra) -> Con
     axial = all(j.type in AXIAL and j.axis is not None for j in joints)
     lines = {"parallel": "must stay parallel", "concurrent": "must keep meeting at one point",
              "coplanar": "must keep meeting at one point in one plane", "collinear": "must stay on one line",
-             "meet_line": "must keep meeting one line", "in_plane": "must stay in one plane"}
+             "meet_line": "must keep meeting one line", "in_plane": "must stay in one plane",
+             "couples": "must stay parallel in pairs, in planes across one direction"}
     if not joints and kind in lines:  # contacts only
         what = f"the normals of {join_names(members)} {lines[kind]}"
     elif len(joints) < len(members):
         what = None  # joints and contacts together: the words of special geometry below
-    elif kind in ("parallel", "concurrent", "coplanar", "meet_line", "in_plane") and (model.planar or not axial) \
-            and len(carried) > 1:
+    elif kind in ("parallel", "concurrent", "coplanar", "meet_line", "in_plane", "couples") \
+            and (model.planar or not axial) and len(carried) > 1:
         bars = join_names("–".join(g) if len(g) == 2 else "the line of force of " + join_names(g)
                           for g in carried)
         what = f"the lines {bars} {lines[kind]}"
@@ -134,9 +135,6 @@ def worded(model, kind, members, ps, before, explains, L, carried, extra) -> Con
                     f"a line through the centre of {balls[0]} must keep crossing the axes of {join_names(axes)}")
         else:
             what = f"the axes of {join_names(axes)} must keep crossing one line"
-    elif kind == "couples":
-        what = (f"the links {join_names('–'.join(g) if len(g) == 2 else join_names(g) for g in carried)} "
-                "must stay parallel in pairs, in planes across one direction")
     elif kind == "perpendicular":
         what = f"the axes of {join_names(members)} must keep their directions in one plane"
     elif kind == "repeated":

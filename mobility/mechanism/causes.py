@@ -91,7 +91,8 @@ __all__ = ["Cause", "CAUSE_KINDS", "causes_of", "count_cause", "near_pattern", "
            "describe_point", "lines_meet"]
 
 CAUSE_KINDS = ("count", "repeated", "coaxial", "parallel", "concurrent", "collinear", "coplanar",
-               "in_plane", "perpendicular", "couples", "meet_line", "bennett", "locked", "spherical_pair", "coupling", "special")
+               "in_plane", "perpendicular", "couples", "meet_line", "bennett", "locked", "spherical_pair",
+               "coupling", "special")
 
 _AXIAL = ("revolute", "helical", "cylindrical")
 _POINT_CONTACTS = ("hard_finger", "soft_finger", "point_with_friction")
@@ -331,7 +332,7 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
     if got is None or n <= got[2]:
         if planar:
             return []
-        return (_couples(carried, screws, L, members, planar)
+        return (_couples(carried, screws, L, members)
                 or _line_complex(screws, L, point_names.among(members), members, by, n))
     kind, x, span = got
     where = "in the plane" if planar else ("in one plane" if span == 2 else "")
@@ -351,7 +352,7 @@ def _force_line_causes(carried, screws, L, point_names, planar) -> list:
     return [Cause(kind, members, text)]
 
 
-def _couples(carried, screws, L, members, planar) -> list:
+def _couples(carried, screws, L, members) -> list:
     """Four lines of force carried in two pairs of parallel lines (the pairs in two
     directions) whose planes are parallel: each pair resists only a force along it
     and the couple about the normal of its plane, so the two pairs hold that one
@@ -367,7 +368,7 @@ def _couples(carried, screws, L, members, planar) -> list:
         if min(np.linalg.norm(n1), np.linalg.norm(n2)) <= GEOMETRY or not parallel(n1, n2):
             continue
         n = n1 if n1[int(np.argmax(np.abs(n1)))] > 0 else -n1  # a plane's normal has no sign
-        a = describe_direction(n, planar=planar)
+        a = describe_direction(n)
         one, two = (join_names(carried[i][0]), join_names(carried[j][0])), \
             (join_names(carried[k][0]), join_names(carried[m][0]))
         return [Cause("couples", members,

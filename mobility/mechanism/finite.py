@@ -21,9 +21,9 @@ At a configuration x₀ of Φ(x) = 0 (Jacobian J, rank r, n unknowns):
   at round-off) is a real configuration at distance exactly ε_j. Each point's
   own dimension is measured by the secants to points projected from a small
   ball around it, where their singular values drop most (so two crossing lines
-  are two 1-dimensional branches, never one plane); points are grouped into branches by their tangents, and a
-  branch is accepted only when it is met on the two largest shells and on at
-  least two in all (it reaches x₀, and it is not the ε⁵-small residual of an
+  are two 1-dimensional branches, never one plane); points are grouped into
+  branches by their tangents, and a branch is accepted only when it is met on
+  the two largest shells and on at least two in all (it reaches x₀, and it is not the ε⁵-small residual of an
   isolated point mistaken for zero on a tiny shell).
 - **higher order**: when no branch is found, the least residual m(ε_j) on each
   shell is read as m ≈ c·εᵏ: the slopes log₂(m_j/m_{j+1}) agreeing (within
@@ -490,6 +490,8 @@ def _local_dimension(system, p, dist, nullity, rng, tol: Tolerances):
     its weakest direction, and a fraction of that largest value hides the rest
     (a flat Stewart platform of six S–S bars, 6 leg spins and its lift: 7
     measured as 1)."""
+    if nullity < 1:
+        return 0, np.zeros((0, system.n))
     delta = BALL_FRACTION * dist
     sec = []
     for _ in range(2 * nullity + 3):
@@ -505,8 +507,6 @@ def _local_dimension(system, p, dist, nullity, rng, tol: Tolerances):
     if len(sec) < 2:
         return 0, np.zeros((0, system.n))
     _, s, vt = np.linalg.svd(np.array(sec), full_matrices=False)
-    if nullity < 1:
-        return 0, np.zeros((0, system.n))
     # the values above the floor, then the floor itself: the drop to it is the drop to nothing
     live = np.append(s[s >= SECANT_FLOOR * s[0]], SECANT_FLOOR * s[0])
     dim = min(1 + int(np.argmin(live[1:] / live[:-1])), nullity)
