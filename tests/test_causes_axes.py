@@ -142,3 +142,24 @@ def test_spherical_four_bar_folded_flat():
     assert len(_causes(r, "concurrent")) == 3 and not _causes(r, "special")
     (cond,) = [k for k in geometric_conditions(m) if k.kind == "perpendicular"]
     assert cond.text.startswith("the axes of A, B, C and D must keep their directions in one plane")
+
+
+def test_coaxial_arm_is_not_also_said_to_cross_one_line():
+    # The TALOS left arm (talos_data, joints 2 to 7) at q = 0, held at its wrist: joints 3 and 5
+    # are coaxial (the vertical through x = 0.00493, y = 0.1365), so the arm turns about that
+    # line with its end held: one dependency, a force that every hinge resists and so crosses
+    # every axis. The cause is the coaxial pair; that the axes cross the force's line follows
+    # from it and is not named as a second cause.
+    S, W = [0.00493, 0.1365, 0.04673], [0.00493, 0.1365, -0.49057]
+    geometry = [(S, [1, 0, 0]), (S, [0, 0, 1]), ([0.02493, 0.1365, -0.22627], [0, 1, 0]),
+                (W, [0, 0, 1]), (W, [1, 0, 0]), (W, [0, 1, 0])]
+    bodies = ["ground"] + [f"l{i}" for i in range(2, 8)]
+    joints = [_R(f"j{i + 2}", bodies[i], bodies[i + 1], p, a) for i, (p, a) in enumerate(geometry)]
+    joints.append({"name": "hold", "type": "fixed", "bodies": ["l7", "ground"], "point": W})
+    r = analyze(model_of({"name": "arm held", "bodies": bodies, "joints": joints}))
+    assert (r.count, r.dependent, r.mobility) == (0, 1, 1)
+    (dep,) = r.dependencies
+    kinds = [c.kind for c in dep.causes]
+    assert "coaxial" in kinds and "collinear" not in kinds
+    (coax,) = [c for c in dep.causes if c.kind == "coaxial"]
+    assert set(coax.members) == {"j3", "j5"}

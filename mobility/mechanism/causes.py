@@ -260,11 +260,13 @@ def causes_of(model, carried, point_names, row_wrenches=None, tol=GEOMETRY, scre
                              "constraints at this configuration: they already tie those two joint rates"))
 
     free = [j for j in js if not j.locked]
-    if not model.planar:
-        out += _axis_causes(free, wrench_of, L, point_names)
+    axial = _axis_causes(free, wrench_of, L, point_names) if not model.planar else []
+    out += axial
     if screws is None:
         screws = [wrench_screw(w) for _, w in carried]
-    out += _collinear_causes(js, cs, carried, screws, L, point_names, model.planar)
+    # a force that every hinge resists crosses every axis: worth saying only where no axis
+    # pattern already says why the hinges' twists are dependent (coaxial, parallel, concurrent)
+    out += _collinear_causes(js, cs, carried, screws, L, point_names, model.planar, crossing=not axial)
     out += _contact_causes(cs, wrench_of, L, point_names, model.planar, row_wrenches, out)
     if not model.planar and not out and len(js) == 4 and all(j.type == "revolute" and not j.locked
                                                              for j in js):
@@ -549,7 +551,7 @@ def describe_point(x, point_names, planar: bool = False) -> str:
     return f"({at[0]})" if at else format_vector(np.asarray(x)[:2] if planar else x)
 
 
-def _collinear_causes(js, cs, carried, screws, L, point_names, planar) -> list:
+def _collinear_causes(js, cs, carried, screws, L, point_names, planar, crossing=True) -> list:
     """Points of pivots / ball centres / point contacts on the carried force's
     line (``screws``: the carried wrenches' screws); in space, with the revolute
     axes that line crosses (a revolute resists any force meeting its axis), where
@@ -558,13 +560,14 @@ def _collinear_causes(js, cs, carried, screws, L, point_names, planar) -> list:
     crossing a distinct axes is one only from 2b + a ≥ 5 (an RSSR whose coupler
     line crosses both hinge axes; the six axes of a Bricard linkage crossing one
     line), or when the axes are parallel (three or more crossed by one line lie
-    in one plane: a four-bar folded flat, modelled in space)."""
+    in one plane: a four-bar folded flat, modelled in space); the axes only when
+    ``crossing`` (no axis pattern has already said why the twists are dependent)."""
     out = []
     # the pivots and ball centres that can hold a force through them, as plain floats once
     pivots = [(j.name, tuple(np.asarray(j.point, dtype=float).tolist())) for j in js if not j.locked and j.point is not None and (
         j.type in ("spherical", "universal") or (planar and j.type == "revolute"))]
-    hinges = [] if planar else [j for j in js if not j.locked and j.type == "revolute"
-                                and j.point is not None and j.axis is not None]
+    hinges = [] if planar or not crossing else [j for j in js if not j.locked and j.type == "revolute"
+                                                and j.point is not None and j.axis is not None]
     order = {j.name: k for k, j in enumerate(js)}
     for (srcs, _), s in zip(carried, screws):
         if s.kind != "force":
