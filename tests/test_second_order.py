@@ -308,6 +308,26 @@ def test_coordinate_lines_in_any_basis(seed, k, data):
 
 
 @SET
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(3, 6), data=st.data())
+def test_a_semidefinite_stress_and_one_vanishing_on_its_kernel(seed, k, data):
+    """Two self-stress forms as a mechanism gives them: M1 semidefinite with kernel P (an idle
+    spin's, a coaxial pair's form) and M2 zero on P but coupling P to the rest, in any orthonormal
+    basis and scale: every direction of P extends, and nothing else (M1 is definite off P), so the
+    cone is P, certified. (Mixed by the SDP, the interior point tilted P by ~1e-6 and M2 read as
+    definite on it: a certified {0}, the PR2 arm held at q = 0 called second-order rigid.)"""
+    z = data.draw(st.integers(1, k - 1))
+    rng = np.random.default_rng(seed)
+    M1 = np.diag([0.0] * z + list(rng.uniform(0.5, 2, k - z)))
+    C, R = rng.normal(size=(z, k - z)), rng.normal(size=(k - z, k - z))
+    M2 = np.block([[np.zeros((z, z)), C], [C.T, R + R.T]])
+    Q = np.linalg.qr(rng.normal(size=(k, k)))[0]
+    c = real_cone(_rotate(np.array([M1, M2]), Q) * rng.uniform(0.1, 10, (2, 1, 1)) * 10.0 ** rng.uniform(-6, 6))
+    assert c.dimension == z and c.certified, c.how
+    P = c.subspace @ c.subspace.T
+    assert np.allclose(P, Q.T[:, :z] @ Q.T[:, :z].T, atol=1e-9)
+
+
+@SET
 @given(seed=st.integers(0, 2**32 - 1), k=st.integers(2, 5), data=st.data())
 def test_subspace_cones_in_any_basis(seed, k, data):
     """The forms x_i x_j with j ≥ d (all i) vanish exactly on span(e_1 … e_d): dimension d, found by

@@ -307,13 +307,25 @@ def _svec(X):
     return X[..., iu, ju] * w
 
 
-def _psd_combination(F, rtol):
+def _psd_combination(F, rtol, given=()):
     """A nonzero positive semidefinite Z = Σ a_i F_i of trace 1, or None, and a word on how.
 
-    One form: its eigenvalues. Several: first each form alone, then the traces (a nonzero
-    PSD matrix has positive trace: all forms traceless ⇒ none), then the SDP
+    One form: its eigenvalues. Several: first each form alone — the ``given`` forms as they
+    came (one a self-stress: the caller's stresses live on few rows, and an idle spin's or a
+    coaxial pair's form is semidefinite by itself), then those of the basis F —, then the
+    traces (a nonzero PSD matrix has positive trace: all forms traceless ⇒ none), then the SDP
     max tr Z s.t. Z ⪰ 0, tr Z ≤ 1 (Clarabel), whose optimum is 1 when such a Z exists and 0
-    otherwise (the feasible set is a cone cut by tr Z ≤ 1) [BW81; DW17, §3.1]."""
+    otherwise (the feasible set is a cone cut by tr Z ≤ 1) [BW81; DW17, §3.1]. A form that is
+    semidefinite by itself is exact where the SDP's optimum is not: an interior point mixes
+    in about √tol of the other forms, which tilts the kernel, and the forms left on it then
+    read ~1e-6 where they are 0 (a PR2 arm held at q = 0: its two exact spins were taken for
+    a definite form, and the arm for second-order rigid)."""
+    for form in given:
+        top = float(np.abs(form).max()) if form.size else 0.0
+        sg = _semidefinite(form / top, rtol) if top > rtol else 0
+        if sg:
+            Z = sg * form
+            return Z / np.trace(Z), "a semidefinite form"
     for form in F:
         sg = _semidefinite(form, rtol)
         if sg:
@@ -737,7 +749,7 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
             lines, sheets = _whole(W)
             return done(kk, True, f"every form vanishes on W: the cone is W, dimension {kk}",
                         lines, sheets)
-        Z, why = _psd_combination(F, rtol)
+        Z, why = _psd_combination(F, rtol, N)
         if Z is None:
             break
         V, err = _kernel_of(Z, rtol)
