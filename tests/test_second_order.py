@@ -291,7 +291,9 @@ def test_undecided_is_not_zero():
 @given(seed=st.integers(0, 2**32 - 1), k=st.integers(3, 5), data=st.data())
 def test_coordinate_lines_in_any_basis(seed, k, data):
     """The forms vanishing at m coordinate points (all x_i x_j, i ≠ j, and x_j², j > m) cut out exactly
-    the m coordinate lines; in a random (non-orthogonal) basis, with mixed and scaled forms."""
+    the m coordinate lines; in a random (non-orthogonal) basis, with mixed and scaled forms: found
+    exactly, or — where the mixing leaves forms within the interior-point reduction's error — an
+    upper bound that says so and holds every line (never a certified wrong answer)."""
     m = data.draw(st.integers(1, k))
     rng = np.random.default_rng(seed)
     E = [2 * _sym(i, j, k) for i in range(k) for j in range(i + 1, k)] + \
@@ -301,8 +303,17 @@ def test_coordinate_lines_in_any_basis(seed, k, data):
     M = np.einsum("ai,sij,jb->sab", Ti.T, np.array(E), Ti)
     M = np.einsum("ts,sij->tij", rng.normal(size=(len(E), len(E))), M) * 10.0 ** rng.uniform(-6, 6)
     c = real_cone(M, seed=seed % 1000)
-    assert c.dimension == 1 and len(c.lines) == m, c.how
     want = [T[:, i] / np.linalg.norm(T[:, i]) for i in range(m)]
+    if not c.certified and c.upper:
+        # an ill-conditioned mixing left forms at the interior point's own error: an upper bound
+        # that says so is the answer (as in test_subspace_cones_in_any_basis), and it must hold
+        # every true line (seed 10320, k 5, m 2 gives one on the code before this margin too)
+        assert c.dimension >= 1, c.how
+        for v in want:
+            assert any(np.linalg.norm(v - B @ (B.T @ v)) < 1e-6 for _, B in c.sheets) or \
+                min((min(np.linalg.norm(v - l), np.linalg.norm(v + l)) for l in c.lines), default=1) < 1e-6, c.how
+        return
+    assert c.dimension == 1 and len(c.lines) == m, c.how
     for v in want:
         assert min(min(np.linalg.norm(v - l), np.linalg.norm(v + l)) for l in c.lines) < 1e-6
 
@@ -325,6 +336,29 @@ def test_a_semidefinite_stress_and_one_vanishing_on_its_kernel(seed, k, data):
     assert c.dimension == z and c.certified, c.how
     P = c.subspace @ c.subspace.T
     assert np.allclose(P, Q.T[:, :z] @ Q.T[:, :z].T, atol=1e-9)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(3, 6), data=st.data())
+def test_mixed_stress_forms_never_certify_a_smaller_cone(seed, k, data):
+    """The same pencil with its two forms mixed at random (no single one semidefinite: the
+    SDP finds the combination, its kernel tilted by the interior point): the cone P is found
+    certified, or bounded from above with P inside — never certified smaller. (At the bare
+    Davis–Kahan bound 18 of 300 such pencils were certified {0} or a line.)"""
+    z = data.draw(st.integers(1, k - 1))
+    rng = np.random.default_rng(seed)
+    M1 = np.diag([0.0] * z + list(rng.uniform(0.5, 2, k - z)))
+    C, R = rng.normal(size=(z, k - z)), rng.normal(size=(k - z, k - z))
+    M2 = np.block([[np.zeros((z, z)), C], [C.T, R + R.T]])
+    Q = np.linalg.qr(rng.normal(size=(k, k)))[0]
+    c = real_cone(_rotate(np.einsum("ab,bij->aij", rng.normal(size=(2, 2)), np.array([M1, M2])), Q))
+    P = Q.T[:, :z]
+    if c.certified:
+        assert c.dimension == z, c.how
+    else:
+        assert c.upper and c.dimension >= z, c.how
+    B = c.subspace  # from an interior-point kernel: exact only to that point's tilt when uncertified
+    assert np.allclose(B @ (B.T @ P), P, atol=1e-6 if c.certified else 1e-3)
 
 
 @SET

@@ -169,6 +169,10 @@ CONE_RTOL = 1e-9
 largest) is zero, and the relative semidefiniteness margin of a single form's eigenvalues."""
 
 RANK_GAP = 1e3
+#: The forms restricted to the kernel of an interior-point Z err by about the tilt of that kernel,
+#: which the Davis–Kahan bound of :func:`_kernel_of` gives only to its order: forms below this many
+#: times the bound count as zero on it (the cone is then an upper bound, said so: never a wrong 0).
+REDUCTION_MARGIN = 10.0
 """The kernel of a semidefinite combination Z is cut where the eigenvalues drop by at least
 this factor (the largest such drop; eigenvalues below ``CONE_RTOL`` · λ_max count as that
 floor): an interior-point Z has kernel eigenvalues of 1e-9…1e-6, not 0."""
@@ -753,7 +757,7 @@ def _solve(Mh, W, rtol, rng, quiet, max_starts, splits, full, noise=None) -> Con
         if Z is None:
             break
         V, err = _kernel_of(Z, rtol)
-        noise = max(noise, err)
+        noise = max(noise, REDUCTION_MARGIN * err)
         if V is None:
             steps.append(f"{why} without a clear kernel: not used")
             break
