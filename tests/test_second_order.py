@@ -318,6 +318,15 @@ def test_coordinate_lines_in_any_basis(seed, k, data):
         assert min(min(np.linalg.norm(v - l), np.linalg.norm(v + l)) for l in c.lines) < 1e-6
 
 
+def _spin_pencil(rng, k, z):
+    """(M1, M2, Q): M1 semidefinite with kernel P = span(e_1 … e_z), M2 zero on P but coupling it
+    to the rest, and a random orthonormal Q to put them in any basis."""
+    M1 = np.diag([0.0] * z + list(rng.uniform(0.5, 2, k - z)))
+    C, R = rng.normal(size=(z, k - z)), rng.normal(size=(k - z, k - z))
+    M2 = np.block([[np.zeros((z, z)), C], [C.T, R + R.T]])
+    return M1, M2, np.linalg.qr(rng.normal(size=(k, k)))[0]
+
+
 @SET
 @given(seed=st.integers(0, 2**32 - 1), k=st.integers(3, 6), data=st.data())
 def test_a_semidefinite_stress_and_one_vanishing_on_its_kernel(seed, k, data):
@@ -328,10 +337,7 @@ def test_a_semidefinite_stress_and_one_vanishing_on_its_kernel(seed, k, data):
     definite on it: a certified {0}, the PR2 arm held at q = 0 called second-order rigid.)"""
     z = data.draw(st.integers(1, k - 1))
     rng = np.random.default_rng(seed)
-    M1 = np.diag([0.0] * z + list(rng.uniform(0.5, 2, k - z)))
-    C, R = rng.normal(size=(z, k - z)), rng.normal(size=(k - z, k - z))
-    M2 = np.block([[np.zeros((z, z)), C], [C.T, R + R.T]])
-    Q = np.linalg.qr(rng.normal(size=(k, k)))[0]
+    M1, M2, Q = _spin_pencil(rng, k, z)
     c = real_cone(_rotate(np.array([M1, M2]), Q) * rng.uniform(0.1, 10, (2, 1, 1)) * 10.0 ** rng.uniform(-6, 6))
     assert c.dimension == z and c.certified, c.how
     P = c.subspace @ c.subspace.T
@@ -347,10 +353,7 @@ def test_mixed_stress_forms_never_certify_a_smaller_cone(seed, k, data):
     Davis–Kahan bound 18 of 300 such pencils were certified {0} or a line.)"""
     z = data.draw(st.integers(1, k - 1))
     rng = np.random.default_rng(seed)
-    M1 = np.diag([0.0] * z + list(rng.uniform(0.5, 2, k - z)))
-    C, R = rng.normal(size=(z, k - z)), rng.normal(size=(k - z, k - z))
-    M2 = np.block([[np.zeros((z, z)), C], [C.T, R + R.T]])
-    Q = np.linalg.qr(rng.normal(size=(k, k)))[0]
+    M1, M2, Q = _spin_pencil(rng, k, z)
     c = real_cone(_rotate(np.einsum("ab,bij->aij", rng.normal(size=(2, 2)), np.array([M1, M2])), Q))
     P = Q.T[:, :z]
     if c.certified:

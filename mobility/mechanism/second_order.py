@@ -169,13 +169,13 @@ CONE_RTOL = 1e-9
 largest) is zero, and the relative semidefiniteness margin of a single form's eigenvalues."""
 
 RANK_GAP = 1e3
+"""The kernel of a semidefinite combination Z is cut where the eigenvalues drop by at least
+this factor (the largest such drop; eigenvalues below ``CONE_RTOL`` · λ_max count as that
+floor): an interior-point Z has kernel eigenvalues of 1e-9…1e-6, not 0."""
 #: The forms restricted to the kernel of an interior-point Z err by about the tilt of that kernel,
 #: which the Davis–Kahan bound of :func:`_kernel_of` gives only to its order: forms below this many
 #: times the bound count as zero on it (the cone is then an upper bound, said so: never a wrong 0).
 REDUCTION_MARGIN = 10.0
-"""The kernel of a semidefinite combination Z is cut where the eigenvalues drop by at least
-this factor (the largest such drop; eigenvalues below ``CONE_RTOL`` · λ_max count as that
-floor): an interior-point Z has kernel eigenvalues of 1e-9…1e-6, not 0."""
 
 ON_CONE = 1e-11
 """A unit vector c is on the cone when ‖(Q_i(c))_i‖ ≤ ON_CONE, the forms scaled to largest entry 1
@@ -324,13 +324,8 @@ def _psd_combination(F, rtol, given=()):
     in about √tol of the other forms, which tilts the kernel, and the forms left on it then
     read ~1e-6 where they are 0 (a PR2 arm held at q = 0: its two exact spins were taken for
     a definite form, and the arm for second-order rigid)."""
-    for form in given:
-        top = float(np.abs(form).max()) if form.size else 0.0
-        sg = _semidefinite(form / top, rtol) if top > rtol else 0
-        if sg:
-            Z = sg * form
-            return Z / np.trace(Z), "a semidefinite form"
-    for form in F:
+    scaled = [g / float(np.abs(g).max()) for g in given if g.size and float(np.abs(g).max()) > rtol]
+    for form in scaled + list(F):
         sg = _semidefinite(form, rtol)
         if sg:
             Z = sg * form
